@@ -1,0 +1,10 @@
+# common: plain C++ shared by both roles (no DDS, no SQLite, no rendering).
+add_library(dpw_common
+  curve.cc
+  job.cc
+  learner_params.cc
+  param.cc
+  rng.cc
+)
+target_include_directories(dpw_common PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_features(dpw_common PUBLIC cxx_std_17)

@@ -1,0 +1,13 @@
+# worker: the learner, the job runner, the worker's DDS side; dpw-worker.
+add_subdirectory(learner)
+
+add_library(dpw_worker
+  job_runner.cc
+  run_one_command.cc
+)
+target_include_directories(dpw_worker PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(dpw_worker PUBLIC dpw_learner dpw_envs dpw_common CLI11::CLI11
+                                 PRIVATE nlohmann_json::nlohmann_json)
+
+add_executable(dpw-worker main.cc)
+target_link_libraries(dpw-worker PRIVATE dpw_worker)
