@@ -1,8 +1,15 @@
 # tests: gtest suites mirroring the source folders; run with ctest.
 include(GoogleTest)
 
+# dpw_test(NAME SOURCES... [LIBS libs...]): a gtest executable registered with ctest.
 function(dpw_test name)
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE dpw_worker GTest::gtest_main GTest::gmock)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${T_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main GTest::gmock)
+  gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
+
+add_subdirectory(common)
+add_subdirectory(envs)
+add_subdirectory(worker)
+add_subdirectory(coordinator)

@@ -1,6 +1,6 @@
-// The learner × environment loop of one job: learning episodes, evaluation points,
-// one EpisodeStats per learning episode. The env is a template argument (no virtual call
-// per step); the loop knows nothing of tasks, DDS or output formats.
+// The learner × environment loop of one job: learning episodes and greedy evaluation
+// episodes. The env is a template argument (no virtual call per step); the loop knows
+// nothing of tasks, DDS or output formats.
 #pragma once
 
 #include <atomic>
@@ -9,6 +9,7 @@
 #include "common/curve.h"
 #include "common/learner_params.h"
 #include "common/rng.h"
+#include "envs/env.h"
 #include "worker/learner/dpw_learner.h"
 
 namespace dpw {
@@ -20,59 +21,93 @@ struct EvalSchedule {
   int64_t episodes = 10;
 };
 
+// One job's learner, env and random streams (learner, dynamics, placement, evaluation,
+// all derived from the job seed). Not thread-safe; one per job.
+template <class Env>
+class EpisodeRunner {
+ public:
+  using Learner = DpwLearner<Env::kObsDim, Env::kActDim>;
+
+  // Creates the learner for `env` (which the runner uses, not owns) with job seed `seed`.
+  EpisodeRunner(Env& env, const LearnerParams& params, uint64_t seed)
+      : env_(env),
+        learner_(params, env.observation_box(), env.action_box(),
+                 Rng::ForStream(seed, RngStream::kLearner)),
+        dynamics_(Rng::ForStream(seed, RngStream::kDynamics)),
+        placement_(Rng::ForStream(seed, RngStream::kPlacement)),
+        evaluation_(Rng::ForStream(seed, RngStream::kEvaluation)) {}
+
+  // Runs one learning episode (Algorithm 2's inner loop) until a terminal step or the
+  // env's step cap (truncation: the last update still bootstraps). Returns its stats
+  // with `episode` = index and no test_return.
+  EpisodeStats LearningEpisode(int64_t index) {
+    env_.set_training(true);
+    uint32_t s = learner_.NearestState(env_.Reset(placement_));
+    double ret = 0.0;
+    int64_t t = 0;
+    const int64_t max_steps = env_.max_steps();
+    while (t < max_steps) {
+      const uint32_t a = learner_.SelectAction(s);
+      const StepResult r = env_.Step(learner_.action(s, a), dynamics_, &obs_);
+      ++t;
+      ret += r.reward;
+      s = learner_.Learn(s, a, obs_, r.reward, r.terminal);
+      if (r.terminal) break;
+    }
+    EpisodeStats stats;
+    stats.episode = index;
+    stats.train_return = ret;
+    stats.steps = t;
+    stats.n_states = static_cast<int64_t>(learner_.num_states());
+    stats.n_actions = static_cast<int64_t>(learner_.total_actions());
+    return stats;
+  }
+
+  // Runs `episodes` greedy episodes (no learning, no widening, no shaping; placements,
+  // noise and ties from the evaluation stream). Returns their mean return.
+  double Evaluate(int64_t episodes) {
+    env_.set_training(false);
+    double total = 0.0;
+    const int64_t max_steps = env_.max_steps();
+    for (int64_t j = 0; j < episodes; ++j) {
+      uint32_t s = learner_.NearestState(env_.Reset(evaluation_));
+      for (int64_t t = 0; t < max_steps; ++t) {
+        const uint32_t a = learner_.GreedyAction(s, evaluation_);
+        const StepResult r = env_.Step(learner_.action(s, a), evaluation_, &obs_);
+        total += r.reward;
+        if (r.terminal) break;
+        s = learner_.NearestState(obs_);
+      }
+    }
+    return total / static_cast<double>(episodes);
+  }
+
+  // Returns the learner (for inspection).
+  const Learner& learner() const { return learner_; }
+  // Returns the learner (for set-up such as pre-filling S).
+  Learner& mutable_learner() { return learner_; }
+
+ private:
+  Env& env_;
+  Learner learner_;
+  Rng dynamics_, placement_, evaluation_;
+  typename Env::Obs obs_{};
+};
+
 // Runs `episodes` learning episodes of a DPW learner on `env` with job seed `seed`,
-// calling sink(const EpisodeStats&) after each. Stops early, after a whole episode, when
-// `stop` becomes true. Returns the number of episodes run. Deterministic: a pure
-// function of (env config, params, eval, seed, episodes).
+// evaluating per `eval`, and calls sink(const EpisodeStats&) after each. Stops early,
+// after a whole episode, when `stop` becomes true. Returns the number of episodes run.
+// A pure function of (env config, params, eval, seed, episodes).
 template <class Env, class Sink>
 int64_t RunEpisodes(Env& env, const LearnerParams& params, const EvalSchedule& eval,
                     uint64_t seed, int64_t episodes, Sink&& sink,
                     const std::atomic<bool>* stop = nullptr) {
-  using Learner = DpwLearner<Env::kObsDim, Env::kActDim>;
-  Learner learner(params, env.observation_box(), env.action_box(),
-                  Rng::ForStream(seed, RngStream::kLearner));
-  Rng dynamics = Rng::ForStream(seed, RngStream::kDynamics);
-  Rng placement = Rng::ForStream(seed, RngStream::kPlacement);
-  Rng evaluation = Rng::ForStream(seed, RngStream::kEvaluation);
-  const int64_t max_steps = env.max_steps();
-  typename Env::Obs obs;
-
+  EpisodeRunner<Env> runner(env, params, seed);
   int64_t e = 0;
   for (; e < episodes; ++e) {
     if (stop != nullptr && stop->load(std::memory_order_relaxed)) break;
-    env.set_training(true);
-    uint32_t s = learner.NearestState(env.Reset(placement));
-    double ret = 0.0;
-    int64_t t = 0;
-    while (t < max_steps) {
-      const uint32_t a = learner.SelectAction(s);
-      const StepResult r = env.Step(learner.action(s, a), dynamics, &obs);
-      ++t;
-      ret += r.reward;
-      s = learner.Learn(s, a, obs, r.reward, r.terminal);
-      if (r.terminal) break;
-    }
-    EpisodeStats stats;
-    stats.episode = e;
-    stats.train_return = ret;
-    stats.steps = t;
-    stats.n_states = static_cast<int64_t>(learner.num_states());
-    stats.n_actions = static_cast<int64_t>(learner.total_actions());
-    if (eval.every > 0 && (e + 1) % eval.every == 0) {
-      env.set_training(false);
-      double total = 0.0;
-      for (int64_t j = 0; j < eval.episodes; ++j) {
-        uint32_t es = learner.NearestState(env.Reset(evaluation));
-        for (int64_t k = 0; k < max_steps; ++k) {
-          const StepResult r =
-              env.Step(learner.action(es, learner.GreedyAction(es, evaluation)), evaluation, &obs);
-          total += r.reward;
-          if (r.terminal) break;
-          es = learner.NearestState(obs);
-        }
-      }
-      stats.test_return = total / static_cast<double>(eval.episodes);
-    }
+    EpisodeStats stats = runner.LearningEpisode(e);
+    if (eval.every > 0 && (e + 1) % eval.every == 0) stats.test_return = runner.Evaluate(eval.episodes);
     sink(static_cast<const EpisodeStats&>(stats));
   }
   return e;

@@ -49,12 +49,12 @@ class DpwLearner {
   uint32_t SelectAction(uint32_t s) {
     Node& node = nodes_[s];
     node.visits += 1;
-    if (action_schedule_.Exceeds(node.visits, node.q.size())) {
+    if (action_schedule_.Exceeds(node.visits, node.slots.size())) {
       const uint64_t k = action_schedule_.Width(node.visits);
-      while (node.q.size() < k) AppendAction(&node, Draw(act_box_));
+      while (node.slots.size() < k) AppendAction(&node, Draw(act_box_));
     }
     const uint32_t a = Greedy(node, rng_);
-    node.pair_visits[a] += 1;
+    node.slots[a].visits += 1;
     return a;
   }
 
@@ -66,17 +66,17 @@ class DpwLearner {
     const auto hit = states_index_.Nearest(next);
     uint32_t s_next = hit.index;
     {
-      Node& node = nodes_[s];
-      const uint64_t m =
-          p_.state_rule == StateRule::kGlobal ? nodes_.size() : node.children[a];
-      if (hit.d2 > 0.0 && state_schedule_.Exceeds(node.pair_visits[a], m)) {
-        node.children[a] += 1;
-        s_next = AddState(next);  // may reallocate nodes_: `node` is dead below
+      Slot& slot = nodes_[s].slots[a];
+      const uint64_t m = p_.state_rule == StateRule::kGlobal ? nodes_.size() : slot.children;
+      if (hit.d2 > 0.0 && state_schedule_.Exceeds(slot.visits, m)) {
+        slot.children += 1;
+        s_next = AddState(next);  // may reallocate nodes_: `slot` is dead below
       }
     }
     const double target = terminal ? reward : reward + p_.gamma * MaxQ(nodes_[s_next]);
-    double& q = nodes_[s].q[a];
-    q += p_.alpha * (target - q);
+    Node& node = nodes_[s];
+    const double q = node.slots[a].q;
+    SetQ(&node, a, q + p_.alpha * (target - q));
     return s_next;
   }
 
@@ -86,23 +86,24 @@ class DpwLearner {
   // Appends state `o` with a copy of A0, Q = q_init and zero counts; returns its index.
   uint32_t AddState(const Obs& o) {
     Node node;
+    node.slots.reserve(a0_.size());
     for (const auto& a : a0_) AppendAction(&node, a);
     nodes_.push_back(std::move(node));
     return states_index_.Add(o);
   }
 
   // Returns the value of action a of state s.
-  const Action& action(uint32_t s, uint32_t a) const { return nodes_[s].actions[a]; }
+  const Action& action(uint32_t s, uint32_t a) const { return nodes_[s].slots[a].action; }
   // Returns Q(s, a).
-  double q(uint32_t s, uint32_t a) const { return nodes_[s].q[a]; }
+  double q(uint32_t s, uint32_t a) const { return nodes_[s].slots[a].q; }
   // Returns n(s).
   uint64_t visits(uint32_t s) const { return nodes_[s].visits; }
   // Returns n(s, a).
-  uint64_t visits(uint32_t s, uint32_t a) const { return nodes_[s].pair_visits[a]; }
+  uint64_t visits(uint32_t s, uint32_t a) const { return nodes_[s].slots[a].visits; }
   // Returns the number of states added from (s, a).
-  uint64_t children(uint32_t s, uint32_t a) const { return nodes_[s].children[a]; }
+  uint64_t children(uint32_t s, uint32_t a) const { return nodes_[s].slots[a].children; }
   // Returns |A(s)|.
-  size_t num_actions(uint32_t s) const { return nodes_[s].q.size(); }
+  size_t num_actions(uint32_t s) const { return nodes_[s].slots.size(); }
   // Returns state s's point.
   const Obs& state(uint32_t s) const { return states_index_.point(s); }
   // Returns |S|.
@@ -113,12 +114,26 @@ class DpwLearner {
   const LearnerParams& params() const { return p_; }
 
  private:
+  // Everything of one (s, a), contiguous with the state's other actions.
+  struct Slot {
+    double q;
+    uint64_t visits;    // n(s, a)
+    uint64_t children;  // states added from (s, a)
+    Action action;
+  };
+  // The maximum of Q(s, ·), its lowest index and how many actions attain it: a cache,
+  // exactly what a scan would give while valid (ties > 0).
+  struct MaxScan {
+    double max = 0.0;
+    uint32_t first = 0;
+    uint32_t ties = 0;  // 0: stale
+    bool valid() const { return ties > 0; }
+  };
+  // One state: 48 bytes, so that the per-step header reads stay within one cache line.
   struct Node {
-    std::vector<Action> actions;
-    std::vector<double> q;
-    std::vector<uint64_t> pair_visits;  // n(s, a)
-    std::vector<uint64_t> children;     // states added from (s, a)
-    uint64_t visits = 0;                // n(s)
+    std::vector<Slot> slots;  // A(s) by action index
+    uint64_t visits = 0;      // n(s)
+    MaxScan scan;
   };
 
   template <int D>
@@ -129,40 +144,68 @@ class DpwLearner {
   }
 
   void AppendAction(Node* node, const Action& a) {
-    node->actions.push_back(a);
-    node->q.push_back(p_.q_init);
-    node->pair_visits.push_back(0);
-    node->children.push_back(0);
+    const uint32_t index = static_cast<uint32_t>(node->slots.size());
+    node->slots.push_back(Slot{p_.q_init, 0, 0, a});
     ++total_actions_;
+    MaxScan& c = node->scan;
+    if (!c.valid()) return;
+    if (p_.q_init > c.max) {
+      c = {p_.q_init, index, 1};
+    } else if (p_.q_init == c.max) {
+      ++c.ties;
+    }
   }
 
-  static double MaxQ(const Node& node) {
-    const double* q = node.q.data();
-    const size_t k = node.q.size();
-    double best = q[0];
-    for (size_t i = 1; i < k; ++i) best = q[i] > best ? q[i] : best;
-    return best;
+  // Sets Q(s, a) = value, keeping the node's cached scan exact where that is cheap.
+  static void SetQ(Node* node, uint32_t a, double value) {
+    double& q = node->slots[a].q;
+    const double old = q;
+    q = value;
+    MaxScan& c = node->scan;
+    if (!c.valid()) return;
+    if (value > c.max) {
+      c = {value, a, 1};
+    } else if (old == c.max) {
+      if (value < c.max) c.ties = 0;  // a maximum fell: rescan when next needed
+    } else if (value == c.max) {
+      ++c.ties;
+      c.first = a < c.first ? a : c.first;
+    }
   }
 
-  // Eq. 2: the greedy action; among equal maxima the r-th, r uniform from `rng`.
-  static uint32_t Greedy(const Node& node, Rng& rng) {
-    const double* q = node.q.data();
-    const size_t k = node.q.size();
-    double best = q[0];
+  // Returns the node's scan, computing it (one pass) if the cache is stale.
+  static const MaxScan& Scan(const Node& node) {
+    MaxScan& c = const_cast<MaxScan&>(node.scan);  // a cache: logically const
+    if (c.valid()) return c;
+    const Slot* slot = node.slots.data();
+    const uint32_t k = static_cast<uint32_t>(node.slots.size());
+    double best = slot[0].q;
     uint32_t first = 0, ties = 1;
-    for (size_t i = 1; i < k; ++i) {
-      if (q[i] > best) {
-        best = q[i];
-        first = static_cast<uint32_t>(i);
+    for (uint32_t i = 1; i < k; ++i) {
+      const double v = slot[i].q;
+      if (v > best) {
+        best = v;
+        first = i;
         ties = 1;
-      } else if (q[i] == best) {
-        ++ties;
+      } else {
+        ties += v == best;
       }
     }
-    if (ties == 1) return first;
-    uint64_t r = rng.UniformIndex(ties);
-    for (size_t i = first;; ++i) {
-      if (q[i] == best && r-- == 0) return static_cast<uint32_t>(i);
+    c = {best, first, ties};
+    return c;
+  }
+
+  static double MaxQ(const Node& node) { return Scan(node).max; }
+
+  // Eq. 2: the greedy action; among the equal maxima the r-th, r uniform from `rng`
+  // (drawn only when there is a tie).
+  static uint32_t Greedy(const Node& node, Rng& rng) {
+    const MaxScan& c = Scan(node);
+    if (c.ties == 1) return c.first;
+    const Slot* slot = node.slots.data();
+    uint64_t r = rng.UniformIndex(c.ties);
+    for (uint32_t i = c.first;; ++i) {
+      if (slot[i].q == c.max && r-- == 0) return i;
     }
   }
 

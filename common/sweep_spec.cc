@@ -1,0 +1,476 @@
+#include "common/sweep_spec.h"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <optional>
+#include <set>
+#include <sstream>
+
+#include "common/job_id.h"
+
+namespace dpw {
+namespace {
+
+constexpr int64_t kMaxAttempts = 100;
+constexpr size_t kMaxNameLength = 100;
+constexpr char kNameRule[] = "a string of 1..100 characters from [A-Za-z0-9._-]";
+constexpr char kSeedsRule[] = "a positive count or a non-empty list of distinct integers >= 0";
+const char* const kTopLevelKeys[] = {"name",        "task",        "seeds",
+                                     "episodes",    "description", "max_attempts",
+                                     "job_timeout", "params",      "grid"};
+
+// The parameter definitions of a task, by name.
+using DefsByName = std::map<std::string, const ParamDef*>;
+// A table entry: its key and its value.
+using Entry = std::pair<std::string, const toml::node*>;
+
+// The seeds as given: a count (0..count-1) or an explicit list.
+struct SeedList {
+  bool is_count = true;
+  uint64_t count = 0;
+  std::vector<uint64_t> list;
+
+  uint64_t size() const { return is_count ? count : list.size(); }
+};
+
+// Returns an InvalidArgument error "<path>: <why>".
+Status Invalid(const std::string& path, const std::string& why) {
+  return Status::InvalidArgument(path + ": " + why);
+}
+
+// Returns `s` in single quotes, control bytes shown as '?', cut to 60 bytes.
+std::string Quote(const std::string& s) {
+  std::string q = s.size() > 60 ? s.substr(0, 57) + "..." : s;
+  for (char& ch : q)
+    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) ch = '?';
+  return "'" + q + "'";
+}
+
+// Returns a short description of a TOML value for error messages: the value of a number
+// or string, else its type.
+std::string Describe(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::integer:
+      return std::to_string(n.as_integer()->get());
+    case toml::node_type::floating_point:
+      return ParamValueToString(n.as_floating_point()->get());
+    case toml::node_type::string:
+      return Quote(n.as_string()->get());
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::array:
+      return "a list";
+    case toml::node_type::table:
+      return "a table";
+    default:
+      return "a date or time";
+  }
+}
+
+// Returns the entries of `t` in file order (toml++ keeps tables sorted by key).
+std::vector<Entry> InFileOrder(const toml::table& t) {
+  std::vector<std::pair<toml::source_position, Entry>> keyed;
+  for (auto&& [key, node] : t)
+    keyed.push_back({key.source().begin, {std::string(key.str()), &node}});
+  std::stable_sort(keyed.begin(), keyed.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<Entry> entries;
+  for (auto& k : keyed) entries.push_back(std::move(k.second));
+  return entries;
+}
+
+// Returns `items` joined with ", ".
+template <typename Range>
+std::string Join(const Range& items) {
+  std::string s;
+  for (const auto& item : items) s += (s.empty() ? "" : ", ") + std::string(item);
+  return s;
+}
+
+// Returns the document parsed from `text`, or an error with the line and column.
+StatusOr<toml::table> ParseToml(const std::string& text) {
+  try {
+    return toml::parse(std::string_view(text));
+  } catch (const toml::parse_error& e) {
+    std::string why(e.description());
+    std::replace(why.begin(), why.end(), '\n', ' ');
+    return Status::InvalidArgument("TOML syntax error at line " +
+                                   std::to_string(e.source().begin.line) + ", column " +
+                                   std::to_string(e.source().begin.column) + ": " + why);
+  }
+}
+
+// Returns ok iff every top-level key of `root` is known.
+Status CheckTopLevelKeys(const toml::table& root) {
+  for (const auto& [key, node] : InFileOrder(root)) {
+    if (std::find(std::begin(kTopLevelKeys), std::end(kTopLevelKeys), key) ==
+        std::end(kTopLevelKeys))
+      return Status::InvalidArgument("unknown key " + Quote(key) +
+                                     " (allowed: " + Join(kTopLevelKeys) + ")");
+  }
+  return Status::Ok();
+}
+
+// Returns the node of required key `key`, or an error naming the key and `rule`.
+StatusOr<const toml::node*> Required(const toml::table& root, const std::string& key,
+                                     const std::string& rule) {
+  const toml::node* n = root.get(key);
+  if (!n) return Invalid(key, "required key is missing (must be " + rule + ")");
+  return n;
+}
+
+// Returns true iff `name` satisfies kNameRule.
+bool IsValidName(const std::string& name) {
+  if (name.empty() || name.size() > kMaxNameLength) return false;
+  return std::all_of(name.begin(), name.end(), [](char ch) {
+    return (ch >= 'A' && ch <= 'Z') || (ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') ||
+           ch == '.' || ch == '_' || ch == '-';
+  });
+}
+
+// Sets spec->name from the required key `name`.
+Status ParseName(const toml::table& root, SweepSpec* spec) {
+  auto n = Required(root, "name", kNameRule);
+  if (!n.ok()) return n.status();
+  const auto* s = (*n)->as_string();
+  if (!s || !IsValidName(s->get()))
+    return Invalid("name", std::string("must be ") + kNameRule + ", got " + Describe(**n));
+  spec->name = s->get();
+  return Status::Ok();
+}
+
+// Sets spec->task and *schema from the required key `task`.
+Status ParseTask(const toml::table& root, const TaskLookup& find_task,
+                 const std::vector<std::string>& known_tasks, SweepSpec* spec,
+                 const TaskSchema** schema) {
+  auto n = Required(root, "task", "the name of a task");
+  if (!n.ok()) return n.status();
+  const auto* s = (*n)->as_string();
+  if (!s) return Invalid("task", "must be the name of a task, got " + Describe(**n));
+  *schema = find_task ? find_task(s->get()) : nullptr;
+  if (!*schema) {
+    std::string known = known_tasks.empty() ? "" : " (known: " + Join(known_tasks) + ")";
+    return Invalid("task", "unknown task " + Quote(s->get()) + known);
+  }
+  spec->task = s->get();
+  return Status::Ok();
+}
+
+// Returns the error for a seeds list element at `index`.
+Status BadSeed(size_t index, const std::string& why) {
+  return Invalid("seeds[" + std::to_string(index) + "]",
+                 why + " (must be " + std::string(kSeedsRule) + ")");
+}
+
+// Sets *seeds from the list `list`: non-empty, integers >= 0, distinct.
+Status ParseSeedList(const toml::array& list, SeedList* seeds) {
+  if (list.empty()) return Invalid("seeds", std::string("must be ") + kSeedsRule + ", got []");
+  std::set<uint64_t> seen;
+  for (size_t i = 0; i < list.size(); ++i) {
+    const auto* v = list[i].as_integer();
+    if (!v) return BadSeed(i, "expected an integer, got " + Describe(list[i]));
+    if (v->get() < 0) return BadSeed(i, "seed " + std::to_string(v->get()) + " is negative");
+    const auto seed = static_cast<uint64_t>(v->get());
+    if (!seen.insert(seed).second) return BadSeed(i, "duplicate seed " + std::to_string(seed));
+    seeds->list.push_back(seed);
+  }
+  seeds->is_count = false;
+  return Status::Ok();
+}
+
+// Sets *seeds from the required key `seeds`: a positive count or a list.
+Status ParseSeeds(const toml::table& root, SeedList* seeds) {
+  auto n = Required(root, "seeds", kSeedsRule);
+  if (!n.ok()) return n.status();
+  if (const auto* list = (*n)->as_array()) return ParseSeedList(*list, seeds);
+  const auto* count = (*n)->as_integer();
+  if (!count || count->get() < 1)
+    return Invalid("seeds", std::string("must be ") + kSeedsRule + ", got " + Describe(**n));
+  seeds->is_count = true;
+  seeds->count = static_cast<uint64_t>(count->get());
+  return Status::Ok();
+}
+
+// Sets *out from the integer at `n` if it is in [lo, hi], else an error naming `key`.
+Status ParseIntegerIn(const toml::node& n, const std::string& key, int64_t lo, int64_t hi,
+                      int64_t* out) {
+  const auto* v = n.as_integer();
+  if (!v || v->get() < lo || v->get() > hi)
+    return Invalid(key, "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                            "], got " + Describe(n));
+  *out = v->get();
+  return Status::Ok();
+}
+
+// Sets spec->episodes from the required key `episodes`.
+Status ParseEpisodes(const toml::table& root, SweepSpec* spec) {
+  auto n = Required(root, "episodes", "an integer in [1, " + std::to_string(kMaxEpisodes) + "]");
+  if (!n.ok()) return n.status();
+  return ParseIntegerIn(**n, "episodes", 1, kMaxEpisodes, &spec->episodes);
+}
+
+// Sets the optional description, max_attempts and job_timeout of *spec.
+Status ParseOptionals(const toml::table& root, SweepSpec* spec) {
+  if (const toml::node* n = root.get("description")) {
+    const auto* s = n->as_string();
+    if (!s) return Invalid("description", "must be a string, got " + Describe(*n));
+    spec->description = s->get();
+  }
+  if (const toml::node* n = root.get("max_attempts")) {
+    Status s = ParseIntegerIn(*n, "max_attempts", 1, kMaxAttempts, &spec->max_attempts);
+    if (!s.ok()) return s;
+  }
+  if (const toml::node* n = root.get("job_timeout")) {
+    const std::optional<double> t = n->value_exact<double>();
+    const std::optional<int64_t> ti = n->value_exact<int64_t>();
+    const double v = t ? *t : ti ? static_cast<double>(*ti) : 0.0;
+    if ((!t && !ti) || !std::isfinite(v) || v <= 0)
+      return Invalid("job_timeout", "must be a number of seconds > 0, got " + Describe(*n));
+    spec->job_timeout_s = v;
+  }
+  return Status::Ok();
+}
+
+// Returns what a value of `def` must be as a TOML type, for messages.
+std::string ExpectedType(const ParamDef& def) {
+  if (def.kind == ParamKind::kChoice) return "a string";
+  return def.kind == ParamKind::kInt ? "an integer" : "a number";
+}
+
+// Returns the value at `n` checked against `def`, or an error naming `path` and the rule.
+StatusOr<ParamValue> ParseParamValue(const toml::node& n, const ParamDef& def,
+                                     const std::string& path) {
+  ParamValue raw;
+  if (const auto* i = n.as_integer()) {
+    raw = i->get();
+  } else if (const auto* d = n.as_floating_point()) {
+    raw = d->get();
+  } else if (const auto* s = n.as_string()) {
+    raw = s->get();
+  } else {
+    return Invalid(path, "expected " + ExpectedType(def) + ", got " + Describe(n) + " (must be " +
+                             def.RuleText() + ")");
+  }
+  auto checked = def.Check(raw);
+  if (checked.ok()) return checked;
+  std::string why = checked.status().message();
+  const std::string prefix = def.name + ": ";
+  if (why.compare(0, prefix.size(), prefix) == 0) why.erase(0, prefix.size());
+  return Invalid(path, why);
+}
+
+// Returns the definition of parameter `name`, or an error naming `path`.
+StatusOr<const ParamDef*> FindDef(const DefsByName& defs, const std::string& name,
+                                  const std::string& path, const std::string& task) {
+  auto it = defs.find(name);
+  if (it == defs.end()) return Invalid(path, "unknown parameter for task " + task);
+  return it->second;
+}
+
+// Returns the table at optional key `key` (nullptr when absent), or an error.
+StatusOr<const toml::table*> OptionalTable(const toml::table& root, const std::string& key) {
+  const toml::node* n = root.get(key);
+  if (!n) return static_cast<const toml::table*>(nullptr);
+  const auto* t = n->as_table();
+  if (!t) return Invalid(key, "must be a table of parameters, got " + Describe(*n));
+  return t;
+}
+
+// Sets spec->params from the optional table [params].
+Status ParseParams(const toml::table& root, const DefsByName& defs, SweepSpec* spec) {
+  auto table = OptionalTable(root, "params");
+  if (!table.ok()) return table.status();
+  if (!*table) return Status::Ok();
+  for (const auto& [name, node] : InFileOrder(**table)) {
+    const std::string path = "params." + name;
+    auto def = FindDef(defs, name, path, spec->task);
+    if (!def.ok()) return def.status();
+    auto value = ParseParamValue(*node, **def, path);
+    if (!value.ok()) return value.status();
+    spec->params[name] = *value;
+  }
+  return Status::Ok();
+}
+
+// Returns the validated, duplicate-free values of the grid list at `n` for `def`.
+StatusOr<std::vector<ParamValue>> ParseGridList(const toml::node& n, const ParamDef& def,
+                                                const std::string& path) {
+  const auto* list = n.as_array();
+  if (!list || list->empty()) return Invalid(path, "must be a non-empty list, got " + Describe(n));
+  std::vector<ParamValue> values;
+  std::set<ParamValue> seen;
+  for (size_t i = 0; i < list->size(); ++i) {
+    const std::string item_path = path + "[" + std::to_string(i) + "]";
+    auto value = ParseParamValue((*list)[i], def, item_path);
+    if (!value.ok()) return value.status();
+    if (!seen.insert(*value).second)
+      return Invalid(item_path, "duplicate value " + ParamValueToString(*value) +
+                                    " (the values of a grid list must be distinct)");
+    values.push_back(*value);
+  }
+  return values;
+}
+
+// Sets spec->grid from the optional table [grid]; requires spec->params set.
+Status ParseGrid(const toml::table& root, const DefsByName& defs, SweepSpec* spec) {
+  auto table = OptionalTable(root, "grid");
+  if (!table.ok()) return table.status();
+  if (!*table) return Status::Ok();
+  for (const auto& [name, node] : InFileOrder(**table)) {
+    const std::string path = "grid." + name;
+    auto def = FindDef(defs, name, path, spec->task);
+    if (!def.ok()) return def.status();
+    if (spec->params.count(name))
+      return Invalid(path, "also given in [params] (a parameter is either fixed or swept)");
+    auto values = ParseGridList(*node, **def, path);
+    if (!values.ok()) return values.status();
+    spec->grid.emplace_back(name, std::move(values).value());
+  }
+  return Status::Ok();
+}
+
+// Returns the number of jobs of `grid` × `seeds`, saturated at UINT64_MAX.
+uint64_t CountJobs(const std::vector<std::pair<std::string, std::vector<ParamValue>>>& grid,
+                   uint64_t seeds) {
+  uint64_t n = seeds;
+  for (const auto& [name, values] : grid) {
+    if (__builtin_mul_overflow(n, static_cast<uint64_t>(values.size()), &n)) return UINT64_MAX;
+  }
+  return n;
+}
+
+// Returns ok iff the sweep has at most kMaxSweepJobs jobs.
+Status CheckJobLimit(const SweepSpec& spec, const SeedList& seeds) {
+  const uint64_t n = CountJobs(spec.grid, seeds.size());
+  if (n <= kMaxSweepJobs) return Status::Ok();
+  const std::string count = n == UINT64_MAX ? "more than " + std::to_string(n) : std::to_string(n);
+  return Invalid(spec.grid.empty() ? "seeds" : "grid",
+                 count + " jobs exceed the limit of " + std::to_string(kMaxSweepJobs));
+}
+
+// Returns the seeds of `seeds` in order (a count N gives 0..N-1).
+std::vector<uint64_t> Materialize(SeedList seeds) {
+  if (!seeds.is_count) return std::move(seeds.list);
+  std::vector<uint64_t> out(seeds.count);
+  for (uint64_t i = 0; i < seeds.count; ++i) out[i] = i;
+  return out;
+}
+
+// Returns the grid values of the cell at `index` (one index per grid key).
+std::map<std::string, ParamValue> CellAt(
+    const std::vector<std::pair<std::string, std::vector<ParamValue>>>& grid,
+    const std::vector<size_t>& index) {
+  std::map<std::string, ParamValue> cell;
+  for (size_t k = 0; k < grid.size(); ++k) cell[grid[k].first] = grid[k].second[index[k]];
+  return cell;
+}
+
+// Advances `index` to the next cell in row-major order (last key fastest); false after
+// the last cell.
+bool NextCell(const std::vector<std::pair<std::string, std::vector<ParamValue>>>& grid,
+              std::vector<size_t>* index) {
+  for (size_t k = grid.size(); k-- > 0;) {
+    if (++(*index)[k] < grid[k].second.size()) return true;
+    (*index)[k] = 0;
+  }
+  return false;
+}
+
+// Returns the job of `spec`'s cell `cell` with seed seeds[0].
+StatusOr<Job> CellJob(const SweepSpec& spec, const TaskSchema& schema,
+                      const std::map<std::string, ParamValue>& cell) {
+  std::map<std::string, ParamValue> given = spec.params;
+  for (const auto& [name, value] : cell) given[name] = value;
+  return MakeJob(schema, given, static_cast<int64_t>(spec.seeds.front()), spec.episodes);
+}
+
+// Returns ok iff `spec` has seeds, no empty grid list and at most kMaxSweepJobs jobs (true
+// of every spec ParseSweepSpec returns).
+Status CheckExpandable(const SweepSpec& spec) {
+  if (spec.seeds.empty()) return Invalid("seeds", std::string("must be ") + kSeedsRule);
+  for (const auto& [name, values] : spec.grid)
+    if (values.empty()) return Invalid("grid." + name, "must be a non-empty list");
+  if (spec.JobCount() > kMaxSweepJobs)
+    return Invalid("grid", std::to_string(spec.JobCount()) + " jobs exceed the limit of " +
+                               std::to_string(kMaxSweepJobs));
+  return Status::Ok();
+}
+
+// Fills *spec from `root`, validating everything.
+Status ParseInto(const toml::table& root, const TaskLookup& find_task,
+                 const std::vector<std::string>& known_tasks, SweepSpec* spec) {
+  const TaskSchema* schema = nullptr;
+  SeedList seeds;
+  Status s = CheckTopLevelKeys(root);
+  if (s.ok()) s = ParseName(root, spec);
+  if (s.ok()) s = ParseTask(root, find_task, known_tasks, spec, &schema);
+  if (s.ok()) s = ParseSeeds(root, &seeds);
+  if (s.ok()) s = ParseEpisodes(root, spec);
+  if (s.ok()) s = ParseOptionals(root, spec);
+  if (!s.ok()) return s;
+  const std::vector<ParamDef> defs = JobParamDefs(*schema);
+  DefsByName by_name;
+  for (const auto& d : defs) by_name[d.name] = &d;
+  s = ParseParams(root, by_name, spec);
+  if (s.ok()) s = ParseGrid(root, by_name, spec);
+  if (s.ok()) s = CheckJobLimit(*spec, seeds);
+  if (!s.ok()) return s;
+  spec->seeds = Materialize(std::move(seeds));
+  // Every value is checked; one job of the first cell catches cross-field rules.
+  auto job = CellJob(*spec, *schema, CellAt(spec->grid, std::vector<size_t>(spec->grid.size())));
+  return job.ok() ? Status::Ok() : job.status();
+}
+
+}  // namespace
+
+uint64_t SweepSpec::JobCount() const { return CountJobs(grid, seeds.size()); }
+
+StatusOr<SweepSpec> ParseSweepSpec(const std::string& toml_text, const TaskLookup& find_task,
+                                   const std::vector<std::string>& known_tasks) {
+  auto root = ParseToml(toml_text);
+  if (!root.ok()) return root.status();
+  SweepSpec spec;
+  Status s = ParseInto(*root, find_task, known_tasks, &spec);
+  if (!s.ok()) return s;
+  spec.source = toml_text;
+  return spec;
+}
+
+StatusOr<SweepSpec> LoadSweepSpec(const std::string& path, const TaskLookup& find_task,
+                                  const std::vector<std::string>& known_tasks) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Status::IoError("cannot open sweep spec '" + path + "': " + std::strerror(errno));
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) return Status::IoError("cannot read sweep spec '" + path + "'");
+  return ParseSweepSpec(text.str(), find_task, known_tasks);
+}
+
+StatusOr<std::vector<SweepJob>> ExpandSweep(const SweepSpec& spec, const TaskLookup& find_task) {
+  const TaskSchema* schema = find_task ? find_task(spec.task) : nullptr;
+  if (!schema) return Invalid("task", "unknown task " + Quote(spec.task));
+  Status s = CheckExpandable(spec);
+  if (!s.ok()) return s;
+  std::vector<SweepJob> jobs;
+  jobs.reserve(spec.JobCount());
+  std::vector<size_t> index(spec.grid.size(), 0);
+  do {
+    std::map<std::string, ParamValue> cell = CellAt(spec.grid, index);
+    auto job = CellJob(spec, *schema, cell);
+    if (!job.ok()) return job.status();
+    for (const uint64_t seed : spec.seeds) {
+      SweepJob sj{"", *job, cell};
+      sj.job.seed = seed;
+      sj.id = JobId(sj.job);
+      jobs.push_back(std::move(sj));
+    }
+  } while (NextCell(spec.grid, &index));
+  return jobs;
+}
+
+}  // namespace dpw

@@ -1,0 +1,81 @@
+// Sweep specs: a TOML file naming a task, seeds, episodes, fixed parameters and a grid of
+// swept parameters; parsed and validated completely, then expanded into jobs.
+//
+// Format:
+//   name     = "fig1-treasure-hunt"  # required; [A-Za-z0-9._-]+, 1..100 characters
+//   task     = "treasure_hunt"       # required; a known task
+//   seeds    = 500                   # required; a count N (seeds 0..N-1, N >= 1) or a
+//                                    #   non-empty list of distinct integers >= 0
+//   episodes = 300                   # required; an integer in [1, kMaxEpisodes]
+//   description = "..."              # optional string
+//   max_attempts = 3                 # optional integer in [1, 100], default 3
+//   job_timeout = 60.0               # optional seconds > 0, default 60
+//   [params]                         # optional: fixed values; others take their defaults
+//   C = 1.0
+//   [grid]                           # optional: cartesian product of every list here
+//   lambda = [0.0, 0.25, 0.5]
+//   variant = ["plain", "hole"]
+// A parameter may be in [params] or [grid], not both. Reals take TOML integers or floats;
+// integers take TOML integers (or floats without a fractional part); choices take strings.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "common/job.h"
+#include "common/param.h"
+#include "common/status.h"
+
+namespace dpw {
+
+// Looks up a task's schema by name; nullptr if unknown. (The caller passes envs' FindTask.)
+using TaskLookup = std::function<const TaskSchema*(const std::string&)>;
+
+// Largest number of jobs one sweep may have.
+inline constexpr uint64_t kMaxSweepJobs = 10000000;
+
+// A parsed, fully validated sweep spec. Value type.
+struct SweepSpec {
+  std::string name, task, description;
+  std::vector<uint64_t> seeds;  // in the order given (count N → 0..N-1)
+  int64_t episodes = 0;
+  int64_t max_attempts = 3;
+  double job_timeout_s = 60.0;
+  // Fixed values, as given but converted to their parameter's kind (validated).
+  std::map<std::string, ParamValue> params;
+  // Swept values in file order; each list validated, non-empty and without duplicates.
+  std::vector<std::pair<std::string, std::vector<ParamValue>>> grid;
+  std::string source;  // the spec text as given
+
+  // Returns the number of jobs: product of grid list sizes × seeds.
+  uint64_t JobCount() const;
+};
+
+// Returns the spec parsed from `toml_text` with tasks resolved by `find_task`, or an
+// InvalidArgument error whose one-line message starts with the key path and names the
+// rule. `known_tasks`, when given, is listed in the unknown-task error.
+StatusOr<SweepSpec> ParseSweepSpec(const std::string& toml_text, const TaskLookup& find_task,
+                                   const std::vector<std::string>& known_tasks = {});
+
+// Returns the spec read from the file at `path` and parsed as ParseSweepSpec does; an
+// IoError naming the path when the file cannot be read.
+StatusOr<SweepSpec> LoadSweepSpec(const std::string& path, const TaskLookup& find_task,
+                                  const std::vector<std::string>& known_tasks = {});
+
+// One job of a sweep: its id, the complete job and the grid values of its cell.
+struct SweepJob {
+  std::string id;
+  Job job;
+  std::map<std::string, ParamValue> cell;
+};
+
+// Returns every job of `spec`, in a deterministic order: grid cells in row-major order of
+// the grid keys as given (the first key outermost), seeds innermost. Fails only when the
+// task is unknown to `find_task` or `spec` did not come from ParseSweepSpec.
+StatusOr<std::vector<SweepJob>> ExpandSweep(const SweepSpec& spec, const TaskLookup& find_task);
+
+}  // namespace dpw

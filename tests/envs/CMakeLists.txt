@@ -1,0 +1,3 @@
+# tests of envs/
+dpw_test(treasure_hunt_test treasure_hunt_test.cc LIBS dpw_envs)
+dpw_test(env_conformance_test env_conformance_test.cc LIBS dpw_envs)
