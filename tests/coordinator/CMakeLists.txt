@@ -1,1 +1,2 @@
 # tests of coordinator/
+dpw_test(scheduler_test scheduler_test.cc LIBS dpw_scheduler)

@@ -1,0 +1,263 @@
+#include "coordinator/scheduler.h"
+
+#include <algorithm>
+
+namespace dpw {
+
+Scheduler::Scheduler(const SchedulerOptions& options) : opt_(options) {}
+
+namespace {
+
+int64_t* CountOf(SchedulerCounts* c, JobPhase p) {
+  switch (p) {
+    case JobPhase::kPending: return &c->pending;
+    case JobPhase::kQueued: return &c->queued;
+    case JobPhase::kRunning: return &c->running;
+    case JobPhase::kDone: return &c->done;
+    case JobPhase::kFailed: return &c->failed;
+  }
+  return &c->pending;
+}
+
+}  // namespace
+
+void Scheduler::SetPhase(JobEntry* job, JobPhase phase) {
+  --*CountOf(&counts_, job->phase);
+  job->phase = phase;
+  ++*CountOf(&counts_, phase);
+}
+
+void Scheduler::AddJob(const std::string& id, int64_t episodes, JobPhase phase, int64_t attempts,
+                       int64_t failures) {
+  if (jobs_.count(id)) return;
+  JobEntry& job = jobs_[id];
+  job.episodes = episodes;
+  job.attempt = attempts;
+  job.failures = failures;
+  job.phase = (phase == JobPhase::kDone || phase == JobPhase::kFailed) ? phase : JobPhase::kPending;
+  ++*CountOf(&counts_, job.phase);
+  if (job.phase == JobPhase::kPending) pending_.push_back(id);
+}
+
+void Scheduler::WorkerUp(const std::string& worker, int64_t slots, double now) {
+  WorkerEntry& w = workers_[worker];
+  w.slots = std::max<int64_t>(0, slots);
+  Progress(worker, now);
+}
+
+void Scheduler::Detach(const std::string& id, JobEntry* job) {
+  auto it = workers_.find(job->worker);
+  if (it != workers_.end()) it->second.jobs.erase(id);
+}
+
+SchedulerEvent Scheduler::Fail(const std::string& id, JobEntry* job, const std::string& error) {
+  Detach(id, job);
+  SchedulerEvent ev;
+  ev.job_id = id;
+  ev.worker_id = job->worker;
+  ev.attempt = job->attempt;
+  ev.failures = ++job->failures;
+  ev.error = error;
+  job->worker.clear();
+  job->received = 0;
+  job->digest = CurveDigest();
+  if (job->failures >= opt_.max_attempts) {
+    ev.kind = SchedulerEvent::Kind::kFailed;
+    SetPhase(job, JobPhase::kFailed);
+  } else {
+    ev.kind = SchedulerEvent::Kind::kRetry;
+    SetPhase(job, JobPhase::kPending);
+    pending_.push_front(id);
+  }
+  return ev;
+}
+
+SchedulerEvent Scheduler::Requeue(const std::string& id, JobEntry* job, const std::string& why) {
+  Detach(id, job);
+  SchedulerEvent ev;
+  ev.kind = SchedulerEvent::Kind::kRequeued;
+  ev.job_id = id;
+  ev.worker_id = job->worker;
+  ev.attempt = job->attempt;
+  ev.failures = job->failures;
+  ev.error = why;
+  job->worker.clear();
+  job->received = 0;
+  job->digest = CurveDigest();
+  SetPhase(job, JobPhase::kPending);
+  pending_.push_front(id);
+  return ev;
+}
+
+std::vector<SchedulerEvent> Scheduler::WorkerLost(const std::string& worker, double /*now*/) {
+  std::vector<SchedulerEvent> events;
+  auto it = workers_.find(worker);
+  if (it == workers_.end()) return events;
+  const std::set<std::string> jobs = it->second.jobs;
+  for (const auto& id : jobs) {
+    JobEntry& job = jobs_.at(id);
+    if (job.phase == JobPhase::kRunning) {
+      events.push_back(Fail(id, &job, "worker " + worker + " lost"));
+    } else {
+      events.push_back(Requeue(id, &job, "worker " + worker + " lost before starting it"));
+    }
+  }
+  workers_.erase(worker);
+  return events;
+}
+
+std::vector<Assignment> Scheduler::Assign(double now) {
+  std::vector<Assignment> out;
+  bool progress = true;
+  // Round-robin one job per worker per pass, so that workers fill evenly.
+  while (progress && !pending_.empty()) {
+    progress = false;
+    for (auto& [name, w] : workers_) {
+      if (pending_.empty()) break;
+      const int64_t credit = w.slots * (1 + opt_.queue_per_slot);
+      if (static_cast<int64_t>(w.jobs.size()) >= credit) continue;
+      const std::string id = pending_.front();
+      pending_.pop_front();
+      JobEntry& job = jobs_.at(id);
+      job.worker = name;
+      job.attempt += 1;
+      job.received = 0;
+      job.digest = CurveDigest();
+      job.deadline = now + opt_.job_timeout_s;
+      SetPhase(&job, JobPhase::kQueued);
+      w.jobs.insert(id);
+      out.push_back({id, name, job.attempt});
+      progress = true;
+    }
+  }
+  return out;
+}
+
+void Scheduler::Progress(const std::string& worker, double now) {
+  auto it = workers_.find(worker);
+  if (it == workers_.end()) return;
+  // A worker that makes progress keeps its queued jobs alive.
+  for (const auto& id : it->second.jobs) {
+    JobEntry& job = jobs_.at(id);
+    if (job.phase == JobPhase::kQueued) job.deadline = now + opt_.job_timeout_s;
+  }
+}
+
+ReportVerdict Scheduler::OnStarted(const std::string& id, int64_t attempt, double now) {
+  auto it = jobs_.find(id);
+  if (it == jobs_.end()) return ReportVerdict::kUnknownJob;
+  JobEntry& job = it->second;
+  if (attempt != job.attempt || job.phase != JobPhase::kQueued) {
+    return (attempt == job.attempt && job.phase == JobPhase::kRunning) ? ReportVerdict::kAccepted
+                                                                       : ReportVerdict::kStale;
+  }
+  SetPhase(&job, JobPhase::kRunning);
+  job.deadline = now + opt_.job_timeout_s;
+  Progress(job.worker, now);
+  return ReportVerdict::kAccepted;
+}
+
+ReportVerdict Scheduler::OnChunk(const std::string& id, int64_t attempt, int64_t first,
+                                 const EpisodeStats* rows, size_t n, double now) {
+  auto it = jobs_.find(id);
+  if (it == jobs_.end()) return ReportVerdict::kUnknownJob;
+  JobEntry& job = it->second;
+  if (attempt != job.attempt ||
+      (job.phase != JobPhase::kQueued && job.phase != JobPhase::kRunning))
+    return ReportVerdict::kStale;
+  if (first != job.received || job.received + static_cast<int64_t>(n) > job.episodes)
+    return ReportVerdict::kRejected;
+  for (size_t i = 0; i < n; ++i) {
+    if (rows[i].episode != first + static_cast<int64_t>(i)) return ReportVerdict::kRejected;
+  }
+  if (job.phase == JobPhase::kQueued) SetPhase(&job, JobPhase::kRunning);
+  for (size_t i = 0; i < n; ++i) job.digest.Add(rows[i]);
+  job.received += static_cast<int64_t>(n);
+  job.deadline = now + opt_.job_timeout_s;
+  Progress(job.worker, now);
+  return ReportVerdict::kAccepted;
+}
+
+ReportVerdict Scheduler::OnFinished(const std::string& id, int64_t attempt, bool ok,
+                                    bool interrupted, int64_t episodes_done, uint64_t digest,
+                                    double cpu_seconds, const std::string& error, double now,
+                                    SchedulerEvent* event) {
+  auto it = jobs_.find(id);
+  if (it == jobs_.end()) return ReportVerdict::kUnknownJob;
+  JobEntry& job = it->second;
+  if (attempt != job.attempt ||
+      (job.phase != JobPhase::kQueued && job.phase != JobPhase::kRunning))
+    return ReportVerdict::kStale;
+  const std::string worker = job.worker;
+  if (interrupted) {
+    *event = Requeue(id, &job, error.empty() ? "interrupted" : error);
+  } else if (!ok) {
+    *event = Fail(id, &job, error.empty() ? "failed" : error);
+  } else if (episodes_done != job.episodes || job.received != job.episodes) {
+    *event = Fail(id, &job,
+                  "incomplete curve: " + std::to_string(job.received) + " of " +
+                      std::to_string(job.episodes) + " episodes received, worker reported " +
+                      std::to_string(episodes_done));
+  } else if (digest != job.digest.value()) {
+    *event = Fail(id, &job, "curve digest mismatch");
+  } else {
+    Detach(id, &job);
+    SetPhase(&job, JobPhase::kDone);
+    SchedulerEvent ev;
+    ev.kind = SchedulerEvent::Kind::kDone;
+    ev.job_id = id;
+    ev.worker_id = job.worker;
+    ev.attempt = job.attempt;
+    ev.failures = job.failures;
+    ev.digest = digest;
+    ev.cpu_seconds = cpu_seconds;
+    job.worker.clear();
+    *event = ev;
+  }
+  Progress(worker, now);
+  return ReportVerdict::kAccepted;
+}
+
+std::vector<SchedulerEvent> Scheduler::CheckTimeouts(double now) {
+  std::vector<std::string> late;
+  for (const auto& [name, w] : workers_) {
+    for (const auto& id : w.jobs) {
+      const JobEntry& job = jobs_.at(id);
+      if (job.deadline < now) late.push_back(id);
+    }
+  }
+  std::vector<SchedulerEvent> events;
+  for (const auto& id : late) {
+    JobEntry& job = jobs_.at(id);
+    const bool started = job.phase == JobPhase::kRunning;
+    events.push_back(Fail(id, &job,
+                          std::string(started ? "no progress" : "not started") + " for " +
+                              std::to_string(static_cast<int64_t>(opt_.job_timeout_s)) +
+                              " s (job timeout)"));
+  }
+  return events;
+}
+
+JobPhase Scheduler::phase(const std::string& id) const {
+  auto it = jobs_.find(id);
+  return it == jobs_.end() ? JobPhase::kPending : it->second.phase;
+}
+
+int64_t Scheduler::attempt(const std::string& id) const {
+  auto it = jobs_.find(id);
+  return it == jobs_.end() ? 0 : it->second.attempt;
+}
+
+int64_t Scheduler::live_slots() const {
+  int64_t s = 0;
+  for (const auto& [name, w] : workers_) s += w.slots;
+  return s;
+}
+
+std::vector<std::string> Scheduler::JobsOn(const std::string& worker) const {
+  auto it = workers_.find(worker);
+  if (it == workers_.end()) return {};
+  return {it->second.jobs.begin(), it->second.jobs.end()};
+}
+
+}  // namespace dpw

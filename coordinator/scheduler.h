@@ -1,0 +1,153 @@
+// The scheduler: which job runs where, attempts, failures, timeouts. Pure: no DDS, no
+// SQLite, no clock (times are passed in, in seconds). The coordinator's DDS side feeds it
+// events and carries out what it returns.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <set>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "common/curve.h"
+
+namespace dpw {
+
+// Tunables. Value type.
+struct SchedulerOptions {
+  int64_t max_attempts = 3;      // failures after which a job is failed for good
+  double job_timeout_s = 60.0;   // a started job silent this long is a failure
+  int64_t queue_per_slot = 1;    // credits beyond busy slots, per slot (prefetch)
+};
+
+// Where a job stands in the scheduler.
+enum class JobPhase { kPending, kQueued, kRunning, kDone, kFailed };
+
+// A job to send: `job_id` as attempt `attempt` to `worker_id`.
+struct Assignment {
+  std::string job_id;
+  std::string worker_id;
+  int64_t attempt = 0;
+};
+
+// Something the driver must record (and, for kRetry/kFailed of a live worker's job,
+// possibly cancel on that worker). Value type.
+struct SchedulerEvent {
+  enum class Kind {
+    kDone,      // every episode stored and the digest matched
+    kRetry,     // a failed attempt; the job is pending again (failures counted)
+    kFailed,    // failed max_attempts times; final
+    kRequeued,  // pending again without a failure (interrupted, or queued on a lost worker)
+  };
+  Kind kind;
+  std::string job_id;
+  std::string worker_id;  // the worker of the attempt that ended
+  int64_t attempt = 0;
+  int64_t failures = 0;
+  std::string error;      // why (kRetry, kFailed, kRequeued)
+  uint64_t digest = 0;    // kDone
+  double cpu_seconds = 0; // kDone
+};
+
+// How a report was taken.
+enum class ReportVerdict {
+  kAccepted,    // applied
+  kStale,       // for an attempt that is not the current one: ignored
+  kUnknownJob,  // no such job: ignored
+  kRejected,    // malformed for the current attempt (out of order, too many episodes)
+};
+
+// Counts by phase. Value type.
+struct SchedulerCounts {
+  int64_t pending = 0, queued = 0, running = 0, done = 0, failed = 0;
+  int64_t total() const { return pending + queued + running + done + failed; }
+};
+
+// Assigns pending jobs to free credits of live workers (slots × (1 + queue_per_slot)
+// outstanding jobs each), numbers attempts, verifies results and retries failures.
+// Not thread-safe.
+class Scheduler {
+ public:
+  // Creates an empty scheduler.
+  explicit Scheduler(const SchedulerOptions& options);
+
+  // Registers job `id` with `episodes` episodes. `done`/`failed` jobs are final; anything
+  // else starts pending. `attempts` and `failures` continue from the store.
+  void AddJob(const std::string& id, int64_t episodes, JobPhase phase, int64_t attempts,
+              int64_t failures);
+
+  // A worker is alive with `slots` slots (first announcement or an update).
+  void WorkerUp(const std::string& worker, int64_t slots, double now);
+  // A worker is gone. Its started jobs are failures (kRetry/kFailed); its queued jobs go
+  // back to pending (kRequeued). Returns the events.
+  std::vector<SchedulerEvent> WorkerLost(const std::string& worker, double now);
+
+  // Returns new assignments filling the free credits of live workers, pending jobs in
+  // their order (retries first). Each assignment increments the job's attempt.
+  std::vector<Assignment> Assign(double now);
+
+  // The worker started attempt `attempt` of job `id`.
+  ReportVerdict OnStarted(const std::string& id, int64_t attempt, double now);
+  // Episodes [first, first + n) of attempt `attempt` of job `id` arrived; they must follow
+  // the ones already accepted. Folds them into the job's digest.
+  ReportVerdict OnChunk(const std::string& id, int64_t attempt, int64_t first,
+                        const EpisodeStats* rows, size_t n, double now);
+  // Attempt `attempt` of job `id` ended. `ok` with `episodes_done` == episodes and a
+  // matching digest → kDone; `ok` otherwise or !`ok` → a failure; `interrupted` → kRequeued.
+  // `event` receives what happened when the verdict is kAccepted.
+  ReportVerdict OnFinished(const std::string& id, int64_t attempt, bool ok, bool interrupted,
+                           int64_t episodes_done, uint64_t digest, double cpu_seconds,
+                           const std::string& error, double now, SchedulerEvent* event);
+
+  // Returns failures for started jobs silent past the timeout, and for queued jobs whose
+  // worker has shown no progress past it.
+  std::vector<SchedulerEvent> CheckTimeouts(double now);
+
+  // Returns the counts.
+  SchedulerCounts counts() const { return counts_; }
+  // Returns true iff no job is pending, queued or running.
+  bool finished() const { return counts_.pending + counts_.queued + counts_.running == 0; }
+  // Returns the phase of job `id` (kPending when unknown).
+  JobPhase phase(const std::string& id) const;
+  // Returns the current attempt of job `id` (0 when never assigned or unknown).
+  int64_t attempt(const std::string& id) const;
+  // Returns the number of live workers and their total slots.
+  int64_t live_workers() const { return static_cast<int64_t>(workers_.size()); }
+  int64_t live_slots() const;
+  // Returns the jobs outstanding on `worker` (queued or running).
+  std::vector<std::string> JobsOn(const std::string& worker) const;
+
+ private:
+  struct JobEntry {
+    int64_t episodes = 0;
+    JobPhase phase = JobPhase::kPending;
+    int64_t attempt = 0;
+    int64_t failures = 0;
+    std::string worker;
+    int64_t received = 0;  // episodes accepted for the current attempt
+    CurveDigest digest;
+    double deadline = 0;
+  };
+  struct WorkerEntry {
+    int64_t slots = 0;
+    std::set<std::string> jobs;  // queued or running here
+  };
+
+  void SetPhase(JobEntry* job, JobPhase phase);
+  // Ends the current attempt of `id` as a failure; returns kRetry or kFailed.
+  SchedulerEvent Fail(const std::string& id, JobEntry* job, const std::string& error);
+  // Ends the current attempt of `id` without a failure; returns kRequeued.
+  SchedulerEvent Requeue(const std::string& id, JobEntry* job, const std::string& why);
+  void Detach(const std::string& id, JobEntry* job);
+  void Progress(const std::string& worker, double now);
+
+  SchedulerOptions opt_;
+  std::unordered_map<std::string, JobEntry> jobs_;
+  std::deque<std::string> pending_;
+  std::map<std::string, WorkerEntry> workers_;
+  SchedulerCounts counts_;
+};
+
+}  // namespace dpw

@@ -1,0 +1,168 @@
+// The SQLite results store (DESIGN §8): the only place that knows SQL. The coordinator
+// is the single writer (one connection, WAL, synchronous=NORMAL, batched transactions);
+// status/results/export and users' sqlite3 shells read concurrently.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/curve.h"
+#include "common/job.h"
+#include "common/param.h"
+#include "common/status.h"
+
+namespace dpw {
+
+// The schema version this build writes; an older file is migrated, a newer one refused.
+inline constexpr int kStoreSchemaVersion = 1;
+// PRAGMA application_id of a dpwsweep DB ("DPWS"): anything else is a foreign file.
+inline constexpr int32_t kStoreApplicationId = 0x44505753;
+
+// A job's state in the store.
+enum class JobState { kPending, kRunning, kDone, kFailed };
+// Returns "pending", "running", "done" or "failed".
+const char* JobStateName(JobState s);
+
+// One sweep's row. Value type.
+struct SweepRecord {
+  std::string name;
+  std::string task;
+  std::string spec;         // the spec text as given
+  int64_t n_jobs = 0;
+  std::string state;        // "running", "done", "failed", "interrupted"
+  std::string created_at;   // ISO-8601 UTC, set by the store on insert
+  std::string finished_at;  // empty while unfinished
+};
+
+// A job to record as a member of a sweep. Value type.
+struct NewJob {
+  std::string id;                             // JobId(job)
+  Job job;                                    // complete
+  std::map<std::string, ParamValue> cell;     // the grid values of its cell
+};
+
+// A job as stored, with what a scheduler needs to continue it. Value type.
+struct StoredJob {
+  std::string id;
+  Job job;
+  JobState state = JobState::kPending;
+  int64_t attempts = 0;   // assignments so far
+  int64_t failures = 0;   // failed attempts so far
+  std::string error;      // last error
+};
+
+// A worker as last seen. Value type.
+struct WorkerRecord {
+  std::string id;
+  std::string host;
+  int64_t pid = 0;
+  int64_t slots = 0;
+  std::string version;
+  int64_t jobs_done = 0;
+};
+
+// Counts of one sweep's jobs by state, plus curve rows stored. Value type.
+struct SweepProgress {
+  int64_t pending = 0, running = 0, done = 0, failed = 0;
+  int64_t episodes_stored = 0;
+  double cpu_seconds = 0.0;  // Σ over done jobs
+};
+
+// One parameter cell's final performance (DESIGN §8 view `cell_final`). Value type.
+struct CellResult {
+  std::map<std::string, ParamValue> cell;  // grid values
+  int64_t seeds_done = 0;
+  double mean = 0.0;    // mean over done jobs of the job's final performance
+  double stddev = 0.0;  // sample standard deviation (0 when one seed)
+  double ci95 = 0.0;    // 95% half-width, Student t with seeds_done − 1 d.o.f. (0 when one seed)
+  double mean_test = 0.0;  // the same for the last test_return, NaN when no job has one
+  double ci95_test = 0.0;
+};
+
+// One long-format curve row of an export. Value type.
+struct ExportRow {
+  std::string job_id;
+  uint64_t seed = 0;
+  std::map<std::string, ParamValue> cell;
+  EpisodeStats stats;
+};
+
+// A results DB file. Open() in kReadWrite creates or migrates the schema; kReadOnly never
+// writes (and never blocks the writer). Not thread-safe; copying disabled.
+class ResultsStore {
+ public:
+  enum class Mode { kReadWrite, kReadOnly };
+
+  // Opens `path`. Errors (the file untouched): Corruption for a file that is not SQLite or
+  // not a dpwsweep DB (application_id), or whose schema is newer than this build;
+  // NotFound for a missing file in kReadOnly; IoError otherwise; each naming the path.
+  static StatusOr<std::unique_ptr<ResultsStore>> Open(const std::string& path, Mode mode);
+  ~ResultsStore();
+  ResultsStore(const ResultsStore&) = delete;
+  ResultsStore& operator=(const ResultsStore&) = delete;
+
+  // --- sweeps and their jobs (each its own committed transaction) ---
+
+  // Records `sweep` (state "running") if no sweep of that name exists. If one exists with
+  // the same spec text, sets its state back to "running" and succeeds; with another spec,
+  // InvalidArgument naming the sweep.
+  Status PutSweep(const SweepRecord& sweep);
+  // Returns the sweep named `name`, or nullopt.
+  StatusOr<std::optional<SweepRecord>> GetSweep(const std::string& name);
+  // Returns every sweep, oldest first.
+  StatusOr<std::vector<SweepRecord>> ListSweeps();
+  // Sets a sweep's state; a final state ("done", "failed", "interrupted") sets finished_at.
+  Status SetSweepState(const std::string& name, const std::string& state);
+  // Adds `jobs` to sweep `sweep`: a job already stored (same id, from any sweep) keeps its
+  // state and rows; only the membership is added. Idempotent.
+  Status AddSweepJobs(const std::string& sweep, const std::vector<NewJob>& jobs);
+  // Returns every job of `sweep` with its state, in membership insertion order. Jobs
+  // are rebuilt from their stored parameters; `schema_of` gives the task's schema.
+  StatusOr<std::vector<StoredJob>> LoadSweepJobs(
+      const std::string& sweep, const std::function<const TaskSchema*(const std::string&)>& schema_of);
+
+  // --- the hot path: buffered in one open transaction, committed by Flush() or when
+  // MaybeFlush() finds it older than 100 ms or over 5 000 statements ---
+
+  // Marks job `id` running on `worker` as attempt `attempt` and deletes any curve rows
+  // an earlier attempt left.
+  Status JobAssigned(const std::string& id, int64_t attempt, const std::string& worker);
+  // Appends curve rows of job `id` (episodes must not exist yet for the job).
+  Status AppendCurve(const std::string& id, const EpisodeStats* rows, size_t n);
+  // Marks job `id` done with its digest and CPU seconds.
+  Status JobDone(const std::string& id, uint64_t digest, double cpu_seconds);
+  // Marks job `id` pending again (to be retried) with `failures` and `error`; deletes
+  // its curve rows.
+  Status JobRetry(const std::string& id, int64_t failures, const std::string& error);
+  // Marks job `id` failed for good with `failures` and `error`.
+  Status JobFailed(const std::string& id, int64_t failures, const std::string& error);
+  // Records (inserts or updates) a worker.
+  Status WorkerSeen(const WorkerRecord& w);
+  // Commits the open transaction, if any.
+  Status Flush();
+  // Commits if the open transaction is older than 100 ms or has over 5 000 statements.
+  Status MaybeFlush();
+
+  // --- queries (read-only; usable in either mode) ---
+
+  // Returns the counts of `sweep`.
+  StatusOr<SweepProgress> Progress(const std::string& sweep);
+  // Returns every cell of `sweep` (cells in first-membership order) with its final
+  // performance: per job the mean train_return of its last min(window, episodes) episodes.
+  StatusOr<std::vector<CellResult>> CellResults(const std::string& sweep, int64_t window = 20);
+  // Calls `row` for every curve row of every done job of `sweep`, ordered by membership
+  // then episode. Stops and returns the first error `row` returns.
+  Status ExportCurves(const std::string& sweep, const std::function<Status(const ExportRow&)>& row);
+
+ private:
+  struct Impl;
+  explicit ResultsStore(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace dpw

@@ -1,0 +1,238 @@
+// The pure scheduler: assignment to free credits, loss, attempts, stale results, retries.
+#include "coordinator/scheduler.h"
+
+#include <gtest/gtest.h>
+
+namespace dpw {
+namespace {
+
+std::vector<EpisodeStats> Rows(int64_t first, int64_t n) {
+  std::vector<EpisodeStats> rows(static_cast<size_t>(n));
+  for (int64_t i = 0; i < n; ++i) {
+    rows[i].episode = first + i;
+    rows[i].train_return = 10.0 * (first + i);
+    rows[i].steps = 3;
+  }
+  return rows;
+}
+
+uint64_t DigestOfRange(int64_t n) { return DigestOf(Rows(0, n)); }
+
+Scheduler WithJobs(int n, SchedulerOptions opt = {}) {
+  Scheduler s(opt);
+  for (int i = 0; i < n; ++i) s.AddJob("j" + std::to_string(i), 4, JobPhase::kPending, 0, 0);
+  return s;
+}
+
+// Runs attempt `attempt` of `id` to a clean finish.
+SchedulerEvent Complete(Scheduler& s, const std::string& id, int64_t attempt, double now = 1) {
+  const auto rows = Rows(0, 4);
+  EXPECT_EQ(s.OnChunk(id, attempt, 0, rows.data(), 4, now), ReportVerdict::kAccepted);
+  SchedulerEvent ev;
+  EXPECT_EQ(s.OnFinished(id, attempt, true, false, 4, DigestOfRange(4), 0.5, "", now, &ev),
+            ReportVerdict::kAccepted);
+  return ev;
+}
+
+TEST(Scheduler, AssignsOnlyToFreeCreditsOfLiveWorkers) {
+  Scheduler s = WithJobs(10);
+  EXPECT_TRUE(s.Assign(0).empty());  // no workers yet
+  s.WorkerUp("w1", 2, 0);            // 2 slots × (1 + 1 queued) = 4 credits
+  auto a = s.Assign(0);
+  ASSERT_EQ(a.size(), 4u);
+  for (const auto& x : a) {
+    EXPECT_EQ(x.worker_id, "w1");
+    EXPECT_EQ(x.attempt, 1);
+  }
+  EXPECT_TRUE(s.Assign(0).empty());  // full
+  EXPECT_EQ(Complete(s, a[0].job_id, 1).kind, SchedulerEvent::Kind::kDone);
+  auto b = s.Assign(0);
+  ASSERT_EQ(b.size(), 1u);  // exactly the freed credit
+  EXPECT_EQ(b[0].job_id, "j4");
+  EXPECT_EQ(s.counts().done, 1);
+  EXPECT_EQ(s.counts().queued, 4);
+  EXPECT_EQ(s.counts().pending, 5);
+}
+
+TEST(Scheduler, SpreadsOverWorkersAndHonoursPrefetch) {
+  SchedulerOptions opt;
+  opt.queue_per_slot = 0;
+  Scheduler s = WithJobs(10, opt);
+  s.WorkerUp("a", 1, 0);
+  s.WorkerUp("b", 3, 0);
+  const auto as = s.Assign(0);
+  ASSERT_EQ(as.size(), 4u);
+  EXPECT_EQ(s.JobsOn("a").size(), 1u);
+  EXPECT_EQ(s.JobsOn("b").size(), 3u);
+}
+
+TEST(Scheduler, EachJobToExactlyOneWorker) {
+  Scheduler s = WithJobs(50);
+  s.WorkerUp("a", 4, 0);
+  s.WorkerUp("b", 4, 0);
+  s.WorkerUp("c", 4, 0);
+  std::set<std::string> seen;
+  for (int round = 0; round < 20 && !s.finished(); ++round) {
+    for (const auto& x : s.Assign(round)) {
+      EXPECT_TRUE(seen.insert(x.job_id).second) << x.job_id << " assigned twice";
+      Complete(s, x.job_id, x.attempt, round);
+    }
+  }
+  EXPECT_TRUE(s.finished());
+  EXPECT_EQ(seen.size(), 50u);
+  EXPECT_EQ(s.counts().done, 50);
+}
+
+TEST(Scheduler, ReassignsOnWorkerLossCountingOnlyStartedJobs) {
+  SchedulerOptions opt;
+  Scheduler s = WithJobs(4, opt);
+  s.WorkerUp("w1", 1, 0);  // 2 credits: one will start, one stays queued
+  const auto a = s.Assign(0);
+  ASSERT_EQ(a.size(), 2u);
+  EXPECT_EQ(s.OnStarted(a[0].job_id, 1, 0.1), ReportVerdict::kAccepted);
+  const auto events = s.WorkerLost("w1", 1);
+  ASSERT_EQ(events.size(), 2u);
+  int retries = 0, requeues = 0;
+  for (const auto& e : events) {
+    if (e.kind == SchedulerEvent::Kind::kRetry) {
+      ++retries;
+      EXPECT_EQ(e.job_id, a[0].job_id);
+      EXPECT_EQ(e.failures, 1);
+    } else {
+      EXPECT_EQ(e.kind, SchedulerEvent::Kind::kRequeued);
+      EXPECT_EQ(e.job_id, a[1].job_id);
+      EXPECT_EQ(e.failures, 0);
+      ++requeues;
+    }
+  }
+  EXPECT_EQ(retries, 1);
+  EXPECT_EQ(requeues, 1);
+  EXPECT_EQ(s.live_workers(), 0);
+  s.WorkerUp("w2", 2, 2);
+  const auto b = s.Assign(2);
+  ASSERT_EQ(b.size(), 4u);
+  // The two lost jobs come back first, with their next attempt.
+  EXPECT_EQ(b[0].attempt + b[1].attempt, 4);
+  for (const auto& x : b) EXPECT_EQ(x.worker_id, "w2");
+}
+
+TEST(Scheduler, AttemptNumbersIncreaseOnEveryAssignment) {
+  Scheduler s(SchedulerOptions{});
+  s.AddJob("j", 4, JobPhase::kPending, /*attempts=*/5, /*failures=*/1);  // from the store
+  s.WorkerUp("w", 1, 0);
+  auto a = s.Assign(0);
+  ASSERT_EQ(a.size(), 1u);
+  EXPECT_EQ(a[0].attempt, 6);
+  SchedulerEvent ev;
+  s.OnFinished("j", 6, false, /*interrupted=*/true, 0, 0, 0, "", 1, &ev);
+  EXPECT_EQ(ev.kind, SchedulerEvent::Kind::kRequeued);
+  EXPECT_EQ(ev.failures, 1);  // interruption is not a failure
+  a = s.Assign(1);
+  EXPECT_EQ(a[0].attempt, 7);
+}
+
+TEST(Scheduler, StaleResultsAreIgnored) {
+  Scheduler s = WithJobs(1);
+  s.WorkerUp("w1", 1, 0);
+  s.Assign(0);
+  s.WorkerLost("w1", 1);  // attempt 1 is over
+  s.WorkerUp("w2", 1, 1);
+  const auto a = s.Assign(1);
+  ASSERT_EQ(a[0].attempt, 2);
+  const auto rows = Rows(0, 4);
+  EXPECT_EQ(s.OnChunk("j0", 1, 0, rows.data(), 4, 2), ReportVerdict::kStale);
+  SchedulerEvent ev;
+  EXPECT_EQ(s.OnFinished("j0", 1, true, false, 4, DigestOfRange(4), 1, "", 2, &ev),
+            ReportVerdict::kStale);
+  EXPECT_EQ(s.phase("j0"), JobPhase::kQueued);
+  EXPECT_EQ(Complete(s, "j0", 2).kind, SchedulerEvent::Kind::kDone);
+  // Anything after done is stale too.
+  EXPECT_EQ(s.OnChunk("j0", 2, 0, rows.data(), 4, 3), ReportVerdict::kStale);
+  EXPECT_EQ(s.OnChunk("nope", 1, 0, rows.data(), 4, 3), ReportVerdict::kUnknownJob);
+}
+
+TEST(Scheduler, ChunksMustBeContiguousAndWithinTheJob) {
+  Scheduler s = WithJobs(1);
+  s.WorkerUp("w", 1, 0);
+  s.Assign(0);
+  const auto r01 = Rows(0, 2), r23 = Rows(2, 2), r24 = Rows(2, 3);
+  EXPECT_EQ(s.OnChunk("j0", 1, 2, r23.data(), 2, 1), ReportVerdict::kRejected);  // gap
+  EXPECT_EQ(s.OnChunk("j0", 1, 0, r01.data(), 2, 1), ReportVerdict::kAccepted);
+  EXPECT_EQ(s.OnChunk("j0", 1, 0, r01.data(), 2, 1), ReportVerdict::kRejected);  // duplicate
+  EXPECT_EQ(s.OnChunk("j0", 1, 2, r24.data(), 3, 1), ReportVerdict::kRejected);  // too many
+  auto bad = Rows(2, 2);
+  bad[1].episode = 7;
+  EXPECT_EQ(s.OnChunk("j0", 1, 2, bad.data(), 2, 1), ReportVerdict::kRejected);  // mislabelled
+  EXPECT_EQ(s.OnChunk("j0", 1, 2, r23.data(), 2, 1), ReportVerdict::kAccepted);
+}
+
+TEST(Scheduler, DoneRequiresEveryEpisodeAndTheDigest) {
+  Scheduler s = WithJobs(2);
+  s.WorkerUp("w", 2, 0);
+  s.Assign(0);
+  const auto r = Rows(0, 3);
+  s.OnChunk("j0", 1, 0, r.data(), 3, 1);
+  SchedulerEvent ev;
+  s.OnFinished("j0", 1, true, false, 4, DigestOfRange(4), 1, "", 1, &ev);
+  EXPECT_EQ(ev.kind, SchedulerEvent::Kind::kRetry);
+  EXPECT_NE(ev.error.find("incomplete curve"), std::string::npos);
+  const auto all = Rows(0, 4);
+  s.OnChunk("j1", 1, 0, all.data(), 4, 1);
+  s.OnFinished("j1", 1, true, false, 4, DigestOfRange(4) ^ 1, 1, "", 1, &ev);
+  EXPECT_EQ(ev.kind, SchedulerEvent::Kind::kRetry);
+  EXPECT_EQ(ev.error, "curve digest mismatch");
+}
+
+TEST(Scheduler, FailedAfterMaxAttempts) {
+  SchedulerOptions opt;
+  opt.max_attempts = 3;
+  Scheduler s = WithJobs(1, opt);
+  s.WorkerUp("w", 1, 0);
+  SchedulerEvent ev;
+  for (int i = 1; i <= 3; ++i) {
+    const auto a = s.Assign(i);
+    ASSERT_EQ(a.size(), 1u) << i;
+    s.OnFinished("j0", a[0].attempt, false, false, 0, 0, 0, "boom", i, &ev);
+    EXPECT_EQ(ev.failures, i);
+  }
+  EXPECT_EQ(ev.kind, SchedulerEvent::Kind::kFailed);
+  EXPECT_EQ(ev.error, "boom");
+  EXPECT_EQ(s.phase("j0"), JobPhase::kFailed);
+  EXPECT_TRUE(s.Assign(10).empty());
+  EXPECT_TRUE(s.finished());
+  EXPECT_EQ(s.counts().failed, 1);
+}
+
+TEST(Scheduler, TimeoutsFailSilentStartedJobsAndStalledQueues) {
+  SchedulerOptions opt;
+  opt.job_timeout_s = 10;
+  Scheduler s = WithJobs(3, opt);
+  s.WorkerUp("w", 1, 0);  // 2 credits
+  const auto a = s.Assign(0);
+  s.OnStarted(a[0].job_id, 1, 1);
+  const auto r = Rows(0, 1);
+  s.OnChunk(a[0].job_id, 1, 0, r.data(), 1, 8);  // progress at t = 8 refreshes both
+  EXPECT_TRUE(s.CheckTimeouts(15).empty());
+  const auto late = s.CheckTimeouts(18.5);
+  ASSERT_EQ(late.size(), 2u);
+  for (const auto& e : late) {
+    EXPECT_EQ(e.kind, SchedulerEvent::Kind::kRetry);
+    EXPECT_NE(e.error.find("job timeout"), std::string::npos);
+  }
+  EXPECT_EQ(s.counts().pending, 3);
+}
+
+TEST(Scheduler, FinalJobsFromTheStoreAreNotRun) {
+  Scheduler s(SchedulerOptions{});
+  s.AddJob("a", 4, JobPhase::kDone, 1, 0);
+  s.AddJob("b", 4, JobPhase::kFailed, 3, 3);
+  s.AddJob("c", 4, JobPhase::kRunning, 2, 0);  // was running when the coordinator died
+  s.WorkerUp("w", 4, 0);
+  const auto a = s.Assign(0);
+  ASSERT_EQ(a.size(), 1u);
+  EXPECT_EQ(a[0].job_id, "c");
+  EXPECT_EQ(a[0].attempt, 3);
+}
+
+}  // namespace
+}  // namespace dpw
