@@ -4,10 +4,11 @@ add_library(dpw_common
   job.cc
   job_id.cc
   learner_params.cc
+  logging.cc
   param.cc
   rng.cc
   sweep_spec.cc
 )
 target_include_directories(dpw_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(dpw_common PUBLIC cxx_std_17)
-target_link_libraries(dpw_common PUBLIC tomlplusplus::tomlplusplus)
+target_link_libraries(dpw_common PUBLIC tomlplusplus::tomlplusplus spdlog::spdlog fmt::fmt)

@@ -1,5 +1,22 @@
+add_subdirectory(store)
 # coordinator: scheduler (pure), results store (all SQL, in store/), DDS side, queries;
 # dpw-coordinator.
 add_library(dpw_scheduler scheduler.cc)
 target_include_directories(dpw_scheduler PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dpw_scheduler PUBLIC dpw_common)
+
+# The coordinator proper: DDS edge, local workers, progress, the event loop, reports,
+# the commands. (envs only for validating task names and parameters.)
+add_library(dpw_coordinator
+  commands.cc
+  dds_edge.cc
+  local_workers.cc
+  progress.cc
+  report.cc
+  sweep_runner.cc
+)
+target_link_libraries(dpw_coordinator PUBLIC dpw_scheduler dpw_store dpw_idl dpw_envs dpw_common
+                                      CLI11::CLI11 PRIVATE nlohmann_json::nlohmann_json)
+
+add_executable(dpw-coordinator main.cc)
+target_link_libraries(dpw-coordinator PRIVATE dpw_coordinator)

@@ -39,10 +39,8 @@ void Scheduler::AddJob(const std::string& id, int64_t episodes, JobPhase phase, 
   if (job.phase == JobPhase::kPending) pending_.push_back(id);
 }
 
-void Scheduler::WorkerUp(const std::string& worker, int64_t slots, double now) {
-  WorkerEntry& w = workers_[worker];
-  w.slots = std::max<int64_t>(0, slots);
-  Progress(worker, now);
+void Scheduler::WorkerUp(const std::string& worker, int64_t slots) {
+  workers_[worker].slots = std::max<int64_t>(0, slots);
 }
 
 void Scheduler::Detach(const std::string& id, JobEntry* job) {
@@ -124,6 +122,9 @@ std::vector<Assignment> Scheduler::Assign(double now) {
       job.received = 0;
       job.digest = CurveDigest();
       job.deadline = now + opt_.job_timeout_s;
+      job.acked = false;
+      job.sends = 1;
+      job.sent_at = now;
       SetPhase(&job, JobPhase::kQueued);
       w.jobs.insert(id);
       out.push_back({id, name, job.attempt});
@@ -136,25 +137,48 @@ std::vector<Assignment> Scheduler::Assign(double now) {
 void Scheduler::Progress(const std::string& worker, double now) {
   auto it = workers_.find(worker);
   if (it == workers_.end()) return;
-  // A worker that makes progress keeps its queued jobs alive.
+  // A worker that makes progress keeps the jobs it holds but has not started alive.
   for (const auto& id : it->second.jobs) {
     JobEntry& job = jobs_.at(id);
     if (job.phase == JobPhase::kQueued) job.deadline = now + opt_.job_timeout_s;
   }
 }
 
-ReportVerdict Scheduler::OnStarted(const std::string& id, int64_t attempt, double now) {
+ReportVerdict Scheduler::OnAccepted(const std::string& id, int64_t attempt, double now) {
   auto it = jobs_.find(id);
   if (it == jobs_.end()) return ReportVerdict::kUnknownJob;
   JobEntry& job = it->second;
-  if (attempt != job.attempt || job.phase != JobPhase::kQueued) {
-    return (attempt == job.attempt && job.phase == JobPhase::kRunning) ? ReportVerdict::kAccepted
-                                                                       : ReportVerdict::kStale;
+  if (attempt != job.attempt ||
+      (job.phase != JobPhase::kQueued && job.phase != JobPhase::kRunning))
+    return ReportVerdict::kStale;
+  if (!job.acked) {
+    job.acked = true;
+    job.deadline = now + opt_.job_timeout_s;
   }
-  SetPhase(&job, JobPhase::kRunning);
-  job.deadline = now + opt_.job_timeout_s;
-  Progress(job.worker, now);
   return ReportVerdict::kAccepted;
+}
+
+std::vector<Assignment> Scheduler::DueResends(double now, std::vector<SchedulerEvent>* events) {
+  std::vector<std::string> due;
+  for (const auto& [name, w] : workers_) {
+    for (const auto& id : w.jobs) {
+      const JobEntry& job = jobs_.at(id);
+      if (job.phase == JobPhase::kQueued && !job.acked && job.sent_at + opt_.ack_timeout_s < now)
+        due.push_back(id);
+    }
+  }
+  std::vector<Assignment> out;
+  for (const auto& id : due) {
+    JobEntry& job = jobs_.at(id);
+    if (job.sends >= opt_.max_sends) {
+      events->push_back(Requeue(id, &job, "worker " + job.worker + " never acknowledged it"));
+      continue;
+    }
+    ++job.sends;
+    job.sent_at = now;
+    out.push_back({id, job.worker, job.attempt});
+  }
+  return out;
 }
 
 ReportVerdict Scheduler::OnChunk(const std::string& id, int64_t attempt, int64_t first,
@@ -171,6 +195,7 @@ ReportVerdict Scheduler::OnChunk(const std::string& id, int64_t attempt, int64_t
     if (rows[i].episode != first + static_cast<int64_t>(i)) return ReportVerdict::kRejected;
   }
   if (job.phase == JobPhase::kQueued) SetPhase(&job, JobPhase::kRunning);
+  job.acked = true;
   for (size_t i = 0; i < n; ++i) job.digest.Add(rows[i]);
   job.received += static_cast<int64_t>(n);
   job.deadline = now + opt_.job_timeout_s;
@@ -223,7 +248,7 @@ std::vector<SchedulerEvent> Scheduler::CheckTimeouts(double now) {
   for (const auto& [name, w] : workers_) {
     for (const auto& id : w.jobs) {
       const JobEntry& job = jobs_.at(id);
-      if (job.deadline < now) late.push_back(id);
+      if (job.acked && job.deadline < now) late.push_back(id);  // unacked: DueResends
     }
   }
   std::vector<SchedulerEvent> events;
@@ -246,6 +271,17 @@ JobPhase Scheduler::phase(const std::string& id) const {
 int64_t Scheduler::attempt(const std::string& id) const {
   auto it = jobs_.find(id);
   return it == jobs_.end() ? 0 : it->second.attempt;
+}
+
+int64_t Scheduler::failures(const std::string& id) const {
+  auto it = jobs_.find(id);
+  return it == jobs_.end() ? 0 : it->second.failures;
+}
+
+std::vector<std::string> Scheduler::Outstanding() const {
+  std::vector<std::string> out;
+  for (const auto& [name, w] : workers_) out.insert(out.end(), w.jobs.begin(), w.jobs.end());
+  return out;
 }
 
 int64_t Scheduler::live_slots() const {

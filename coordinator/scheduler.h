@@ -20,6 +20,8 @@ struct SchedulerOptions {
   int64_t max_attempts = 3;      // failures after which a job is failed for good
   double job_timeout_s = 60.0;   // a started job silent this long is a failure
   int64_t queue_per_slot = 1;    // credits beyond busy slots, per slot (prefetch)
+  double ack_timeout_s = 1.0;    // resend an assignment the worker has not acknowledged
+  int64_t max_sends = 10;        // … this many times, then give it to another worker
 };
 
 // Where a job stands in the scheduler.
@@ -78,8 +80,9 @@ class Scheduler {
   void AddJob(const std::string& id, int64_t episodes, JobPhase phase, int64_t attempts,
               int64_t failures);
 
-  // A worker is alive with `slots` slots (first announcement or an update).
-  void WorkerUp(const std::string& worker, int64_t slots, double now);
+  // A worker is alive with `slots` slots (first announcement or an update). Being alive is
+  // not progress: it extends no job's deadline.
+  void WorkerUp(const std::string& worker, int64_t slots);
   // A worker is gone. Its started jobs are failures (kRetry/kFailed); its queued jobs go
   // back to pending (kRequeued). Returns the events.
   std::vector<SchedulerEvent> WorkerLost(const std::string& worker, double now);
@@ -88,8 +91,12 @@ class Scheduler {
   // their order (retries first). Each assignment increments the job's attempt.
   std::vector<Assignment> Assign(double now);
 
-  // The worker started attempt `attempt` of job `id`.
-  ReportVerdict OnStarted(const std::string& id, int64_t attempt, double now);
+  // The worker acknowledged attempt `attempt` of job `id` (it holds it, queued or running).
+  ReportVerdict OnAccepted(const std::string& id, int64_t attempt, double now);
+  // Returns the assignments to send again: queued, not acknowledged, last sent more than
+  // ack_timeout_s ago. An assignment sent max_sends times without an acknowledgement goes
+  // back to pending instead (kRequeued in `events`).
+  std::vector<Assignment> DueResends(double now, std::vector<SchedulerEvent>* events);
   // Episodes [first, first + n) of attempt `attempt` of job `id` arrived; they must follow
   // the ones already accepted. Folds them into the job's digest.
   ReportVerdict OnChunk(const std::string& id, int64_t attempt, int64_t first,
@@ -101,8 +108,8 @@ class Scheduler {
                            int64_t episodes_done, uint64_t digest, double cpu_seconds,
                            const std::string& error, double now, SchedulerEvent* event);
 
-  // Returns failures for started jobs silent past the timeout, and for queued jobs whose
-  // worker has shown no progress past it.
+  // Returns failures for started jobs silent past the timeout, and for acknowledged
+  // queued jobs whose worker has shown no progress past it.
   std::vector<SchedulerEvent> CheckTimeouts(double now);
 
   // Returns the counts.
@@ -113,6 +120,10 @@ class Scheduler {
   JobPhase phase(const std::string& id) const;
   // Returns the current attempt of job `id` (0 when never assigned or unknown).
   int64_t attempt(const std::string& id) const;
+  // Returns the failures of job `id` so far (0 when unknown).
+  int64_t failures(const std::string& id) const;
+  // Returns every queued or running job.
+  std::vector<std::string> Outstanding() const;
   // Returns the number of live workers and their total slots.
   int64_t live_workers() const { return static_cast<int64_t>(workers_.size()); }
   int64_t live_slots() const;
@@ -128,7 +139,10 @@ class Scheduler {
     std::string worker;
     int64_t received = 0;  // episodes accepted for the current attempt
     CurveDigest digest;
-    double deadline = 0;
+    double deadline = 0;   // timeout of an acknowledged attempt
+    bool acked = false;    // the worker acknowledged the current attempt
+    int64_t sends = 0;     // times the current attempt was sent
+    double sent_at = 0;    // last send
   };
   struct WorkerEntry {
     int64_t slots = 0;

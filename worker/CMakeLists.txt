@@ -5,9 +5,17 @@ add_library(dpw_worker
   job_runner.cc
   run_one_command.cc
 )
+
+# The serving side: DDS edge, slot threads, the serve command.
+add_library(dpw_worker_service
+  dds_edge.cc
+  serve_command.cc
+  worker_service.cc
+)
+target_link_libraries(dpw_worker_service PUBLIC dpw_worker dpw_idl Threads::Threads)
 target_include_directories(dpw_worker PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dpw_worker PUBLIC dpw_learner dpw_envs dpw_common CLI11::CLI11
                                  PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(dpw-worker main.cc)
-target_link_libraries(dpw-worker PRIVATE dpw_worker)
+target_link_libraries(dpw-worker PRIVATE dpw_worker_service)

@@ -1,13 +1,18 @@
-// dpw-worker: serves DPW Q-learning jobs; `run-one` runs a single job locally.
+// dpw-worker: serves DPW Q-learning jobs over DDS; `run-one` runs a single job locally.
 #include <cstdio>
 
 #include <CLI/CLI.hpp>
 
 #include "worker/run_one_command.h"
+#include "worker/serve_command.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"dpw-worker: runs DPW Q-learning jobs (paper: Sokolovska, Teytaud, Milone)"};
-  app.require_subcommand(1);
+  CLI::App app{
+      "dpw-worker: runs DPW Q-learning jobs (Sokolovska, Teytaud, Milone).\n"
+      "Without a subcommand: joins the service over Cyclone DDS and serves jobs until\n"
+      "SIGTERM/SIGINT (running jobs are reported interrupted and reassigned)."};
+  app.require_subcommand(0, 1);
+  dpw::AddServeOptions(app);
   CLI::App* run_one = dpw::AddRunOneCommand(app);
   try {
     app.parse(argc, argv);
@@ -17,5 +22,5 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (run_one->parsed()) return dpw::RunOneMain();
-  return 2;
+  return dpw::ServeMain();
 }

@@ -37,7 +37,7 @@ SchedulerEvent Complete(Scheduler& s, const std::string& id, int64_t attempt, do
 TEST(Scheduler, AssignsOnlyToFreeCreditsOfLiveWorkers) {
   Scheduler s = WithJobs(10);
   EXPECT_TRUE(s.Assign(0).empty());  // no workers yet
-  s.WorkerUp("w1", 2, 0);            // 2 slots × (1 + 1 queued) = 4 credits
+  s.WorkerUp("w1", 2);            // 2 slots × (1 + 1 queued) = 4 credits
   auto a = s.Assign(0);
   ASSERT_EQ(a.size(), 4u);
   for (const auto& x : a) {
@@ -58,8 +58,8 @@ TEST(Scheduler, SpreadsOverWorkersAndHonoursPrefetch) {
   SchedulerOptions opt;
   opt.queue_per_slot = 0;
   Scheduler s = WithJobs(10, opt);
-  s.WorkerUp("a", 1, 0);
-  s.WorkerUp("b", 3, 0);
+  s.WorkerUp("a", 1);
+  s.WorkerUp("b", 3);
   const auto as = s.Assign(0);
   ASSERT_EQ(as.size(), 4u);
   EXPECT_EQ(s.JobsOn("a").size(), 1u);
@@ -68,9 +68,9 @@ TEST(Scheduler, SpreadsOverWorkersAndHonoursPrefetch) {
 
 TEST(Scheduler, EachJobToExactlyOneWorker) {
   Scheduler s = WithJobs(50);
-  s.WorkerUp("a", 4, 0);
-  s.WorkerUp("b", 4, 0);
-  s.WorkerUp("c", 4, 0);
+  s.WorkerUp("a", 4);
+  s.WorkerUp("b", 4);
+  s.WorkerUp("c", 4);
   std::set<std::string> seen;
   for (int round = 0; round < 20 && !s.finished(); ++round) {
     for (const auto& x : s.Assign(round)) {
@@ -86,10 +86,12 @@ TEST(Scheduler, EachJobToExactlyOneWorker) {
 TEST(Scheduler, ReassignsOnWorkerLossCountingOnlyStartedJobs) {
   SchedulerOptions opt;
   Scheduler s = WithJobs(4, opt);
-  s.WorkerUp("w1", 1, 0);  // 2 credits: one will start, one stays queued
+  s.WorkerUp("w1", 1);  // 2 credits: one will start, one stays queued
   const auto a = s.Assign(0);
   ASSERT_EQ(a.size(), 2u);
-  EXPECT_EQ(s.OnStarted(a[0].job_id, 1, 0.1), ReportVerdict::kAccepted);
+  const auto first = Rows(0, 1);
+  EXPECT_EQ(s.OnChunk(a[0].job_id, 1, 0, first.data(), 1, 0.1), ReportVerdict::kAccepted);
+  EXPECT_EQ(s.OnAccepted(a[1].job_id, 1, 0.1), ReportVerdict::kAccepted);  // held, not started
   const auto events = s.WorkerLost("w1", 1);
   ASSERT_EQ(events.size(), 2u);
   int retries = 0, requeues = 0;
@@ -108,7 +110,7 @@ TEST(Scheduler, ReassignsOnWorkerLossCountingOnlyStartedJobs) {
   EXPECT_EQ(retries, 1);
   EXPECT_EQ(requeues, 1);
   EXPECT_EQ(s.live_workers(), 0);
-  s.WorkerUp("w2", 2, 2);
+  s.WorkerUp("w2", 2);
   const auto b = s.Assign(2);
   ASSERT_EQ(b.size(), 4u);
   // The two lost jobs come back first, with their next attempt.
@@ -119,7 +121,7 @@ TEST(Scheduler, ReassignsOnWorkerLossCountingOnlyStartedJobs) {
 TEST(Scheduler, AttemptNumbersIncreaseOnEveryAssignment) {
   Scheduler s(SchedulerOptions{});
   s.AddJob("j", 4, JobPhase::kPending, /*attempts=*/5, /*failures=*/1);  // from the store
-  s.WorkerUp("w", 1, 0);
+  s.WorkerUp("w", 1);
   auto a = s.Assign(0);
   ASSERT_EQ(a.size(), 1u);
   EXPECT_EQ(a[0].attempt, 6);
@@ -133,10 +135,10 @@ TEST(Scheduler, AttemptNumbersIncreaseOnEveryAssignment) {
 
 TEST(Scheduler, StaleResultsAreIgnored) {
   Scheduler s = WithJobs(1);
-  s.WorkerUp("w1", 1, 0);
+  s.WorkerUp("w1", 1);
   s.Assign(0);
   s.WorkerLost("w1", 1);  // attempt 1 is over
-  s.WorkerUp("w2", 1, 1);
+  s.WorkerUp("w2", 1);
   const auto a = s.Assign(1);
   ASSERT_EQ(a[0].attempt, 2);
   const auto rows = Rows(0, 4);
@@ -153,7 +155,7 @@ TEST(Scheduler, StaleResultsAreIgnored) {
 
 TEST(Scheduler, ChunksMustBeContiguousAndWithinTheJob) {
   Scheduler s = WithJobs(1);
-  s.WorkerUp("w", 1, 0);
+  s.WorkerUp("w", 1);
   s.Assign(0);
   const auto r01 = Rows(0, 2), r23 = Rows(2, 2), r24 = Rows(2, 3);
   EXPECT_EQ(s.OnChunk("j0", 1, 2, r23.data(), 2, 1), ReportVerdict::kRejected);  // gap
@@ -168,7 +170,7 @@ TEST(Scheduler, ChunksMustBeContiguousAndWithinTheJob) {
 
 TEST(Scheduler, DoneRequiresEveryEpisodeAndTheDigest) {
   Scheduler s = WithJobs(2);
-  s.WorkerUp("w", 2, 0);
+  s.WorkerUp("w", 2);
   s.Assign(0);
   const auto r = Rows(0, 3);
   s.OnChunk("j0", 1, 0, r.data(), 3, 1);
@@ -187,7 +189,7 @@ TEST(Scheduler, FailedAfterMaxAttempts) {
   SchedulerOptions opt;
   opt.max_attempts = 3;
   Scheduler s = WithJobs(1, opt);
-  s.WorkerUp("w", 1, 0);
+  s.WorkerUp("w", 1);
   SchedulerEvent ev;
   for (int i = 1; i <= 3; ++i) {
     const auto a = s.Assign(i);
@@ -207,9 +209,10 @@ TEST(Scheduler, TimeoutsFailSilentStartedJobsAndStalledQueues) {
   SchedulerOptions opt;
   opt.job_timeout_s = 10;
   Scheduler s = WithJobs(3, opt);
-  s.WorkerUp("w", 1, 0);  // 2 credits
+  s.WorkerUp("w", 1);  // 2 credits
   const auto a = s.Assign(0);
-  s.OnStarted(a[0].job_id, 1, 1);
+  s.OnAccepted(a[0].job_id, 1, 1);
+  s.OnAccepted(a[1].job_id, 1, 1);
   const auto r = Rows(0, 1);
   s.OnChunk(a[0].job_id, 1, 0, r.data(), 1, 8);  // progress at t = 8 refreshes both
   EXPECT_TRUE(s.CheckTimeouts(15).empty());
@@ -222,12 +225,43 @@ TEST(Scheduler, TimeoutsFailSilentStartedJobsAndStalledQueues) {
   EXPECT_EQ(s.counts().pending, 3);
 }
 
+TEST(Scheduler, UnacknowledgedAssignmentsAreResentThenRequeued) {
+  SchedulerOptions opt;
+  opt.ack_timeout_s = 1;
+  opt.max_sends = 3;
+  opt.queue_per_slot = 0;
+  Scheduler s = WithJobs(2, opt);
+  s.WorkerUp("w", 2);
+  const auto a = s.Assign(0);
+  ASSERT_EQ(a.size(), 2u);
+  s.OnAccepted(a[0].job_id, 1, 0.5);  // one acknowledged, one lost in discovery
+  std::vector<SchedulerEvent> ev;
+  EXPECT_TRUE(s.DueResends(0.9, &ev).empty());  // not yet due
+  auto again = s.DueResends(1.5, &ev);
+  ASSERT_EQ(again.size(), 1u);
+  EXPECT_EQ(again[0].job_id, a[1].job_id);
+  EXPECT_EQ(again[0].attempt, 1);  // the same attempt, sent again
+  EXPECT_TRUE(s.DueResends(2.0, &ev).empty());
+  EXPECT_EQ(s.DueResends(2.6, &ev).size(), 1u);  // third send
+  EXPECT_TRUE(ev.empty());
+  EXPECT_TRUE(s.DueResends(3.7, &ev).empty());
+  ASSERT_EQ(ev.size(), 1u);  // three sends, never acknowledged: back to pending
+  EXPECT_EQ(ev[0].kind, SchedulerEvent::Kind::kRequeued);
+  EXPECT_EQ(ev[0].failures, 0);
+  EXPECT_EQ(s.phase(a[1].job_id), JobPhase::kPending);
+  // The acknowledged one times out (job_timeout 60 s after its acknowledgement).
+  EXPECT_TRUE(s.CheckTimeouts(30).empty());
+  const auto late = s.CheckTimeouts(61);
+  ASSERT_EQ(late.size(), 1u);
+  EXPECT_EQ(late[0].job_id, a[0].job_id);
+}
+
 TEST(Scheduler, FinalJobsFromTheStoreAreNotRun) {
   Scheduler s(SchedulerOptions{});
   s.AddJob("a", 4, JobPhase::kDone, 1, 0);
   s.AddJob("b", 4, JobPhase::kFailed, 3, 3);
   s.AddJob("c", 4, JobPhase::kRunning, 2, 0);  // was running when the coordinator died
-  s.WorkerUp("w", 4, 0);
+  s.WorkerUp("w", 4);
   const auto a = s.Assign(0);
   ASSERT_EQ(a.size(), 1u);
   EXPECT_EQ(a[0].job_id, "c");

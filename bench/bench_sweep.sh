@@ -1,0 +1,84 @@
+#!/usr/bin/env bash
+# dpw-bench-sweep: end-to-end figures of the sweep service on this machine, each the
+# median of several runs, every run a fresh DB with local workers on loopback DDS:
+#   1. per-job overhead: 10 000 one-episode jobs, 2 local workers → jobs/s
+#   2. ingest: one-step episodes, 20 jobs × 50 000 episodes → curve points/s into the store
+#   3. scheduling efficiency on fig1.toml with a subset of seeds: Σ job CPU ÷ (cores × wall)
+# Usage: bench/bench_sweep.sh [BUILD_DIR] [--runs N] [--fig1-seeds S]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=build
+runs=3
+fig1_seeds=50
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --runs) runs=$2; shift 2 ;;
+    --fig1-seeds) fig1_seeds=$2; shift 2 ;;
+    -h|--help) sed -n '2,8p' "$0"; exit 0 ;;
+    *) build=$1; shift ;;
+  esac
+done
+coord=$build/coordinator/dpw-coordinator
+[ -x "$coord" ] || { echo "error: $coord not built (bash scripts/build.sh $build)" >&2; exit 2; }
+cores=$(nproc)
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+# Loopback only, whatever the caller's environment says.
+export CYCLONEDDS_URI="<CycloneDDS><Domain Id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\"/></Interfaces><AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>32</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery></Domain></CycloneDDS>"
+
+median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
+
+# run_sweep SPEC → prints wall seconds; the DB is $work/db
+run_sweep() {
+  rm -f "$work"/db*
+  local t0 t1
+  t0=$(date +%s.%N)
+  "$coord" sweep "$1" --db "$work/db" --local-workers 2 --quiet --domain 77 >/dev/null
+  t1=$(date +%s.%N)
+  awk -v a="$t0" -v b="$t1" 'BEGIN { print b - a }'
+}
+
+cat > "$work/tiny.toml" <<TOML
+name = "tiny-jobs"
+task = "treasure_hunt"
+seeds = 10000
+episodes = 1
+[params]
+lambda = 0.5
+TOML
+cat > "$work/ingest.toml" <<TOML
+name = "ingest"
+task = "treasure_hunt"
+seeds = 20
+episodes = 50000
+[params]
+max_steps = 1
+TOML
+sed -e "s/^seeds *= *500/seeds = $fig1_seeds/" examples/fig1.toml > "$work/fig1.toml"
+
+echo "# dpw-bench-sweep on $(nproc) cores, $runs runs each (median), 2 local workers"
+rates=()
+for i in $(seq "$runs"); do
+  w=$(run_sweep "$work/tiny.toml")
+  rates+=("$(awk -v w="$w" 'BEGIN { print 10000 / w }')")
+done
+printf 'per-job overhead: 10000 one-episode jobs: %.0f jobs/s (runs: %s)\n' \
+  "$(printf '%s\n' "${rates[@]}" | median)" "$(printf '%.0f ' "${rates[@]}")"
+
+rates=()
+for i in $(seq "$runs"); do
+  w=$(run_sweep "$work/ingest.toml")
+  rows=$(sqlite3 "$work/db" "SELECT COUNT(*) FROM curve")
+  rates+=("$(awk -v r="$rows" -v w="$w" 'BEGIN { print r / w }')")
+done
+printf 'ingest: %d curve points per run: %.0f points/s (runs: %s)\n' "$rows" \
+  "$(printf '%s\n' "${rates[@]}" | median)" "$(printf '%.0f ' "${rates[@]}")"
+
+effs=()
+for i in $(seq "$runs"); do
+  w=$(run_sweep "$work/fig1.toml")
+  cpu=$(sqlite3 "$work/db" "SELECT SUM(cpu_seconds) FROM jobs WHERE state = 'done'")
+  effs+=("$(awk -v c="$cpu" -v n="$cores" -v w="$w" 'BEGIN { print c / (n * w) }')")
+done
+printf 'scheduling efficiency: fig1.toml with %d seeds (%d jobs): %.3f (runs: %s)\n' "$fig1_seeds" \
+  $((fig1_seeds * 8)) "$(printf '%s\n' "${effs[@]}" | median)" "$(printf '%.3f ' "${effs[@]}")"

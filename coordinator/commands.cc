@@ -1,0 +1,295 @@
+#include "coordinator/commands.h"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <thread>
+
+#include <spdlog/spdlog.h>
+
+#include "common/job_id.h"
+#include "common/logging.h"
+#include "common/sweep_spec.h"
+#include "coordinator/report.h"
+#include "coordinator/store/results_store.h"
+#include "coordinator/sweep_runner.h"
+#include "envs/task_registry.h"
+
+namespace dpw {
+namespace {
+
+// Exit codes.
+constexpr int kExitOk = 0;
+constexpr int kExitFailedJobs = 1;  // the sweep ended with failed jobs (or a runtime error)
+constexpr int kExitBadInput = 2;
+constexpr int kExitInterrupted = 130;
+
+std::atomic<bool> g_stop{false};
+extern "C" void OnStopSignal(int) { g_stop.store(true); }
+
+struct Args {
+  // shared
+  std::string db = "results.db";
+  std::string sweep;
+  bool quiet = false, verbose = false;
+  // sweep / resume
+  std::string spec_path;
+  int local_workers = -1;
+  bool network = false;
+  std::string service;
+  int domain = 0;
+  std::string dds_config;
+  int64_t prefetch = 1;
+  // results / export
+  std::string format;
+  int64_t window = 20;
+  std::string out;
+};
+
+Args& A() {
+  static Args a;
+  return a;
+}
+
+int Fail(const std::string& msg, int code = kExitBadInput) {
+  std::fprintf(stderr, "error: %s\n", msg.c_str());
+  return code;
+}
+
+void AddDbOption(CLI::App* c, bool sweep_required) {
+  c->add_option("--db", A().db, "results DB file")->capture_default_str();
+  auto* o = c->add_option("--sweep", A().sweep, "sweep name (default: the only/newest sweep in the DB)");
+  if (sweep_required) o->required();
+  c->add_flag("--quiet,-q", A().quiet, "only warnings and errors");
+  c->add_flag("--verbose,-v", A().verbose, "debug messages");
+}
+
+void AddRunOptions(CLI::App* c) {
+  c->add_option("--local-workers", A().local_workers,
+                "dpw-worker processes to start on this machine, one slot each (0: wait for "
+                "workers started elsewhere); default: the number of cores")
+      ->check(CLI::Range(0, 1024));
+  c->add_flag("--network", A().network,
+              "open the sweep to workers on other hosts (Cyclone's default or $CYCLONEDDS_URI "
+              "configuration, service 'default'); without it DDS stays on loopback");
+  c->add_option("--service", A().service,
+                "service instance (DDS partition) workers join; default: 'default' with "
+                "--network or --local-workers 0, else private to this run");
+  c->add_option("--domain", A().domain, "DDS domain id")->capture_default_str()->check(CLI::Range(0, 232));
+  c->add_option("--dds-config", A().dds_config,
+                "Cyclone DDS configuration (XML text or file://PATH) for this process and its "
+                "local workers");
+  c->add_option("--prefetch", A().prefetch,
+                "jobs queued per worker slot beyond the running one (credit flow control)")
+      ->capture_default_str()->check(CLI::Range(0, 64));
+}
+
+// Opens the store and resolves the sweep name (the only or newest when not given).
+StatusOr<std::unique_ptr<ResultsStore>> OpenForSweep(ResultsStore::Mode mode, std::string* sweep) {
+  auto store = ResultsStore::Open(A().db, mode);
+  if (!store.ok()) return store.status();
+  if (sweep->empty()) {
+    auto all = (*store)->ListSweeps();
+    if (!all.ok()) return all.status();
+    if (all->empty()) return Status::NotFound(A().db + ": no sweeps in this DB");
+    *sweep = all->back().name;
+  } else {
+    auto s = (*store)->GetSweep(*sweep);
+    if (!s.ok()) return s.status();
+    if (!*s) return Status::NotFound(A().db + ": no sweep named '" + *sweep + "'");
+  }
+  return store;
+}
+
+int RunAndReport(ResultsStore& store, const std::string& sweep, const SweepSpec& spec) {
+  const Args& a = A();
+  SweepRunOptions opt;
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  opt.local_workers = a.local_workers < 0 ? cores : a.local_workers;
+  const bool user_uri = std::getenv("CYCLONEDDS_URI") != nullptr;
+  const bool open = a.network || opt.local_workers == 0;
+  opt.service = !a.service.empty() ? a.service : open ? "default" : "local-" + std::to_string(getpid());
+  opt.dds.partition = dds::PartitionOf(opt.service);
+  opt.dds.domain = a.domain;
+  if (!a.dds_config.empty()) {
+    opt.dds.config = opt.worker_dds_config = a.dds_config;
+  } else if (!a.network && !user_uri) {
+    // Room for the local workers, the coordinator and a few readers (status, tests).
+    opt.dds.config = opt.worker_dds_config = dds::LoopbackConfig(opt.local_workers + 16);
+  }
+  opt.scheduler.max_attempts = spec.max_attempts;
+  opt.scheduler.job_timeout_s = spec.job_timeout_s;
+  opt.scheduler.queue_per_slot = a.prefetch;
+  opt.progress_bar = isatty(STDERR_FILENO) && !a.quiet;
+  opt.quiet = a.quiet;
+  opt.db_path = a.db;
+
+  std::signal(SIGINT, OnStopSignal);
+  std::signal(SIGTERM, OnStopSignal);
+  auto out = RunSweep(store, sweep, opt, g_stop);
+  if (!out.ok()) {
+    std::fprintf(stderr, "error: %s\nerror: resume with: dpw-coordinator resume --db %s --sweep %s\n",
+                 out.status().message().c_str(), a.db.c_str(), sweep.c_str());
+    return kExitFailedJobs;
+  }
+  const SweepOutcome& o = *out;
+  if (o.interrupted) {
+    std::fprintf(stderr,
+                 "sweep %s interrupted: %lld of %lld jobs done, the DB is consistent.\n"
+                 "resume with: dpw-coordinator resume --db %s --sweep %s\n",
+                 sweep.c_str(), static_cast<long long>(o.done), static_cast<long long>(o.total),
+                 a.db.c_str(), sweep.c_str());
+    return kExitInterrupted;
+  }
+  if (!a.quiet) {
+    std::fprintf(stdout, "sweep %s: %lld of %lld jobs done (%lld this run) in %.1f s; results in %s\n",
+                 sweep.c_str(), static_cast<long long>(o.done), static_cast<long long>(o.total),
+                 static_cast<long long>(o.done_this_run), o.wall_seconds, a.db.c_str());
+    WriteResults(store, sweep, ReportFormat::kTable, 20, stdout);
+    std::fprintf(stdout, "more: dpw-coordinator results --db %s --sweep %s; curves: dpw-coordinator "
+                         "export --db %s --sweep %s\n",
+                 a.db.c_str(), sweep.c_str(), a.db.c_str(), sweep.c_str());
+  }
+  if (o.failed > 0) {
+    auto jobs = store.LoadSweepJobs(sweep, FindTask);
+    std::fprintf(stderr, "error: %lld job(s) failed:\n", static_cast<long long>(o.failed));
+    if (jobs.ok())
+      for (const auto& j : *jobs)
+        if (j.state == JobState::kFailed)
+          std::fprintf(stderr, "  %s (seed %llu): %s\n", j.id.c_str(),
+                       static_cast<unsigned long long>(j.job.seed), j.error.c_str());
+    return kExitFailedJobs;
+  }
+  return kExitOk;
+}
+
+int SweepCmd() {
+  const Args& a = A();
+  SetUpLogging("dpw-coordinator", a.quiet, a.verbose);
+  auto spec = LoadSweepSpec(a.spec_path, FindTask, TaskNames());
+  if (!spec.ok()) return Fail(a.spec_path + ": " + spec.status().message());
+  auto jobs = ExpandSweep(*spec, FindTask);
+  if (!jobs.ok()) return Fail(a.spec_path + ": " + jobs.status().message());
+  auto store = ResultsStore::Open(a.db, ResultsStore::Mode::kReadWrite);
+  if (!store.ok()) return Fail(store.status().message());
+  SweepRecord rec;
+  rec.name = spec->name;
+  rec.task = spec->task;
+  rec.spec = spec->source;
+  rec.n_jobs = static_cast<int64_t>(jobs->size());
+  if (Status s = (*store)->PutSweep(rec); !s.ok()) return Fail(s.message());
+  std::vector<NewJob> nj;
+  nj.reserve(jobs->size());
+  for (auto& j : *jobs) nj.push_back({j.id, std::move(j.job), std::move(j.cell)});
+  if (Status s = (*store)->AddSweepJobs(spec->name, nj); !s.ok()) return Fail(s.message(), kExitFailedJobs);
+  spdlog::info("sweep {}: {} jobs ({} × {} seeds) in {}", spec->name, nj.size(),
+               nj.size() / std::max<size_t>(1, spec->seeds.size()), spec->seeds.size(), a.db);
+  return RunAndReport(**store, spec->name, *spec);
+}
+
+int ResumeCmd() {
+  Args& a = A();
+  SetUpLogging("dpw-coordinator", a.quiet, a.verbose);
+  auto store = OpenForSweep(ResultsStore::Mode::kReadWrite, &a.sweep);
+  if (!store.ok()) return Fail(store.status().message());
+  auto rec = (*store)->GetSweep(a.sweep);
+  if (!rec.ok() || !*rec) return Fail("cannot read sweep " + a.sweep);
+  auto spec = ParseSweepSpec((*rec)->spec, FindTask, TaskNames());
+  if (!spec.ok()) return Fail("stored spec of sweep " + a.sweep + ": " + spec.status().message());
+  return RunAndReport(**store, a.sweep, *spec);
+}
+
+StatusOr<ReportFormat> ParseFormat(const std::string& f, bool table_ok) {
+  if (f == "csv") return ReportFormat::kCsv;
+  if (f == "json") return ReportFormat::kJson;
+  if (f == "table" && table_ok) return ReportFormat::kTable;
+  return Status::InvalidArgument("--format: unknown format '" + f + "'");
+}
+
+int StatusCmd() {
+  Args& a = A();
+  auto store = OpenForSweep(ResultsStore::Mode::kReadOnly, &a.sweep);
+  if (!store.ok()) return Fail(store.status().message());
+  auto rec = (*store)->GetSweep(a.sweep);
+  if (!rec.ok() || !*rec) return Fail("cannot read sweep " + a.sweep);
+  Status s = WriteStatus(**store, **rec, stdout);
+  return s.ok() ? kExitOk : Fail(s.message(), kExitFailedJobs);
+}
+
+int ResultsCmd() {
+  Args& a = A();
+  auto fmt = ParseFormat(a.format.empty() ? "table" : a.format, true);
+  if (!fmt.ok()) return Fail(fmt.status().message());
+  auto store = OpenForSweep(ResultsStore::Mode::kReadOnly, &a.sweep);
+  if (!store.ok()) return Fail(store.status().message());
+  Status s = WriteResults(**store, a.sweep, *fmt, a.window, stdout);
+  return s.ok() ? kExitOk : Fail(s.message(), kExitFailedJobs);
+}
+
+int ExportCmd() {
+  Args& a = A();
+  auto fmt = ParseFormat(a.format.empty() ? "csv" : a.format, false);
+  if (!fmt.ok()) return Fail(fmt.status().message());
+  auto store = OpenForSweep(ResultsStore::Mode::kReadOnly, &a.sweep);
+  if (!store.ok()) return Fail(store.status().message());
+  std::FILE* out = stdout;
+  std::string tmp;
+  if (!a.out.empty()) {
+    tmp = a.out + ".partial";  // never leave a half-written file under the final name
+    out = std::fopen(tmp.c_str(), "w");
+    if (!out) return Fail("--out: cannot write " + tmp);
+  }
+  Status s = WriteExport(**store, a.sweep, *fmt, out);
+  if (out != stdout) {
+    if (std::fclose(out) != 0 && s.ok()) s = Status::IoError("writing " + tmp + " failed");
+    if (s.ok() && std::rename(tmp.c_str(), a.out.c_str()) != 0) s = Status::IoError("renaming " + tmp);
+    if (!s.ok()) std::remove(tmp.c_str());
+  }
+  return s.ok() ? kExitOk : Fail(s.message(), kExitFailedJobs);
+}
+
+}  // namespace
+
+std::function<int()> AddCoordinatorCommands(CLI::App& app) {
+  Args& a = A();
+  auto* sweep = app.add_subcommand("sweep", "Run a sweep spec: expand it into jobs, run them on "
+                                            "workers, store every curve (idempotent)");
+  sweep->add_option("SPEC", a.spec_path, "sweep spec (TOML)")->required()->check(CLI::ExistingFile);
+  AddDbOption(sweep, false);
+  sweep->get_option("--sweep")->description("(ignored: the spec names the sweep)");
+  AddRunOptions(sweep);
+
+  auto* resume = app.add_subcommand("resume", "Continue an interrupted sweep from the DB alone");
+  AddDbOption(resume, false);
+  AddRunOptions(resume);
+
+  auto* status = app.add_subcommand("status", "Jobs of a sweep by state");
+  AddDbOption(status, false);
+
+  auto* results = app.add_subcommand(
+      "results", "Per parameter cell: seeds done and final mean return ± 95% CI");
+  AddDbOption(results, false);
+  results->add_option("--format", a.format, "table | csv | json (default table)");
+  results->add_option("--last", a.window, "episodes at the end of each job to average")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+
+  auto* exp = app.add_subcommand("export", "Every curve row of a sweep in long format");
+  AddDbOption(exp, true);
+  exp->add_option("--format", a.format, "csv | json (default csv)");
+  exp->add_option("--out", a.out, "output file (default: stdout)");
+
+  return [=]() -> int {
+    if (sweep->parsed()) return SweepCmd();
+    if (resume->parsed()) return ResumeCmd();
+    if (status->parsed()) return StatusCmd();
+    if (results->parsed()) return ResultsCmd();
+    if (exp->parsed()) return ExportCmd();
+    return kExitBadInput;
+  };
+}
+
+}  // namespace dpw

@@ -1,0 +1,204 @@
+#include "coordinator/dds_edge.h"
+
+#include <cmath>
+#include <vector>
+
+namespace dpw {
+namespace {
+
+constexpr int kTakeBatch = 256;
+
+// Takes every sample of `reader`, calling fn(sample, info) for each.
+template <class T, class Fn>
+Status TakeAll(dds_entity_t reader, const char* what, Fn&& fn) {
+  void* samples[kTakeBatch];
+  dds_sample_info_t infos[kTakeBatch];
+  for (;;) {
+    samples[0] = nullptr;
+    const dds_return_t got = dds_take(reader, samples, infos, kTakeBatch, kTakeBatch);
+    if (got < 0) return dds::DdsError(std::string("taking ") + what, got);
+    for (int i = 0; i < got; ++i) fn(*static_cast<const T*>(samples[i]), infos[i]);
+    if (got > 0) dds_return_loan(reader, samples, got);
+    if (got < kTakeBatch) return Status::Ok();
+  }
+}
+
+// Writes and unregisters a one-shot instance. A reliable writer whose reader does not
+// acknowledge (a worker that died and has not expired yet) returns TIMEOUT after
+// max_blocking_time: retry for up to 10 s, then report the error.
+Status WriteOneShot(dds_entity_t writer, const void* sample) {
+  const dds_time_t give_up = dds_time() + DDS_SECS(10);
+  auto retry = [&](auto&& op, const char* what) -> Status {
+    for (;;) {
+      const dds_return_t rc = op();
+      if (rc >= 0 || rc == DDS_RETCODE_PRECONDITION_NOT_MET) return Status::Ok();
+      if (rc != DDS_RETCODE_TIMEOUT || dds_time() > give_up) return dds::DdsError(what, rc);
+    }
+  };
+  Status st = retry([&] { return dds_writedispose(writer, sample); }, "publishing");
+  if (!st.ok()) return st;
+  return retry([&] { return dds_unregister_instance(writer, sample); }, "unregistering");
+}
+
+}  // namespace
+
+CoordinatorEdge::~CoordinatorEdge() = default;
+
+StatusOr<std::unique_ptr<CoordinatorEdge>> CoordinatorEdge::Create(const dds::Options& options,
+                                                                   const std::string& id) {
+  std::unique_ptr<CoordinatorEdge> e(new CoordinatorEdge());
+  e->id_ = id;
+  Status st = dds::CreateDomain(options, &e->d_);
+  if (!st.ok()) return st;
+  struct E {
+    dds::Entity* slot;
+    dds_entity_t topic;
+    bool writer;
+  };
+  for (const E& x : {E{&e->assign_w_, e->d_.job_assignment.get(), true},
+                     E{&e->control_w_, e->d_.control.get(), true},
+                     E{&e->status_r_, e->d_.worker_status.get(), false},
+                     E{&e->chunk_r_, e->d_.curve_chunk.get(), false},
+                     E{&e->end_r_, e->d_.job_status.get(), false}}) {
+    auto ent = x.writer ? dds::CreateWriter(e->d_, x.topic) : dds::CreateReader(e->d_, x.topic);
+    if (!ent.ok()) return ent.status();
+    *x.slot = dds::Entity(*ent);
+  }
+  const dds_entity_t ws = dds_create_waitset(e->d_.participant.get());
+  if (ws < 0) return dds::DdsError("creating waitset", ws);
+  e->waitset_ = dds::Entity(ws);
+  dds::Entity* conds[] = {&e->c_status_, &e->c_chunk_, &e->c_end_};
+  dds_entity_t readers[] = {e->status_r_.get(), e->chunk_r_.get(), e->end_r_.get()};
+  for (int i = 0; i < 3; ++i) {
+    const dds_entity_t c = dds_create_readcondition(readers[i], DDS_ANY_STATE);
+    if (c < 0) return dds::DdsError("creating read condition", c);
+    *conds[i] = dds::Entity(c);
+    const dds_return_t rc = dds_waitset_attach(ws, c, c);
+    if (rc < 0) return dds::DdsError("attaching to waitset", rc);
+  }
+  return e;
+}
+
+Status CoordinatorEdge::Assign(const std::string& job_id, int64_t attempt,
+                               const std::string& worker_id, const Job& job) {
+  std::vector<dpw_idl_Param> params;
+  params.reserve(job.params.values().size());
+  for (const auto& [name, v] : job.params.values()) {
+    dpw_idl_Param p{};
+    if (!dds::CopyBounded(name, p.name, sizeof p.name))
+      return Status::InvalidArgument("parameter name too long for the protocol: " + name);
+    if (const auto* i = std::get_if<int64_t>(&v)) {
+      p.kind = dpw_idl_PARAM_INT;
+      p.int_value = *i;
+    } else if (const auto* d = std::get_if<double>(&v)) {
+      p.kind = dpw_idl_PARAM_REAL;
+      p.real_value = *d;
+    } else {
+      p.kind = dpw_idl_PARAM_STRING;
+      if (!dds::CopyBounded(std::get<std::string>(v), p.string_value, sizeof p.string_value))
+        return Status::InvalidArgument("value of " + name + " too long for the protocol");
+    }
+    params.push_back(p);
+  }
+  dpw_idl_JobAssignment a{};
+  if (!dds::CopyBounded(job_id, a.job_id, sizeof a.job_id) ||
+      !dds::CopyBounded(worker_id, a.worker_id, sizeof a.worker_id) ||
+      !dds::CopyBounded(id_, a.coordinator_id, sizeof a.coordinator_id) ||
+      !dds::CopyBounded(job.task, a.task, sizeof a.task))
+    return Status::InvalidArgument("identifier too long for the protocol");
+  a.attempt = static_cast<uint32_t>(attempt);
+  a.params._length = a.params._maximum = static_cast<uint32_t>(params.size());
+  a.params._buffer = params.data();
+  a.params._release = false;
+  a.seed = job.seed;
+  a.episodes = job.episodes;
+  return WriteOneShot(assign_w_.get(), &a);
+}
+
+Status CoordinatorEdge::Cancel(const std::string& worker_id, const std::string& job_id) {
+  dpw_idl_Control c{};
+  c.command = dpw_idl_CONTROL_CANCEL_JOB;
+  dds::CopyBounded(worker_id, c.worker_id, sizeof c.worker_id);
+  dds::CopyBounded(job_id, c.job_id, sizeof c.job_id);
+  const dds_return_t rc = dds_write(control_w_.get(), &c);
+  return rc < 0 ? dds::DdsError("sending cancel", rc) : Status::Ok();
+}
+
+Status CoordinatorEdge::Shutdown(const std::string& worker_id) {
+  dpw_idl_Control c{};
+  c.command = dpw_idl_CONTROL_SHUTDOWN;
+  dds::CopyBounded(worker_id, c.worker_id, sizeof c.worker_id);
+  const dds_return_t rc = dds_write(control_w_.get(), &c);
+  return rc < 0 ? dds::DdsError("sending shutdown", rc) : Status::Ok();
+}
+
+Status CoordinatorEdge::Wait(double timeout_s, EdgeEvents* ev) {
+  const dds_return_t n = dds_waitset_wait(waitset_.get(), nullptr, 0,
+                                          static_cast<dds_duration_t>(timeout_s * 1e9));
+  if (n < 0) return dds::DdsError("waiting", n);
+  Status st = TakeAll<dpw_idl_WorkerStatus>(
+      status_r_.get(), "worker status", [&](const dpw_idl_WorkerStatus& s, const dds_sample_info_t& info) {
+        if (info.instance_state != DDS_IST_ALIVE) {
+          ev->workers_lost.push_back(s.worker_id);  // key fields are valid in invalid samples
+          return;
+        }
+        if (!info.valid_data) return;
+        WorkerUpdate u;
+        u.worker_id = s.worker_id;
+        u.host = s.host;
+        u.version = s.version;
+        u.pid = s.pid;
+        u.slots = s.slots;
+        u.busy = s.busy;
+        u.queued = s.queued;
+        u.jobs_done = s.jobs_done;
+        ev->workers_up.push_back(std::move(u));
+      });
+  if (!st.ok()) return st;
+  st = TakeAll<dpw_idl_CurveChunk>(
+      chunk_r_.get(), "curve chunks", [&](const dpw_idl_CurveChunk& c, const dds_sample_info_t& info) {
+        if (!info.valid_data) return;
+        ChunkIn in;
+        in.job_id = c.job_id;
+        in.worker_id = c.worker_id;
+        in.attempt = c.attempt;
+        in.first = c.first_episode;
+        in.last = c.last;
+        in.digest = c.curve_digest;
+        in.cpu_seconds = c.cpu_seconds;
+        in.rows.resize(c.rows._length);
+        for (uint32_t i = 0; i < c.rows._length; ++i) {
+          const dpw_idl_EpisodeRow& r = c.rows._buffer[i];
+          EpisodeStats& e = in.rows[i];
+          e.episode = c.first_episode + i;
+          e.train_return = r.train_return;
+          e.test_return = r.test_return;
+          e.steps = r.steps;
+          e.n_states = r.n_states;
+          e.n_actions = r.n_actions;
+        }
+        ev->chunks.push_back(std::move(in));
+      });
+  if (!st.ok()) return st;
+  return TakeAll<dpw_idl_JobStatus>(
+      end_r_.get(), "job status", [&](const dpw_idl_JobStatus& s, const dds_sample_info_t& info) {
+        if (!info.valid_data) return;
+        EndIn e;
+        e.job_id = s.job_id;
+        e.worker_id = s.worker_id;
+        e.error = s.error;
+        e.attempt = s.attempt;
+        e.episodes_done = s.episodes_done;
+        e.cpu_seconds = s.cpu_seconds;
+        e.digest = s.curve_digest;
+        switch (s.state) {
+          case dpw_idl_JOB_DONE: e.kind = EndIn::Kind::kDone; break;
+          case dpw_idl_JOB_FAILED: e.kind = EndIn::Kind::kFailed; break;
+          case dpw_idl_JOB_INTERRUPTED: e.kind = EndIn::Kind::kInterrupted; break;
+          default: e.kind = EndIn::Kind::kAccepted; break;  // JOB_RUNNING: the worker holds it
+        }
+        ev->ends.push_back(std::move(e));
+      });
+}
+
+}  // namespace dpw

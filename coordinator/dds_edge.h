@@ -1,0 +1,83 @@
+// The coordinator's DDS edge: the only coordinator code that touches DDS types.
+// Converts WorkerStatus/CurveChunk/JobStatus samples to common types and Jobs to
+// JobAssignment samples.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/curve.h"
+#include "common/job.h"
+#include "common/status.h"
+#include "idl/protocol.h"
+
+namespace dpw {
+
+// A live worker's announcement. Value type.
+struct WorkerUpdate {
+  std::string worker_id, host, version;
+  int64_t pid = 0, slots = 0, busy = 0, queued = 0;
+  uint64_t jobs_done = 0;
+};
+
+// Rows of one attempt, as received. Value type.
+struct ChunkIn {
+  std::string job_id, worker_id;
+  int64_t attempt = 0, first = 0;
+  std::vector<EpisodeStats> rows;  // episode numbers filled in from `first`
+  bool last = false;               // ends a successful attempt, with:
+  uint64_t digest = 0;
+  double cpu_seconds = 0;
+};
+
+// The end of one attempt, as reported. Value type.
+struct EndIn {
+  enum class Kind { kDone, kFailed, kInterrupted, kAccepted };
+  std::string job_id, worker_id, error;
+  int64_t attempt = 0, episodes_done = 0;
+  Kind kind = Kind::kDone;
+  double cpu_seconds = 0;
+  uint64_t digest = 0;
+};
+
+// Everything one Wait took. Value type.
+struct EdgeEvents {
+  std::vector<WorkerUpdate> workers_up;
+  std::vector<std::string> workers_lost;
+  std::vector<ChunkIn> chunks;
+  std::vector<EndIn> ends;
+  bool empty() const { return workers_up.empty() && workers_lost.empty() && chunks.empty() && ends.empty(); }
+};
+
+// The coordinator's participant, readers and writers. Not thread-safe; not copyable.
+class CoordinatorEdge {
+ public:
+  // Joins the domain of `options` as coordinator `coordinator_id`.
+  static StatusOr<std::unique_ptr<CoordinatorEdge>> Create(const dds::Options& options,
+                                                          const std::string& coordinator_id);
+  ~CoordinatorEdge();
+  CoordinatorEdge(const CoordinatorEdge&) = delete;
+  CoordinatorEdge& operator=(const CoordinatorEdge&) = delete;
+
+  // Sends attempt `attempt` of `job` (id `job_id`) to `worker_id`.
+  Status Assign(const std::string& job_id, int64_t attempt, const std::string& worker_id,
+                const Job& job);
+  // Asks `worker_id` to stop job `job_id`.
+  Status Cancel(const std::string& worker_id, const std::string& job_id);
+  // Asks `worker_id` (every worker when empty) to shut down.
+  Status Shutdown(const std::string& worker_id);
+  // Waits up to `timeout_s` for samples, then takes everything available into `events`.
+  Status Wait(double timeout_s, EdgeEvents* events);
+
+ private:
+  CoordinatorEdge() = default;
+
+  std::string id_;
+  dds::Domain d_;
+  dds::Entity assign_w_, control_w_, status_r_, chunk_r_, end_r_;
+  dds::Entity waitset_, c_status_, c_chunk_, c_end_;
+};
+
+}  // namespace dpw

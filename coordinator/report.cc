@@ -1,0 +1,183 @@
+#include "coordinator/report.h"
+
+#include <charconv>
+#include <cmath>
+#include <set>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace dpw {
+namespace {
+
+std::string Num(double v) {
+  if (std::isnan(v)) return "";
+  char buf[32];
+  auto [p, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return ec == std::errc() ? std::string(buf, p) : "";
+}
+
+nlohmann::json ToJson(const ParamValue& v) {
+  if (const auto* i = std::get_if<int64_t>(&v)) return *i;
+  if (const auto* d = std::get_if<double>(&v)) return *d;
+  return std::get<std::string>(v);
+}
+
+std::string CsvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+Status Put(std::FILE* out, const std::string& s) {
+  if (std::fwrite(s.data(), 1, s.size(), out) != s.size())
+    return Status::IoError("writing output failed");
+  return Status::Ok();
+}
+
+std::vector<std::string> CellKeys(const std::vector<CellResult>& cells) {
+  std::set<std::string> keys;
+  for (const auto& c : cells)
+    for (const auto& [k, v] : c.cell) keys.insert(k);
+  return {keys.begin(), keys.end()};
+}
+
+}  // namespace
+
+Status WriteResults(ResultsStore& store, const std::string& sweep, ReportFormat format,
+                    int64_t window, std::FILE* out) {
+  auto cells = store.CellResults(sweep, window);
+  if (!cells.ok()) return cells.status();
+  const auto keys = CellKeys(*cells);
+  bool any_test = false;
+  for (const auto& c : *cells) any_test |= !std::isnan(c.mean_test);
+  std::string text;
+  if (format == ReportFormat::kJson) {
+    nlohmann::json arr = nlohmann::json::array();
+    for (const auto& c : *cells) {
+      nlohmann::json cell = nlohmann::json::object();
+      for (const auto& [k, v] : c.cell) cell[k] = ToJson(v);
+      nlohmann::json row = {{"cell", cell}, {"seeds_done", c.seeds_done}, {"final_mean", c.mean},
+                            {"final_stddev", c.stddev}, {"final_ci95", c.ci95}};
+      if (any_test) {
+        row["test_mean"] = std::isnan(c.mean_test) ? nlohmann::json() : nlohmann::json(c.mean_test);
+        row["test_ci95"] = std::isnan(c.ci95_test) ? nlohmann::json() : nlohmann::json(c.ci95_test);
+      }
+      arr.push_back(row);
+    }
+    text = nlohmann::json({{"sweep", sweep}, {"window", window}, {"cells", arr}}).dump(1) + "\n";
+  } else if (format == ReportFormat::kCsv) {
+    for (const auto& k : keys) text += k + ",";
+    text += "seeds_done,final_mean,final_stddev,final_ci95";
+    text += any_test ? ",test_mean,test_ci95\n" : "\n";
+    for (const auto& c : *cells) {
+      for (const auto& k : keys) {
+        auto it = c.cell.find(k);
+        text += (it == c.cell.end() ? "" : CsvField(ParamValueToString(it->second))) + ",";
+      }
+      text += std::to_string(c.seeds_done) + "," + Num(c.mean) + "," + Num(c.stddev) + "," + Num(c.ci95);
+      if (any_test) text += "," + Num(c.mean_test) + "," + Num(c.ci95_test);
+      text += "\n";
+    }
+  } else {
+    char buf[256];
+    std::string head;
+    for (const auto& k : keys) {
+      std::snprintf(buf, sizeof buf, "%-12s ", k.c_str());
+      head += buf;
+    }
+    std::snprintf(buf, sizeof buf, "%6s  %-24s", "seeds", ("final return (last " + std::to_string(window) + ")").c_str());
+    head += buf;
+    if (any_test) head += "  test return";
+    text = head + "\n";
+    for (const auto& c : *cells) {
+      for (const auto& k : keys) {
+        auto it = c.cell.find(k);
+        std::string v = it == c.cell.end() ? "" : ParamValueToString(it->second);
+        if (it != c.cell.end() && std::holds_alternative<double>(it->second)) {
+          std::snprintf(buf, sizeof buf, "%.4g", std::get<double>(it->second));
+          v = buf;
+        }
+        std::snprintf(buf, sizeof buf, "%-12s ", v.c_str());
+        text += buf;
+      }
+      std::snprintf(buf, sizeof buf, "%6lld  %10.2f ± %-10.2f", static_cast<long long>(c.seeds_done),
+                    c.mean, c.ci95);
+      text += buf;
+      if (any_test && !std::isnan(c.mean_test)) {
+        std::snprintf(buf, sizeof buf, "  %10.2f ± %.2f", c.mean_test, c.ci95_test);
+        text += buf;
+      }
+      text += "\n";
+    }
+    if (cells->empty()) text += "(no finished jobs yet)\n";
+  }
+  return Put(out, text);
+}
+
+Status WriteStatus(ResultsStore& store, const SweepRecord& sweep, std::FILE* out) {
+  auto p = store.Progress(sweep.name);
+  if (!p.ok()) return p.status();
+  const int64_t total = p->pending + p->running + p->done + p->failed;
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "sweep %s (%s): %s\n  jobs: %lld total, %lld done, %lld running, %lld pending, "
+                "%lld failed\n  curve rows stored: %lld; CPU time of done jobs: %.1f s\n"
+                "  created %s%s%s\n",
+                sweep.name.c_str(), sweep.task.c_str(), sweep.state.c_str(),
+                static_cast<long long>(total), static_cast<long long>(p->done),
+                static_cast<long long>(p->running), static_cast<long long>(p->pending),
+                static_cast<long long>(p->failed), static_cast<long long>(p->episodes_stored),
+                p->cpu_seconds, sweep.created_at.c_str(),
+                sweep.finished_at.empty() ? "" : ", finished ", sweep.finished_at.c_str());
+  return Put(out, buf);
+}
+
+Status WriteExport(ResultsStore& store, const std::string& sweep, ReportFormat format,
+                   std::FILE* out) {
+  bool first = true;
+  std::vector<std::string> keys;
+  if (format == ReportFormat::kJson) {
+    if (Status s = Put(out, "["); !s.ok()) return s;
+  }
+  Status st = store.ExportCurves(sweep, [&](const ExportRow& r) -> Status {
+    const EpisodeStats& e = r.stats;
+    if (format == ReportFormat::kJson) {
+      nlohmann::json o = {{"job_id", r.job_id}, {"seed", r.seed}};
+      for (const auto& [k, v] : r.cell) o[k] = ToJson(v);
+      o["episode"] = e.episode;
+      o["train_return"] = e.train_return;
+      o["test_return"] = e.has_test() ? nlohmann::json(e.test_return) : nlohmann::json();
+      o["steps"] = e.steps;
+      o["n_states"] = e.n_states;
+      o["n_actions"] = e.n_actions;
+      const std::string s = (first ? "\n" : ",\n") + o.dump();
+      first = false;
+      return Put(out, s);
+    }
+    std::string line;
+    if (first) {
+      for (const auto& [k, v] : r.cell) keys.push_back(k);
+      line = "job_id,seed,";
+      for (const auto& k : keys) line += k + ",";
+      line += "episode,train_return,test_return,steps,n_states,n_actions\n";
+      first = false;
+    }
+    line += r.job_id + "," + std::to_string(r.seed) + ",";
+    for (const auto& k : keys) {
+      auto it = r.cell.find(k);
+      line += (it == r.cell.end() ? "" : CsvField(ParamValueToString(it->second))) + ",";
+    }
+    line += std::to_string(e.episode) + "," + Num(e.train_return) + "," +
+            (e.has_test() ? Num(e.test_return) : "") + "," + std::to_string(e.steps) + "," +
+            std::to_string(e.n_states) + "," + std::to_string(e.n_actions) + "\n";
+    return Put(out, line);
+  });
+  if (!st.ok()) return st;
+  if (format == ReportFormat::kJson) return Put(out, first ? "]\n" : "\n]\n");
+  if (first) return Put(out, "job_id,seed,episode,train_return,test_return,steps,n_states,n_actions\n");
+  return Status::Ok();
+}
+
+}  // namespace dpw

@@ -1,0 +1,11 @@
+# store: the SQLite results DB (DESIGN §8) — all of the project's SQL.
+add_library(dpw_store
+  results_store.cc
+  schema.cc
+  sqlite_handle.cc
+  student_t.cc
+)
+target_include_directories(dpw_store PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(dpw_store
+  PUBLIC dpw_common SQLite::SQLite3
+  PRIVATE nlohmann_json::nlohmann_json)

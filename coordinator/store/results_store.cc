@@ -1,0 +1,801 @@
+#include "coordinator/store/results_store.h"
+
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <utility>
+
+#include "common/job_id.h"
+#include "coordinator/store/schema.h"
+#include "coordinator/store/sqlite_handle.h"
+
+namespace dpw {
+
+using store::Db;
+using store::ResetOnExit;
+using store::Stmt;
+
+namespace {
+
+// Rows per multi-row curve INSERT; the remainder goes row by row.
+constexpr size_t kCurveBatchRows = 100;
+// MaybeFlush() commits a transaction older than this or with more statements.
+constexpr auto kMaxTransactionAge = std::chrono::milliseconds(100);
+constexpr int64_t kMaxTransactionStatements = 5000;
+constexpr int kBusyTimeoutMs = 5000;
+
+// SQL of the current time as ISO-8601 UTC with milliseconds.
+#define STORE_SQL_NOW "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')"
+
+#define STORE_RETURN_IF_ERROR(expr) \
+  do {                              \
+    ::dpw::Status _st = (expr);     \
+    if (!_st.ok()) return _st;      \
+  } while (0)
+
+#define STORE_ASSIGN_OR_RETURN(lhs, expr)       \
+  auto lhs##_or = (expr);                       \
+  if (!lhs##_or.ok()) return lhs##_or.status(); \
+  auto lhs = std::move(lhs##_or).value()
+
+bool IsFinalSweepState(const std::string& s) {
+  return s == "done" || s == "failed" || s == "interrupted";
+}
+
+bool ParseJobState(const std::string& s, JobState* out) {
+  if (s == "pending")
+    *out = JobState::kPending;
+  else if (s == "running")
+    *out = JobState::kRunning;
+  else if (s == "done")
+    *out = JobState::kDone;
+  else if (s == "failed")
+    *out = JobState::kFailed;
+  else
+    return false;
+  return true;
+}
+
+nlohmann::json ToJson(const std::map<std::string, ParamValue>& values) {
+  nlohmann::json o = nlohmann::json::object();
+  for (const auto& [name, v] : values) {
+    if (const auto* i = std::get_if<int64_t>(&v))
+      o[name] = *i;
+    else if (const auto* d = std::get_if<double>(&v))
+      o[name] = *d;
+    else
+      o[name] = std::get<std::string>(v);
+  }
+  return o;
+}
+
+// Returns `values` as a canonical JSON object: keys sorted, integers as integers, reals
+// in their shortest round-trip form, no whitespace.
+StatusOr<std::string> CanonicalJson(const std::map<std::string, ParamValue>& values) {
+  try {
+    return ToJson(values).dump(-1, ' ', false, nlohmann::json::error_handler_t::strict);
+  } catch (const std::exception& e) {
+    return Status::InvalidArgument(std::string("parameter values: ") + e.what());
+  }
+}
+
+// Parses a JSON object of parameter values; Corruption naming `what` when malformed.
+StatusOr<std::map<std::string, ParamValue>> ParseParamJson(const std::string& text,
+                                                           const std::string& what) {
+  std::map<std::string, ParamValue> out;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(text);
+    if (!j.is_object()) return Status::Corruption(what + ": not a JSON object");
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      const nlohmann::json& v = it.value();
+      if (v.is_number_unsigned()) {
+        const uint64_t u = v.get<uint64_t>();
+        if (u > static_cast<uint64_t>(std::numeric_limits<int64_t>::max()))
+          return Status::Corruption(what + ": " + it.key() + ": integer out of range");
+        out[it.key()] = static_cast<int64_t>(u);
+      } else if (v.is_number_integer()) {
+        out[it.key()] = v.get<int64_t>();
+      } else if (v.is_number_float()) {
+        out[it.key()] = v.get<double>();
+      } else if (v.is_string()) {
+        out[it.key()] = v.get<std::string>();
+      } else {
+        return Status::Corruption(what + ": " + it.key() + ": not a number or string");
+      }
+    }
+  } catch (const std::exception& e) {
+    return Status::Corruption(what + ": " + e.what());
+  }
+  return out;
+}
+
+Status BindParam(Stmt& s, int i, const ParamValue& v) {
+  if (const auto* n = std::get_if<int64_t>(&v)) return s.BindInt(i, *n);
+  if (const auto* d = std::get_if<double>(&v)) return s.BindDouble(i, *d);
+  return s.BindText(i, std::get<std::string>(v));
+}
+
+std::string CurveInsertSql(size_t rows) {
+  std::string sql =
+      "INSERT INTO curve(job_id, episode, train_return, test_return, steps, n_states, "
+      "n_actions) VALUES ";
+  for (size_t r = 0; r < rows; ++r) {
+    const size_t b = 2 + 6 * r;
+    sql += r ? ", (?1" : "(?1";
+    for (size_t k = 0; k < 6; ++k) sql += ", ?" + std::to_string(b + k);
+    sql += ")";
+  }
+  return sql;
+}
+
+Status BindEpisode(Stmt& s, int base, const EpisodeStats& e) {
+  STORE_RETURN_IF_ERROR(s.BindInt(base, e.episode));
+  STORE_RETURN_IF_ERROR(s.BindDouble(base + 1, e.train_return));
+  STORE_RETURN_IF_ERROR(e.has_test() ? s.BindDouble(base + 2, e.test_return)
+                                     : s.BindNull(base + 2));
+  STORE_RETURN_IF_ERROR(s.BindInt(base + 3, e.steps));
+  STORE_RETURN_IF_ERROR(s.BindInt(base + 4, e.n_states));
+  return s.BindInt(base + 5, e.n_actions);
+}
+
+// Reads PRAGMA application_id, user_version and the number of schema objects.
+struct FileFacts {
+  int64_t application_id = 0;
+  int64_t user_version = 0;
+  int64_t objects = 0;
+};
+
+StatusOr<FileFacts> ReadFacts(const Db& db) {
+  FileFacts f;
+  auto app = db.QueryInt("PRAGMA application_id");
+  if (!app.ok()) return app.status();
+  f.application_id = *app;
+  auto uv = db.QueryInt("PRAGMA user_version");
+  if (!uv.ok()) return uv.status();
+  f.user_version = *uv;
+  auto n = db.QueryInt("SELECT count(*) FROM sqlite_master");
+  if (!n.ok()) return n.status();
+  f.objects = *n;
+  return f;
+}
+
+// Returns the error for facts that this build must refuse; ok otherwise.
+Status CheckFacts(const std::string& path, const FileFacts& f) {
+  if (f.objects > 0 && f.application_id != kStoreApplicationId)
+    return Status::Corruption(path + ": not a dpwsweep results DB");
+  if (f.application_id == kStoreApplicationId && f.user_version > kStoreSchemaVersion)
+    return Status::Corruption(path + ": schema version " + std::to_string(f.user_version) +
+                              " is newer than this build's (" +
+                              std::to_string(kStoreSchemaVersion) + "); upgrade dpwsweep");
+  return Status::Ok();
+}
+
+Status NotADb(const std::string& path, const Status& cause) {
+  if (cause.code() == Status::Code::kCorruption)
+    return Status::Corruption(path + ": not a dpwsweep results DB");
+  return cause;
+}
+
+}  // namespace
+
+const char* JobStateName(JobState s) {
+  switch (s) {
+    case JobState::kPending:
+      return "pending";
+    case JobState::kRunning:
+      return "running";
+    case JobState::kDone:
+      return "done";
+    case JobState::kFailed:
+      return "failed";
+  }
+  return "pending";
+}
+
+struct ResultsStore::Impl {
+  Db db;  // first: destroyed after every statement below
+  Mode mode = Mode::kReadOnly;
+  std::string path;
+
+  // The open hot-path transaction.
+  bool in_txn = false;
+  std::chrono::steady_clock::time_point txn_start;
+  int64_t txn_statements = 0;
+
+  // Cached statements (read-write mode).
+  Stmt begin, commit, rollback;
+  Stmt job_assigned, delete_curve, curve_one, curve_batch, job_done, job_retry, job_failed,
+      worker_seen;
+
+  // Prepare the transaction statements, and (once the schema exists) the hot path's.
+  Status PrepareTransactions();
+  Status PrepareHotPath();
+  Status RequireWritable() const;
+  Status Begin();
+  Status Commit();
+  void Rollback();
+  // Notes that a hot-path statement ran (or failed: the transaction may be gone).
+  void Counted() {
+    ++txn_statements;
+    if (in_txn && db.autocommit()) in_txn = false;
+  }
+  // Runs `body` in its own write transaction (after committing the hot-path one).
+  template <typename F>
+  Status InTransaction(F&& body);
+  // Runs a single-row UPDATE of job `id` inside the hot-path transaction.
+  Status UpdateJob(Stmt& s, const std::string& id);
+  Status DeleteCurve(const std::string& id);
+  // Returns NotFound unless sweep `name` exists.
+  Status RequireSweep(const std::string& name);
+};
+
+Status ResultsStore::Impl::PrepareTransactions() {
+  for (auto [stmt, sql] : {std::pair<Stmt*, const char*>{&begin, "BEGIN IMMEDIATE"},
+                           {&commit, "COMMIT"},
+                           {&rollback, "ROLLBACK"}}) {
+    auto s = db.Prepare(sql, /*persistent=*/true);
+    if (!s.ok()) return s.status();
+    *stmt = std::move(s).value();
+  }
+  return Status::Ok();
+}
+
+Status ResultsStore::Impl::PrepareHotPath() {
+  struct Item {
+    Stmt* stmt;
+    std::string sql;
+  };
+  const Item items[] = {
+      {&job_assigned,
+       "UPDATE jobs SET state = 'running', attempts = ?2, worker = ?3, "
+       "assigned_at = " STORE_SQL_NOW ", finished_at = NULL WHERE id = ?1"},
+      {&delete_curve, "DELETE FROM curve WHERE job_id = ?1"},
+      {&curve_one, CurveInsertSql(1)},
+      {&curve_batch, CurveInsertSql(kCurveBatchRows)},
+      {&job_done,
+       "UPDATE jobs SET state = 'done', digest = ?2, cpu_seconds = ?3, "
+       "finished_at = " STORE_SQL_NOW " WHERE id = ?1"},
+      {&job_retry,
+       "UPDATE jobs SET state = 'pending', failures = ?2, error = ?3, worker = NULL, "
+       "assigned_at = NULL, finished_at = NULL WHERE id = ?1"},
+      {&job_failed,
+       "UPDATE jobs SET state = 'failed', failures = ?2, error = ?3, "
+       "finished_at = " STORE_SQL_NOW " WHERE id = ?1"},
+      {&worker_seen,
+       "INSERT INTO workers(id, host, pid, slots, version, jobs_done, first_seen, last_seen) "
+       "VALUES (?1, ?2, ?3, ?4, ?5, ?6, " STORE_SQL_NOW ", " STORE_SQL_NOW
+       ") ON CONFLICT(id) DO UPDATE SET host = excluded.host, pid = excluded.pid, "
+       "slots = excluded.slots, version = excluded.version, jobs_done = excluded.jobs_done, "
+       "last_seen = excluded.last_seen"},
+  };
+  for (const auto& it : items) {
+    auto s = db.Prepare(it.sql, /*persistent=*/true);
+    if (!s.ok()) return s.status();
+    *it.stmt = std::move(s).value();
+  }
+  return Status::Ok();
+}
+
+Status ResultsStore::Impl::RequireWritable() const {
+  if (mode != Mode::kReadWrite) return Status::InvalidArgument(path + ": opened read-only");
+  return Status::Ok();
+}
+
+Status ResultsStore::Impl::Begin() {
+  if (in_txn) return Status::Ok();
+  STORE_RETURN_IF_ERROR(RequireWritable());
+  STORE_RETURN_IF_ERROR(begin.Run());
+  in_txn = true;
+  txn_start = std::chrono::steady_clock::now();
+  txn_statements = 0;
+  return Status::Ok();
+}
+
+Status ResultsStore::Impl::Commit() {
+  if (!in_txn) return Status::Ok();
+  Status st = commit.Run();
+  // A COMMIT that failed but left the transaction open (SQLITE_BUSY) may be retried by
+  // the next Flush(); otherwise SQLite has rolled it back.
+  in_txn = !st.ok() && !db.autocommit();
+  return st;
+}
+
+void ResultsStore::Impl::Rollback() {
+  in_txn = false;
+  if (!db.autocommit()) {
+    // Nothing more to do if it fails: the connection reports the error on its next use.
+    (void)rollback.Run();
+  }
+}
+
+template <typename F>
+Status ResultsStore::Impl::InTransaction(F&& body) {
+  STORE_RETURN_IF_ERROR(RequireWritable());
+  STORE_RETURN_IF_ERROR(Commit());
+  STORE_RETURN_IF_ERROR(Begin());
+  Status st = body();
+  if (st.ok()) st = Commit();
+  if (!st.ok()) Rollback();
+  return st;
+}
+
+Status ResultsStore::Impl::UpdateJob(Stmt& s, const std::string& id) {
+  Status st = s.Run();
+  Counted();
+  if (!st.ok()) return st;
+  if (sqlite3_changes(db.get()) != 1)
+    return Status::NotFound(path + ": job " + id + ": not stored");
+  return Status::Ok();
+}
+
+Status ResultsStore::Impl::DeleteCurve(const std::string& id) {
+  STORE_RETURN_IF_ERROR(delete_curve.BindText(1, id));
+  Status st = delete_curve.Run();
+  Counted();
+  return st;
+}
+
+Status ResultsStore::Impl::RequireSweep(const std::string& name) {
+  STORE_ASSIGN_OR_RETURN(s, db.Prepare("SELECT 1 FROM sweeps WHERE name = ?1"));
+  STORE_RETURN_IF_ERROR(s.BindText(1, name));
+  ResetOnExit reset(s);
+  STORE_ASSIGN_OR_RETURN(row, s.Step());
+  if (!row) return Status::NotFound(path + ": no sweep named '" + name + "'");
+  return Status::Ok();
+}
+
+// --- open ---
+
+ResultsStore::ResultsStore(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+ResultsStore::~ResultsStore() {
+  if (impl_ && impl_->in_txn) (void)impl_->Commit();
+}
+
+StatusOr<std::unique_ptr<ResultsStore>> ResultsStore::Open(const std::string& path, Mode mode) {
+  const bool rw = mode == Mode::kReadWrite;
+  struct stat sb;
+  const bool exists = stat(path.c_str(), &sb) == 0;
+  if (!exists && (errno != ENOENT || !rw)) {
+    if (errno == ENOENT) return Status::NotFound(path + ": no such file");
+    return Status::IoError(path + ": " + std::strerror(errno));
+  }
+  // Look before writing anything, through a read-only connection (which neither rolls
+  // back a hot journal nor checkpoints a WAL on close): a foreign or newer file stays
+  // untouched.
+  auto impl = std::make_unique<Impl>();
+  impl->mode = mode;
+  impl->path = path;
+  if (exists) {
+    auto opened = Db::Open(path, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX);
+    if (!opened.ok()) return NotADb(path, opened.status());
+    Db ro = std::move(opened).value();
+    if (const int rc = sqlite3_busy_timeout(ro.get(), kBusyTimeoutMs); rc != SQLITE_OK)
+      return ro.Error(rc, "busy_timeout");
+    auto facts = ReadFacts(ro);
+    if (!facts.ok()) return NotADb(path, facts.status());
+    STORE_RETURN_IF_ERROR(CheckFacts(path, *facts));
+    if (!rw) {
+      if (facts->objects == 0) return Status::Corruption(path + ": not a dpwsweep results DB");
+      if (facts->user_version < kStoreSchemaVersion)
+        return Status::Corruption(path + ": schema version " + std::to_string(facts->user_version) +
+                                  " is older than this build's (" +
+                                  std::to_string(kStoreSchemaVersion) +
+                                  "); open it read-write once to upgrade it");
+      impl->db = std::move(ro);
+      return std::unique_ptr<ResultsStore>(new ResultsStore(std::move(impl)));
+    }
+  }
+
+  auto opened = Db::Open(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX);
+  if (!opened.ok()) return NotADb(path, opened.status());
+  impl->db = std::move(opened).value();
+  const Db& db = impl->db;
+  if (const int rc = sqlite3_busy_timeout(db.get(), kBusyTimeoutMs); rc != SQLITE_OK)
+    return db.Error(rc, "busy_timeout");
+  auto journal = db.QueryText("PRAGMA journal_mode = WAL");
+  if (!journal.ok()) return journal.status();
+  if (*journal != "wal")
+    return Status::IoError(path + ": cannot use WAL journal mode (got " + *journal + ")");
+  STORE_RETURN_IF_ERROR(db.Exec("PRAGMA synchronous = NORMAL; PRAGMA foreign_keys = ON;"));
+  STORE_RETURN_IF_ERROR(impl->PrepareTransactions());
+
+  // Create or migrate under the write lock; another writer may have done it meanwhile.
+  Status st = impl->InTransaction([&]() -> Status {
+    auto now = ReadFacts(db);
+    if (!now.ok()) return NotADb(path, now.status());
+    STORE_RETURN_IF_ERROR(CheckFacts(path, *now));
+    const int from = now->objects == 0 ? 0 : static_cast<int>(now->user_version);
+    if (from == kStoreSchemaVersion) return Status::Ok();
+    STORE_RETURN_IF_ERROR(store::RunMigrations(db, from, store::SchemaMigrations()));
+    return db.Exec("PRAGMA application_id = " + std::to_string(kStoreApplicationId));
+  });
+  if (!st.ok()) return st;
+  STORE_RETURN_IF_ERROR(impl->PrepareHotPath());
+  return std::unique_ptr<ResultsStore>(new ResultsStore(std::move(impl)));
+}
+
+// --- sweeps and their jobs ---
+
+Status ResultsStore::PutSweep(const SweepRecord& sweep) {
+  Impl& m = *impl_;
+  if (sweep.name.empty()) return Status::InvalidArgument(m.path + ": sweep name is empty");
+  return m.InTransaction([&]() -> Status {
+    STORE_ASSIGN_OR_RETURN(q, m.db.Prepare("SELECT spec FROM sweeps WHERE name = ?1"));
+    STORE_RETURN_IF_ERROR(q.BindText(1, sweep.name));
+    STORE_ASSIGN_OR_RETURN(found, q.Step());
+    if (found) {
+      const bool same = q.Text(0) == sweep.spec;
+      q.Reset();
+      if (!same)
+        return Status::InvalidArgument(m.path + ": sweep '" + sweep.name +
+                                       "' already exists with a different spec");
+      STORE_ASSIGN_OR_RETURN(
+          u,
+          m.db.Prepare("UPDATE sweeps SET state = 'running', finished_at = NULL WHERE name = ?1"));
+      STORE_RETURN_IF_ERROR(u.BindText(1, sweep.name));
+      return u.Run();
+    }
+    q.Reset();
+    STORE_ASSIGN_OR_RETURN(
+        ins, m.db.Prepare("INSERT INTO sweeps(name, task, spec, n_jobs, state, created_at) "
+                          "VALUES (?1, ?2, ?3, ?4, 'running', " STORE_SQL_NOW ")"));
+    STORE_RETURN_IF_ERROR(ins.BindText(1, sweep.name));
+    STORE_RETURN_IF_ERROR(ins.BindText(2, sweep.task));
+    STORE_RETURN_IF_ERROR(ins.BindText(3, sweep.spec));
+    STORE_RETURN_IF_ERROR(ins.BindInt(4, sweep.n_jobs));
+    return ins.Run();
+  });
+}
+
+namespace {
+
+constexpr char kSweepColumns[] =
+    "name, task, spec, n_jobs, state, created_at, COALESCE(finished_at, '')";
+
+SweepRecord ReadSweep(const Stmt& s) {
+  SweepRecord r;
+  r.name = s.Text(0);
+  r.task = s.Text(1);
+  r.spec = s.Text(2);
+  r.n_jobs = s.Int(3);
+  r.state = s.Text(4);
+  r.created_at = s.Text(5);
+  r.finished_at = s.Text(6);
+  return r;
+}
+
+}  // namespace
+
+StatusOr<std::optional<SweepRecord>> ResultsStore::GetSweep(const std::string& name) {
+  STORE_ASSIGN_OR_RETURN(s, impl_->db.Prepare(std::string("SELECT ") + kSweepColumns +
+                                              " FROM sweeps WHERE name = ?1"));
+  STORE_RETURN_IF_ERROR(s.BindText(1, name));
+  STORE_ASSIGN_OR_RETURN(row, s.Step());
+  if (!row) return std::optional<SweepRecord>();
+  return std::optional<SweepRecord>(ReadSweep(s));
+}
+
+StatusOr<std::vector<SweepRecord>> ResultsStore::ListSweeps() {
+  STORE_ASSIGN_OR_RETURN(s, impl_->db.Prepare(std::string("SELECT ") + kSweepColumns +
+                                              " FROM sweeps ORDER BY created_at, rowid"));
+  std::vector<SweepRecord> out;
+  for (;;) {
+    STORE_ASSIGN_OR_RETURN(row, s.Step());
+    if (!row) break;
+    out.push_back(ReadSweep(s));
+  }
+  return out;
+}
+
+Status ResultsStore::SetSweepState(const std::string& name, const std::string& state) {
+  Impl& m = *impl_;
+  if (state != "running" && !IsFinalSweepState(state))
+    return Status::InvalidArgument(m.path + ": sweep state '" + state +
+                                   "' is not one of running, done, failed, interrupted");
+  return m.InTransaction([&]() -> Status {
+    STORE_ASSIGN_OR_RETURN(
+        u, m.db.Prepare("UPDATE sweeps SET state = ?2, finished_at = CASE WHEN ?2 = 'running' "
+                        "THEN NULL ELSE " STORE_SQL_NOW " END WHERE name = ?1"));
+    STORE_RETURN_IF_ERROR(u.BindText(1, name));
+    STORE_RETURN_IF_ERROR(u.BindText(2, state));
+    STORE_RETURN_IF_ERROR(u.Run());
+    if (sqlite3_changes(m.db.get()) != 1)
+      return Status::NotFound(m.path + ": no sweep named '" + name + "'");
+    return Status::Ok();
+  });
+}
+
+Status ResultsStore::AddSweepJobs(const std::string& sweep, const std::vector<NewJob>& jobs) {
+  Impl& m = *impl_;
+  return m.InTransaction([&]() -> Status {
+    STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
+    int64_t position = 0;
+    {
+      STORE_ASSIGN_OR_RETURN(
+          q,
+          m.db.Prepare("SELECT COALESCE(MAX(position) + 1, 0) FROM sweep_jobs WHERE sweep = ?1"));
+      STORE_RETURN_IF_ERROR(q.BindText(1, sweep));
+      STORE_ASSIGN_OR_RETURN(row, q.Step());
+      if (!row) return Status::Internal(m.path + ": no next position");
+      position = q.Int(0);
+    }
+    const auto& cols = store::ParamColumns();
+    std::string sql = "INSERT INTO jobs(id, task, seed, episodes, params";
+    std::string values = "VALUES (?1, ?2, ?3, ?4, ?5";
+    for (size_t k = 0; k < cols.size(); ++k) {
+      sql += ", " + cols[k];
+      values += ", ?" + std::to_string(6 + k);
+    }
+    sql += ") " + values + ") ON CONFLICT(id) DO NOTHING";
+    STORE_ASSIGN_OR_RETURN(ins_job, m.db.Prepare(sql));
+    STORE_ASSIGN_OR_RETURN(
+        ins_member, m.db.Prepare("INSERT INTO sweep_jobs(sweep, job_id, position, cell) VALUES "
+                                 "(?1, ?2, ?3, ?4) ON CONFLICT(sweep, job_id) DO NOTHING"));
+    for (const NewJob& nj : jobs) {
+      const std::string id = JobId(nj.job);
+      if (nj.id != id)
+        return Status::InvalidArgument(m.path + ": job " + nj.id + ": id does not match its job (" +
+                                       id + ")");
+      STORE_ASSIGN_OR_RETURN(params, CanonicalJson(nj.job.params.values()));
+      STORE_ASSIGN_OR_RETURN(cell, CanonicalJson(nj.cell));
+      STORE_RETURN_IF_ERROR(ins_job.BindText(1, id));
+      STORE_RETURN_IF_ERROR(ins_job.BindText(2, nj.job.task));
+      STORE_RETURN_IF_ERROR(ins_job.BindInt(3, static_cast<int64_t>(nj.job.seed)));
+      STORE_RETURN_IF_ERROR(ins_job.BindInt(4, nj.job.episodes));
+      STORE_RETURN_IF_ERROR(ins_job.BindText(5, params));
+      const auto& values = nj.job.params.values();
+      for (size_t k = 0; k < cols.size(); ++k) {
+        const int idx = static_cast<int>(6 + k);
+        auto it = values.find(cols[k]);
+        STORE_RETURN_IF_ERROR(it == values.end() ? ins_job.BindNull(idx)
+                                                 : BindParam(ins_job, idx, it->second));
+      }
+      STORE_RETURN_IF_ERROR(ins_job.Run());
+      STORE_RETURN_IF_ERROR(ins_member.BindText(1, sweep));
+      STORE_RETURN_IF_ERROR(ins_member.BindText(2, id));
+      STORE_RETURN_IF_ERROR(ins_member.BindInt(3, position));
+      STORE_RETURN_IF_ERROR(ins_member.BindText(4, cell));
+      STORE_RETURN_IF_ERROR(ins_member.Run());
+      if (sqlite3_changes(m.db.get()) == 1) ++position;
+    }
+    return Status::Ok();
+  });
+}
+
+StatusOr<std::vector<StoredJob>> ResultsStore::LoadSweepJobs(
+    const std::string& sweep,
+    const std::function<const TaskSchema*(const std::string&)>& schema_of) {
+  Impl& m = *impl_;
+  STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
+  STORE_ASSIGN_OR_RETURN(
+      s, m.db.Prepare("SELECT j.id, j.task, j.seed, j.episodes, j.params, j.state, j.attempts, "
+                      "j.failures, COALESCE(j.error, '') FROM sweep_jobs AS sj JOIN jobs AS j "
+                      "ON j.id = sj.job_id WHERE sj.sweep = ?1 ORDER BY sj.position"));
+  STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
+  std::vector<StoredJob> out;
+  for (;;) {
+    STORE_ASSIGN_OR_RETURN(row, s.Step());
+    if (!row) break;
+    StoredJob sj;
+    sj.id = s.Text(0);
+    const std::string what = m.path + ": job " + sj.id;
+    const std::string task = s.Text(1);
+    const TaskSchema* schema = schema_of ? schema_of(task) : nullptr;
+    if (!schema) return Status::InvalidArgument(what + ": unknown task '" + task + "'");
+    STORE_ASSIGN_OR_RETURN(given, ParseParamJson(s.Text(4), what + ": params"));
+    auto job = MakeJob(*schema, given, s.Int(2), s.Int(3));
+    if (!job.ok()) return Status::Corruption(what + ": stored job: " + job.status().message());
+    sj.job = std::move(job).value();
+    if (JobId(sj.job) != sj.id)
+      return Status::Corruption(what + ": its stored parameters give another id (" + JobId(sj.job) +
+                                "); did task '" + task + "' change?");
+    if (!ParseJobState(s.Text(5), &sj.state))
+      return Status::Corruption(what + ": unknown state '" + s.Text(5) + "'");
+    sj.attempts = s.Int(6);
+    sj.failures = s.Int(7);
+    sj.error = s.Text(8);
+    out.push_back(std::move(sj));
+  }
+  return out;
+}
+
+// --- the hot path ---
+
+Status ResultsStore::JobAssigned(const std::string& id, int64_t attempt,
+                                 const std::string& worker) {
+  Impl& m = *impl_;
+  STORE_RETURN_IF_ERROR(m.Begin());
+  STORE_RETURN_IF_ERROR(m.job_assigned.BindText(1, id));
+  STORE_RETURN_IF_ERROR(m.job_assigned.BindInt(2, attempt));
+  STORE_RETURN_IF_ERROR(m.job_assigned.BindText(3, worker));
+  STORE_RETURN_IF_ERROR(m.UpdateJob(m.job_assigned, id));
+  return m.DeleteCurve(id);
+}
+
+Status ResultsStore::AppendCurve(const std::string& id, const EpisodeStats* rows, size_t n) {
+  Impl& m = *impl_;
+  if (n == 0) return Status::Ok();
+  STORE_RETURN_IF_ERROR(m.Begin());
+  size_t i = 0;
+  for (; i + kCurveBatchRows <= n; i += kCurveBatchRows) {
+    Stmt& s = m.curve_batch;
+    STORE_RETURN_IF_ERROR(s.BindStaticText(1, id));
+    for (size_t r = 0; r < kCurveBatchRows; ++r)
+      STORE_RETURN_IF_ERROR(BindEpisode(s, static_cast<int>(2 + 6 * r), rows[i + r]));
+    Status st = s.Run();
+    m.Counted();
+    if (!st.ok()) return st;
+  }
+  for (; i < n; ++i) {
+    Stmt& s = m.curve_one;
+    STORE_RETURN_IF_ERROR(s.BindStaticText(1, id));
+    STORE_RETURN_IF_ERROR(BindEpisode(s, 2, rows[i]));
+    Status st = s.Run();
+    m.Counted();
+    if (!st.ok()) return st;
+  }
+  return Status::Ok();
+}
+
+Status ResultsStore::JobDone(const std::string& id, uint64_t digest, double cpu_seconds) {
+  Impl& m = *impl_;
+  STORE_RETURN_IF_ERROR(m.Begin());
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016" PRIx64, digest);
+  STORE_RETURN_IF_ERROR(m.job_done.BindText(1, id));
+  STORE_RETURN_IF_ERROR(m.job_done.BindText(2, hex));
+  STORE_RETURN_IF_ERROR(m.job_done.BindDouble(3, cpu_seconds));
+  return m.UpdateJob(m.job_done, id);
+}
+
+Status ResultsStore::JobRetry(const std::string& id, int64_t failures, const std::string& error) {
+  Impl& m = *impl_;
+  STORE_RETURN_IF_ERROR(m.Begin());
+  STORE_RETURN_IF_ERROR(m.job_retry.BindText(1, id));
+  STORE_RETURN_IF_ERROR(m.job_retry.BindInt(2, failures));
+  STORE_RETURN_IF_ERROR(m.job_retry.BindText(3, error));
+  STORE_RETURN_IF_ERROR(m.UpdateJob(m.job_retry, id));
+  return m.DeleteCurve(id);
+}
+
+Status ResultsStore::JobFailed(const std::string& id, int64_t failures, const std::string& error) {
+  Impl& m = *impl_;
+  STORE_RETURN_IF_ERROR(m.Begin());
+  STORE_RETURN_IF_ERROR(m.job_failed.BindText(1, id));
+  STORE_RETURN_IF_ERROR(m.job_failed.BindInt(2, failures));
+  STORE_RETURN_IF_ERROR(m.job_failed.BindText(3, error));
+  return m.UpdateJob(m.job_failed, id);
+}
+
+Status ResultsStore::WorkerSeen(const WorkerRecord& w) {
+  Impl& m = *impl_;
+  STORE_RETURN_IF_ERROR(m.Begin());
+  Stmt& s = m.worker_seen;
+  STORE_RETURN_IF_ERROR(s.BindText(1, w.id));
+  STORE_RETURN_IF_ERROR(s.BindText(2, w.host));
+  STORE_RETURN_IF_ERROR(s.BindInt(3, w.pid));
+  STORE_RETURN_IF_ERROR(s.BindInt(4, w.slots));
+  STORE_RETURN_IF_ERROR(s.BindText(5, w.version));
+  STORE_RETURN_IF_ERROR(s.BindInt(6, w.jobs_done));
+  Status st = s.Run();
+  m.Counted();
+  return st;
+}
+
+Status ResultsStore::Flush() {
+  if (impl_->mode != Mode::kReadWrite) return Status::Ok();
+  return impl_->Commit();
+}
+
+Status ResultsStore::MaybeFlush() {
+  Impl& m = *impl_;
+  if (!m.in_txn) return Status::Ok();
+  if (m.txn_statements > kMaxTransactionStatements ||
+      std::chrono::steady_clock::now() - m.txn_start >= kMaxTransactionAge)
+    return m.Commit();
+  return Status::Ok();
+}
+
+// --- queries ---
+
+StatusOr<SweepProgress> ResultsStore::Progress(const std::string& sweep) {
+  Impl& m = *impl_;
+  STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
+  STORE_ASSIGN_OR_RETURN(
+      s, m.db.Prepare(
+             "SELECT COALESCE(SUM(j.state = 'pending'), 0), COALESCE(SUM(j.state = 'running'), 0), "
+             "COALESCE(SUM(j.state = 'done'), 0), COALESCE(SUM(j.state = 'failed'), 0), "
+             "COALESCE(SUM((SELECT count(*) FROM curve AS c WHERE c.job_id = j.id)), 0), "
+             "COALESCE(SUM(CASE WHEN j.state = 'done' THEN j.cpu_seconds END), 0.0) "
+             "FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id WHERE sj.sweep = ?1"));
+  STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
+  STORE_ASSIGN_OR_RETURN(row, s.Step());
+  if (!row) return Status::Internal(m.path + ": progress: no row");
+  SweepProgress p;
+  p.pending = s.Int(0);
+  p.running = s.Int(1);
+  p.done = s.Int(2);
+  p.failed = s.Int(3);
+  p.episodes_stored = s.Int(4);
+  p.cpu_seconds = s.Double(5);
+  return p;
+}
+
+StatusOr<std::vector<CellResult>> ResultsStore::CellResults(const std::string& sweep,
+                                                            int64_t window) {
+  Impl& m = *impl_;
+  if (window < 1)
+    return Status::InvalidArgument(m.path + ": window must be >= 1, got " + std::to_string(window));
+  STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
+  // The SELECT of the cell_final view, with the window as a parameter and the sweep
+  // filtered inside (the view's outer filter would read every sweep's jobs): the same
+  // expressions, so the same numbers as the view.
+  const std::string sql =
+      "SELECT cell, seeds_done, mean, stddev, ci95, n_test, mean_test, ci95_test FROM (" +
+      store::CellFinalSelect("?2", "?1") + ") ORDER BY first_position";
+  STORE_ASSIGN_OR_RETURN(s, m.db.Prepare(sql));
+  STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
+  STORE_RETURN_IF_ERROR(s.BindInt(2, window));
+  std::vector<CellResult> out;
+  const double nan = std::nan("");
+  for (;;) {
+    STORE_ASSIGN_OR_RETURN(row, s.Step());
+    if (!row) break;
+    CellResult r;
+    STORE_ASSIGN_OR_RETURN(cell, ParseParamJson(s.Text(0), m.path + ": sweep " + sweep + ": cell"));
+    r.cell = std::move(cell);
+    r.seeds_done = s.Int(1);
+    const int64_t n_test = s.Int(5);
+    r.mean = s.DoubleOrNan(2);
+    r.stddev = s.IsNull(3) ? (r.seeds_done == 1 ? 0.0 : nan) : s.Double(3);
+    r.ci95 = s.IsNull(4) ? (r.seeds_done == 1 ? 0.0 : nan) : s.Double(4);
+    r.mean_test = s.DoubleOrNan(6);
+    r.ci95_test = s.IsNull(7) ? (n_test == 1 ? 0.0 : nan) : s.Double(7);
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+Status ResultsStore::ExportCurves(const std::string& sweep,
+                                  const std::function<Status(const ExportRow&)>& row) {
+  Impl& m = *impl_;
+  STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
+  STORE_ASSIGN_OR_RETURN(
+      s, m.db.Prepare("SELECT sj.job_id, j.seed, sj.cell, c.episode, c.train_return, "
+                      "c.test_return, c.steps, c.n_states, c.n_actions FROM sweep_jobs AS sj "
+                      "JOIN jobs AS j ON j.id = sj.job_id JOIN curve AS c ON c.job_id = sj.job_id "
+                      "WHERE sj.sweep = ?1 AND j.state = 'done' ORDER BY sj.position, c.episode"));
+  STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
+  ExportRow r;
+  for (;;) {
+    STORE_ASSIGN_OR_RETURN(more, s.Step());
+    if (!more) break;
+    std::string id = s.Text(0);
+    if (id != r.job_id) {
+      r.job_id = std::move(id);
+      r.seed = static_cast<uint64_t>(s.Int(1));
+      STORE_ASSIGN_OR_RETURN(cell,
+                             ParseParamJson(s.Text(2), m.path + ": job " + r.job_id + ": cell"));
+      r.cell = std::move(cell);
+    }
+    r.stats.episode = s.Int(3);
+    r.stats.train_return = s.Double(4);
+    r.stats.test_return = s.DoubleOrNan(5);
+    r.stats.steps = s.Int(6);
+    r.stats.n_states = s.Int(7);
+    r.stats.n_actions = s.Int(8);
+    Status st = row(r);
+    if (!st.ok()) return st;
+  }
+  return Status::Ok();
+}
+
+}  // namespace dpw

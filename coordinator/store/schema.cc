@@ -1,0 +1,232 @@
+#include "coordinator/store/schema.h"
+
+#include <cstdio>
+
+#include "coordinator/store/results_store.h"
+#include "coordinator/store/student_t.h"
+
+namespace dpw::store {
+namespace {
+
+// Joins `cols` as "<prefix>c AS c, ..." or with an aggregate "MIN(c) AS c".
+std::string ColumnList(const std::vector<std::string>& cols, const std::string& prefix,
+                       const std::string& fn = "") {
+  std::string s;
+  for (const auto& c : cols) {
+    if (!s.empty()) s += ", ";
+    s += fn.empty() ? prefix + c + " AS " + c : fn + "(" + prefix + c + ") AS " + c;
+  }
+  return s;
+}
+
+// SQL of the 95% half-width from columns `n` and `sd`: NULL unless n > 1.
+std::string Ci95Expr(const std::string& n, const std::string& sd) {
+  char z[40];
+  std::snprintf(z, sizeof z, "%.16g", kZ975);
+  return "CASE WHEN " + n + " > 1 THEN COALESCE((SELECT t95.t FROM t95 WHERE t95.df = " + n +
+         " - 1), " + z + ") * " + sd + " / sqrt(" + n + ") END";
+}
+
+// SQL of the sample standard deviation of `x` in an aggregate: NULL unless more than
+// one value; exactly 0 when every value is equal. One pass (Σx² − (Σx)²/n), so that a
+// filter on the grouping columns reaches the indexes; the cancellation error is
+// ~1e-16·mean²/variance relative, negligible for returns.
+std::string StddevExpr(const std::string& x) {
+  const std::string n = "COUNT(" + x + ")";
+  return "CASE WHEN " + n + " > 1 THEN CASE WHEN MIN(" + x + ") = MAX(" + x +
+         ") THEN 0.0 ELSE sqrt(MAX(0.0, (SUM(" + x + " * " + x + ") - SUM(" + x + ") * SUM(" + x +
+         ") / " + n + ") / (" + n + " - 1))) END END";
+}
+
+// SQL of a job's final performance: the mean train_return of the last min(window,
+// episodes) episodes stored for job row `j` (NULL without rows).
+std::string FinalMeanExpr(const std::string& window) {
+  return "(SELECT AVG(fm.train_return) FROM curve AS fm WHERE fm.job_id = j.id AND fm.episode > "
+         "(SELECT MAX(le.episode) FROM curve AS le WHERE le.job_id = j.id) - MIN(" +
+         window + ", j.episodes))";
+}
+
+// SQL of a job's last test_return (NULL when none).
+std::string FinalTestExpr() {
+  return "(SELECT ft.test_return FROM curve AS ft WHERE ft.job_id = j.id AND ft.test_return IS "
+         "NOT NULL ORDER BY ft.episode DESC LIMIT 1)";
+}
+
+// Each statistics view is an aggregate over sweep_jobs ⋈ jobs (⋈ curve) wrapped in a
+// projection adding the ci95 columns; SQLite flattens it, so "WHERE sweep = ..." searches
+// sweep_jobs by its index.
+std::string CurveStatsSelect() {
+  const auto& cols = CellParamColumns();
+  return "SELECT sweep, cell, episode, " + ColumnList(cols, "") + ", n, mean, stddev, " +
+         Ci95Expr("n", "stddev") + " AS ci95, n_test, mean_test, " +
+         Ci95Expr("n_test", "stddev_test") +
+         " AS ci95_test FROM (SELECT sj.sweep AS sweep, sj.cell AS cell, c.episode AS episode, " +
+         ColumnList(cols, "j.", "MIN") +
+         ", COUNT(c.train_return) AS n, AVG(c.train_return) AS mean, " +
+         StddevExpr("c.train_return") +
+         " AS stddev, COUNT(c.test_return) AS n_test, AVG(c.test_return) AS mean_test, " +
+         StddevExpr("c.test_return") +
+         " AS stddev_test FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id "
+         "JOIN curve AS c ON c.job_id = sj.job_id WHERE j.state = 'done' "
+         "GROUP BY sj.sweep, sj.cell, c.episode)";
+}
+
+std::string JobFinalSelect() {
+  return "SELECT j.id AS job_id, j.seed AS seed, j.episodes AS episodes, " + FinalMeanExpr("20") +
+         " AS final_mean, " + FinalTestExpr() +
+         " AS final_test, l.n_states AS n_states, l.n_actions AS n_actions, j.state AS state, "
+         "j.cpu_seconds AS cpu_seconds FROM jobs AS j LEFT JOIN curve AS l ON l.job_id = j.id "
+         "AND l.episode = (SELECT MAX(le.episode) FROM curve AS le WHERE le.job_id = j.id)";
+}
+
+// Schema v1 (DESIGN §8). The names are a user contract: README queries use them.
+const char kSchemaV1[] = R"sql(
+CREATE TABLE sweeps(
+  name TEXT PRIMARY KEY NOT NULL,
+  task TEXT NOT NULL,
+  spec TEXT NOT NULL,
+  n_jobs INTEGER NOT NULL,
+  state TEXT NOT NULL CHECK (state IN ('running', 'done', 'failed', 'interrupted')),
+  created_at TEXT NOT NULL,
+  finished_at TEXT
+);
+CREATE TABLE jobs(
+  id TEXT PRIMARY KEY NOT NULL,
+  task TEXT NOT NULL,
+  seed INTEGER NOT NULL,
+  episodes INTEGER NOT NULL,
+  lambda REAL,
+  lambda_action REAL,
+  C REAL,
+  alpha REAL,
+  gamma REAL,
+  init INTEGER,
+  q_init REAL,
+  state_rule TEXT,
+  variant TEXT,
+  max_steps INTEGER,
+  eval_every INTEGER,
+  eval_episodes INTEGER,
+  params TEXT NOT NULL,
+  state TEXT NOT NULL DEFAULT 'pending'
+    CHECK (state IN ('pending', 'running', 'done', 'failed')),
+  attempts INTEGER NOT NULL DEFAULT 0,
+  failures INTEGER NOT NULL DEFAULT 0,
+  worker TEXT,
+  assigned_at TEXT,
+  finished_at TEXT,
+  cpu_seconds REAL,
+  error TEXT,
+  digest TEXT
+);
+CREATE INDEX jobs_by_state ON jobs(state);
+CREATE TABLE sweep_jobs(
+  sweep TEXT NOT NULL REFERENCES sweeps(name),
+  job_id TEXT NOT NULL REFERENCES jobs(id),
+  position INTEGER NOT NULL,
+  cell TEXT NOT NULL,
+  PRIMARY KEY (sweep, job_id)
+);
+CREATE UNIQUE INDEX sweep_jobs_by_position ON sweep_jobs(sweep, position);
+CREATE INDEX sweep_jobs_by_job ON sweep_jobs(job_id);
+CREATE TABLE curve(
+  job_id TEXT NOT NULL REFERENCES jobs(id),
+  episode INTEGER NOT NULL,
+  train_return REAL NOT NULL,
+  test_return REAL,
+  steps INTEGER NOT NULL,
+  n_states INTEGER NOT NULL,
+  n_actions INTEGER NOT NULL,
+  PRIMARY KEY (job_id, episode)
+) WITHOUT ROWID;
+CREATE TABLE workers(
+  id TEXT PRIMARY KEY NOT NULL,
+  host TEXT,
+  pid INTEGER,
+  slots INTEGER,
+  version TEXT,
+  jobs_done INTEGER,
+  first_seen TEXT,
+  last_seen TEXT
+);
+CREATE TABLE t95(
+  df INTEGER PRIMARY KEY,
+  t REAL NOT NULL
+);
+)sql";
+
+Status CreateSchemaV1(const Db& db) {
+  Status st = db.Exec(kSchemaV1);
+  if (!st.ok()) return st;
+  auto ins = db.Prepare("INSERT INTO t95(df, t) VALUES (?1, ?2)");
+  if (!ins.ok()) return ins.status();
+  for (int df = 1; df <= kT95MaxDf; ++df) {
+    if (!(st = ins.value().BindInt(1, df)).ok()) return st;
+    if (!(st = ins.value().BindDouble(2, StudentT95(df))).ok()) return st;
+    if (!(st = ins.value().Run()).ok()) return st;
+  }
+  st = db.Exec("CREATE VIEW curve_stats AS " + CurveStatsSelect() + ";");
+  if (!st.ok()) return st;
+  st = db.Exec("CREATE VIEW job_final AS " + JobFinalSelect() + ";");
+  if (!st.ok()) return st;
+  return db.Exec("CREATE VIEW cell_final AS " + CellFinalSelect("20", "") + ";");
+}
+
+}  // namespace
+
+const std::vector<std::string>& ParamColumns() {
+  static const std::vector<std::string> cols = {
+      "lambda", "lambda_action", "C",       "alpha",     "gamma",      "init",
+      "q_init", "state_rule",    "variant", "max_steps", "eval_every", "eval_episodes"};
+  return cols;
+}
+
+const std::vector<std::string>& CellParamColumns() {
+  static const std::vector<std::string> cols = {"lambda",  "lambda_action", "C",      "alpha",
+                                                "gamma",   "init",          "q_init", "state_rule",
+                                                "variant", "max_steps"};
+  return cols;
+}
+
+std::string CellFinalSelect(const std::string& window, const std::string& sweep) {
+  const auto& cols = CellParamColumns();
+  return "SELECT sweep, cell, first_position, " + ColumnList(cols, "") +
+         ", seeds_done, mean, stddev, " + Ci95Expr("seeds_done", "stddev") +
+         " AS ci95, n_test, mean_test, " + Ci95Expr("n_test", "stddev_test") +
+         " AS ci95_test FROM (SELECT sweep, cell, MIN(position) AS first_position, " +
+         ColumnList(cols, "", "MIN") + ", COUNT(x) AS seeds_done, AVG(x) AS mean, " +
+         StddevExpr("x") + " AS stddev, COUNT(y) AS n_test, AVG(y) AS mean_test, " +
+         StddevExpr("y") +
+         " AS stddev_test FROM (SELECT sj.sweep AS sweep, sj.cell AS cell, sj.position AS "
+         "position, " +
+         ColumnList(cols, "j.") + ", CASE WHEN j.state = 'done' THEN " + FinalMeanExpr(window) +
+         " END AS x, CASE WHEN j.state = 'done' THEN " + FinalTestExpr() +
+         " END AS y FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id " +
+         (sweep.empty() ? std::string() : "WHERE sj.sweep = " + sweep + " ") +
+         // One row per member already: grouping keeps SQLite from flattening this
+         // subquery into the next, which would evaluate x and y once per use.
+         "GROUP BY sj.sweep, sj.job_id) GROUP BY sweep, cell)";
+}
+
+const std::vector<MigrationStep>& SchemaMigrations() {
+  static const std::vector<MigrationStep> steps = {
+      CreateSchemaV1,  // 0 → 1: a new DB
+  };
+  static_assert(kStoreSchemaVersion == 1, "add the migration step of the new version");
+  return steps;
+}
+
+Status RunMigrations(const Db& db, int from, const std::vector<MigrationStep>& steps) {
+  if (from < 0 || static_cast<size_t>(from) > steps.size())
+    return Status::Internal(db.path() + ": no migration from schema version " +
+                            std::to_string(from));
+  for (size_t k = static_cast<size_t>(from); k < steps.size(); ++k) {
+    Status st = steps[k](db);
+    if (!st.ok()) return st;
+    st = db.Exec("PRAGMA user_version = " + std::to_string(k + 1));
+    if (!st.ok()) return st;
+  }
+  return Status::Ok();
+}
+
+}  // namespace dpw::store

@@ -1,0 +1,41 @@
+// The results DB schema: the DDL of each version, the migration steps between versions
+// and the SQL of the statistics views (DESIGN §8). Internal to the results store.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "common/status.h"
+#include "coordinator/store/sqlite_handle.h"
+
+namespace dpw::store {
+
+// One migration step: turns a DB of schema version k into version k + 1. Runs inside the
+// caller's write transaction; must not commit.
+using MigrationStep = std::function<Status(const Db&)>;
+
+// Returns this build's steps: element k migrates version k to k + 1, where version 0 is
+// a new, empty DB (step 0 creates schema v1). Its size is kStoreSchemaVersion.
+const std::vector<MigrationStep>& SchemaMigrations();
+
+// Applies steps[from], steps[from + 1], … in order, setting PRAGMA user_version to k + 1
+// after step k. Requires an open write transaction on `db` and 0 <= from <= steps.size().
+// Stops at the first failing step and returns its error (the caller rolls back).
+Status RunMigrations(const Db& db, int from, const std::vector<MigrationStep>& steps);
+
+// The parameter columns of the jobs table and the statistics views, in column order.
+const std::vector<std::string>& ParamColumns();
+// The subset of ParamColumns() that the statistics views carry: every one but the
+// evaluation settings.
+const std::vector<std::string>& CellParamColumns();
+
+// Returns the SELECT behind the cell_final view with the final-performance window given
+// as SQL text `window` (a literal such as "20", or a parameter such as "?2"), restricted
+// to the sweep `sweep` (SQL text, e.g. "?1") unless that is empty. Columns: sweep, cell,
+// first_position, the CellParamColumns(), seeds_done, mean, stddev, ci95, n_test,
+// mean_test, ci95_test. (SQLite 3.40 does not push a filter on the view's sweep through
+// its two aggregation levels, so a per-sweep query filters inside.)
+std::string CellFinalSelect(const std::string& window, const std::string& sweep);
+
+}  // namespace dpw::store

@@ -1,0 +1,255 @@
+#include "coordinator/sweep_runner.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <map>
+#include <unordered_map>
+
+#include <spdlog/spdlog.h>
+
+#include "common/rng.h"
+#include "coordinator/dds_edge.h"
+#include "coordinator/local_workers.h"
+#include "coordinator/progress.h"
+#include "envs/task_registry.h"
+
+namespace dpw {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+JobPhase PhaseOf(JobState s) {
+  switch (s) {
+    case JobState::kDone: return JobPhase::kDone;
+    case JobState::kFailed: return JobPhase::kFailed;
+    default: return JobPhase::kPending;
+  }
+}
+
+// The event loop's state, one per run.
+class Run {
+ public:
+  Run(ResultsStore& store, const std::string& sweep, const SweepRunOptions& opt)
+      : store_(store), sweep_(sweep), opt_(opt), scheduler_(opt.scheduler),
+        progress_(opt.progress_bar, opt.quiet) {}
+
+  StatusOr<SweepOutcome> Go(const std::atomic<bool>& stop) {
+    const auto t0 = Clock::now();
+    auto jobs = store_.LoadSweepJobs(sweep_, FindTask);
+    if (!jobs.ok()) return jobs.status();
+    for (auto& j : *jobs) {
+      scheduler_.AddJob(j.id, j.job.episodes, PhaseOf(j.state), j.attempts, j.failures);
+      if (j.state != JobState::kDone && j.state != JobState::kFailed) jobs_[j.id] = std::move(j.job);
+    }
+    SweepOutcome out;
+    out.total = scheduler_.counts().total();
+    if (scheduler_.finished()) return Finish(out, t0, false);
+
+    char id[64];
+    std::snprintf(id, sizeof id, "coordinator:%d:%08x", static_cast<int>(getpid()),
+                  static_cast<unsigned>(SplitMix64(static_cast<uint64_t>(t0.time_since_epoch().count()))));
+    auto edge = CoordinatorEdge::Create(opt_.dds, id);
+    if (!edge.ok()) return edge.status();
+    edge_ = std::move(edge).value();
+
+    if (opt_.local_workers > 0) {
+      auto bin = FindWorkerBinary();
+      if (!bin.ok()) return bin.status();
+      std::vector<std::string> args = {"--slots", "1", "--service", opt_.service, "--domain",
+                                       std::to_string(opt_.dds.domain), "--quiet"};
+      std::map<std::string, std::string> env;
+      if (!opt_.worker_dds_config.empty()) env["CYCLONEDDS_URI"] = opt_.worker_dds_config;
+      Status st = local_.Start(opt_.local_workers, *bin, args, env);
+      if (!st.ok()) return st;
+      spdlog::info("started {} local worker(s) ({})", opt_.local_workers, *bin);
+    } else {
+      spdlog::info("waiting for workers in partition {} (domain {})", opt_.dds.partition, opt_.dds.domain);
+    }
+
+    auto last_tick = Clock::now();
+    while (!scheduler_.finished() && !stop.load()) {
+      EdgeEvents ev;
+      Status st = edge_->Wait(0.05, &ev);
+      if (!st.ok()) return st;
+      const double now = Now();
+      st = Apply(ev, now);
+      if (!st.ok()) return st;
+      if (Clock::now() - last_tick > std::chrono::milliseconds(250)) {
+        last_tick = Clock::now();
+        for (const auto& e : scheduler_.CheckTimeouts(now)) {
+          if (Status s = Record(e); !s.ok()) return s;
+          edge_->Cancel(e.worker_id, e.job_id);
+        }
+        std::vector<SchedulerEvent> given_up;
+        for (const auto& a : scheduler_.DueResends(now, &given_up))
+          if (Status s = edge_->Assign(a.job_id, a.attempt, a.worker_id, jobs_.at(a.job_id)); !s.ok())
+            return s;
+        for (const auto& e : given_up) {
+          spdlog::warn("job {}: {}; reassigning", e.job_id, e.error);
+          if (Status s = Record(e); !s.ok()) return s;
+        }
+        if (opt_.local_workers > 0 && local_.Reap() == 0 && scheduler_.live_workers() == 0)
+          return Status::Internal("every local worker exited; see their errors above");
+      }
+      const auto assignments = scheduler_.Assign(now);
+      for (const auto& a : assignments)
+        if (Status s = store_.JobAssigned(a.job_id, a.attempt, a.worker_id); !s.ok()) return s;
+      // Attempt numbers are committed before they are sent, so that a coordinator that
+      // resumes after a crash never reuses one a worker may still be running.
+      if (!assignments.empty())
+        if (Status s = store_.Flush(); !s.ok()) return s;
+      for (const auto& a : assignments)
+        if (Status s = edge_->Assign(a.job_id, a.attempt, a.worker_id, jobs_.at(a.job_id)); !s.ok())
+          return s;
+      if (Status s = store_.MaybeFlush(); !s.ok()) return s;
+      progress_.Update(Snapshot());
+    }
+    return Finish(out, t0, stop.load());
+  }
+
+ private:
+  double Now() const { return std::chrono::duration<double>(Clock::now() - epoch_).count(); }
+
+  ProgressSnapshot Snapshot() const {
+    const SchedulerCounts c = scheduler_.counts();
+    ProgressSnapshot s;
+    s.total = c.total();
+    s.done = c.done;
+    s.running = c.running;
+    s.queued = c.queued;
+    s.failed = c.failed;
+    s.workers = scheduler_.live_workers();
+    s.slots = scheduler_.live_slots();
+    s.episodes = episodes_;
+    return s;
+  }
+
+  Status Record(const SchedulerEvent& e) {
+    switch (e.kind) {
+      case SchedulerEvent::Kind::kDone:
+        ++done_this_run_;
+        jobs_.erase(e.job_id);
+        spdlog::debug("job {} done by {}; jobs done: {}", e.job_id, e.worker_id,
+                      scheduler_.counts().done);
+        return store_.JobDone(e.job_id, e.digest, e.cpu_seconds);
+      case SchedulerEvent::Kind::kRetry:
+        spdlog::warn("job {} attempt {} failed ({} of {}): {}", e.job_id, e.attempt, e.failures,
+                     opt_.scheduler.max_attempts, e.error);
+        return store_.JobRetry(e.job_id, e.failures, e.error);
+      case SchedulerEvent::Kind::kFailed:
+        spdlog::error("job {} failed for good after {} attempts: {}", e.job_id, e.failures, e.error);
+        jobs_.erase(e.job_id);
+        return store_.JobFailed(e.job_id, e.failures, e.error);
+      case SchedulerEvent::Kind::kRequeued:
+        spdlog::debug("job {} attempt {} requeued: {}", e.job_id, e.attempt, e.error);
+        return store_.JobRetry(e.job_id, e.failures, e.error);
+    }
+    return Status::Ok();
+  }
+
+  Status Apply(const EdgeEvents& ev, double now) {
+    for (const auto& w : ev.workers_up) {
+      const bool known = seen_.count(w.worker_id) > 0;
+      scheduler_.WorkerUp(w.worker_id, w.slots);
+      auto& last = seen_[w.worker_id];
+      if (!known || now - last > 5.0) {
+        last = now;
+        if (!known) spdlog::debug("worker {} joined with {} slot(s)", w.worker_id, w.slots);
+        WorkerRecord r{w.worker_id, w.host, w.pid, w.slots, w.version, static_cast<int64_t>(w.jobs_done)};
+        if (Status s = store_.WorkerSeen(r); !s.ok()) return s;
+      }
+    }
+    for (const auto& c : ev.chunks) {
+      const ReportVerdict v = scheduler_.OnChunk(c.job_id, c.attempt, c.first, c.rows.data(),
+                                                 c.rows.size(), now);
+      if (v == ReportVerdict::kAccepted) {
+        if (Status s = store_.AppendCurve(c.job_id, c.rows.data(), c.rows.size()); !s.ok()) return s;
+        episodes_ += static_cast<int64_t>(c.rows.size());
+        if (c.last) {
+          SchedulerEvent out;
+          if (scheduler_.OnFinished(c.job_id, c.attempt, true, false,
+                                    c.first + static_cast<int64_t>(c.rows.size()), c.digest,
+                                    c.cpu_seconds, "", now, &out) == ReportVerdict::kAccepted) {
+            if (Status s = Record(out); !s.ok()) return s;
+          }
+        }
+      } else if (v == ReportVerdict::kRejected) {
+        spdlog::warn("rejected a curve chunk of job {} attempt {} from {}: episodes {}..{} do not "
+                     "continue the curve or exceed the job's episodes",
+                     c.job_id, c.attempt, c.worker_id, c.first, c.first + static_cast<int64_t>(c.rows.size()) - 1);
+      } else if (v == ReportVerdict::kUnknownJob) {
+        spdlog::warn("ignored a curve chunk from {} for job {}, which is not in sweep {}",
+                     c.worker_id, c.job_id, sweep_);
+      }
+    }
+    for (const auto& e : ev.ends) {
+      if (e.kind == EndIn::Kind::kAccepted) {
+        scheduler_.OnAccepted(e.job_id, e.attempt, now);
+        continue;
+      }
+      SchedulerEvent out;
+      const ReportVerdict v = scheduler_.OnFinished(
+          e.job_id, e.attempt, e.kind == EndIn::Kind::kDone, e.kind == EndIn::Kind::kInterrupted,
+          e.episodes_done, e.digest, e.cpu_seconds, e.error, now, &out);
+      if (v == ReportVerdict::kAccepted) {
+        if (Status s = Record(out); !s.ok()) return s;
+      } else if (v == ReportVerdict::kUnknownJob) {
+        spdlog::warn("ignored a job status from {} for job {}, which is not in sweep {}",
+                     e.worker_id, e.job_id, sweep_);
+      }
+    }
+    for (const auto& w : ev.workers_lost) {
+      const auto events = scheduler_.WorkerLost(w, now);
+      if (seen_.erase(w)) spdlog::info("worker {} left ({} job(s) to reassign)", w, events.size());
+      for (const auto& e : events)
+        if (Status s = Record(e); !s.ok()) return s;
+    }
+    return Status::Ok();
+  }
+
+  StatusOr<SweepOutcome> Finish(SweepOutcome out, Clock::time_point t0, bool interrupted) {
+    progress_.Finish();
+    // Jobs still out were not finished by this run: the store must not call them running.
+    for (const auto& id : scheduler_.Outstanding())
+      if (Status s = store_.JobRetry(id, scheduler_.failures(id), "coordinator stopped"); !s.ok())
+        return s;
+    if (Status s = store_.Flush(); !s.ok()) return s;
+    if (edge_ && opt_.local_workers > 0) edge_->Shutdown("");
+    local_.Stop(std::chrono::seconds(10));
+    // Results that arrived while the workers stopped are not needed: the store is final.
+    const SchedulerCounts c = scheduler_.counts();
+    out.done = c.done;
+    out.failed = c.failed;
+    out.total = c.total();
+    out.done_this_run = done_this_run_;
+    out.interrupted = interrupted;
+    out.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    const std::string state = interrupted ? "interrupted" : c.failed > 0 ? "failed" : "done";
+    if (Status s = store_.SetSweepState(sweep_, state); !s.ok()) return s;
+    return out;
+  }
+
+  ResultsStore& store_;
+  std::string sweep_;
+  SweepRunOptions opt_;
+  Scheduler scheduler_;
+  ProgressReporter progress_;
+  std::unique_ptr<CoordinatorEdge> edge_;
+  LocalWorkers local_;
+  std::unordered_map<std::string, Job> jobs_;  // unfinished jobs, for assignment
+  std::unordered_map<std::string, double> seen_;  // live workers → last recorded
+  int64_t episodes_ = 0;
+  int64_t done_this_run_ = 0;
+  Clock::time_point epoch_ = Clock::now();
+};
+
+}  // namespace
+
+StatusOr<SweepOutcome> RunSweep(ResultsStore& store, const std::string& sweep,
+                                const SweepRunOptions& options, const std::atomic<bool>& stop) {
+  Run run(store, sweep, options);
+  return run.Go(stop);
+}
+
+}  // namespace dpw

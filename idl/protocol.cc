@@ -1,0 +1,106 @@
+#include "idl/protocol.h"
+
+#include <cstring>
+
+namespace dpw::dds {
+
+Status DdsError(const std::string& what, dds_return_t rc) {
+  return Status::IoError(what + ": " + dds_strretcode(rc));
+}
+
+std::string LoopbackConfig(int max_participants) {
+  return "<CycloneDDS><Domain Id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\"/>"
+         "</Interfaces><AllowMulticast>false</AllowMulticast></General><Discovery>"
+         "<LeaseDuration>3 s</LeaseDuration><ParticipantIndex>auto</ParticipantIndex>"
+         "<MaxAutoParticipantIndex>" +
+         std::to_string(max_participants) +
+         "</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery>"
+         "<Internal><Watermarks><WhcHigh>64 MB</WhcHigh></Watermarks></Internal>"
+         "</Domain></CycloneDDS>";
+}
+
+std::string PartitionOf(const std::string& service) { return "dpwsweep." + service; }
+
+namespace {
+
+StatusOr<dds_entity_t> Check(const std::string& what, dds_entity_t e) {
+  if (e < 0) return DdsError(what, e);
+  return e;
+}
+
+// The QoS of each topic (DESIGN §7). Readers and writers use the same.
+void SetTopicQos(dds_entity_t topic, const Domain& d, dds_qos_t* q) {
+  // Reliable everywhere; a full keep-all writer blocks up to 1 s before a timeout.
+  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  if (topic == d.worker_status.get()) {
+    dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
+    dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+    dds_qset_liveliness(q, DDS_LIVELINESS_AUTOMATIC, kWorkerLease);
+  } else {
+    dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
+    dds_qset_history(q, DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
+  }
+  if (topic != d.control.get() && topic != d.worker_status.get()) {
+    // One-shot instances: writers write-dispose them, readers purge them on take.
+    dds_qset_writer_data_lifecycle(q, true);
+    dds_qset_reader_data_lifecycle(q, DDS_INFINITY, 0);
+  }
+}
+
+}  // namespace
+
+Status CreateDomain(const Options& options, Domain* d) {
+  if (!options.config.empty()) {
+    const dds_entity_t dom = dds_create_domain(options.domain, options.config.c_str());
+    if (dom < 0) return DdsError("creating DDS domain " + std::to_string(options.domain), dom);
+    d->domain = Entity(dom);
+  }
+  auto p = Check("creating DDS participant", dds_create_participant(options.domain, nullptr, nullptr));
+  if (!p.ok()) return p.status();
+  d->participant = Entity(*p);
+  struct T {
+    Entity* slot;
+    const dds_topic_descriptor_t* desc;
+    const char* name;
+  };
+  for (const T& t : {T{&d->worker_status, &dpw_idl_WorkerStatus_desc, "dpw_WorkerStatus"},
+                     T{&d->job_assignment, &dpw_idl_JobAssignment_desc, "dpw_JobAssignment"},
+                     T{&d->curve_chunk, &dpw_idl_CurveChunk_desc, "dpw_CurveChunk"},
+                     T{&d->job_status, &dpw_idl_JobStatus_desc, "dpw_JobStatus"},
+                     T{&d->control, &dpw_idl_Control_desc, "dpw_Control"}}) {
+    auto topic = Check(std::string("creating topic ") + t.name,
+                       dds_create_topic(d->participant.get(), t.desc, t.name, nullptr, nullptr));
+    if (!topic.ok()) return topic.status();
+    *t.slot = Entity(*topic);
+  }
+  Qos q;
+  const char* part = options.partition.c_str();
+  dds_qset_partition(q.get(), 1, &part);
+  auto pub = Check("creating publisher", dds_create_publisher(d->participant.get(), q.get(), nullptr));
+  if (!pub.ok()) return pub.status();
+  d->publisher = Entity(*pub);
+  auto sub = Check("creating subscriber", dds_create_subscriber(d->participant.get(), q.get(), nullptr));
+  if (!sub.ok()) return sub.status();
+  d->subscriber = Entity(*sub);
+  return Status::Ok();
+}
+
+StatusOr<dds_entity_t> CreateWriter(const Domain& d, dds_entity_t topic) {
+  Qos q;
+  SetTopicQos(topic, d, q.get());
+  return Check("creating writer", dds_create_writer(d.publisher.get(), topic, q.get(), nullptr));
+}
+
+StatusOr<dds_entity_t> CreateReader(const Domain& d, dds_entity_t topic) {
+  Qos q;
+  SetTopicQos(topic, d, q.get());
+  return Check("creating reader", dds_create_reader(d.subscriber.get(), topic, q.get(), nullptr));
+}
+
+bool CopyBounded(const std::string& s, char* dst, size_t cap) {
+  if (s.size() + 1 > cap) return false;
+  std::memcpy(dst, s.c_str(), s.size() + 1);
+  return true;
+}
+
+}  // namespace dpw::dds

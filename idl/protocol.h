@@ -1,0 +1,104 @@
+// The DDS protocol beside its IDL (DESIGN §7): topic names, the QoS of each topic, the
+// participant set-up, and an RAII handle for DDS entities. Shared by both roles' DDS
+// edges; no conversion to or from the project's own types lives here.
+#pragma once
+
+#include <dds/dds.h>
+
+#include <string>
+
+#include "common/status.h"
+#include "idl/dpw.h"
+
+namespace dpw::dds {
+
+// Owns one DDS entity (participant, topic, reader, writer, waitset, condition) and
+// deletes it (with its children) on destruction. Move-only.
+class Entity {
+ public:
+  Entity() = default;
+  // Takes ownership of `e` (a negative value is an error code and owns nothing).
+  explicit Entity(dds_entity_t e) : e_(e) {}
+  ~Entity() { Reset(); }
+  Entity(Entity&& o) noexcept : e_(o.e_) { o.e_ = 0; }
+  Entity& operator=(Entity&& o) noexcept {
+    if (this != &o) {
+      Reset();
+      e_ = o.e_;
+      o.e_ = 0;
+    }
+    return *this;
+  }
+  Entity(const Entity&) = delete;
+  Entity& operator=(const Entity&) = delete;
+
+  // Returns the handle (0 when empty).
+  dds_entity_t get() const { return e_; }
+  // Deletes the entity now, if any.
+  void Reset() {
+    if (e_ > 0) dds_delete(e_);
+    e_ = 0;
+  }
+
+ private:
+  dds_entity_t e_ = 0;
+};
+
+// Owns a dds_qos_t. Move-only.
+class Qos {
+ public:
+  Qos() : q_(dds_create_qos()) {}
+  ~Qos() { dds_delete_qos(q_); }
+  Qos(const Qos&) = delete;
+  Qos& operator=(const Qos&) = delete;
+  // Returns the QoS for DDS calls.
+  dds_qos_t* get() const { return q_; }
+
+ private:
+  dds_qos_t* q_;
+};
+
+// Returns `what` with the text of DDS return code `rc` as an error status.
+Status DdsError(const std::string& what, dds_return_t rc);
+
+// How a process joins the DDS domain. Value type.
+struct Options {
+  int domain = 0;               // DDS domain id
+  std::string partition;        // the service instance's partition
+  std::string config;           // a Cyclone XML config (inline or file://…); empty: the
+                                // environment's CYCLONEDDS_URI or Cyclone's defaults
+};
+
+// Returns a Cyclone config that keeps all traffic on the loopback interface: unicast
+// discovery to 127.0.0.1, multicast off, participant indices up to `max_participants`,
+// a 3 s participant lease (a killed process is noticed within seconds) and a writer
+// history high-watermark of 64 MB (a dead, not yet expired reader does not block writers).
+std::string LoopbackConfig(int max_participants);
+
+// The partition name of service instance `service`.
+std::string PartitionOf(const std::string& service);
+
+// One process's participant and the five topics of the protocol.
+struct Domain {
+  Entity domain;       // only when a config was given (dds_create_domain)
+  Entity participant;
+  Entity worker_status, job_assignment, curve_chunk, job_status, control;  // topics
+  Entity publisher, subscriber;  // in the service's partition
+};
+
+// Creates the participant, topics, publisher and subscriber of `options` in `out`.
+Status CreateDomain(const Options& options, Domain* out);
+
+// Liveliness lease of WorkerStatus writers: a silent worker is lost after this.
+inline constexpr dds_duration_t kWorkerLease = DDS_SECS(3);
+
+// Creates the writer of `topic` with the protocol's QoS for it.
+StatusOr<dds_entity_t> CreateWriter(const Domain& d, dds_entity_t topic);
+// Creates the reader of `topic` with the protocol's QoS for it.
+StatusOr<dds_entity_t> CreateReader(const Domain& d, dds_entity_t topic);
+
+// Copies `s` into the bounded IDL string `dst` of capacity `cap` (including the NUL);
+// returns false if it does not fit.
+bool CopyBounded(const std::string& s, char* dst, size_t cap);
+
+}  // namespace dpw::dds

@@ -1,0 +1,10 @@
+# Integration tests: real processes, loopback DDS, a real SQLite file.
+add_library(dpw_sweep_fixture STATIC sweep_fixture.cc ../support/subprocess.cc)
+target_link_libraries(dpw_sweep_fixture PUBLIC dpw_store dpw_worker dpw_envs dpw_idl GTest::gtest
+                                        SQLite::SQLite3)
+target_compile_definitions(dpw_sweep_fixture PUBLIC
+  DPW_COORDINATOR_BIN="$<TARGET_FILE:dpw-coordinator>"
+  DPW_WORKER_BIN="$<TARGET_FILE:dpw-worker>")
+
+dpw_test(sweep_test sweep_test.cc LIBS dpw_sweep_fixture)
+add_dependencies(sweep_test dpw-coordinator dpw-worker)

@@ -1,0 +1,185 @@
+// The sweep service end to end: real coordinator and worker processes, real DDS on
+// loopback, a real SQLite file.
+#include <signal.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include "tests/integration/sweep_fixture.h"
+
+namespace dpw::testing {
+namespace {
+
+using std::chrono::seconds;
+
+std::string Spec(const std::string& name, int seeds, int episodes, const std::string& extra = "") {
+  return "name = \"" + name + "\"\ntask = \"treasure_hunt\"\nseeds = " + std::to_string(seeds) +
+         "\nepisodes = " + std::to_string(episodes) + "\n" + extra +
+         "\n[grid]\nlambda = [0.0, 0.25, 0.5]\ninit = [1, 5]\n";
+}
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+class SweepTest : public SweepFixture {};
+
+TEST_F(SweepTest, TwoLocalWorkersCompleteIdenticalToRunOneAndRerunDoesNothing) {
+  const std::string spec = WriteSpec(Spec("two", 4, 120, "[params]\nvariant = \"hole_noise\"\n"
+                                                         "eval_every = 40\neval_episodes = 2\n"));
+  auto r = RunCoordinator({"sweep", spec, "--local-workers", "2"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("24 of 24 jobs done (24 this run)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("results in " + db_), std::string::npos);
+  ExpectCompleteAndIdentical(spec);
+  // The same spec again: everything is done already, nothing runs, nothing changes.
+  auto again = RunCoordinator({"sweep", spec, "--local-workers", "2"});
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_NE(again.out.find("24 of 24 jobs done (0 this run)"), std::string::npos) << again.out;
+  ExpectCompleteAndIdentical(spec);
+}
+
+TEST_F(SweepTest, KillNineOneOfThreeWorkersReassignsAndMatches) {
+  const std::string spec = WriteSpec(Spec("kill-worker", 10, 3000));
+  auto w1 = Worker(service_), w2 = Worker(service_), w3 = Worker(service_);
+  auto c = Coordinator({"sweep", spec, "--local-workers", "0", "--service", service_});
+  ASSERT_TRUE(c->WaitForStderr("jobs done: 8", seconds(60))) << "sweep did not progress";
+  w2->Signal(SIGKILL);
+  EXPECT_EQ(w2->Wait(seconds(10)).exit_code, 128 + SIGKILL);
+  // Noticed through the lease and its jobs reassigned within 10 s.
+  EXPECT_TRUE(c->WaitForStderr(" left (", seconds(10)));
+  auto r = c->Wait(seconds(120));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ExpectCompleteAndIdentical(spec);
+}
+
+TEST_F(SweepTest, KillNineCoordinatorThenResumeWithTheSameWorkers) {
+  const std::string spec = WriteSpec(Spec("kill-coordinator", 10, 3000));
+  auto w1 = Worker(service_), w2 = Worker(service_);
+  {
+    auto c = Coordinator({"sweep", spec, "--local-workers", "0", "--service", service_});
+    ASSERT_TRUE(c->WaitForStderr("jobs done: 8", seconds(60)));
+    c->Signal(SIGKILL);
+    EXPECT_EQ(c->Wait(seconds(10)).exit_code, 128 + SIGKILL);
+  }
+  auto r = RunCoordinator({"resume", "--sweep", "kill-coordinator", "--local-workers", "0",
+                           "--service", service_});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ExpectCompleteAndIdentical(spec);
+  // The workers were not restarted: both still serve.
+  EXPECT_EQ(kill(w1->pid(), 0), 0);
+  EXPECT_EQ(kill(w2->pid(), 0), 0);
+  const std::string again = r.err;
+  EXPECT_NE(again.find("done by"), std::string::npos);
+}
+
+TEST_F(SweepTest, SigintToAWorkerReassignsWithoutAFailure) {
+  const std::string spec = WriteSpec(Spec("sigint", 4, 20000));
+  auto w1 = Worker(service_), w2 = Worker(service_);
+  auto c = Coordinator({"sweep", spec, "--local-workers", "0", "--service", service_});
+  ASSERT_TRUE(c->WaitForStderr("jobs done: 2", seconds(60)));
+  w1->Signal(SIGINT);
+  const auto wr = w1->Wait(seconds(30));
+  EXPECT_EQ(wr.exit_code, 0) << wr.err;  // a clean stop
+  auto r = c->Wait(seconds(180));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ExpectCompleteAndIdentical(spec);
+  EXPECT_EQ(TotalFailures("sigint"), 0);
+}
+
+TEST_F(SweepTest, SixteenLocalWorkersAllReceiveWork) {
+  const std::string spec = WriteSpec(Spec("sixteen", 40, 2500));
+  auto r = RunCoordinator({"sweep", spec, "--local-workers", "16"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(WorkersThatDidJobs("sixteen").size(), 16u);
+  ExpectCompleteAndIdentical(spec);
+}
+
+TEST_F(SweepTest, SigintToTheCoordinatorStopsCleanlyAndResumeFinishes) {
+  const std::string spec = WriteSpec(Spec("stop", 10, 3000));
+  auto c = Coordinator({"sweep", spec, "--local-workers", "2"});
+  ASSERT_TRUE(c->WaitForStderr("jobs done: 5", seconds(60)));
+  c->Signal(SIGINT);
+  auto r = c->Wait(seconds(30));
+  EXPECT_EQ(r.exit_code, 130) << r.err;
+  EXPECT_NE(r.err.find("resume with: dpw-coordinator resume --db " + db_ + " --sweep stop"),
+            std::string::npos) << r.err;
+  auto status = RunCoordinator({"status", "--sweep", "stop"});
+  EXPECT_EQ(status.exit_code, 0);
+  EXPECT_NE(status.out.find("interrupted"), std::string::npos) << status.out;
+  EXPECT_NE(status.out.find("0 running"), std::string::npos) << status.out;
+  auto resumed = RunCoordinator({"resume", "--local-workers", "2"});
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  ExpectCompleteAndIdentical(spec);
+}
+
+TEST_F(SweepTest, ResultsAndExportCommands) {
+  const std::string spec = WriteSpec(Spec("report", 3, 50));
+  ASSERT_EQ(RunCoordinator({"sweep", spec, "--local-workers", "2"}).exit_code, 0);
+  auto table = RunCoordinator({"results"});
+  ASSERT_EQ(table.exit_code, 0) << table.err;
+  EXPECT_NE(table.out.find("seeds"), std::string::npos);
+  auto csv = RunCoordinator({"results", "--format", "csv"});
+  ASSERT_EQ(csv.exit_code, 0);
+  EXPECT_EQ(csv.out.rfind("init,lambda,seeds_done,final_mean,final_stddev,final_ci95\n", 0), 0u) << csv.out;
+  EXPECT_EQ(std::count(csv.out.begin(), csv.out.end(), '\n'), 7);  // header + 6 cells
+  auto json = RunCoordinator({"results", "--format", "json"});
+  EXPECT_NE(json.out.find("\"seeds_done\": 3"), std::string::npos) << json.out;
+  const std::string out = dir_ + "/curves.csv";
+  auto ex = RunCoordinator({"export", "--sweep", "report", "--out", out});
+  ASSERT_EQ(ex.exit_code, 0) << ex.err;
+  const std::string text = Slurp(out);
+  EXPECT_EQ(text.rfind("job_id,seed,init,lambda,episode,train_return,test_return,steps,n_states,n_actions\n", 0), 0u);
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1 + 18 * 50);
+  auto exj = RunCoordinator({"export", "--sweep", "report", "--format", "json"});
+  EXPECT_EQ(exj.exit_code, 0);
+  EXPECT_NE(exj.out.find("\"train_return\""), std::string::npos);
+}
+
+TEST_F(SweepTest, BadSpecsAreRejectedBeforeAnythingIsWritten) {
+  struct Case {
+    std::string toml, names;
+  };
+  const std::vector<Case> cases = {
+      {"name = \"x\"\ntask = \"treasure_hunt\"\nseeds = 2\nepisodes = [", "TOML syntax error"},
+      {Spec("x", 2, 10, "[params]\ngamma = 1.0\n"), "gamma"},
+      {Spec("x", 0, 10), "seeds"},
+      {Spec("x", 2, 0), "episodes"},
+      {"name = \"x\"\ntask = \"chess\"\nseeds = 2\nepisodes = 5\n", "task"},
+      {Spec("x", 2, 10, "sedes = 4\n"), "sedes"},
+  };
+  for (const auto& c : cases) {
+    const std::string spec = WriteSpec(c.toml);
+    auto r = RunCoordinator({"sweep", spec, "--local-workers", "1"});
+    EXPECT_EQ(r.exit_code, 2) << c.names;
+    EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find(c.names), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(db_)) << "a DB was written for a bad spec";
+  }
+}
+
+TEST_F(SweepTest, ForeignOrNewerDbIsRefusedAndUntouched) {
+  const std::string spec = WriteSpec(Spec("x", 1, 5));
+  {
+    std::ofstream(db_) << "these are somebody's notes, not a database\n";
+  }
+  const std::string before = Slurp(db_);
+  for (const char* cmd : {"sweep", "status", "results"}) {
+    std::vector<std::string> args = {cmd};
+    if (std::string(cmd) == "sweep") args.insert(args.end(), {spec, "--local-workers", "1"});
+    auto r = RunCoordinator(args);
+    EXPECT_NE(r.exit_code, 0) << cmd;
+    EXPECT_NE(r.err.find("error: "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(db_), std::string::npos) << r.err;
+  }
+  EXPECT_EQ(Slurp(db_), before);
+}
+
+}  // namespace
+}  // namespace dpw::testing

@@ -1,0 +1,227 @@
+#include "worker/dds_edge.h"
+
+#include <cmath>
+#include <map>
+#include <thread>
+
+#include "common/job_id.h"
+#include "envs/task_registry.h"
+
+namespace dpw {
+namespace {
+
+constexpr int kTakeBatch = 64;
+
+// Returns the Job an assignment sample describes, or why it is malformed.
+StatusOr<Job> DecodeJob(const dpw_idl_JobAssignment& a) {
+  const std::string task(a.task);
+  const TaskSchema* schema = FindTask(task);
+  if (schema == nullptr) return Status::InvalidArgument("unknown task '" + task + "'");
+  std::map<std::string, ParamValue> given;
+  for (uint32_t i = 0; i < a.params._length; ++i) {
+    const dpw_idl_Param& p = a.params._buffer[i];
+    switch (p.kind) {
+      case dpw_idl_PARAM_INT: given[p.name] = static_cast<int64_t>(p.int_value); break;
+      case dpw_idl_PARAM_REAL: given[p.name] = p.real_value; break;
+      case dpw_idl_PARAM_STRING: given[p.name] = std::string(p.string_value); break;
+      default: return Status::InvalidArgument(std::string("parameter ") + p.name + ": bad kind");
+    }
+  }
+  if (a.seed > static_cast<uint64_t>(INT64_MAX)) return Status::InvalidArgument("seed out of range");
+  auto job = MakeJob(*schema, given, static_cast<int64_t>(a.seed), a.episodes);
+  if (!job.ok()) return job.status();
+  // The id names the complete job: a mismatch means the two ends disagree on defaults.
+  const std::string id = JobId(*job);
+  if (id != a.job_id)
+    return Status::InvalidArgument("job id mismatch: sample says " + std::string(a.job_id) +
+                                   ", its parameters give " + id +
+                                   " (coordinator and worker versions differ?)");
+  return job;
+}
+
+}  // namespace
+
+WorkerEdge::~WorkerEdge() = default;
+
+StatusOr<std::unique_ptr<WorkerEdge>> WorkerEdge::Create(const dds::Options& options,
+                                                         const std::string& worker_id) {
+  std::unique_ptr<WorkerEdge> e(new WorkerEdge());
+  e->worker_id_ = worker_id;
+  Status st = dds::CreateDomain(options, &e->d_);
+  if (!st.ok()) return st;
+  struct W {
+    dds::Entity* slot;
+    dds_entity_t topic;
+    bool writer;
+  };
+  for (const W& w : {W{&e->status_w_, e->d_.worker_status.get(), true},
+                     W{&e->chunk_w_, e->d_.curve_chunk.get(), true},
+                     W{&e->end_w_, e->d_.job_status.get(), true},
+                     W{&e->assign_r_, e->d_.job_assignment.get(), false},
+                     W{&e->control_r_, e->d_.control.get(), false}}) {
+    auto ent = w.writer ? dds::CreateWriter(e->d_, w.topic) : dds::CreateReader(e->d_, w.topic);
+    if (!ent.ok()) return ent.status();
+    *w.slot = dds::Entity(*ent);
+  }
+  const dds_entity_t ws = dds_create_waitset(e->d_.participant.get());
+  if (ws < 0) return dds::DdsError("creating waitset", ws);
+  e->waitset_ = dds::Entity(ws);
+  const dds_entity_t c1 = dds_create_readcondition(e->assign_r_.get(), DDS_ANY_STATE);
+  const dds_entity_t c2 = dds_create_readcondition(e->control_r_.get(), DDS_ANY_STATE);
+  const dds_entity_t g = dds_create_guardcondition(e->d_.participant.get());
+  if (c1 < 0 || c2 < 0 || g < 0) return dds::DdsError("creating conditions", c1 < 0 ? c1 : c2 < 0 ? c2 : g);
+  e->assign_cond_ = dds::Entity(c1);
+  e->control_cond_ = dds::Entity(c2);
+  e->wake_ = dds::Entity(g);
+  for (dds_entity_t c : {c1, c2, g}) {
+    const dds_return_t rc = dds_waitset_attach(ws, c, c);
+    if (rc < 0) return dds::DdsError("attaching to waitset", rc);
+  }
+  return e;
+}
+
+bool WorkerEdge::WaitMatched(dds_entity_t writer, double timeout_s) {
+  dds_publication_matched_status_t st;
+  if (dds_get_publication_matched_status(writer, &st) == DDS_RETCODE_OK && st.current_count > 0)
+    return true;
+  dds::Entity ws(dds_create_waitset(d_.participant.get()));
+  if (ws.get() < 0 || dds_set_status_mask(writer, DDS_PUBLICATION_MATCHED_STATUS) < 0 ||
+      dds_waitset_attach(ws.get(), writer, writer) < 0)
+    return false;
+  const dds_time_t deadline = dds_time() + static_cast<dds_duration_t>(timeout_s * 1e9);
+  while (dds_time() < deadline) {
+    if (dds_get_publication_matched_status(writer, &st) == DDS_RETCODE_OK && st.current_count > 0)
+      return true;
+    dds_waitset_wait_until(ws.get(), nullptr, 0, deadline);
+  }
+  return false;
+}
+
+Status WorkerEdge::Write(dds_entity_t writer, const void* sample, bool one_shot) {
+  // Results written before discovery has matched the coordinator's reader would be lost.
+  if (writer != status_w_.get()) WaitMatched(writer, 10.0);
+  // A reliable keep-all writer whose reader does not acknowledge (full, or a coordinator
+  // that died and is not yet expired) returns TIMEOUT after max_blocking_time: retry
+  // until it goes through, the worker stops, or a minute has passed.
+  const dds_time_t give_up = dds_time() + DDS_SECS(60);
+  auto retry = [&](auto&& op, const char* what) -> Status {
+    for (;;) {
+      const dds_return_t rc = op();
+      if (rc >= 0 || rc == DDS_RETCODE_PRECONDITION_NOT_MET) return Status::Ok();
+      if (rc != DDS_RETCODE_TIMEOUT || stopping_.load() || dds_time() > give_up)
+        return dds::DdsError(what, rc);
+    }
+  };
+  Status st = retry([&] { return one_shot ? dds_writedispose(writer, sample) : dds_write(writer, sample); },
+                    "publishing");
+  if (!st.ok() || !one_shot) return st;
+  return retry([&] { return dds_unregister_instance(writer, sample); }, "unregistering");
+}
+
+void WorkerEdge::Stop() { stopping_.store(true); }
+
+Status WorkerEdge::PublishStatus(const WorkerAnnouncement& a) {
+  dpw_idl_WorkerStatus s{};
+  if (!dds::CopyBounded(a.worker_id, s.worker_id, sizeof s.worker_id) ||
+      !dds::CopyBounded(a.host.substr(0, sizeof s.host - 1), s.host, sizeof s.host) ||
+      !dds::CopyBounded(a.version.substr(0, sizeof s.version - 1), s.version, sizeof s.version))
+    return Status::InvalidArgument("worker id too long: " + a.worker_id);
+  s.pid = static_cast<int32_t>(a.pid);
+  s.slots = static_cast<int32_t>(a.slots);
+  s.busy = static_cast<int32_t>(a.busy);
+  s.queued = static_cast<int32_t>(a.queued);
+  s.jobs_done = a.jobs_done;
+  return Write(status_w_.get(), &s, false);
+}
+
+Status WorkerEdge::PublishChunk(const std::string& job_id, int64_t attempt, int64_t first,
+                                const EpisodeStats* rows, size_t n, const Final* final) {
+  std::vector<dpw_idl_EpisodeRow> buf(n);
+  for (size_t i = 0; i < n; ++i) {
+    buf[i].train_return = rows[i].train_return;
+    buf[i].test_return = rows[i].test_return;
+    buf[i].steps = rows[i].steps;
+    buf[i].n_states = rows[i].n_states;
+    buf[i].n_actions = rows[i].n_actions;
+  }
+  dpw_idl_CurveChunk c{};
+  dds::CopyBounded(job_id, c.job_id, sizeof c.job_id);
+  dds::CopyBounded(worker_id_, c.worker_id, sizeof c.worker_id);
+  c.attempt = static_cast<uint32_t>(attempt);
+  c.first_episode = first;
+  c.rows._length = c.rows._maximum = static_cast<uint32_t>(n);
+  c.rows._buffer = buf.data();
+  c.rows._release = false;
+  c.last = final != nullptr;
+  if (final) {
+    c.curve_digest = final->digest;
+    c.cpu_seconds = final->cpu_seconds;
+  }
+  return Write(chunk_w_.get(), &c, true);
+}
+
+Status WorkerEdge::PublishEnd(const std::string& job_id, int64_t attempt, AttemptEnd end,
+                              int64_t episodes_done, double cpu_seconds, uint64_t digest,
+                              const std::string& error) {
+  dpw_idl_JobStatus s{};
+  dds::CopyBounded(job_id, s.job_id, sizeof s.job_id);
+  dds::CopyBounded(worker_id_, s.worker_id, sizeof s.worker_id);
+  dds::CopyBounded(error.substr(0, sizeof s.error - 1), s.error, sizeof s.error);
+  s.attempt = static_cast<uint32_t>(attempt);
+  s.state = end == AttemptEnd::kDone        ? dpw_idl_JOB_DONE
+            : end == AttemptEnd::kFailed    ? dpw_idl_JOB_FAILED
+            : end == AttemptEnd::kAccepted  ? dpw_idl_JOB_RUNNING
+                                            : dpw_idl_JOB_INTERRUPTED;
+  s.episodes_done = episodes_done;
+  s.cpu_seconds = cpu_seconds;
+  s.curve_digest = digest;
+  return Write(end_w_.get(), &s, true);
+}
+
+void WorkerEdge::Wake() { dds_set_guardcondition(wake_.get(), true); }
+
+Status WorkerEdge::Wait(double timeout_s, std::vector<AssignedJob>* jobs,
+                        std::vector<RejectedJob>* rejected, std::vector<ControlMessage>* controls) {
+  const dds_return_t n = dds_waitset_wait(waitset_.get(), nullptr, 0,
+                                          static_cast<dds_duration_t>(timeout_s * 1e9));
+  if (n < 0) return dds::DdsError("waiting", n);
+  dds_set_guardcondition(wake_.get(), false);
+  void* samples[kTakeBatch];
+  dds_sample_info_t infos[kTakeBatch];
+  for (;;) {
+    samples[0] = nullptr;
+    const dds_return_t got = dds_take(assign_r_.get(), samples, infos, kTakeBatch, kTakeBatch);
+    if (got < 0) return dds::DdsError("taking assignments", got);
+    for (int i = 0; i < got; ++i) {
+      if (!infos[i].valid_data) continue;
+      const auto* a = static_cast<const dpw_idl_JobAssignment*>(samples[i]);
+      if (worker_id_ != a->worker_id) continue;  // someone else's
+      auto job = DecodeJob(*a);
+      if (job.ok()) {
+        jobs->push_back({a->job_id, a->coordinator_id, a->attempt, std::move(job).value()});
+      } else {
+        rejected->push_back({a->job_id, a->attempt, "malformed assignment: " + job.status().message()});
+      }
+    }
+    if (got > 0) dds_return_loan(assign_r_.get(), samples, got);
+    if (got < kTakeBatch) break;
+  }
+  for (;;) {
+    samples[0] = nullptr;
+    const dds_return_t got = dds_take(control_r_.get(), samples, infos, kTakeBatch, kTakeBatch);
+    if (got < 0) return dds::DdsError("taking control messages", got);
+    for (int i = 0; i < got; ++i) {
+      if (!infos[i].valid_data) continue;
+      const auto* c = static_cast<const dpw_idl_Control*>(samples[i]);
+      if (c->worker_id[0] != '\0' && worker_id_ != c->worker_id) continue;
+      controls->push_back({c->command == dpw_idl_CONTROL_SHUTDOWN ? ControlMessage::Kind::kShutdown
+                                                                  : ControlMessage::Kind::kCancelJob,
+                           c->job_id});
+    }
+    if (got > 0) dds_return_loan(control_r_.get(), samples, got);
+    if (got < kTakeBatch) break;
+  }
+  return Status::Ok();
+}
+
+}  // namespace dpw

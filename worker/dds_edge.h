@@ -1,0 +1,101 @@
+// The worker's DDS edge: the only worker code that touches DDS types. Converts
+// JobAssignment/Control samples to common types (validating them) and common types to
+// WorkerStatus/CurveChunk/JobStatus samples.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/curve.h"
+#include "common/job.h"
+#include "common/status.h"
+#include "idl/protocol.h"
+
+namespace dpw {
+
+// What a worker announces. Value type.
+struct WorkerAnnouncement {
+  std::string worker_id, host, version;
+  int64_t pid = 0, slots = 0, busy = 0, queued = 0;
+  uint64_t jobs_done = 0;
+};
+
+// A validated assignment. Value type.
+struct AssignedJob {
+  std::string job_id;
+  std::string coordinator_id;
+  int64_t attempt = 0;
+  Job job;
+};
+
+// An assignment to this worker that could not be decoded; the worker reports it failed.
+struct RejectedJob {
+  std::string job_id;
+  int64_t attempt = 0;
+  std::string error;
+};
+
+// A control message addressed to this worker (or to all).
+struct ControlMessage {
+  enum class Kind { kCancelJob, kShutdown };
+  Kind kind;
+  std::string job_id;
+};
+
+// How a job attempt ended, as the worker reports it; kAccepted acknowledges that the
+// worker holds the attempt (queued or running).
+enum class AttemptEnd { kDone, kFailed, kInterrupted, kAccepted };
+
+// The worker's participant, readers and writers. Publish* are thread-safe (DDS writers
+// are); Wait and Wake are for the worker's main thread. Not copyable.
+class WorkerEdge {
+ public:
+  // Joins the domain of `options` as worker `worker_id`.
+  static StatusOr<std::unique_ptr<WorkerEdge>> Create(const dds::Options& options,
+                                                     const std::string& worker_id);
+  ~WorkerEdge();
+  WorkerEdge(const WorkerEdge&) = delete;
+  WorkerEdge& operator=(const WorkerEdge&) = delete;
+
+  // Publishes the worker's status (keep-last 1, transient-local).
+  Status PublishStatus(const WorkerAnnouncement& a);
+  // What ends a successful attempt, sent with its last chunk.
+  struct Final {
+    uint64_t digest = 0;
+    double cpu_seconds = 0;
+  };
+  // Publishes episodes rows[0..n) of attempt `attempt` of `job_id`, rows[0] being
+  // episode `first`; with `final`, the attempt is complete. Retries while the
+  // coordinator's reader is full.
+  Status PublishChunk(const std::string& job_id, int64_t attempt, int64_t first,
+                      const EpisodeStats* rows, size_t n, const Final* final = nullptr);
+  // Publishes the end of an attempt.
+  Status PublishEnd(const std::string& job_id, int64_t attempt, AttemptEnd end,
+                    int64_t episodes_done, double cpu_seconds, uint64_t digest,
+                    const std::string& error);
+  // Waits up to `timeout_s` for assignments or control messages for this worker (or for
+  // Wake), then takes everything available.
+  Status Wait(double timeout_s, std::vector<AssignedJob>* jobs, std::vector<RejectedJob>* rejected,
+              std::vector<ControlMessage>* controls);
+  // Makes a pending or the next Wait return at once.
+  void Wake();
+  // Makes publishing give up instead of waiting for an unresponsive reader (on shutdown).
+  void Stop();
+
+ private:
+  WorkerEdge() = default;
+  Status Write(dds_entity_t writer, const void* sample, bool one_shot);
+  // Waits up to `timeout_s` until `writer` has a matched reader (the coordinator's).
+  bool WaitMatched(dds_entity_t writer, double timeout_s);
+
+  std::string worker_id_;
+  std::atomic<bool> stopping_{false};
+  dds::Domain d_;
+  dds::Entity status_w_, chunk_w_, end_w_, assign_r_, control_r_;
+  dds::Entity waitset_, assign_cond_, control_cond_, wake_;
+};
+
+}  // namespace dpw

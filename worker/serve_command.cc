@@ -1,0 +1,74 @@
+#include "worker/serve_command.h"
+
+#include <csignal>
+#include <cstdio>
+#include <thread>
+
+#include "common/logging.h"
+#include "worker/worker_service.h"
+
+namespace dpw {
+namespace {
+
+struct ServeArgs {
+  WorkerOptions opt;
+  std::string service = "default";
+  std::string dds_config;
+  bool loopback = false;
+  int max_participants = 64;
+  bool quiet = false, verbose = false;
+};
+
+ServeArgs& Args() {
+  static ServeArgs a;
+  return a;
+}
+
+std::atomic<bool> g_stop{false};
+
+extern "C" void OnSignal(int) { g_stop.store(true); }
+
+}  // namespace
+
+void AddServeOptions(CLI::App& app) {
+  ServeArgs& a = Args();
+  a.opt.slots = std::max(1u, std::thread::hardware_concurrency());
+  app.add_option("--slots", a.opt.slots, "job slots (threads); default: the number of cores")
+      ->check(CLI::Range(1, 1024));
+  app.add_option("--name", a.opt.name, "worker name (its id is NAME:PID:RANDOM); default: host name");
+  app.add_option("--service", a.service, "service instance to join (the DDS partition)")
+      ->capture_default_str();
+  app.add_option("--domain", a.opt.dds.domain, "DDS domain id")->capture_default_str()->check(CLI::Range(0, 232));
+  app.add_option("--dds-config", a.dds_config,
+                 "Cyclone DDS configuration (XML text or file://PATH); default: $CYCLONEDDS_URI");
+  app.add_flag("--loopback", a.loopback, "keep DDS on the loopback interface (one-machine use)");
+  app.add_option("--max-participants", a.max_participants,
+                 "with --loopback: DDS processes per host to discover")
+      ->capture_default_str()->check(CLI::Range(2, 1000));
+  app.add_option("--chunk-interval", a.opt.chunk_interval_s,
+                 "seconds between a running job's curve chunks")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_flag("--quiet,-q", a.quiet, "log warnings and errors only");
+  app.add_flag("--verbose,-v", a.verbose, "log debug messages");
+}
+
+int ServeMain() {
+  ServeArgs& a = Args();
+  SetUpLogging("dpw-worker", a.quiet, a.verbose);
+  a.opt.dds.partition = dds::PartitionOf(a.service);
+  if (!a.dds_config.empty() && a.loopback) {
+    std::fprintf(stderr, "error: --dds-config and --loopback are mutually exclusive\n");
+    return 2;
+  }
+  a.opt.dds.config = a.loopback ? dds::LoopbackConfig(a.max_participants) : a.dds_config;
+  std::signal(SIGTERM, OnSignal);
+  std::signal(SIGINT, OnSignal);
+  const Status st = ServeWorker(a.opt, g_stop);
+  if (!st.ok()) {
+    std::fprintf(stderr, "error: %s\n", st.message().c_str());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace dpw
