@@ -43,7 +43,7 @@ struct Args {
   std::string service;
   int domain = 0;
   std::string dds_config;
-  int64_t prefetch = 1;
+  int64_t prefetch = 2;
   // results / export
   std::string format;
   int64_t window = 20;

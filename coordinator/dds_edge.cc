@@ -115,12 +115,18 @@ Status CoordinatorEdge::Assign(const std::string& job_id, int64_t attempt,
   return WriteOneShot(assign_w_.get(), &a);
 }
 
+void CoordinatorEdge::Flush() {
+  dds_write_flush(assign_w_.get());
+  dds_write_flush(control_w_.get());
+}
+
 Status CoordinatorEdge::Cancel(const std::string& worker_id, const std::string& job_id) {
   dpw_idl_Control c{};
   c.command = dpw_idl_CONTROL_CANCEL_JOB;
   dds::CopyBounded(worker_id, c.worker_id, sizeof c.worker_id);
   dds::CopyBounded(job_id, c.job_id, sizeof c.job_id);
   const dds_return_t rc = dds_write(control_w_.get(), &c);
+  dds_write_flush(control_w_.get());
   return rc < 0 ? dds::DdsError("sending cancel", rc) : Status::Ok();
 }
 
@@ -129,6 +135,7 @@ Status CoordinatorEdge::Shutdown(const std::string& worker_id) {
   c.command = dpw_idl_CONTROL_SHUTDOWN;
   dds::CopyBounded(worker_id, c.worker_id, sizeof c.worker_id);
   const dds_return_t rc = dds_write(control_w_.get(), &c);
+  dds_write_flush(control_w_.get());
   return rc < 0 ? dds::DdsError("sending shutdown", rc) : Status::Ok();
 }
 
@@ -157,7 +164,7 @@ Status CoordinatorEdge::Wait(double timeout_s, EdgeEvents* ev) {
   if (!st.ok()) return st;
   st = TakeAll<dpw_idl_CurveChunk>(
       chunk_r_.get(), "curve chunks", [&](const dpw_idl_CurveChunk& c, const dds_sample_info_t& info) {
-        if (!info.valid_data) return;
+        if (!info.valid_data || id_ != c.coordinator_id) return;  // another coordinator's
         ChunkIn in;
         in.job_id = c.job_id;
         in.worker_id = c.worker_id;
@@ -182,7 +189,7 @@ Status CoordinatorEdge::Wait(double timeout_s, EdgeEvents* ev) {
   if (!st.ok()) return st;
   return TakeAll<dpw_idl_JobStatus>(
       end_r_.get(), "job status", [&](const dpw_idl_JobStatus& s, const dds_sample_info_t& info) {
-        if (!info.valid_data) return;
+        if (!info.valid_data || id_ != s.coordinator_id) return;  // another coordinator's
         EndIn e;
         e.job_id = s.job_id;
         e.worker_id = s.worker_id;

@@ -92,16 +92,14 @@ class Run {
         if (opt_.local_workers > 0 && local_.Reap() == 0 && scheduler_.live_workers() == 0)
           return Status::Internal("every local worker exited; see their errors above");
       }
-      const auto assignments = scheduler_.Assign(now);
-      for (const auto& a : assignments)
+      // A coordinator that resumes after a crash may reuse attempt numbers it never
+      // committed; results carry the assigning coordinator's id, so they cannot mix.
+      for (const auto& a : scheduler_.Assign(now)) {
         if (Status s = store_.JobAssigned(a.job_id, a.attempt, a.worker_id); !s.ok()) return s;
-      // Attempt numbers are committed before they are sent, so that a coordinator that
-      // resumes after a crash never reuses one a worker may still be running.
-      if (!assignments.empty())
-        if (Status s = store_.Flush(); !s.ok()) return s;
-      for (const auto& a : assignments)
         if (Status s = edge_->Assign(a.job_id, a.attempt, a.worker_id, jobs_.at(a.job_id)); !s.ok())
           return s;
+      }
+      edge_->Flush();
       if (Status s = store_.MaybeFlush(); !s.ok()) return s;
       progress_.Update(Snapshot());
     }

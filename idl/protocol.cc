@@ -58,6 +58,10 @@ Status CreateDomain(const Options& options, Domain* d) {
   auto p = Check("creating DDS participant", dds_create_participant(options.domain, nullptr, nullptr));
   if (!p.ok()) return p.status();
   d->participant = Entity(*p);
+  // Writes are queued until dds_write_flush: each role flushes after a burst of writes,
+  // so a one-shot instance's data, dispose and unregister (and a loop's many
+  // assignments) leave in few packets.
+  dds_write_set_batch(true);
   struct T {
     Entity* slot;
     const dds_topic_descriptor_t* desc;

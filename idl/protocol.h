@@ -86,7 +86,9 @@ struct Domain {
   Entity publisher, subscriber;  // in the service's partition
 };
 
-// Creates the participant, topics, publisher and subscriber of `options` in `out`.
+// Creates the participant, topics, publisher and subscriber of `options` in `out`, and
+// turns on write batching: every write must be followed, after its burst, by
+// dds_write_flush on its writer.
 Status CreateDomain(const Options& options, Domain* out);
 
 // Liveliness lease of WorkerStatus writers: a silent worker is lost after this.

@@ -114,8 +114,10 @@ Status WorkerEdge::Write(dds_entity_t writer, const void* sample, bool one_shot)
   };
   Status st = retry([&] { return one_shot ? dds_writedispose(writer, sample) : dds_write(writer, sample); },
                     "publishing");
-  if (!st.ok() || !one_shot) return st;
-  return retry([&] { return dds_unregister_instance(writer, sample); }, "unregistering");
+  if (st.ok() && one_shot)
+    st = retry([&] { return dds_unregister_instance(writer, sample); }, "unregistering");
+  dds_write_flush(writer);  // batching is on (dds::CreateDomain)
+  return st;
 }
 
 void WorkerEdge::Stop() { stopping_.store(true); }
@@ -134,8 +136,8 @@ Status WorkerEdge::PublishStatus(const WorkerAnnouncement& a) {
   return Write(status_w_.get(), &s, false);
 }
 
-Status WorkerEdge::PublishChunk(const std::string& job_id, int64_t attempt, int64_t first,
-                                const EpisodeStats* rows, size_t n, const Final* final) {
+Status WorkerEdge::PublishChunk(const AssignedJob& a, int64_t first, const EpisodeStats* rows,
+                                size_t n, const Final* final) {
   std::vector<dpw_idl_EpisodeRow> buf(n);
   for (size_t i = 0; i < n; ++i) {
     buf[i].train_return = rows[i].train_return;
@@ -145,9 +147,10 @@ Status WorkerEdge::PublishChunk(const std::string& job_id, int64_t attempt, int6
     buf[i].n_actions = rows[i].n_actions;
   }
   dpw_idl_CurveChunk c{};
-  dds::CopyBounded(job_id, c.job_id, sizeof c.job_id);
+  dds::CopyBounded(a.job_id, c.job_id, sizeof c.job_id);
   dds::CopyBounded(worker_id_, c.worker_id, sizeof c.worker_id);
-  c.attempt = static_cast<uint32_t>(attempt);
+  dds::CopyBounded(a.coordinator_id, c.coordinator_id, sizeof c.coordinator_id);
+  c.attempt = static_cast<uint32_t>(a.attempt);
   c.first_episode = first;
   c.rows._length = c.rows._maximum = static_cast<uint32_t>(n);
   c.rows._buffer = buf.data();
@@ -160,12 +163,14 @@ Status WorkerEdge::PublishChunk(const std::string& job_id, int64_t attempt, int6
   return Write(chunk_w_.get(), &c, true);
 }
 
-Status WorkerEdge::PublishEnd(const std::string& job_id, int64_t attempt, AttemptEnd end,
+Status WorkerEdge::PublishEnd(const std::string& job_id, int64_t attempt,
+                              const std::string& coordinator_id, AttemptEnd end,
                               int64_t episodes_done, double cpu_seconds, uint64_t digest,
                               const std::string& error) {
   dpw_idl_JobStatus s{};
   dds::CopyBounded(job_id, s.job_id, sizeof s.job_id);
   dds::CopyBounded(worker_id_, s.worker_id, sizeof s.worker_id);
+  dds::CopyBounded(coordinator_id, s.coordinator_id, sizeof s.coordinator_id);
   dds::CopyBounded(error.substr(0, sizeof s.error - 1), s.error, sizeof s.error);
   s.attempt = static_cast<uint32_t>(attempt);
   s.state = end == AttemptEnd::kDone        ? dpw_idl_JOB_DONE
@@ -200,7 +205,8 @@ Status WorkerEdge::Wait(double timeout_s, std::vector<AssignedJob>* jobs,
       if (job.ok()) {
         jobs->push_back({a->job_id, a->coordinator_id, a->attempt, std::move(job).value()});
       } else {
-        rejected->push_back({a->job_id, a->attempt, "malformed assignment: " + job.status().message()});
+        rejected->push_back({a->job_id, a->coordinator_id, a->attempt,
+                             "malformed assignment: " + job.status().message()});
       }
     }
     if (got > 0) dds_return_loan(assign_r_.get(), samples, got);

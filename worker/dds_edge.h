@@ -33,7 +33,7 @@ struct AssignedJob {
 
 // An assignment to this worker that could not be decoded; the worker reports it failed.
 struct RejectedJob {
-  std::string job_id;
+  std::string job_id, coordinator_id;
   int64_t attempt = 0;
   std::string error;
 };
@@ -70,11 +70,12 @@ class WorkerEdge {
   // Publishes episodes rows[0..n) of attempt `attempt` of `job_id`, rows[0] being
   // episode `first`; with `final`, the attempt is complete. Retries while the
   // coordinator's reader is full.
-  Status PublishChunk(const std::string& job_id, int64_t attempt, int64_t first,
-                      const EpisodeStats* rows, size_t n, const Final* final = nullptr);
-  // Publishes the end of an attempt.
-  Status PublishEnd(const std::string& job_id, int64_t attempt, AttemptEnd end,
-                    int64_t episodes_done, double cpu_seconds, uint64_t digest,
+  Status PublishChunk(const AssignedJob& a, int64_t first, const EpisodeStats* rows, size_t n,
+                      const Final* final = nullptr);
+  // Publishes the end (or the acknowledgement) of attempt `attempt` of `job_id`, assigned
+  // by `coordinator_id`.
+  Status PublishEnd(const std::string& job_id, int64_t attempt, const std::string& coordinator_id,
+                    AttemptEnd end, int64_t episodes_done, double cpu_seconds, uint64_t digest,
                     const std::string& error);
   // Waits up to `timeout_s` for assignments or control messages for this worker (or for
   // Wake), then takes everything available.

@@ -127,7 +127,7 @@ void RunAttempt(WorkerEdge& edge, const WorkerOptions& opt, Task& task) {
   Status pub;
   auto flush = [&](const WorkerEdge::Final* final) {
     if ((buf.empty() && !final) || !pub.ok()) return;
-    pub = edge.PublishChunk(a.job_id, a.attempt, first, buf.data(), buf.size(), final);
+    pub = edge.PublishChunk(a, first, buf.data(), buf.size(), final);
     first += static_cast<int64_t>(buf.size());
     buf.clear();
     last = Clock::now();
@@ -143,11 +143,11 @@ void RunAttempt(WorkerEdge& edge, const WorkerOptions& opt, Task& task) {
   auto summary = RunJob(a.job, sink, &task.cancel);
   Status st;
   if (!summary.ok()) {
-    st = edge.PublishEnd(a.job_id, a.attempt, AttemptEnd::kFailed, first, 0, 0,
+    st = edge.PublishEnd(a.job_id, a.attempt, a.coordinator_id, AttemptEnd::kFailed, first, 0, 0,
                          summary.status().message());
   } else if (summary->episodes < a.job.episodes) {
     flush(nullptr);
-    st = edge.PublishEnd(a.job_id, a.attempt, AttemptEnd::kInterrupted, summary->episodes,
+    st = edge.PublishEnd(a.job_id, a.attempt, a.coordinator_id, AttemptEnd::kInterrupted, summary->episodes,
                          summary->cpu_seconds, summary->digest, "interrupted by the worker");
   } else {
     const WorkerEdge::Final final{summary->digest, summary->cpu_seconds};
@@ -210,23 +210,23 @@ Status ServeWorker(const WorkerOptions& opt, const std::atomic<bool>& stop) {
     if (!st.ok()) break;
     for (const auto& r : rejected) {
       spdlog::warn("job {} attempt {}: {}", r.job_id, r.attempt, r.error);
-      st = edge.PublishEnd(r.job_id, r.attempt, AttemptEnd::kFailed, 0, 0, 0, r.error);
+      st = edge.PublishEnd(r.job_id, r.attempt, r.coordinator_id, AttemptEnd::kFailed, 0, 0, 0, r.error);
     }
     for (const auto& c : controls) {
       if (c.kind == ControlMessage::Kind::kShutdown) {
         shutdown = true;
       } else {
         for (const auto& t : queue.Cancel(c.job_id))
-          edge.PublishEnd(t->a.job_id, t->a.attempt, AttemptEnd::kInterrupted, 0, 0, 0, "cancelled");
+          edge.PublishEnd(t->a.job_id, t->a.attempt, t->a.coordinator_id, AttemptEnd::kInterrupted, 0, 0, 0, "cancelled");
       }
     }
     for (auto& j : jobs) {
       // Acknowledge every copy (the coordinator resends until it hears this), run once.
-      st = edge.PublishEnd(j.job_id, j.attempt, AttemptEnd::kAccepted, 0, 0, 0, "");
+      st = edge.PublishEnd(j.job_id, j.attempt, j.coordinator_id, AttemptEnd::kAccepted, 0, 0, 0, "");
       if (!seen.Insert(j.coordinator_id + "/" + j.job_id + "#" + std::to_string(j.attempt))) continue;
       // A newer attempt of a job this worker holds supersedes the old one.
       for (const auto& t : queue.Cancel(j.job_id))
-        edge.PublishEnd(t->a.job_id, t->a.attempt, AttemptEnd::kInterrupted, 0, 0, 0, "superseded");
+        edge.PublishEnd(t->a.job_id, t->a.attempt, t->a.coordinator_id, AttemptEnd::kInterrupted, 0, 0, 0, "superseded");
       auto t = std::make_shared<Task>();
       t->a = std::move(j);
       queue.Push(std::move(t));
@@ -247,7 +247,7 @@ Status ServeWorker(const WorkerOptions& opt, const std::atomic<bool>& stop) {
   // ones are reported interrupted so they are reassigned without a failure.
   if (!shutdown && !stop.load()) edge.Stop();  // a DDS error: do not wait on readers
   for (const auto& t : queue.Close())
-    edge.PublishEnd(t->a.job_id, t->a.attempt, AttemptEnd::kInterrupted, 0, 0, 0, "worker stopping");
+    edge.PublishEnd(t->a.job_id, t->a.attempt, t->a.coordinator_id, AttemptEnd::kInterrupted, 0, 0, 0, "worker stopping");
   for (auto& th : slots) th.join();
   spdlog::info("worker {} stopped", worker_id);
   return st;

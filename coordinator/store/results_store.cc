@@ -10,6 +10,7 @@
 #include <cstring>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <unordered_map>
 #include <utility>
 
 #include "common/job_id.h"
@@ -124,7 +125,7 @@ Status BindParam(Stmt& s, int i, const ParamValue& v) {
 
 std::string CurveInsertSql(size_t rows) {
   std::string sql =
-      "INSERT INTO curve(job_id, episode, train_return, test_return, steps, n_states, "
+      "INSERT INTO curve_rows(job, episode, train_return, test_return, steps, n_states, "
       "n_actions) VALUES ";
   for (size_t r = 0; r < rows; ++r) {
     const size_t b = 2 + 6 * r;
@@ -211,8 +212,10 @@ struct ResultsStore::Impl {
 
   // Cached statements (read-write mode).
   Stmt begin, commit, rollback;
-  Stmt job_assigned, delete_curve, curve_one, curve_batch, job_done, job_retry, job_failed,
-      worker_seen;
+  Stmt job_assigned, delete_curve, job_key, curve_one, curve_batch, job_done, job_retry,
+      job_failed, worker_seen;
+  // Integer keys of the jobs whose curves were appended lately (id → jobs.key).
+  std::unordered_map<std::string, int64_t> keys;
 
   // Prepare the transaction statements, and (once the schema exists) the hot path's.
   Status PrepareTransactions();
@@ -256,7 +259,8 @@ Status ResultsStore::Impl::PrepareHotPath() {
       {&job_assigned,
        "UPDATE jobs SET state = 'running', attempts = ?2, worker = ?3, "
        "assigned_at = " STORE_SQL_NOW ", finished_at = NULL WHERE id = ?1"},
-      {&delete_curve, "DELETE FROM curve WHERE job_id = ?1"},
+      {&delete_curve, "DELETE FROM curve_rows WHERE job = (SELECT key FROM jobs WHERE id = ?1)"},
+      {&job_key, "SELECT key FROM jobs WHERE id = ?1"},
       {&curve_one, CurveInsertSql(1)},
       {&curve_batch, CurveInsertSql(kCurveBatchRows)},
       {&job_done,
@@ -404,7 +408,9 @@ StatusOr<std::unique_ptr<ResultsStore>> ResultsStore::Open(const std::string& pa
   if (!journal.ok()) return journal.status();
   if (*journal != "wal")
     return Status::IoError(path + ": cannot use WAL journal mode (got " + *journal + ")");
-  STORE_RETURN_IF_ERROR(db.Exec("PRAGMA synchronous = NORMAL; PRAGMA foreign_keys = ON;"));
+  // A 64 MiB page cache keeps the hot B-tree pages of a long sweep in memory.
+  STORE_RETURN_IF_ERROR(db.Exec(
+      "PRAGMA synchronous = NORMAL; PRAGMA foreign_keys = ON; PRAGMA cache_size = -65536;"));
   STORE_RETURN_IF_ERROR(impl->PrepareTransactions());
 
   // Create or migrate under the write lock; another writer may have done it meanwhile.
@@ -624,10 +630,23 @@ Status ResultsStore::AppendCurve(const std::string& id, const EpisodeStats* rows
   Impl& m = *impl_;
   if (n == 0) return Status::Ok();
   STORE_RETURN_IF_ERROR(m.Begin());
+  auto it = m.keys.find(id);
+  if (it == m.keys.end()) {
+    if (m.keys.size() > 100000) m.keys.clear();  // bounded: finished jobs' keys go
+    STORE_RETURN_IF_ERROR(m.job_key.BindText(1, id));
+    STORE_ASSIGN_OR_RETURN(found, m.job_key.Step());
+    if (!found) {
+      m.job_key.Reset();
+      return Status::NotFound(m.path + ": job " + id + ": not stored");
+    }
+    it = m.keys.emplace(id, m.job_key.Int(0)).first;
+    m.job_key.Reset();
+  }
+  const int64_t key = it->second;
   size_t i = 0;
   for (; i + kCurveBatchRows <= n; i += kCurveBatchRows) {
     Stmt& s = m.curve_batch;
-    STORE_RETURN_IF_ERROR(s.BindStaticText(1, id));
+    STORE_RETURN_IF_ERROR(s.BindInt(1, key));
     for (size_t r = 0; r < kCurveBatchRows; ++r)
       STORE_RETURN_IF_ERROR(BindEpisode(s, static_cast<int>(2 + 6 * r), rows[i + r]));
     Status st = s.Run();
@@ -636,7 +655,7 @@ Status ResultsStore::AppendCurve(const std::string& id, const EpisodeStats* rows
   }
   for (; i < n; ++i) {
     Stmt& s = m.curve_one;
-    STORE_RETURN_IF_ERROR(s.BindStaticText(1, id));
+    STORE_RETURN_IF_ERROR(s.BindInt(1, key));
     STORE_RETURN_IF_ERROR(BindEpisode(s, 2, rows[i]));
     Status st = s.Run();
     m.Counted();
@@ -713,7 +732,7 @@ StatusOr<SweepProgress> ResultsStore::Progress(const std::string& sweep) {
       s, m.db.Prepare(
              "SELECT COALESCE(SUM(j.state = 'pending'), 0), COALESCE(SUM(j.state = 'running'), 0), "
              "COALESCE(SUM(j.state = 'done'), 0), COALESCE(SUM(j.state = 'failed'), 0), "
-             "COALESCE(SUM((SELECT count(*) FROM curve AS c WHERE c.job_id = j.id)), 0), "
+             "COALESCE(SUM((SELECT count(*) FROM curve_rows AS c WHERE c.job = j.key)), 0), "
              "COALESCE(SUM(CASE WHEN j.state = 'done' THEN j.cpu_seconds END), 0.0) "
              "FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id WHERE sj.sweep = ?1"));
   STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
@@ -771,7 +790,7 @@ Status ResultsStore::ExportCurves(const std::string& sweep,
   STORE_ASSIGN_OR_RETURN(
       s, m.db.Prepare("SELECT sj.job_id, j.seed, sj.cell, c.episode, c.train_return, "
                       "c.test_return, c.steps, c.n_states, c.n_actions FROM sweep_jobs AS sj "
-                      "JOIN jobs AS j ON j.id = sj.job_id JOIN curve AS c ON c.job_id = sj.job_id "
+                      "JOIN jobs AS j ON j.id = sj.job_id JOIN curve_rows AS c ON c.job = j.key "
                       "WHERE sj.sweep = ?1 AND j.state = 'done' ORDER BY sj.position, c.episode"));
   STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
   ExportRow r;

@@ -41,15 +41,15 @@ std::string StddevExpr(const std::string& x) {
 // SQL of a job's final performance: the mean train_return of the last min(window,
 // episodes) episodes stored for job row `j` (NULL without rows).
 std::string FinalMeanExpr(const std::string& window) {
-  return "(SELECT AVG(fm.train_return) FROM curve AS fm WHERE fm.job_id = j.id AND fm.episode > "
-         "(SELECT MAX(le.episode) FROM curve AS le WHERE le.job_id = j.id) - MIN(" +
+  return "(SELECT AVG(fm.train_return) FROM curve_rows AS fm WHERE fm.job = j.key AND fm.episode > "
+         "(SELECT MAX(le.episode) FROM curve_rows AS le WHERE le.job = j.key) - MIN(" +
          window + ", j.episodes))";
 }
 
 // SQL of a job's last test_return (NULL when none).
 std::string FinalTestExpr() {
-  return "(SELECT ft.test_return FROM curve AS ft WHERE ft.job_id = j.id AND ft.test_return IS "
-         "NOT NULL ORDER BY ft.episode DESC LIMIT 1)";
+  return "(SELECT ft.test_return FROM curve_rows AS ft WHERE ft.job = j.key AND ft.test_return "
+         "IS NOT NULL ORDER BY ft.episode DESC LIMIT 1)";
 }
 
 // Each statistics view is an aggregate over sweep_jobs ⋈ jobs (⋈ curve) wrapped in a
@@ -67,7 +67,7 @@ std::string CurveStatsSelect() {
          " AS stddev, COUNT(c.test_return) AS n_test, AVG(c.test_return) AS mean_test, " +
          StddevExpr("c.test_return") +
          " AS stddev_test FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id "
-         "JOIN curve AS c ON c.job_id = sj.job_id WHERE j.state = 'done' "
+         "JOIN curve_rows AS c ON c.job = j.key WHERE j.state = 'done' "
          "GROUP BY sj.sweep, sj.cell, c.episode)";
 }
 
@@ -75,8 +75,8 @@ std::string JobFinalSelect() {
   return "SELECT j.id AS job_id, j.seed AS seed, j.episodes AS episodes, " + FinalMeanExpr("20") +
          " AS final_mean, " + FinalTestExpr() +
          " AS final_test, l.n_states AS n_states, l.n_actions AS n_actions, j.state AS state, "
-         "j.cpu_seconds AS cpu_seconds FROM jobs AS j LEFT JOIN curve AS l ON l.job_id = j.id "
-         "AND l.episode = (SELECT MAX(le.episode) FROM curve AS le WHERE le.job_id = j.id)";
+         "j.cpu_seconds AS cpu_seconds FROM jobs AS j LEFT JOIN curve_rows AS l ON l.job = j.key "
+         "AND l.episode = (SELECT MAX(le.episode) FROM curve_rows AS le WHERE le.job = j.key)";
 }
 
 // Schema v1 (DESIGN §8). The names are a user contract: README queries use them.
@@ -91,7 +91,8 @@ CREATE TABLE sweeps(
   finished_at TEXT
 );
 CREATE TABLE jobs(
-  id TEXT PRIMARY KEY NOT NULL,
+  key INTEGER PRIMARY KEY,  -- compact key of the curve rows
+  id TEXT NOT NULL UNIQUE,
   task TEXT NOT NULL,
   seed INTEGER NOT NULL,
   episodes INTEGER NOT NULL,
@@ -129,16 +130,23 @@ CREATE TABLE sweep_jobs(
 );
 CREATE UNIQUE INDEX sweep_jobs_by_position ON sweep_jobs(sweep, position);
 CREATE INDEX sweep_jobs_by_job ON sweep_jobs(job_id);
-CREATE TABLE curve(
-  job_id TEXT NOT NULL REFERENCES jobs(id),
+-- The long-format curves, keyed by the job's integer key (appends stay near the end of
+-- the B-tree and keys compare as integers); users read them through the view `curve`.
+CREATE TABLE curve_rows(
+  job INTEGER NOT NULL REFERENCES jobs(key),
   episode INTEGER NOT NULL,
   train_return REAL NOT NULL,
   test_return REAL,
   steps INTEGER NOT NULL,
   n_states INTEGER NOT NULL,
   n_actions INTEGER NOT NULL,
-  PRIMARY KEY (job_id, episode)
+  PRIMARY KEY (job, episode)
 ) WITHOUT ROWID;
+CREATE VIEW curve AS
+  SELECT j.id AS job_id, r.episode AS episode, r.train_return AS train_return,
+         r.test_return AS test_return, r.steps AS steps, r.n_states AS n_states,
+         r.n_actions AS n_actions
+  FROM curve_rows AS r JOIN jobs AS j ON j.key = r.job;
 CREATE TABLE workers(
   id TEXT PRIMARY KEY NOT NULL,
   host TEXT,

@@ -53,16 +53,18 @@ TEST(StoreSchema, NewFileGetsTablesViewsAndPragmas) {
   EXPECT_EQ(static_cast<int64_t>(db.One("PRAGMA application_id").num), kOurAppId);
   EXPECT_EQ(static_cast<int64_t>(db.One("PRAGMA user_version").num), kStoreSchemaVersion);
   EXPECT_EQ(Names(db, "table"),
-            (std::vector<std::string>{"curve", "jobs", "sweep_jobs", "sweeps", "t95", "workers"}));
+            (std::vector<std::string>{"curve_rows", "jobs", "sweep_jobs", "sweeps", "t95",
+                                      "workers"}));
   EXPECT_EQ(Names(db, "view"),
-            (std::vector<std::string>{"cell_final", "curve_stats", "job_final"}));
+            (std::vector<std::string>{"cell_final", "curve", "curve_stats", "job_final"}));
   EXPECT_EQ(Columns(db, "sweeps"),
             (std::vector<std::string>{"name", "task", "spec", "n_jobs", "state", "created_at",
                                       "finished_at"}));
   EXPECT_EQ(
       Columns(db, "jobs"),
       (std::vector<std::string>{
-          "id",       "task",      "seed",       "episodes",      "lambda",      "lambda_action",
+          "key",      "id",        "task",       "seed",          "episodes",    "lambda",
+          "lambda_action",
           "C",        "alpha",     "gamma",      "init",          "q_init",      "state_rule",
           "variant",  "max_steps", "eval_every", "eval_episodes", "params",      "state",
           "attempts", "failures",  "worker",     "assigned_at",   "finished_at", "cpu_seconds",
@@ -91,12 +93,16 @@ TEST(StoreSchema, NewFileGetsTablesViewsAndPragmas) {
                 "stddev",     "ci95",    "n_test",         "mean_test",  "ci95_test"}));
   EXPECT_EQ(db.One("SELECT count(*), min(df), max(df) FROM t95").num, 1000);
   EXPECT_EQ(db.One("PRAGMA integrity_check").text, "ok");
-  // The store's connection enforces foreign keys: rows of an unknown job are refused.
+  // Rows of an unknown job are refused; the connection enforces foreign keys as well.
   auto store = OpenOrDie(path);
   const EpisodeStats e = Ep(0, 1.0);
   const Status st = store->AppendCurve("no-such-job", &e, 1);
   EXPECT_FALSE(st.ok());
-  EXPECT_NE(st.message().find("FOREIGN KEY"), std::string::npos) << st.message();
+  EXPECT_NE(st.message().find("job no-such-job: not stored"), std::string::npos) << st.message();
+  EXPECT_EQ(db.One("PRAGMA foreign_keys").num, 0);  // off by default in a raw connection
+  RawDb fk(path, /*read_only=*/false);
+  fk.Exec("PRAGMA foreign_keys = ON");
+  EXPECT_FALSE(fk.TryExec("INSERT INTO curve_rows VALUES (999999, 0, 1.0, NULL, 1, 1, 1)"));
 }
 
 TEST(StoreSchema, ReopenKeepsDataAndVersion) {

@@ -155,6 +155,10 @@ class RawDb {
         << (err ? err : "") << " in " << sql;
     sqlite3_free(err);
   }
+  // Runs `sql`; returns whether it succeeded (a failure is expected by the caller).
+  bool TryExec(const std::string& sql) {
+    return sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, nullptr) == SQLITE_OK;
+  }
 
  private:
   sqlite3* db_ = nullptr;
