@@ -7,6 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "coordinator/progress.h"
+
 namespace dpw {
 namespace {
 
@@ -119,18 +121,28 @@ Status WriteResults(ResultsStore& store, const std::string& sweep, ReportFormat 
 Status WriteStatus(ResultsStore& store, const SweepRecord& sweep, std::FILE* out) {
   auto p = store.Progress(sweep.name);
   if (!p.ok()) return p.status();
+  // Workers are recorded every few seconds while a coordinator runs: 15 s means live.
+  auto a = store.Activity(sweep.name, 15.0, 60.0);
+  if (!a.ok()) return a.status();
   const int64_t total = p->pending + p->running + p->done + p->failed;
-  char buf[512];
+  const int64_t left = p->pending + p->running;
+  const double rate = static_cast<double>(a->done_recently) / a->rate_window_s;
+  std::string eta = left == 0  ? "done"
+                    : rate > 0 ? ProgressReporter::FormatDuration(static_cast<double>(left) / rate)
+                                                  : "unknown (no job finished in the last minute)";
+  char buf[1024];
   std::snprintf(buf, sizeof buf,
                 "sweep %s (%s): %s\n  jobs: %lld total, %lld done, %lld running, %lld pending, "
-                "%lld failed\n  curve rows stored: %lld; CPU time of done jobs: %.1f s\n"
+                "%lld failed\n  live workers: %lld; throughput: %.1f jobs/s over the last minute; "
+                "ETA: %s\n  curve rows stored: %lld; CPU time of done jobs: %.1f s\n"
                 "  created %s%s%s\n",
                 sweep.name.c_str(), sweep.task.c_str(), sweep.state.c_str(),
                 static_cast<long long>(total), static_cast<long long>(p->done),
                 static_cast<long long>(p->running), static_cast<long long>(p->pending),
-                static_cast<long long>(p->failed), static_cast<long long>(p->episodes_stored),
-                p->cpu_seconds, sweep.created_at.c_str(),
-                sweep.finished_at.empty() ? "" : ", finished ", sweep.finished_at.c_str());
+                static_cast<long long>(p->failed), static_cast<long long>(a->live_workers), rate,
+                eta.c_str(), static_cast<long long>(p->episodes_stored), p->cpu_seconds,
+                sweep.created_at.c_str(), sweep.finished_at.empty() ? "" : ", finished ",
+                sweep.finished_at.c_str());
   return Put(out, buf);
 }
 

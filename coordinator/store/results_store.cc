@@ -748,6 +748,31 @@ StatusOr<SweepProgress> ResultsStore::Progress(const std::string& sweep) {
   return p;
 }
 
+StatusOr<SweepActivity> ResultsStore::Activity(const std::string& sweep, double live_window_s,
+                                               double rate_window_s) {
+  Impl& m = *impl_;
+  STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
+  STORE_ASSIGN_OR_RETURN(
+      s, m.db.Prepare("SELECT (SELECT count(*) FROM workers WHERE last_seen >= "
+                      "strftime('%Y-%m-%dT%H:%M:%fZ', 'now', ?2)), "
+                      "(SELECT count(*) FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id "
+                      "WHERE sj.sweep = ?1 AND j.state = 'done' AND j.finished_at >= "
+                      "strftime('%Y-%m-%dT%H:%M:%fZ', 'now', ?3))"));
+  char live[32], rate[32];
+  std::snprintf(live, sizeof live, "-%.3f seconds", live_window_s);
+  std::snprintf(rate, sizeof rate, "-%.3f seconds", rate_window_s);
+  STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
+  STORE_RETURN_IF_ERROR(s.BindText(2, live));
+  STORE_RETURN_IF_ERROR(s.BindText(3, rate));
+  STORE_ASSIGN_OR_RETURN(row, s.Step());
+  if (!row) return Status::Internal(m.path + ": activity: no row");
+  SweepActivity a;
+  a.live_workers = s.Int(0);
+  a.done_recently = s.Int(1);
+  a.rate_window_s = rate_window_s;
+  return a;
+}
+
 StatusOr<std::vector<CellResult>> ResultsStore::CellResults(const std::string& sweep,
                                                             int64_t window) {
   Impl& m = *impl_;

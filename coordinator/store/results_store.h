@@ -73,6 +73,13 @@ struct SweepProgress {
   double cpu_seconds = 0.0;  // Σ over done jobs
 };
 
+// Recent activity of one sweep, for `status`. Value type.
+struct SweepActivity {
+  int64_t live_workers = 0;     // workers recorded within the last `live_window_s`
+  int64_t done_recently = 0;    // the sweep's jobs finished within the last `rate_window_s`
+  double rate_window_s = 0;
+};
+
 // One parameter cell's final performance (DESIGN §8 view `cell_final`). Value type.
 struct CellResult {
   std::map<std::string, ParamValue> cell;  // grid values
@@ -152,6 +159,10 @@ class ResultsStore {
 
   // Returns the counts of `sweep`.
   StatusOr<SweepProgress> Progress(const std::string& sweep);
+  // Returns how many workers were seen within `live_window_s` seconds and how many of
+  // `sweep`'s jobs finished within `rate_window_s` seconds.
+  StatusOr<SweepActivity> Activity(const std::string& sweep, double live_window_s,
+                                   double rate_window_s);
   // Returns every cell of `sweep` (cells in first-membership order) with its final
   // performance: per job the mean train_return of its last min(window, episodes) episodes.
   StatusOr<std::vector<CellResult>> CellResults(const std::string& sweep, int64_t window = 20);

@@ -529,6 +529,32 @@ TEST_F(StoreHotPath, FailedAndUnknownJobs) {
   EXPECT_EQ(store_->CellResults("nope").status().code(), Status::Code::kNotFound);
 }
 
+TEST_F(StoreHotPath, ActivityCountsLiveWorkersAndRecentJobs) {
+  auto a = store_->Activity("s", 15, 60);
+  ASSERT_TRUE(a.ok()) << a.status().message();
+  EXPECT_EQ(a->live_workers, 0);
+  EXPECT_EQ(a->done_recently, 0);
+  ASSERT_TRUE(store_->WorkerSeen({"w1", "h", 1, 1, "0.1.0", 0}).ok());
+  ASSERT_TRUE(store_->WorkerSeen({"w2", "h", 2, 1, "0.1.0", 0}).ok());
+  ASSERT_TRUE(store_->JobAssigned(jobs_[0].id, 1, "w1").ok());
+  ASSERT_TRUE(store_->JobDone(jobs_[0].id, 1, 0.1).ok());
+  ASSERT_TRUE(store_->Flush().ok());
+  a = store_->Activity("s", 15, 60);
+  ASSERT_TRUE(a.ok());
+  EXPECT_EQ(a->live_workers, 2);
+  EXPECT_EQ(a->done_recently, 1);
+  {  // Age the records: nothing is recent any more.
+    RawDb db(path_, /*read_only=*/false);
+    db.Exec("UPDATE workers SET last_seen = '2000-01-01T00:00:00.000Z'");
+    db.Exec("UPDATE jobs SET finished_at = '2000-01-01T00:00:00.000Z'");
+  }
+  a = store_->Activity("s", 15, 60);
+  ASSERT_TRUE(a.ok());
+  EXPECT_EQ(a->live_workers, 0);
+  EXPECT_EQ(a->done_recently, 0);
+  EXPECT_EQ(store_->Activity("nope", 15, 60).status().code(), Status::Code::kNotFound);
+}
+
 TEST_F(StoreHotPath, WorkersInsertedThenUpdated) {
   WorkerRecord w{"host-1/42", "host-1", 42, 8, "0.1.0", 0};
   ASSERT_TRUE(store_->WorkerSeen(w).ok());
