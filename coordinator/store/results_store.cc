@@ -691,7 +691,8 @@ Status ResultsStore::JobFailed(const std::string& id, int64_t failures, const st
   STORE_RETURN_IF_ERROR(m.job_failed.BindText(1, id));
   STORE_RETURN_IF_ERROR(m.job_failed.BindInt(2, failures));
   STORE_RETURN_IF_ERROR(m.job_failed.BindText(3, error));
-  return m.UpdateJob(m.job_failed, id);
+  STORE_RETURN_IF_ERROR(m.UpdateJob(m.job_failed, id));
+  return m.DeleteCurve(id);  // the last attempt's rows were never verified
 }
 
 Status ResultsStore::WorkerSeen(const WorkerRecord& w) {

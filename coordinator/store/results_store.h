@@ -146,7 +146,8 @@ class ResultsStore {
   // Marks job `id` pending again (to be retried) with `failures` and `error`; deletes
   // its curve rows.
   Status JobRetry(const std::string& id, int64_t failures, const std::string& error);
-  // Marks job `id` failed for good with `failures` and `error`.
+  // Marks job `id` failed for good with `failures` and `error`; deletes its curve rows
+  // (an attempt's rows are verified only when it ends well).
   Status JobFailed(const std::string& id, int64_t failures, const std::string& error);
   // Records (inserts or updates) a worker.
   Status WorkerSeen(const WorkerRecord& w);

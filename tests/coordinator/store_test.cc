@@ -515,11 +515,14 @@ TEST_F(StoreHotPath, RetryDeletesRowsAndSetsPending) {
 
 TEST_F(StoreHotPath, FailedAndUnknownJobs) {
   ASSERT_TRUE(store_->JobAssigned(jobs_[2].id, 1, "w").ok());
+  const auto rows = Curve(3, 1.0);
+  ASSERT_TRUE(store_->AppendCurve(jobs_[2].id, rows.data(), rows.size()).ok());
   ASSERT_TRUE(store_->JobFailed(jobs_[2].id, 3, "diverged").ok());
   ASSERT_TRUE(store_->Flush().ok());
   SweepProgress p = Progress();
   EXPECT_EQ(p.failed, 1);
   EXPECT_EQ(p.pending, 2);
+  EXPECT_EQ(p.episodes_stored, 0);  // the failed attempt's rows are gone
   EXPECT_EQ(store_->JobDone("nope", 1, 1).code(), Status::Code::kNotFound);
   EXPECT_EQ(store_->JobAssigned("nope", 1, "w").code(), Status::Code::kNotFound);
   EXPECT_EQ(store_->JobRetry("nope", 1, "").code(), Status::Code::kNotFound);
