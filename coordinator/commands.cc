@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <memory>
 #include <thread>
+#include <unordered_map>
 
 #include <spdlog/spdlog.h>
 
@@ -105,7 +106,8 @@ StatusOr<std::unique_ptr<ResultsStore>> OpenForSweep(ResultsStore::Mode mode, st
   return store;
 }
 
-int RunAndReport(ResultsStore& store, const std::string& sweep, const SweepSpec& spec) {
+// Returns how to run a sweep with `spec` from the command line's options.
+SweepRunOptions RunOptions(const SweepSpec& spec) {
   const Args& a = A();
   SweepRunOptions opt;
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -127,10 +129,14 @@ int RunAndReport(ResultsStore& store, const std::string& sweep, const SweepSpec&
   opt.progress_bar = isatty(STDERR_FILENO) && !a.quiet;
   opt.quiet = a.quiet;
   opt.db_path = a.db;
-
   std::signal(SIGINT, OnStopSignal);
   std::signal(SIGTERM, OnStopSignal);
-  auto out = RunSweep(store, sweep, opt, g_stop);
+  return opt;
+}
+
+// Prints the outcome of a run and returns the exit code.
+int Report(ResultsStore& store, const std::string& sweep, const StatusOr<SweepOutcome>& out) {
+  const Args& a = A();
   if (!out.ok()) {
     std::fprintf(stderr, "error: %s\nerror: resume with: dpw-coordinator resume --db %s --sweep %s\n",
                  out.status().message().c_str(), a.db.c_str(), sweep.c_str());
@@ -155,13 +161,12 @@ int RunAndReport(ResultsStore& store, const std::string& sweep, const SweepSpec&
                  a.db.c_str(), sweep.c_str(), a.db.c_str(), sweep.c_str());
   }
   if (o.failed > 0) {
-    auto jobs = store.LoadSweepJobs(sweep, FindTask);
+    auto jobs = store.LoadSweepJobStates(sweep);
     std::fprintf(stderr, "error: %lld job(s) failed:\n", static_cast<long long>(o.failed));
     if (jobs.ok())
       for (const auto& j : *jobs)
         if (j.state == JobState::kFailed)
-          std::fprintf(stderr, "  %s (seed %llu): %s\n", j.id.c_str(),
-                       static_cast<unsigned long long>(j.job.seed), j.error.c_str());
+          std::fprintf(stderr, "  %s: %s\n", j.id.c_str(), j.error.c_str());
     return kExitFailedJobs;
   }
   return kExitOk;
@@ -176,19 +181,31 @@ int SweepCmd() {
   if (!jobs.ok()) return Fail(a.spec_path + ": " + jobs.status().message());
   auto store = ResultsStore::Open(a.db, ResultsStore::Mode::kReadWrite);
   if (!store.ok()) return Fail(store.status().message());
+  auto before = (*store)->GetSweep(spec->name);
+  if (!before.ok()) return Fail(before.status().message());
   SweepRecord rec;
   rec.name = spec->name;
   rec.task = spec->task;
   rec.spec = spec->source;
   rec.n_jobs = static_cast<int64_t>(jobs->size());
   if (Status s = (*store)->PutSweep(rec); !s.ok()) return Fail(s.message());
+  SweepRunner runner(**store, spec->name, RunOptions(*spec));
+  // Unless everything is done already, the workers start and discover each other while
+  // the jobs are recorded.
+  if (!(*before && (*before)->state == "done")) {
+    if (Status s = runner.Start(); !s.ok()) return Fail(s.message(), kExitFailedJobs);
+  }
   std::vector<NewJob> nj;
+  std::unordered_map<std::string, Job> by_id;
   nj.reserve(jobs->size());
-  for (auto& j : *jobs) nj.push_back({j.id, std::move(j.job), std::move(j.cell)});
+  for (auto& j : *jobs) {
+    by_id.emplace(j.id, j.job);
+    nj.push_back({j.id, std::move(j.job), std::move(j.cell)});
+  }
   if (Status s = (*store)->AddSweepJobs(spec->name, nj); !s.ok()) return Fail(s.message(), kExitFailedJobs);
   spdlog::info("sweep {}: {} jobs ({} × {} seeds) in {}", spec->name, nj.size(),
                nj.size() / std::max<size_t>(1, spec->seeds.size()), spec->seeds.size(), a.db);
-  return RunAndReport(**store, spec->name, *spec);
+  return Report(**store, spec->name, runner.Run(g_stop, &by_id));
 }
 
 int ResumeCmd() {
@@ -200,7 +217,8 @@ int ResumeCmd() {
   if (!rec.ok() || !*rec) return Fail("cannot read sweep " + a.sweep);
   auto spec = ParseSweepSpec((*rec)->spec, FindTask, TaskNames());
   if (!spec.ok()) return Fail("stored spec of sweep " + a.sweep + ": " + spec.status().message());
-  return RunAndReport(**store, a.sweep, *spec);
+  SweepRunner runner(**store, a.sweep, RunOptions(*spec));
+  return Report(**store, a.sweep, runner.Run(g_stop));
 }
 
 StatusOr<ReportFormat> ParseFormat(const std::string& f, bool table_ok) {

@@ -20,8 +20,8 @@ struct SchedulerOptions {
   int64_t max_attempts = 3;      // failures after which a job is failed for good
   double job_timeout_s = 60.0;   // a started job silent this long is a failure
   int64_t queue_per_slot = 1;    // credits beyond busy slots, per slot (prefetch)
-  double ack_timeout_s = 1.0;    // resend an assignment the worker has not acknowledged
-  int64_t max_sends = 10;        // … this many times, then give it to another worker
+  double ack_timeout_s = 0.3;    // resend an assignment the worker has not acknowledged
+  int64_t max_sends = 30;        // … this many times, then give it to another worker
 };
 
 // Where a job stands in the scheduler.

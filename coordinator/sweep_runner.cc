@@ -27,28 +27,20 @@ JobPhase PhaseOf(JobState s) {
   }
 }
 
+}  // namespace
+
 // The event loop's state, one per run.
-class Run {
+class SweepRunner::Loop {
  public:
-  Run(ResultsStore& store, const std::string& sweep, const SweepRunOptions& opt)
+  Loop(ResultsStore& store, const std::string& sweep, const SweepRunOptions& opt)
       : store_(store), sweep_(sweep), opt_(opt), scheduler_(opt.scheduler),
         progress_(opt.progress_bar, opt.quiet) {}
 
-  StatusOr<SweepOutcome> Go(const std::atomic<bool>& stop) {
-    const auto t0 = Clock::now();
-    auto jobs = store_.LoadSweepJobs(sweep_, FindTask);
-    if (!jobs.ok()) return jobs.status();
-    for (auto& j : *jobs) {
-      scheduler_.AddJob(j.id, j.job.episodes, PhaseOf(j.state), j.attempts, j.failures);
-      if (j.state != JobState::kDone && j.state != JobState::kFailed) jobs_[j.id] = std::move(j.job);
-    }
-    SweepOutcome out;
-    out.total = scheduler_.counts().total();
-    if (scheduler_.finished()) return Finish(out, t0, false);
-
+  Status Start() {
+    if (edge_) return Status::Ok();
     char id[64];
     std::snprintf(id, sizeof id, "coordinator:%d:%08x", static_cast<int>(getpid()),
-                  static_cast<unsigned>(SplitMix64(static_cast<uint64_t>(t0.time_since_epoch().count()))));
+                  static_cast<unsigned>(SplitMix64(static_cast<uint64_t>(t0_.time_since_epoch().count()))));
     auto edge = CoordinatorEdge::Create(opt_.dds, id);
     if (!edge.ok()) return edge.status();
     edge_ = std::move(edge).value();
@@ -66,6 +58,31 @@ class Run {
     } else {
       spdlog::info("waiting for workers in partition {} (domain {})", opt_.dds.partition, opt_.dds.domain);
     }
+    return Status::Ok();
+  }
+
+  StatusOr<SweepOutcome> Go(const std::atomic<bool>& stop, std::unordered_map<std::string, Job>* given) {
+    if (given) {
+      auto states = store_.LoadSweepJobStates(sweep_);
+      if (!states.ok()) return states.status();
+      for (auto& j : *states) {
+        auto it = given->find(j.id);
+        if (it == given->end()) return Status::Internal("job " + j.id + " of the store is not in the spec");
+        scheduler_.AddJob(j.id, it->second.episodes, PhaseOf(j.state), j.attempts, j.failures);
+        if (j.state != JobState::kDone && j.state != JobState::kFailed) jobs_[j.id] = std::move(it->second);
+      }
+    } else {
+      auto jobs = store_.LoadSweepJobs(sweep_, FindTask);
+      if (!jobs.ok()) return jobs.status();
+      for (auto& j : *jobs) {
+        scheduler_.AddJob(j.id, j.job.episodes, PhaseOf(j.state), j.attempts, j.failures);
+        if (j.state != JobState::kDone && j.state != JobState::kFailed) jobs_[j.id] = std::move(j.job);
+      }
+    }
+    SweepOutcome out;
+    out.total = scheduler_.counts().total();
+    if (scheduler_.finished()) return Finish(out, t0_, false);
+    if (Status st = Start(); !st.ok()) return st;
 
     auto last_tick = Clock::now();
     while (!scheduler_.finished() && !stop.load()) {
@@ -103,7 +120,7 @@ class Run {
       if (Status s = store_.MaybeFlush(); !s.ok()) return s;
       progress_.Update(Snapshot());
     }
-    return Finish(out, t0, stop.load());
+    return Finish(out, t0_, stop.load());
   }
 
  private:
@@ -240,14 +257,20 @@ class Run {
   int64_t episodes_ = 0;
   int64_t done_this_run_ = 0;
   Clock::time_point epoch_ = Clock::now();
+  Clock::time_point t0_ = Clock::now();
 };
 
-}  // namespace
+SweepRunner::SweepRunner(ResultsStore& store, const std::string& sweep,
+                         const SweepRunOptions& options)
+    : loop_(std::make_unique<Loop>(store, sweep, options)) {}
 
-StatusOr<SweepOutcome> RunSweep(ResultsStore& store, const std::string& sweep,
-                                const SweepRunOptions& options, const std::atomic<bool>& stop) {
-  Run run(store, sweep, options);
-  return run.Go(stop);
+SweepRunner::~SweepRunner() = default;
+
+Status SweepRunner::Start() { return loop_->Start(); }
+
+StatusOr<SweepOutcome> SweepRunner::Run(const std::atomic<bool>& stop,
+                                        std::unordered_map<std::string, Job>* jobs) {
+  return loop_->Go(stop, jobs);
 }
 
 }  // namespace dpw

@@ -4,7 +4,9 @@
 
 #include <atomic>
 #include <cstdint>
+#include <memory>
 #include <string>
+#include <unordered_map>
 
 #include "coordinator/scheduler.h"
 #include "coordinator/store/results_store.h"
@@ -32,10 +34,29 @@ struct SweepOutcome {
   double wall_seconds = 0;
 };
 
-// Runs every unfinished job of sweep `sweep` (already in `store`) until all are done or
-// failed, or `stop` becomes true (then it stops assigning, flushes the store and returns
-// with interrupted set). Errors of the store or DDS end the run with that status.
-StatusOr<SweepOutcome> RunSweep(ResultsStore& store, const std::string& sweep,
-                                const SweepRunOptions& options, const std::atomic<bool>& stop);
+// Runs one sweep's unfinished jobs: the event loop. Not thread-safe; not copyable.
+class SweepRunner {
+ public:
+  // Prepares to run sweep `sweep` of `store` with `options`.
+  SweepRunner(ResultsStore& store, const std::string& sweep, const SweepRunOptions& options);
+  ~SweepRunner();
+  SweepRunner(const SweepRunner&) = delete;
+  SweepRunner& operator=(const SweepRunner&) = delete;
+
+  // Joins the DDS domain and starts the local workers, so that they are discovered
+  // while the caller still prepares the jobs. Optional: Run starts them if needed.
+  Status Start();
+  // Runs every unfinished job of the sweep (already in the store) until all are done or
+  // failed, or `stop` becomes true (then it stops assigning, flushes the store and
+  // returns with interrupted set). `jobs`, when given, holds the sweep's jobs by id (the
+  // caller's expansion), else they are rebuilt from the store. Errors of the store or
+  // DDS end the run with that status.
+  StatusOr<SweepOutcome> Run(const std::atomic<bool>& stop,
+                             std::unordered_map<std::string, Job>* jobs = nullptr);
+
+ private:
+  class Loop;
+  std::unique_ptr<Loop> loop_;
+};
 
 }  // namespace dpw

@@ -613,6 +613,30 @@ StatusOr<std::vector<StoredJob>> ResultsStore::LoadSweepJobs(
   return out;
 }
 
+StatusOr<std::vector<StoredJob>> ResultsStore::LoadSweepJobStates(const std::string& sweep) {
+  Impl& m = *impl_;
+  STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
+  STORE_ASSIGN_OR_RETURN(
+      s, m.db.Prepare("SELECT j.id, j.state, j.attempts, j.failures, COALESCE(j.error, '') "
+                      "FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id "
+                      "WHERE sj.sweep = ?1 ORDER BY sj.position"));
+  STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
+  std::vector<StoredJob> out;
+  for (;;) {
+    STORE_ASSIGN_OR_RETURN(row, s.Step());
+    if (!row) break;
+    StoredJob sj;
+    sj.id = s.Text(0);
+    if (!ParseJobState(s.Text(1), &sj.state))
+      return Status::Corruption(m.path + ": job " + sj.id + ": unknown state '" + s.Text(1) + "'");
+    sj.attempts = s.Int(2);
+    sj.failures = s.Int(3);
+    sj.error = s.Text(4);
+    out.push_back(std::move(sj));
+  }
+  return out;
+}
+
 // --- the hot path ---
 
 Status ResultsStore::JobAssigned(const std::string& id, int64_t attempt,

@@ -133,6 +133,10 @@ class ResultsStore {
   StatusOr<std::vector<StoredJob>> LoadSweepJobs(
       const std::string& sweep, const std::function<const TaskSchema*(const std::string&)>& schema_of);
 
+  // Returns the id, state, attempts, failures and error of every job of `sweep`, in
+  // membership order, without rebuilding the jobs (`job` is left empty).
+  StatusOr<std::vector<StoredJob>> LoadSweepJobStates(const std::string& sweep);
+
   // --- the hot path: buffered in one open transaction, committed by Flush() or when
   // MaybeFlush() finds it older than 100 ms or over 5 000 statements ---
 
