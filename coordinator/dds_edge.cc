@@ -23,23 +23,6 @@ Status TakeAll(dds_entity_t reader, const char* what, Fn&& fn) {
   }
 }
 
-// Writes and unregisters a one-shot instance. A reliable writer whose reader does not
-// acknowledge (a worker that died and has not expired yet) returns TIMEOUT after
-// max_blocking_time: retry for up to 10 s, then report the error.
-Status WriteOneShot(dds_entity_t writer, const void* sample) {
-  const dds_time_t give_up = dds_time() + DDS_SECS(10);
-  auto retry = [&](auto&& op, const char* what) -> Status {
-    for (;;) {
-      const dds_return_t rc = op();
-      if (rc >= 0 || rc == DDS_RETCODE_PRECONDITION_NOT_MET) return Status::Ok();
-      if (rc != DDS_RETCODE_TIMEOUT || dds_time() > give_up) return dds::DdsError(what, rc);
-    }
-  };
-  Status st = retry([&] { return dds_writedispose(writer, sample); }, "publishing");
-  if (!st.ok()) return st;
-  return retry([&] { return dds_unregister_instance(writer, sample); }, "unregistering");
-}
-
 }  // namespace
 
 CoordinatorEdge::~CoordinatorEdge() = default;
@@ -112,12 +95,8 @@ Status CoordinatorEdge::Assign(const std::string& job_id, int64_t attempt,
   a.params._release = false;
   a.seed = job.seed;
   a.episodes = job.episodes;
-  return WriteOneShot(assign_w_.get(), &a);
-}
-
-void CoordinatorEdge::Flush() {
-  dds_write_flush(assign_w_.get());
-  dds_write_flush(control_w_.get());
+  // A worker that died and has not expired yet may hold the writer up for a while.
+  return dds::Write(assign_w_.get(), &a, /*one_shot=*/true, DDS_SECS(10));
 }
 
 Status CoordinatorEdge::Cancel(const std::string& worker_id, const std::string& job_id) {
@@ -125,18 +104,14 @@ Status CoordinatorEdge::Cancel(const std::string& worker_id, const std::string& 
   c.command = dpw_idl_CONTROL_CANCEL_JOB;
   dds::CopyBounded(worker_id, c.worker_id, sizeof c.worker_id);
   dds::CopyBounded(job_id, c.job_id, sizeof c.job_id);
-  const dds_return_t rc = dds_write(control_w_.get(), &c);
-  dds_write_flush(control_w_.get());
-  return rc < 0 ? dds::DdsError("sending cancel", rc) : Status::Ok();
+  return dds::Write(control_w_.get(), &c, /*one_shot=*/false, DDS_SECS(1));
 }
 
 Status CoordinatorEdge::Shutdown(const std::string& worker_id) {
   dpw_idl_Control c{};
   c.command = dpw_idl_CONTROL_SHUTDOWN;
   dds::CopyBounded(worker_id, c.worker_id, sizeof c.worker_id);
-  const dds_return_t rc = dds_write(control_w_.get(), &c);
-  dds_write_flush(control_w_.get());
-  return rc < 0 ? dds::DdsError("sending shutdown", rc) : Status::Ok();
+  return dds::Write(control_w_.get(), &c, /*one_shot=*/false, DDS_SECS(1));
 }
 
 Status CoordinatorEdge::Wait(double timeout_s, EdgeEvents* ev) {

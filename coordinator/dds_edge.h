@@ -61,11 +61,9 @@ class CoordinatorEdge {
   CoordinatorEdge(const CoordinatorEdge&) = delete;
   CoordinatorEdge& operator=(const CoordinatorEdge&) = delete;
 
-  // Queues attempt `attempt` of `job` (id `job_id`) for `worker_id` (sent by Flush).
+  // Sends attempt `attempt` of `job` (id `job_id`) to `worker_id`.
   Status Assign(const std::string& job_id, int64_t attempt, const std::string& worker_id,
                 const Job& job);
-  // Sends everything written since the last Flush (writes are batched).
-  void Flush();
   // Asks `worker_id` to stop job `job_id`.
   Status Cancel(const std::string& worker_id, const std::string& job_id);
   // Asks `worker_id` (every worker when empty) to shut down.

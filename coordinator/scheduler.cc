@@ -144,13 +144,27 @@ void Scheduler::Progress(const std::string& worker, double now) {
   }
 }
 
-ReportVerdict Scheduler::OnAccepted(const std::string& id, int64_t attempt, double now) {
+Scheduler::JobEntry* Scheduler::Current(const std::string& id, int64_t attempt,
+                                        ReportVerdict* verdict) {
   auto it = jobs_.find(id);
-  if (it == jobs_.end()) return ReportVerdict::kUnknownJob;
+  if (it == jobs_.end()) {
+    *verdict = ReportVerdict::kUnknownJob;
+    return nullptr;
+  }
   JobEntry& job = it->second;
   if (attempt != job.attempt ||
-      (job.phase != JobPhase::kQueued && job.phase != JobPhase::kRunning))
-    return ReportVerdict::kStale;
+      (job.phase != JobPhase::kQueued && job.phase != JobPhase::kRunning)) {
+    *verdict = ReportVerdict::kStale;
+    return nullptr;
+  }
+  return &job;
+}
+
+ReportVerdict Scheduler::OnAccepted(const std::string& id, int64_t attempt, double now) {
+  ReportVerdict verdict;
+  JobEntry* current = Current(id, attempt, &verdict);
+  if (!current) return verdict;
+  JobEntry& job = *current;
   if (!job.acked) {
     job.acked = true;
     job.deadline = now + opt_.job_timeout_s;
@@ -183,12 +197,10 @@ std::vector<Assignment> Scheduler::DueResends(double now, std::vector<SchedulerE
 
 ReportVerdict Scheduler::OnChunk(const std::string& id, int64_t attempt, int64_t first,
                                  const EpisodeStats* rows, size_t n, double now) {
-  auto it = jobs_.find(id);
-  if (it == jobs_.end()) return ReportVerdict::kUnknownJob;
-  JobEntry& job = it->second;
-  if (attempt != job.attempt ||
-      (job.phase != JobPhase::kQueued && job.phase != JobPhase::kRunning))
-    return ReportVerdict::kStale;
+  ReportVerdict verdict;
+  JobEntry* current = Current(id, attempt, &verdict);
+  if (!current) return verdict;
+  JobEntry& job = *current;
   if (first != job.received || job.received + static_cast<int64_t>(n) > job.episodes)
     return ReportVerdict::kRejected;
   for (size_t i = 0; i < n; ++i) {
@@ -207,12 +219,10 @@ ReportVerdict Scheduler::OnFinished(const std::string& id, int64_t attempt, bool
                                     bool interrupted, int64_t episodes_done, uint64_t digest,
                                     double cpu_seconds, const std::string& error, double now,
                                     SchedulerEvent* event) {
-  auto it = jobs_.find(id);
-  if (it == jobs_.end()) return ReportVerdict::kUnknownJob;
-  JobEntry& job = it->second;
-  if (attempt != job.attempt ||
-      (job.phase != JobPhase::kQueued && job.phase != JobPhase::kRunning))
-    return ReportVerdict::kStale;
+  ReportVerdict verdict;
+  JobEntry* current = Current(id, attempt, &verdict);
+  if (!current) return verdict;
+  JobEntry& job = *current;
   const std::string worker = job.worker;
   if (interrupted) {
     *event = Requeue(id, &job, error.empty() ? "interrupted" : error);

@@ -150,6 +150,9 @@ class Scheduler {
   };
 
   void SetPhase(JobEntry* job, JobPhase phase);
+  // Returns job `id` if `attempt` is its current, unfinished attempt; else nullptr with
+  // the verdict (kUnknownJob or kStale) in `*verdict`.
+  JobEntry* Current(const std::string& id, int64_t attempt, ReportVerdict* verdict);
   // Ends the current attempt of `id` as a failure; returns kRetry or kFailed.
   SchedulerEvent Fail(const std::string& id, JobEntry* job, const std::string& error);
   // Ends the current attempt of `id` without a failure; returns kRequeued.

@@ -101,6 +101,25 @@ StatusOr<dds_entity_t> CreateReader(const Domain& d, dds_entity_t topic) {
   return Check("creating reader", dds_create_reader(d.subscriber.get(), topic, q.get(), nullptr));
 }
 
+Status Write(dds_entity_t writer, const void* sample, bool one_shot, dds_duration_t patience,
+             const std::atomic<bool>* stop) {
+  const dds_time_t give_up = dds_time() + patience;
+  auto retry = [&](auto&& op, const char* what) -> Status {
+    for (;;) {
+      const dds_return_t rc = op();
+      if (rc >= 0 || rc == DDS_RETCODE_PRECONDITION_NOT_MET) return Status::Ok();
+      if (rc != DDS_RETCODE_TIMEOUT || (stop && stop->load()) || dds_time() > give_up)
+        return DdsError(what, rc);
+    }
+  };
+  Status st = retry([&] { return one_shot ? dds_writedispose(writer, sample) : dds_write(writer, sample); },
+                    "publishing");
+  if (st.ok() && one_shot)
+    st = retry([&] { return dds_unregister_instance(writer, sample); }, "unregistering");
+  dds_write_flush(writer);  // batching is on (CreateDomain)
+  return st;
+}
+
 bool CopyBounded(const std::string& s, char* dst, size_t cap) {
   if (s.size() + 1 > cap) return false;
   std::memcpy(dst, s.c_str(), s.size() + 1);

@@ -5,6 +5,7 @@
 
 #include <dds/dds.h>
 
+#include <atomic>
 #include <string>
 
 #include "common/status.h"
@@ -98,6 +99,14 @@ inline constexpr dds_duration_t kWorkerLease = DDS_SECS(3);
 StatusOr<dds_entity_t> CreateWriter(const Domain& d, dds_entity_t topic);
 // Creates the reader of `topic` with the protocol's QoS for it.
 StatusOr<dds_entity_t> CreateReader(const Domain& d, dds_entity_t topic);
+
+// Writes `sample` with `writer` (and, when `one_shot`, disposes and unregisters its
+// instance), then flushes the writer. A reliable keep-all writer whose reader does not
+// acknowledge (full, or dead and not yet expired) returns TIMEOUT after
+// max_blocking_time: the write is retried until `patience` has passed or `*stop` (when
+// given) becomes true.
+Status Write(dds_entity_t writer, const void* sample, bool one_shot, dds_duration_t patience,
+             const std::atomic<bool>* stop = nullptr);
 
 // Copies `s` into the bounded IDL string `dst` of capacity `cap` (including the NUL);
 // returns false if it does not fit.

@@ -100,24 +100,8 @@ bool WorkerEdge::WaitMatched(dds_entity_t writer, double timeout_s) {
 Status WorkerEdge::Write(dds_entity_t writer, const void* sample, bool one_shot) {
   // Results written before discovery has matched the coordinator's reader would be lost.
   if (writer != status_w_.get()) WaitMatched(writer, 10.0);
-  // A reliable keep-all writer whose reader does not acknowledge (full, or a coordinator
-  // that died and is not yet expired) returns TIMEOUT after max_blocking_time: retry
-  // until it goes through, the worker stops, or a minute has passed.
-  const dds_time_t give_up = dds_time() + DDS_SECS(60);
-  auto retry = [&](auto&& op, const char* what) -> Status {
-    for (;;) {
-      const dds_return_t rc = op();
-      if (rc >= 0 || rc == DDS_RETCODE_PRECONDITION_NOT_MET) return Status::Ok();
-      if (rc != DDS_RETCODE_TIMEOUT || stopping_.load() || dds_time() > give_up)
-        return dds::DdsError(what, rc);
-    }
-  };
-  Status st = retry([&] { return one_shot ? dds_writedispose(writer, sample) : dds_write(writer, sample); },
-                    "publishing");
-  if (st.ok() && one_shot)
-    st = retry([&] { return dds_unregister_instance(writer, sample); }, "unregistering");
-  dds_write_flush(writer);  // batching is on (dds::CreateDomain)
-  return st;
+  // Wait out a coordinator that died (until its lease expires), not a stopping worker.
+  return dds::Write(writer, sample, one_shot, DDS_SECS(60), &stopping_);
 }
 
 void WorkerEdge::Stop() { stopping_.store(true); }
