@@ -61,10 +61,14 @@ int Fail(const std::string& msg, int code = kExitBadInput) {
   return code;
 }
 
-void AddDbOption(CLI::App* c, bool sweep_required) {
+// Adds --db, --sweep (unless `sweep` is kNone) and the logging flags.
+enum class SweepOption { kNone, kOptional, kRequired };
+void AddDbOption(CLI::App* c, SweepOption sweep) {
   c->add_option("--db", A().db, "results DB file")->capture_default_str();
-  auto* o = c->add_option("--sweep", A().sweep, "sweep name (default: the only/newest sweep in the DB)");
-  if (sweep_required) o->required();
+  if (sweep != SweepOption::kNone) {
+    auto* o = c->add_option("--sweep", A().sweep, "sweep name (default: the newest sweep in the DB)");
+    if (sweep == SweepOption::kRequired) o->required();
+  }
   c->add_flag("--quiet,-q", A().quiet, "only warnings and errors");
   c->add_flag("--verbose,-v", A().verbose, "debug messages");
 }
@@ -277,26 +281,25 @@ std::function<int()> AddCoordinatorCommands(CLI::App& app) {
   auto* sweep = app.add_subcommand("sweep", "Run a sweep spec: expand it into jobs, run them on "
                                             "workers, store every curve (idempotent)");
   sweep->add_option("SPEC", a.spec_path, "sweep spec (TOML)")->required()->check(CLI::ExistingFile);
-  AddDbOption(sweep, false);
-  sweep->get_option("--sweep")->description("(ignored: the spec names the sweep)");
+  AddDbOption(sweep, SweepOption::kNone);
   AddRunOptions(sweep);
 
   auto* resume = app.add_subcommand("resume", "Continue an interrupted sweep from the DB alone");
-  AddDbOption(resume, false);
+  AddDbOption(resume, SweepOption::kOptional);
   AddRunOptions(resume);
 
   auto* status = app.add_subcommand("status", "Jobs of a sweep by state");
-  AddDbOption(status, false);
+  AddDbOption(status, SweepOption::kOptional);
 
   auto* results = app.add_subcommand(
       "results", "Per parameter cell: seeds done and final mean return ± 95% CI");
-  AddDbOption(results, false);
+  AddDbOption(results, SweepOption::kOptional);
   results->add_option("--format", a.format, "table | csv | json (default table)");
   results->add_option("--last", a.window, "episodes at the end of each job to average")
       ->capture_default_str()->check(CLI::PositiveNumber);
 
   auto* exp = app.add_subcommand("export", "Every curve row of a sweep in long format");
-  AddDbOption(exp, true);
+  AddDbOption(exp, SweepOption::kRequired);
   exp->add_option("--format", a.format, "csv | json (default csv)");
   exp->add_option("--out", a.out, "output file (default: stdout)");
 

@@ -2,5 +2,7 @@
 # (topic names, per-topic QoS, participant set-up, RAII handles).
 add_library(dpw_idl STATIC protocol.cc)
 idlc_generate(TARGET dpw_idl_gen FILES ${CMAKE_CURRENT_SOURCE_DIR}/dpw.idl)
+# The generated dpw.c is compiled into dpw_idl alone (PRIVATE); users include
+# "idl/dpw.h" from the build tree.
 target_include_directories(dpw_idl PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/..)
-target_link_libraries(dpw_idl PUBLIC dpw_idl_gen dpw_common CycloneDDS::ddsc)
+target_link_libraries(dpw_idl PRIVATE dpw_idl_gen PUBLIC dpw_common CycloneDDS::ddsc)
