@@ -1,6 +1,7 @@
 # common: plain C++ shared by both roles (no DDS, no SQLite, no rendering).
 add_library(dpw_common
   curve.cc
+  det_math.cc
   job.cc
   job_id.cc
   learner_params.cc

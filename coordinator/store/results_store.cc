@@ -647,7 +647,9 @@ Status ResultsStore::JobAssigned(const std::string& id, int64_t attempt,
   STORE_RETURN_IF_ERROR(m.job_assigned.BindInt(2, attempt));
   STORE_RETURN_IF_ERROR(m.job_assigned.BindText(3, worker));
   STORE_RETURN_IF_ERROR(m.UpdateJob(m.job_assigned, id));
-  return m.DeleteCurve(id);
+  // Rows are only ever stored after their attempt's assignment was recorded (in the same
+  // or an earlier transaction), so a first attempt has none to delete.
+  return attempt > 1 ? m.DeleteCurve(id) : Status::Ok();
 }
 
 Status ResultsStore::AppendCurve(const std::string& id, const EpisodeStats* rows, size_t n) {

@@ -140,8 +140,8 @@ class ResultsStore {
   // --- the hot path: buffered in one open transaction, committed by Flush() or when
   // MaybeFlush() finds it older than 100 ms or over 5 000 statements ---
 
-  // Marks job `id` running on `worker` as attempt `attempt` and deletes any curve rows
-  // an earlier attempt left.
+  // Marks job `id` running on `worker` as attempt `attempt` (≥ 1, one more than any
+  // attempt recorded before) and deletes any curve rows an earlier attempt left.
   Status JobAssigned(const std::string& id, int64_t attempt, const std::string& worker);
   // Appends curve rows of job `id` (episodes must not exist yet for the job).
   Status AppendCurve(const std::string& id, const EpisodeStats* rows, size_t n);

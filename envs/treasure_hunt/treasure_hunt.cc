@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/det_math.h"
+
 namespace dpw {
 namespace {
 
@@ -83,8 +85,10 @@ TreasureHunt::Obs TreasureHunt::Reset(Rng& /*placement*/) {
 }
 
 StepResult TreasureHunt::Step(const Action& a, Rng& dynamics, Obs* next) {
-  double x = pos_[0] + cfg_.step_length * std::cos(a[0]);
-  double y = pos_[1] + cfg_.step_length * std::sin(a[0]);
+  double sin_a, cos_a;
+  SinCos(a[0], &sin_a, &cos_a);  // the same bits on every host, unlike libm
+  double x = pos_[0] + cfg_.step_length * cos_a;
+  double y = pos_[1] + cfg_.step_length * sin_a;
   if (cfg_.noise) {
     x += dynamics.Uniform(-cfg_.noise_scale, cfg_.noise_scale);
     y += dynamics.Uniform(-cfg_.noise_scale, cfg_.noise_scale);
