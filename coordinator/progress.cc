@@ -25,11 +25,11 @@ std::string ProgressReporter::Line(const ProgressSnapshot& s, double jps, double
   const double eta = jps > 0 ? static_cast<double>(left) / jps : NAN;
   char buf[256];
   std::snprintf(buf, sizeof buf,
-                "%lld/%lld done, %lld running, %lld queued, %lld failed | %lld workers (%lld slots) | "
+                "%lld/%lld done, %lld in flight, %lld failed | %lld workers (%lld slots) | "
                 "%.0f jobs/s, %.0f episodes/s | ETA %s",
                 static_cast<long long>(s.done), static_cast<long long>(s.total),
-                static_cast<long long>(s.running), static_cast<long long>(s.queued),
-                static_cast<long long>(s.failed), static_cast<long long>(s.workers),
+                static_cast<long long>(s.running + s.queued), static_cast<long long>(s.failed),
+                static_cast<long long>(s.workers),
                 static_cast<long long>(s.slots), jps, eps,
                 left == 0 ? "0:00:00" : FormatDuration(eta).c_str());
   return buf;

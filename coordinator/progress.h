@@ -11,7 +11,8 @@ namespace dpw {
 
 // A snapshot of a running sweep. Value type.
 struct ProgressSnapshot {
-  int64_t total = 0, done = 0, running = 0, queued = 0, failed = 0;
+  int64_t total = 0, done = 0, failed = 0;
+  int64_t running = 0, queued = 0;  // in flight: reporting rows / assigned, not yet reporting
   int64_t workers = 0, slots = 0;
   int64_t episodes = 0;  // curve rows stored since the start of this run
 };
