@@ -68,12 +68,10 @@ StatusOr<std::unique_ptr<WorkerEdge>> WorkerEdge::Create(const dds::Options& opt
   e->waitset_ = dds::Entity(ws);
   const dds_entity_t c1 = dds_create_readcondition(e->assign_r_.get(), DDS_ANY_STATE);
   const dds_entity_t c2 = dds_create_readcondition(e->control_r_.get(), DDS_ANY_STATE);
-  const dds_entity_t g = dds_create_guardcondition(e->d_.participant.get());
-  if (c1 < 0 || c2 < 0 || g < 0) return dds::DdsError("creating conditions", c1 < 0 ? c1 : c2 < 0 ? c2 : g);
+  if (c1 < 0 || c2 < 0) return dds::DdsError("creating read conditions", c1 < 0 ? c1 : c2);
   e->assign_cond_ = dds::Entity(c1);
   e->control_cond_ = dds::Entity(c2);
-  e->wake_ = dds::Entity(g);
-  for (dds_entity_t c : {c1, c2, g}) {
+  for (dds_entity_t c : {c1, c2}) {
     const dds_return_t rc = dds_waitset_attach(ws, c, c);
     if (rc < 0) return dds::DdsError("attaching to waitset", rc);
   }
@@ -167,14 +165,11 @@ Status WorkerEdge::PublishEnd(const std::string& job_id, int64_t attempt,
   return Write(end_w_.get(), &s, true);
 }
 
-void WorkerEdge::Wake() { dds_set_guardcondition(wake_.get(), true); }
-
 Status WorkerEdge::Wait(double timeout_s, std::vector<AssignedJob>* jobs,
                         std::vector<RejectedJob>* rejected, std::vector<ControlMessage>* controls) {
   const dds_return_t n = dds_waitset_wait(waitset_.get(), nullptr, 0,
                                           static_cast<dds_duration_t>(timeout_s * 1e9));
   if (n < 0) return dds::DdsError("waiting", n);
-  dds_set_guardcondition(wake_.get(), false);
   void* samples[kTakeBatch];
   dds_sample_info_t infos[kTakeBatch];
   for (;;) {

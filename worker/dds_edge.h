@@ -50,7 +50,7 @@ struct ControlMessage {
 enum class AttemptEnd { kDone, kFailed, kInterrupted, kAccepted };
 
 // The worker's participant, readers and writers. Publish* are thread-safe (DDS writers
-// are); Wait and Wake are for the worker's main thread. Not copyable.
+// are); Wait is for the worker's main thread. Not copyable.
 class WorkerEdge {
  public:
   // Joins the domain of `options` as worker `worker_id`.
@@ -77,12 +77,10 @@ class WorkerEdge {
   Status PublishEnd(const std::string& job_id, int64_t attempt, const std::string& coordinator_id,
                     AttemptEnd end, int64_t episodes_done, double cpu_seconds, uint64_t digest,
                     const std::string& error);
-  // Waits up to `timeout_s` for assignments or control messages for this worker (or for
-  // Wake), then takes everything available.
+  // Waits up to `timeout_s` for assignments or control messages for this worker, then
+  // takes everything available.
   Status Wait(double timeout_s, std::vector<AssignedJob>* jobs, std::vector<RejectedJob>* rejected,
               std::vector<ControlMessage>* controls);
-  // Makes a pending or the next Wait return at once.
-  void Wake();
   // Makes publishing give up instead of waiting for an unresponsive reader (on shutdown).
   void Stop();
 
@@ -96,7 +94,7 @@ class WorkerEdge {
   std::atomic<bool> stopping_{false};
   dds::Domain d_;
   dds::Entity status_w_, chunk_w_, end_w_, assign_r_, control_r_;
-  dds::Entity waitset_, assign_cond_, control_cond_, wake_;
+  dds::Entity waitset_, assign_cond_, control_cond_;
 };
 
 }  // namespace dpw

@@ -186,7 +186,6 @@ Status ServeWorker(const WorkerOptions& opt, const std::atomic<bool>& stop) {
       while (auto t = queue.Pop()) {
         RunAttempt(edge, opt, *t);
         queue.Finished(t.get());
-        edge.Wake();  // the main loop republishes the status
       }
     });
   }
@@ -234,8 +233,9 @@ Status ServeWorker(const WorkerOptions& opt, const std::atomic<bool>& stop) {
     int64_t busy, queued;
     uint64_t done;
     queue.Counts(&busy, &queued, &done);
-    const bool changed = busy != ann.busy || queued != ann.queued || done != ann.jobs_done;
-    if (changed || Clock::now() - last_status > std::chrono::seconds(1)) {
+    // Once a second: the coordinator keeps its own account of what each worker holds,
+    // and the lease, not this sample, tells it the worker is alive.
+    if (Clock::now() - last_status > std::chrono::seconds(1)) {
       ann.busy = busy;
       ann.queued = queued;
       ann.jobs_done = done;
