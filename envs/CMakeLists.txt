@@ -6,3 +6,4 @@ add_library(dpw_envs
 )
 target_include_directories(dpw_envs PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dpw_envs PUBLIC dpw_common)
+add_subdirectory(room3d)
