@@ -1,6 +1,6 @@
 #include "common/det_math.h"
 
-#include <cmath>
+#include <cstdint>
 
 namespace dpw {
 namespace {
@@ -44,12 +44,13 @@ double CosKernel(double r) {
 }  // namespace
 
 void SinCos(double x, double* s, double* c) {
-  const double k = std::floor(x * kTwoOverPi + 0.5);
+  // k = x·2/π rounded half away from zero, as an integer (|x| < 2^62 for the cast).
+  const double t = x * kTwoOverPi;
+  const int64_t n = static_cast<int64_t>(t >= 0 ? t + 0.5 : t - 0.5);
+  const double k = static_cast<double>(n);
   const double r = (x - k * kPio2Hi) - k * kPio2Lo;
   const double sr = SinKernel(r), cr = CosKernel(r);
-  // Quadrant of x: k mod 4, for negative k too.
-  const long q = static_cast<long>(k - 4.0 * std::floor(k * 0.25));
-  switch (q) {
+  switch (n & 3) {  // the quadrant, for negative n too (two's complement)
     case 0: *s = sr; *c = cr; break;
     case 1: *s = cr; *c = -sr; break;
     case 2: *s = -sr; *c = -cr; break;

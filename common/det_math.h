@@ -7,7 +7,7 @@
 namespace dpw {
 
 // Sets *s = sin(x) and *c = cos(x). Error within ~2e-16 (absolute) for |x| <= 1e5;
-// bit-identical across hosts for every finite x. Thread-safe.
+// bit-identical across hosts for |x| < 2^62. Thread-safe.
 void SinCos(double x, double* s, double* c);
 
 }  // namespace dpw
