@@ -9,6 +9,7 @@
 #include <cstring>
 #include <vector>
 
+#include "bench/bench_util.h"
 #include "common/job.h"
 #include "envs/treasure_hunt/treasure_hunt.h"
 #include "worker/episode_loop.h"
@@ -19,11 +20,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+using bench::Median;
 
 Job MakeTreasureJob(double lambda, int64_t init, int64_t seed, int64_t episodes) {
   auto job = MakeJob(TreasureHuntSchema(), {{"lambda", lambda}, {"init", init}}, seed, episodes);

@@ -13,6 +13,7 @@
 #include <cstring>
 #include <vector>
 
+#include "bench/bench_util.h"
 #include "common/rng.h"
 #include "envs/room3d/features.h"
 #include "envs/room3d/renderer.h"
@@ -24,11 +25,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+using bench::Median;
 
 struct Scene {
   std::vector<Pose> poses;

@@ -579,11 +579,21 @@ Status ResultsStore::AddSweepJobs(const std::string& sweep, const std::vector<Ne
 StatusOr<std::vector<StoredJob>> ResultsStore::LoadSweepJobs(
     const std::string& sweep,
     const std::function<const TaskSchema*(const std::string&)>& schema_of) {
+  return LoadMembers(sweep, &schema_of);
+}
+
+StatusOr<std::vector<StoredJob>> ResultsStore::LoadSweepJobStates(const std::string& sweep) {
+  return LoadMembers(sweep, nullptr);
+}
+
+StatusOr<std::vector<StoredJob>> ResultsStore::LoadMembers(
+    const std::string& sweep,
+    const std::function<const TaskSchema*(const std::string&)>* schema_of) {
   Impl& m = *impl_;
   STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
   STORE_ASSIGN_OR_RETURN(
-      s, m.db.Prepare("SELECT j.id, j.task, j.seed, j.episodes, j.params, j.state, j.attempts, "
-                      "j.failures, COALESCE(j.error, '') FROM sweep_jobs AS sj JOIN jobs AS j "
+      s, m.db.Prepare("SELECT j.id, j.state, j.attempts, j.failures, COALESCE(j.error, ''), "
+                      "j.task, j.seed, j.episodes, j.params FROM sweep_jobs AS sj JOIN jobs AS j "
                       "ON j.id = sj.job_id WHERE sj.sweep = ?1 ORDER BY sj.position"));
   STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
   std::vector<StoredJob> out;
@@ -593,45 +603,23 @@ StatusOr<std::vector<StoredJob>> ResultsStore::LoadSweepJobs(
     StoredJob sj;
     sj.id = s.Text(0);
     const std::string what = m.path + ": job " + sj.id;
-    const std::string task = s.Text(1);
-    const TaskSchema* schema = schema_of ? schema_of(task) : nullptr;
-    if (!schema) return Status::InvalidArgument(what + ": unknown task '" + task + "'");
-    STORE_ASSIGN_OR_RETURN(given, ParseParamJson(s.Text(4), what + ": params"));
-    auto job = MakeJob(*schema, given, s.Int(2), s.Int(3));
-    if (!job.ok()) return Status::Corruption(what + ": stored job: " + job.status().message());
-    sj.job = std::move(job).value();
-    if (JobId(sj.job) != sj.id)
-      return Status::Corruption(what + ": its stored parameters give another id (" + JobId(sj.job) +
-                                "); did task '" + task + "' change?");
-    if (!ParseJobState(s.Text(5), &sj.state))
-      return Status::Corruption(what + ": unknown state '" + s.Text(5) + "'");
-    sj.attempts = s.Int(6);
-    sj.failures = s.Int(7);
-    sj.error = s.Text(8);
-    out.push_back(std::move(sj));
-  }
-  return out;
-}
-
-StatusOr<std::vector<StoredJob>> ResultsStore::LoadSweepJobStates(const std::string& sweep) {
-  Impl& m = *impl_;
-  STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
-  STORE_ASSIGN_OR_RETURN(
-      s, m.db.Prepare("SELECT j.id, j.state, j.attempts, j.failures, COALESCE(j.error, '') "
-                      "FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id "
-                      "WHERE sj.sweep = ?1 ORDER BY sj.position"));
-  STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
-  std::vector<StoredJob> out;
-  for (;;) {
-    STORE_ASSIGN_OR_RETURN(row, s.Step());
-    if (!row) break;
-    StoredJob sj;
-    sj.id = s.Text(0);
     if (!ParseJobState(s.Text(1), &sj.state))
-      return Status::Corruption(m.path + ": job " + sj.id + ": unknown state '" + s.Text(1) + "'");
+      return Status::Corruption(what + ": unknown state '" + s.Text(1) + "'");
     sj.attempts = s.Int(2);
     sj.failures = s.Int(3);
     sj.error = s.Text(4);
+    if (schema_of) {  // rebuild the job, and check it is still the job of this id
+      const std::string task = s.Text(5);
+      const TaskSchema* schema = *schema_of ? (*schema_of)(task) : nullptr;
+      if (!schema) return Status::InvalidArgument(what + ": unknown task '" + task + "'");
+      STORE_ASSIGN_OR_RETURN(given, ParseParamJson(s.Text(8), what + ": params"));
+      auto job = MakeJob(*schema, given, s.Int(6), s.Int(7));
+      if (!job.ok()) return Status::Corruption(what + ": stored job: " + job.status().message());
+      sj.job = std::move(job).value();
+      if (JobId(sj.job) != sj.id)
+        return Status::Corruption(what + ": its stored parameters give another id (" +
+                                  JobId(sj.job) + "); did task '" + task + "' change?");
+    }
     out.push_back(std::move(sj));
   }
   return out;

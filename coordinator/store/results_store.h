@@ -178,6 +178,10 @@ class ResultsStore {
  private:
   struct Impl;
   explicit ResultsStore(std::unique_ptr<Impl> impl);
+  // LoadSweepJobs (rebuilding jobs with `*schema_of`) or, with nullptr, LoadSweepJobStates.
+  StatusOr<std::vector<StoredJob>> LoadMembers(
+      const std::string& sweep,
+      const std::function<const TaskSchema*(const std::string&)>* schema_of);
   std::unique_ptr<Impl> impl_;
 };
 
