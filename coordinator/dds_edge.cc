@@ -4,26 +4,6 @@
 #include <vector>
 
 namespace dpw {
-namespace {
-
-constexpr int kTakeBatch = 256;
-
-// Takes every sample of `reader`, calling fn(sample, info) for each.
-template <class T, class Fn>
-Status TakeAll(dds_entity_t reader, const char* what, Fn&& fn) {
-  void* samples[kTakeBatch];
-  dds_sample_info_t infos[kTakeBatch];
-  for (;;) {
-    samples[0] = nullptr;
-    const dds_return_t got = dds_take(reader, samples, infos, kTakeBatch, kTakeBatch);
-    if (got < 0) return dds::DdsError(std::string("taking ") + what, got);
-    for (int i = 0; i < got; ++i) fn(*static_cast<const T*>(samples[i]), infos[i]);
-    if (got > 0) dds_return_loan(reader, samples, got);
-    if (got < kTakeBatch) return Status::Ok();
-  }
-}
-
-}  // namespace
 
 CoordinatorEdge::~CoordinatorEdge() = default;
 
@@ -118,7 +98,7 @@ Status CoordinatorEdge::Wait(double timeout_s, EdgeEvents* ev) {
   const dds_return_t n = dds_waitset_wait(waitset_.get(), nullptr, 0,
                                           static_cast<dds_duration_t>(timeout_s * 1e9));
   if (n < 0) return dds::DdsError("waiting", n);
-  Status st = TakeAll<dpw_idl_WorkerStatus>(
+  Status st = dds::TakeAll<dpw_idl_WorkerStatus>(
       status_r_.get(), "worker status", [&](const dpw_idl_WorkerStatus& s, const dds_sample_info_t& info) {
         if (info.instance_state != DDS_IST_ALIVE) {
           ev->workers_lost.push_back(s.worker_id);  // key fields are valid in invalid samples
@@ -137,7 +117,7 @@ Status CoordinatorEdge::Wait(double timeout_s, EdgeEvents* ev) {
         ev->workers_up.push_back(std::move(u));
       });
   if (!st.ok()) return st;
-  st = TakeAll<dpw_idl_CurveChunk>(
+  st = dds::TakeAll<dpw_idl_CurveChunk>(
       chunk_r_.get(), "curve chunks", [&](const dpw_idl_CurveChunk& c, const dds_sample_info_t& info) {
         if (!info.valid_data || id_ != c.coordinator_id) return;  // another coordinator's
         ChunkIn in;
@@ -162,7 +142,7 @@ Status CoordinatorEdge::Wait(double timeout_s, EdgeEvents* ev) {
         ev->chunks.push_back(std::move(in));
       });
   if (!st.ok()) return st;
-  return TakeAll<dpw_idl_JobStatus>(
+  return dds::TakeAll<dpw_idl_JobStatus>(
       end_r_.get(), "job status", [&](const dpw_idl_JobStatus& s, const dds_sample_info_t& info) {
         if (!info.valid_data || id_ != s.coordinator_id) return;  // another coordinator's
         EndIn e;

@@ -108,6 +108,23 @@ StatusOr<dds_entity_t> CreateReader(const Domain& d, dds_entity_t topic);
 Status Write(dds_entity_t writer, const void* sample, bool one_shot, dds_duration_t patience,
              const std::atomic<bool>* stop = nullptr);
 
+// Takes every sample `reader` holds (loaned, in batches) and calls fn(sample, info) for
+// each, T being the reader's sample type. Returns the first DDS error, naming `what`.
+template <class T, class Fn>
+Status TakeAll(dds_entity_t reader, const char* what, Fn&& fn) {
+  constexpr int kBatch = 256;
+  void* samples[kBatch];
+  dds_sample_info_t infos[kBatch];
+  for (;;) {
+    samples[0] = nullptr;
+    const dds_return_t got = dds_take(reader, samples, infos, kBatch, kBatch);
+    if (got < 0) return DdsError(std::string("taking ") + what, got);
+    for (int i = 0; i < got; ++i) fn(*static_cast<const T*>(samples[i]), infos[i]);
+    if (got > 0) dds_return_loan(reader, samples, got);
+    if (got < kBatch) return Status::Ok();
+  }
+}
+
 // Copies `s` into the bounded IDL string `dst` of capacity `cap` (including the NUL);
 // returns false if it does not fit.
 bool CopyBounded(const std::string& s, char* dst, size_t cap);

@@ -10,8 +10,6 @@
 namespace dpw {
 namespace {
 
-constexpr int kTakeBatch = 64;
-
 // Returns the Job an assignment sample describes, or why it is malformed.
 StatusOr<Job> DecodeJob(const dpw_idl_JobAssignment& a) {
   const std::string task(a.task);
@@ -170,43 +168,25 @@ Status WorkerEdge::Wait(double timeout_s, std::vector<AssignedJob>* jobs,
   const dds_return_t n = dds_waitset_wait(waitset_.get(), nullptr, 0,
                                           static_cast<dds_duration_t>(timeout_s * 1e9));
   if (n < 0) return dds::DdsError("waiting", n);
-  void* samples[kTakeBatch];
-  dds_sample_info_t infos[kTakeBatch];
-  for (;;) {
-    samples[0] = nullptr;
-    const dds_return_t got = dds_take(assign_r_.get(), samples, infos, kTakeBatch, kTakeBatch);
-    if (got < 0) return dds::DdsError("taking assignments", got);
-    for (int i = 0; i < got; ++i) {
-      if (!infos[i].valid_data) continue;
-      const auto* a = static_cast<const dpw_idl_JobAssignment*>(samples[i]);
-      if (worker_id_ != a->worker_id) continue;  // someone else's
-      auto job = DecodeJob(*a);
-      if (job.ok()) {
-        jobs->push_back({a->job_id, a->coordinator_id, a->attempt, std::move(job).value()});
-      } else {
-        rejected->push_back({a->job_id, a->coordinator_id, a->attempt,
-                             "malformed assignment: " + job.status().message()});
-      }
-    }
-    if (got > 0) dds_return_loan(assign_r_.get(), samples, got);
-    if (got < kTakeBatch) break;
-  }
-  for (;;) {
-    samples[0] = nullptr;
-    const dds_return_t got = dds_take(control_r_.get(), samples, infos, kTakeBatch, kTakeBatch);
-    if (got < 0) return dds::DdsError("taking control messages", got);
-    for (int i = 0; i < got; ++i) {
-      if (!infos[i].valid_data) continue;
-      const auto* c = static_cast<const dpw_idl_Control*>(samples[i]);
-      if (c->worker_id[0] != '\0' && worker_id_ != c->worker_id) continue;
-      controls->push_back({c->command == dpw_idl_CONTROL_SHUTDOWN ? ControlMessage::Kind::kShutdown
-                                                                  : ControlMessage::Kind::kCancelJob,
-                           c->job_id});
-    }
-    if (got > 0) dds_return_loan(control_r_.get(), samples, got);
-    if (got < kTakeBatch) break;
-  }
-  return Status::Ok();
+  Status st = dds::TakeAll<dpw_idl_JobAssignment>(
+      assign_r_.get(), "assignments", [&](const dpw_idl_JobAssignment& a, const dds_sample_info_t& info) {
+        if (!info.valid_data || worker_id_ != a.worker_id) return;  // someone else's
+        auto job = DecodeJob(a);
+        if (job.ok()) {
+          jobs->push_back({a.job_id, a.coordinator_id, a.attempt, std::move(job).value()});
+        } else {
+          rejected->push_back({a.job_id, a.coordinator_id, a.attempt,
+                               "malformed assignment: " + job.status().message()});
+        }
+      });
+  if (!st.ok()) return st;
+  return dds::TakeAll<dpw_idl_Control>(
+      control_r_.get(), "control messages", [&](const dpw_idl_Control& c, const dds_sample_info_t& info) {
+        if (!info.valid_data || (c.worker_id[0] != '\0' && worker_id_ != c.worker_id)) return;
+        controls->push_back({c.command == dpw_idl_CONTROL_SHUTDOWN ? ControlMessage::Kind::kShutdown
+                                                                   : ControlMessage::Kind::kCancelJob,
+                             c.job_id});
+      });
 }
 
 }  // namespace dpw

@@ -169,24 +169,26 @@ StatusOr<Stmt> Db::Prepare(std::string_view sql, bool persistent) const {
   return Stmt(s, path_);
 }
 
-StatusOr<int64_t> Db::QueryInt(const std::string& sql) const {
+StatusOr<Stmt> Db::FirstRow(const std::string& sql) const {
   auto s = Prepare(sql);
   if (!s.ok()) return s.status();
   Stmt st = std::move(s).value();
   auto row = st.Step();
   if (!row.ok()) return row.status();
   if (!*row) return Status::Internal(path_ + ": no row from: " + sql);
-  return st.Int(0);
+  return st;
+}
+
+StatusOr<int64_t> Db::QueryInt(const std::string& sql) const {
+  auto st = FirstRow(sql);
+  if (!st.ok()) return st.status();
+  return st->Int(0);
 }
 
 StatusOr<std::string> Db::QueryText(const std::string& sql) const {
-  auto s = Prepare(sql);
-  if (!s.ok()) return s.status();
-  Stmt st = std::move(s).value();
-  auto row = st.Step();
-  if (!row.ok()) return row.status();
-  if (!*row) return Status::Internal(path_ + ": no row from: " + sql);
-  return st.Text(0);
+  auto st = FirstRow(sql);
+  if (!st.ok()) return st.status();
+  return st->Text(0);
 }
 
 }  // namespace dpw::store

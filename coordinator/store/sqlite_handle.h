@@ -97,6 +97,8 @@ class Db {
   Status Exec(const std::string& sql) const;
   // Prepares one statement; `persistent` for long-lived cached statements.
   StatusOr<Stmt> Prepare(std::string_view sql, bool persistent = false) const;
+  // Returns `sql` prepared and stepped to its first row; Internal if it has none.
+  StatusOr<Stmt> FirstRow(const std::string& sql) const;
   // Returns the single integer that `sql` yields (e.g. a PRAGMA).
   StatusOr<int64_t> QueryInt(const std::string& sql) const;
   // Returns the single text value that `sql` yields.
