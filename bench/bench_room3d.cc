@@ -15,9 +15,12 @@
 
 #include "bench/bench_util.h"
 #include "common/rng.h"
+#include "common/learner_params.h"
 #include "envs/room3d/features.h"
+#include "envs/room3d/room3d.h"
 #include "envs/room3d/renderer.h"
 #include "envs/room3d/room_geometry.h"
+#include "worker/episode_loop.h"
 
 namespace dpw {
 namespace room3d {
@@ -54,6 +57,46 @@ double MedianMicros(int batches, int per_batch, F&& f) {
     us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count() / per_batch);
   }
   return Median(us);
+}
+
+// Agent steps per second on one core: learning episodes of the room3d task (render +
+// features + learner, default parameters, λ = 0.5) at each image size.
+int RunAgentSteps(bool quick) {
+  const int batches = quick ? 3 : 7;
+  std::printf("room3d agent steps (render + features + learner), learning episodes, lambda 0.5, "
+              "one core (median of %d batches)\n", batches);
+  std::printf("%-9s %14s %12s %10s\n", "size", "steps/s", "us/step", "|S| end");
+  const int sizes[3][2] = {{80, 60}, {160, 120}, {320, 240}};
+  for (const auto& wh : sizes) {
+    Room3dConfig cfg;
+    cfg.width = wh[0];
+    cfg.height = wh[1];
+    auto made = Room3d::Create(cfg);
+    if (!made.ok()) {
+      std::fprintf(stderr, "error: %s\n", made.status().message().c_str());
+      return 1;
+    }
+    Room3d env = std::move(made).value();
+    LearnerParams lp;
+    lp.lambda = 0.5;
+    lp.lambda_action = 0.5;
+    EpisodeRunner<Room3d> runner(env, lp, 1);
+    const int64_t steps_per_batch = (quick ? 500 : 4000) * (80 * 60) / (wh[0] * wh[1]) + 200;
+    std::vector<double> rates;
+    int64_t episode = 0;
+    for (int b = 0; b < batches; ++b) {
+      int64_t steps = 0;
+      const auto t0 = Clock::now();
+      while (steps < steps_per_batch) steps += runner.LearningEpisode(episode++).steps;
+      const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+      rates.push_back(static_cast<double>(steps) / s);
+    }
+    const double rate = Median(rates);
+    char name[16];
+    std::snprintf(name, sizeof name, "%dx%d", wh[0], wh[1]);
+    std::printf("%-9s %14.0f %12.1f %10zu\n", name, rate, 1e6 / rate, runner.learner().num_states());
+  }
+  return 0;
 }
 
 int Run(bool quick) {
@@ -97,7 +140,7 @@ int Run(bool quick) {
 
     // Bare draw: our own context and buffer, the same lists, precomputed matrices.
     std::vector<uint8_t> buf(static_cast<size_t>(w) * h * 4);
-    OSMesaContext ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
+    OSMesaContext ctx = OSMesaCreateContextExt(OSMESA_RGBA, 0, 0, 0, nullptr);
     if (ctx == nullptr || !OSMesaMakeCurrent(ctx, buf.data(), GL_UNSIGNED_BYTE, w, h)) {
       std::fprintf(stderr, "error: bare OSMesa context failed\n");
       return 1;
@@ -115,7 +158,7 @@ int Run(bool quick) {
       flag_mvs.push_back(views.back() * FlagModelMatrix(scene.flags[i]));
     }
     const double bare_us = MedianMicros(batches, per_batch, [&](int i) {
-      glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+      glClear(GL_COLOR_BUFFER_BIT);
       glLoadMatrixd(views[i % kPoses].data());
       glCallList(room);
       glLoadMatrixd(flag_mvs[i % kPoses].data());
@@ -141,5 +184,7 @@ int Run(bool quick) {
 
 int main(int argc, char** argv) {
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
-  return dpw::room3d::Run(quick);
+  if (int rc = dpw::room3d::Run(quick); rc != 0) return rc;
+  std::printf("\n");
+  return dpw::room3d::RunAgentSteps(quick);
 }

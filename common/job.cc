@@ -28,6 +28,9 @@ StatusOr<Job> MakeJob(const TaskSchema& task, const std::map<std::string, ParamV
                                    std::to_string(episodes));
   auto params = ParamSet::Build(JobParamDefs(task), given);
   if (!params.ok()) return params.status();
+  if (task.validate != nullptr) {
+    if (Status st = task.validate(*params); !st.ok()) return st;
+  }
   Job job;
   job.task = task.name;
   job.params = std::move(params).value();

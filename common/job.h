@@ -16,6 +16,9 @@ struct TaskSchema {
   std::string name;
   std::string help;
   std::vector<ParamDef> params;
+  // When set, the check of rules that tie several parameters together, run by MakeJob on
+  // the complete parameter set: ok, or an error naming the parameters and the rule.
+  Status (*validate)(const ParamSet& params) = nullptr;
 };
 
 // Returns the definitions of the evaluation parameters every task takes: eval_every
@@ -37,8 +40,8 @@ struct Job {
 inline constexpr int64_t kMaxEpisodes = 100000000;
 
 // Returns the job of `task` with parameters `given` (others take their defaults), or an
-// error naming the key and the rule: unknown parameter, bad value, seed < 0, episodes
-// outside [1, kMaxEpisodes].
+// error naming the key and the rule: unknown parameter, bad value, parameters that do not
+// fit together (the task's validate), seed < 0, episodes outside [1, kMaxEpisodes].
 StatusOr<Job> MakeJob(const TaskSchema& task, const std::map<std::string, ParamValue>& given,
                       int64_t seed, int64_t episodes);
 

@@ -5,6 +5,7 @@
 #include <deque>
 
 #include "common/learner_params.h"
+#include "envs/room3d/room3d.h"
 #include "envs/treasure_hunt/treasure_hunt.h"
 #include "worker/episode_loop.h"
 
@@ -45,6 +46,11 @@ StatusOr<JobSummary> RunJob(const Job& job, const EpisodeSink& sink,
 
   if (job.task == "treasure_hunt") {
     TreasureHunt env(TreasureHuntConfig::FromParamSet(job.params));
+    sum.episodes = RunEpisodes(env, learner, eval, job.seed, job.episodes, on_episode, stop);
+  } else if (job.task == "room3d") {
+    auto made = room3d::Room3d::Create(Room3dConfig::FromParamSet(job.params));
+    if (!made.ok()) return made.status();
+    room3d::Room3d env = std::move(made).value();
     sum.episodes = RunEpisodes(env, learner, eval, job.seed, job.episodes, on_episode, stop);
   } else {
     return Status::InvalidArgument("task: unknown task '" + job.task + "'");

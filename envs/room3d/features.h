@@ -83,10 +83,10 @@ class FrameFeatures {
  private:
   int width_, height_;
   FeatureParams params_;
-  cv::Mat hsv_;         // CV_8UC3
-  cv::Mat mask_lo_;     // CV_8UC1, H <= red_hue_max
-  cv::Mat mask_hi_;     // CV_8UC1, H >= red_hue_min
-  cv::Mat floor_mask_;  // CV_8UC1, floor region size
+  cv::Mat hsv_;  // CV_8UC3
+  // Per-channel rules of the red mask and of a floor pixel, as 0/1 tables.
+  uint8_t hue_ok_[256], sat_ok_[256], val_ok_[256];
+  uint8_t floor_r_[256], floor_g_[256], floor_b_[256];
 };
 
 }  // namespace room3d

@@ -10,6 +10,15 @@
 namespace dpw {
 namespace room3d {
 
+// Under -DDPW_SANITIZE=ON: Mesa's OSMesa keeps one framebuffer record per context made
+// current in a global list it never frees (a bounded leak inside libOSMesa, one per
+// context, none per frame). Every program that renders (tests, dpw-worker) suppresses
+// leaks whose stack is in libOSMesa only; every other leak is still reported. This file
+// is linked into each of them whenever it renders, so the hook lives here.
+#if defined(__SANITIZE_ADDRESS__)
+extern "C" const char* __lsan_default_suppressions() { return "leak:libOSMesa.so\n"; }
+#endif
+
 struct RoomRenderer::Gl {
   OSMesaContext ctx = nullptr;
 };
@@ -17,7 +26,7 @@ struct RoomRenderer::Gl {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr int kFlagSegments = 48;
+constexpr int kFlagSegments = 32;
 
 void Color(const Rgb8& c) { glColor3ub(c.r, c.g, c.b); }
 
@@ -58,8 +67,8 @@ void CompileSceneLists(const RoomGeometry& g, unsigned* room, unsigned* flag) {
   glBegin(GL_QUAD_STRIP);
   for (int i = 0; i <= kFlagSegments; ++i) {
     const double a = 2.0 * kPi * (i % kFlagSegments) / kFlagSegments;
+    glVertex3d(r * std::cos(a), r * std::sin(a), fh);  // top first: front faces CCW
     glVertex3d(r * std::cos(a), r * std::sin(a), 0.0);
-    glVertex3d(r * std::cos(a), r * std::sin(a), fh);
   }
   glEnd();
   glBegin(GL_TRIANGLE_FAN);  // top cap (the bottom stands on the floor, unseen)
@@ -77,13 +86,16 @@ void SetRenderState(int width, int height) {
   glViewport(0, 0, width, height);
   glDisable(GL_LIGHTING);
   glDisable(GL_DITHER);
-  glDisable(GL_CULL_FACE);
   glDisable(GL_MULTISAMPLE);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
+  // No depth buffer: seen from inside, the room's six faces (wound counter-clockwise from
+  // inside) cover every pixel exactly once, and the flag, inside the room, is drawn after
+  // them with its back faces culled (a convex solid's front faces never overlap).
+  glDisable(GL_DEPTH_TEST);
+  glEnable(GL_CULL_FACE);
+  glCullFace(GL_BACK);
+  glFrontFace(GL_CCW);
   glShadeModel(GL_FLAT);
   glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
-  glClearDepth(1.0);
 }
 
 }  // namespace internal
@@ -100,9 +112,9 @@ StatusOr<std::unique_ptr<RoomRenderer>> RoomRenderer::Create(const RoomGeometry&
   std::call_once(env_once, [] { setenv("LP_NUM_THREADS", "0", /*overwrite=*/0); });
 
   std::unique_ptr<RoomRenderer> r(new RoomRenderer(geometry, width, height));
-  r->gl_->ctx = OSMesaCreateContextExt(OSMESA_RGBA, /*depthBits=*/24, 0, 0, nullptr);
+  r->gl_->ctx = OSMesaCreateContextExt(OSMESA_RGBA, /*depthBits=*/0, 0, 0, nullptr);
   if (r->gl_->ctx == nullptr) {
-    return Status::Internal("room3d renderer: OSMesaCreateContextExt(RGBA, depth 24) failed");
+    return Status::Internal("room3d renderer: OSMesaCreateContextExt(RGBA) failed");
   }
   if (!r->MakeCurrent()) {
     return Status::Internal("room3d renderer: OSMesaMakeCurrent failed for " +
@@ -145,7 +157,7 @@ const uint8_t* RoomRenderer::Render(const Pose& robot, const Vec<2>& flag) {
   if (!MakeCurrent()) return frame_.data();  // cannot happen once Create succeeded
   const Eigen::Matrix4d view = ViewMatrix(geometry_, robot);
   const Eigen::Matrix4d flag_mv = view * FlagModelMatrix(flag);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glClear(GL_COLOR_BUFFER_BIT);  // every pixel is drawn anyway; black shows a gap
   glLoadMatrixd(view.data());
   glCallList(room_list_);
   glLoadMatrixd(flag_mv.data());

@@ -14,6 +14,7 @@
 
 #include "common/box.h"
 #include "common/status.h"
+#include "envs/room3d/pose.h"
 
 namespace dpw {
 namespace room3d {
@@ -57,11 +58,6 @@ struct RoomGeometry {
     if (!(z_near > 0 && z_far > z_near)) return bad("z_near, z_far", "0 < z_near < z_far");
     return Status::Ok();
   }
-};
-
-// The robot's pose on the floor: position and heading (radians, from +x toward +y).
-struct Pose {
-  double x = 0.0, y = 0.0, theta = 0.0;
 };
 
 // Returns the world-to-camera matrix of a camera at (pose.x, pose.y, eye_height) looking

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "common/job.h"
+#include "envs/room3d/room3d.h"
 #include "envs/treasure_hunt/treasure_hunt.h"
 
 namespace dpw {
@@ -56,6 +57,17 @@ TEST(EnvConformance, TreasureHuntVariants) {
     const auto cfg = TreasureHuntConfig::FromParamSet(job->params);
     Conforms<TreasureHunt>([&] { return TreasureHunt(cfg); });
   }
+}
+
+TEST(EnvConformance, Room3d) {
+  Room3dConfig cfg;
+  cfg.max_steps = 40;
+  auto make = [&] {
+    auto env = room3d::Room3d::Create(cfg);
+    EXPECT_TRUE(env.ok()) << env.status().message();
+    return std::move(env).value();
+  };
+  Conforms<room3d::Room3d>(make);
 }
 
 }  // namespace

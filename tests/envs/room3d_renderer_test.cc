@@ -12,12 +12,7 @@
 #include "envs/room3d/renderer.h"
 #include "envs/room3d/room_geometry.h"
 
-// Under -DDPW_SANITIZE=ON: Mesa's OSMesa keeps one framebuffer record per context made
-// current in a global list it never frees (a bounded leak inside libOSMesa, one per
-// context, none per frame). Suppress leaks whose stack is in libOSMesa only; every other
-// leak is still reported. (ctest's discovered gtest names cannot take a per-test
-// ENVIRONMENT here, hence the built-in LeakSanitizer suppression.) Unused without ASan.
-extern "C" const char* __lsan_default_suppressions() { return "leak:libOSMesa.so\n"; }
+// Leak suppression for libOSMesa under ASan: see envs/room3d/renderer.cc.
 
 namespace dpw {
 namespace room3d {
