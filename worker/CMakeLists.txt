@@ -2,7 +2,9 @@
 add_subdirectory(learner)
 
 add_library(dpw_worker
+  job_options.cc
   job_runner.cc
+  render_command.cc
   run_one_command.cc
 )
 

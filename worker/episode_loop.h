@@ -66,20 +66,30 @@ class EpisodeRunner {
   // Runs `episodes` greedy episodes (no learning, no widening, no shaping; placements,
   // noise and ties from the evaluation stream). Returns their mean return.
   double Evaluate(int64_t episodes) {
+    double total = 0.0;
+    for (int64_t j = 0; j < episodes; ++j) total += GreedyEpisode(evaluation_, NoObserver{});
+    return total / static_cast<double>(episodes);
+  }
+
+  // Runs one greedy episode (no learning, no widening, no shaping) with every random draw
+  // from `rng`, calling observer(const Env&, const StepResult*) after the reset (nullptr)
+  // and after each step. Returns its return.
+  template <class Observer>
+  double GreedyEpisode(Rng& rng, Observer&& observer) {
     env_.set_training(false);
     double total = 0.0;
     const int64_t max_steps = env_.max_steps();
-    for (int64_t j = 0; j < episodes; ++j) {
-      uint32_t s = learner_.NearestState(env_.Reset(evaluation_));
-      for (int64_t t = 0; t < max_steps; ++t) {
-        const uint32_t a = learner_.GreedyAction(s, evaluation_);
-        const StepResult r = env_.Step(learner_.action(s, a), evaluation_, &obs_);
-        total += r.reward;
-        if (r.terminal) break;
-        s = learner_.NearestState(obs_);
-      }
+    uint32_t s = learner_.NearestState(env_.Reset(rng));
+    observer(static_cast<const Env&>(env_), static_cast<const StepResult*>(nullptr));
+    for (int64_t t = 0; t < max_steps; ++t) {
+      const uint32_t a = learner_.GreedyAction(s, rng);
+      const StepResult r = env_.Step(learner_.action(s, a), rng, &obs_);
+      observer(static_cast<const Env&>(env_), &r);
+      total += r.reward;
+      if (r.terminal) break;
+      s = learner_.NearestState(obs_);
     }
-    return total / static_cast<double>(episodes);
+    return total;
   }
 
   // Returns the learner (for inspection).
@@ -88,6 +98,10 @@ class EpisodeRunner {
   Learner& mutable_learner() { return learner_; }
 
  private:
+  struct NoObserver {
+    void operator()(const Env&, const StepResult*) const {}
+  };
+
   Env& env_;
   Learner learner_;
   Rng dynamics_, placement_, evaluation_;

@@ -1,8 +1,10 @@
-// dpw-worker: serves DPW Q-learning jobs over DDS; `run-one` runs a single job locally.
+// dpw-worker: serves DPW Q-learning jobs over DDS; `run-one` runs a single job locally;
+// `render` draws a room3d test episode.
 #include <cstdio>
 
 #include <CLI/CLI.hpp>
 
+#include "worker/render_command.h"
 #include "worker/run_one_command.h"
 #include "worker/serve_command.h"
 
@@ -14,6 +16,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(0, 1);
   dpw::AddServeOptions(app);
   CLI::App* run_one = dpw::AddRunOneCommand(app);
+  CLI::App* render = dpw::AddRenderCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -22,5 +25,6 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (run_one->parsed()) return dpw::RunOneMain();
+  if (render->parsed()) return dpw::RenderMain();
   return dpw::ServeMain();
 }

@@ -2,16 +2,13 @@
 
 #include <charconv>
 #include <cstdio>
-#include <map>
-#include <set>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "common/job.h"
-#include "common/learner_params.h"
-#include "envs/task_registry.h"
+#include "worker/job_options.h"
 #include "worker/job_runner.h"
 
 namespace dpw {
@@ -19,13 +16,9 @@ namespace {
 
 // The parsed command line of run-one (one per process).
 struct RunOneArgs {
-  std::string task;
-  std::string seed;
-  std::string episodes;
+  JobOptions job;
   std::string format = "csv";
   bool quiet = false;
-  std::map<std::string, std::string> params;  // snake_case name → text given
-  CLI::App* cmd = nullptr;
 };
 
 RunOneArgs& Args() {
@@ -33,79 +26,10 @@ RunOneArgs& Args() {
   return args;
 }
 
-std::string OptionName(const std::string& param) {
-  std::string s = "--" + param;
-  for (char& c : s)
-    if (c == '_') c = '-';
-  return s;
-}
-
-// Rewrites "name: why" from a parameter check into "--name: why".
-std::string AsOptionError(const std::string& msg) {
-  const auto colon = msg.find(':');
-  if (colon == std::string::npos) return msg;
-  return OptionName(msg.substr(0, colon)) + msg.substr(colon);
-}
-
-// Returns the value given on the command line in the kind `def` expects.
-StatusOr<ParamValue> ParseValue(const ParamDef& def, const std::string& text) {
-  if (def.kind == ParamKind::kChoice) return ParamValue(text);
-  if (def.kind == ParamKind::kInt) {
-    int64_t v = 0;
-    const char* end = text.data() + text.size();
-    auto [ptr, ec] = std::from_chars(text.data(), end, v);
-    if (ec == std::errc() && ptr == end) return ParamValue(v);
-  } else {
-    double v = 0;
-    const char* end = text.data() + text.size();
-    auto [ptr, ec] = std::from_chars(text.data(), end, v);
-    if (ec == std::errc() && ptr == end) return ParamValue(v);
-  }
-  return Status::InvalidArgument(def.name + ": '" + text + "' is not " +
-                                 (def.kind == ParamKind::kInt ? "an integer" : "a number"));
-}
-
-StatusOr<int64_t> ParseInt(const std::string& name, const std::string& text) {
-  int64_t v = 0;
-  const char* end = text.data() + text.size();
-  auto [ptr, ec] = std::from_chars(text.data(), end, v);
-  if (ec != std::errc() || ptr != end)
-    return Status::InvalidArgument(name + ": '" + text + "' is not an integer");
-  return v;
-}
-
 std::string FormatReal(double v) {
   char buf[32];
   auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v);
   return ec == std::errc() ? std::string(buf, ptr) : std::string("nan");
-}
-
-StatusOr<Job> BuildJobFromArgs(const RunOneArgs& a) {
-  const TaskSchema* task = FindTask(a.task);
-  if (task == nullptr) {
-    std::string known;
-    for (const auto& n : TaskNames()) known += (known.empty() ? "" : ", ") + n;
-    return Status::InvalidArgument("--task: unknown task '" + a.task + "' (known: " + known + ")");
-  }
-  const std::vector<ParamDef> defs = JobParamDefs(*task);
-  std::map<std::string, const ParamDef*> by_name;
-  for (const auto& d : defs) by_name[d.name] = &d;
-  std::map<std::string, ParamValue> given;
-  for (const auto& [name, text] : a.params) {
-    auto it = by_name.find(name);
-    if (it == by_name.end())
-      return Status::InvalidArgument(OptionName(name) + ": does not apply to task " + a.task);
-    auto v = ParseValue(*it->second, text);
-    if (!v.ok()) return Status::InvalidArgument(AsOptionError(v.status().message()));
-    given[name] = *v;
-  }
-  auto seed = ParseInt("--seed", a.seed);
-  if (!seed.ok()) return seed.status();
-  auto episodes = ParseInt("--episodes", a.episodes);
-  if (!episodes.ok()) return episodes.status();
-  auto job = MakeJob(*task, given, *seed, *episodes);
-  if (!job.ok()) return Status::InvalidArgument(AsOptionError(job.status().message()));
-  return job;
 }
 
 void PrintCsvRow(const EpisodeStats& e) {
@@ -132,40 +56,17 @@ CLI::App* AddRunOneCommand(CLI::App& app) {
   RunOneArgs& a = Args();
   CLI::App* cmd = app.add_subcommand(
       "run-one", "Run one job in this process (no DDS) and print its curve on stdout");
-  a.cmd = cmd;
-  cmd->add_option("--task", a.task, "task: " + [] {
-    std::string s;
-    for (const auto& n : TaskNames()) s += (s.empty() ? "" : " | ") + n;
-    return s;
-  }())->required();
-  cmd->add_option("--seed", a.seed, "job seed (integer >= 0)")->required();
-  cmd->add_option("--episodes", a.episodes, "number of learning episodes (>= 1)")->required();
+  a.job.AddTo(cmd, 1, "number of learning episodes (>= 1)");
   cmd->add_option("--format", a.format, "output format")
       ->check(CLI::IsMember({"csv", "json"}))
       ->capture_default_str();
   cmd->add_flag("--quiet,-q", a.quiet, "no summary line on stderr");
-
-  // One option per parameter of any task; each applies only to tasks that define it.
-  std::set<std::string> seen;
-  auto add_param = [&](const ParamDef& d, const std::string& task) {
-    if (!seen.insert(d.name).second) return;
-    std::string help = d.help + " [" + ParamValueToString(d.default_value) + "; " +
-                       d.RuleText() + "]" + (task.empty() ? "" : " (" + task + ")");
-    if (!d.default_from.empty()) help = d.help + " [" + d.RuleText() + "]";
-    cmd->add_option_function<std::string>(
-        OptionName(d.name), [name = d.name](const std::string& v) { Args().params[name] = v; },
-        help);
-  };
-  for (const auto& d : LearnerParamDefs()) add_param(d, "");
-  for (const auto& d : EvaluationParamDefs()) add_param(d, "");
-  for (const auto& name : TaskNames())
-    for (const auto& d : FindTask(name)->params) add_param(d, name);
   return cmd;
 }
 
 int RunOneMain() {
   const RunOneArgs& a = Args();
-  auto job = BuildJobFromArgs(a);
+  auto job = a.job.Build();
   if (!job.ok()) {
     std::fprintf(stderr, "error: %s\n", job.status().message().c_str());
     return 2;

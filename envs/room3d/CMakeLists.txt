@@ -8,9 +8,10 @@ add_library(dpw_room3d
   renderer.cc
   features.cc
   room3d.cc
+  trajectory_media.cc
 )
 target_include_directories(dpw_room3d PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dpw_room3d
   PUBLIC dpw_envs dpw_common Eigen3::Eigen opencv_core
-  PRIVATE PkgConfig::OSMESA opencv_imgproc
+  PRIVATE PkgConfig::OSMESA opencv_imgproc opencv_imgcodecs opencv_videoio
 )

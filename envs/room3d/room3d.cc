@@ -103,7 +103,7 @@ StepResult Room3d::Step(const Action& a, Rng& /*dynamics*/, Obs* next) {
   if (last_move_.touched_flag) {
     r.reward += cfg_.flag_reward;
     r.terminal = true;
-  } else if (training_ && values_.visible) {
+  } else if (training_ && cfg_.shaping && values_.visible) {
     r.reward += std::abs(values_.centroid_x) <= 1.0 / 3.0 ? cfg_.shaping_middle : cfg_.shaping_side;
   }
   return r;

@@ -43,6 +43,8 @@ TaskSchema BuildSchema() {
   positive("substep", d.substep, "forward motion is checked for contact every <= substep m");
   any("wall_reward", d.wall_reward, "reward of a move stopped by a wall");
   any("flag_reward", d.flag_reward, "reward on touching the flag (terminal)");
+  p.push_back(ChoiceParam("shaping", "on", {"on", "off"},
+                          "training-only shaping rewards (the paper's) on or off"));
   any("shaping_side", d.shaping_side,
       "training only: reward when the flag is seen in the left or right third");
   any("shaping_middle", d.shaping_middle,
@@ -88,6 +90,7 @@ Room3dConfig Room3dConfig::FromParamSet(const ParamSet& s) {
   c.substep = s.Real("substep");
   c.wall_reward = s.Real("wall_reward");
   c.flag_reward = s.Real("flag_reward");
+  c.shaping = s.Str("shaping") == "on";
   c.shaping_side = s.Real("shaping_side");
   c.shaping_middle = s.Real("shaping_middle");
   c.max_steps = s.Int("max_steps");

@@ -34,6 +34,7 @@ struct Room3dConfig {
   // Rewards.
   double wall_reward = -1.0;    // a move stopped by a wall
   double flag_reward = 10.0;    // robot touches flag: terminal
+  bool shaping = true;          // training-only shaping rewards on (the paper) or off
   double shaping_side = 2.5;    // training only: flag seen in the left or right third
   double shaping_middle = 5.0;  // training only: flag seen in the middle third
   int64_t max_steps = 100;      // step cap (truncation)

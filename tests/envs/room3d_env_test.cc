@@ -64,6 +64,13 @@ TEST(Room3dEnv, ShapingOnlyWhileTraining) {
   EXPECT_EQ(env.Step(kStill, rng, &o).reward, 0.0);
   env.ResetTo(Facing(3.0, 15.0 * kPi / 180.0));
   EXPECT_EQ(env.Step(kStill, rng, &o).reward, 0.0);
+  // shaping = off: none while training either.
+  Room3dConfig off;
+  off.shaping = false;
+  Room3d env_off = MakeEnv(off);
+  env_off.set_training(true);
+  env_off.ResetTo(Facing(3.0, 0.0));
+  EXPECT_EQ(env_off.Step(kStill, rng, &o).reward, 0.0);
 }
 
 TEST(Room3dEnv, AWallGivesMinusOneForThatMove) {

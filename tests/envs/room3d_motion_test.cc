@@ -155,6 +155,7 @@ TEST(Room3dSchema, IsRegisteredWithItsDefaults) {
   EXPECT_EQ(c.max_steps, 100);
   EXPECT_DOUBLE_EQ(c.flag_reward, 10.0);
   EXPECT_DOUBLE_EQ(c.wall_reward, -1.0);
+  EXPECT_TRUE(c.shaping);
   EXPECT_DOUBLE_EQ(c.shaping_side, 2.5);
   EXPECT_DOUBLE_EQ(c.shaping_middle, 5.0);
   EXPECT_DOUBLE_EQ(c.wall_margin, 0.8);
@@ -176,6 +177,7 @@ TEST(Room3dSchema, RejectsParametersThatDoNotFit) {
             std::string::npos);
   EXPECT_NE(JobError({{"robot_radius", 0.05}}).find("robot_radius"), std::string::npos);
   EXPECT_NE(JobError({{"max_turn", 0.0}}).find("max_turn"), std::string::npos);
+  EXPECT_NE(JobError({{"shaping", std::string("maybe")}}).find("shaping"), std::string::npos);
   EXPECT_EQ(JobError({{"width", int64_t{320}}, {"height", int64_t{240}}}), "ok");
 }
 
