@@ -9,10 +9,14 @@ target_link_libraries(dpw_scheduler PUBLIC dpw_common)
 # the commands. (envs only for validating task names and parameters.)
 add_library(dpw_coordinator
   commands.cc
+  compare.cc
   dds_edge.cc
+  grid_keys.cc
   local_workers.cc
+  plot.cc
   progress.cc
   report.cc
+  stats.cc
   sweep_runner.cc
 )
 target_link_libraries(dpw_coordinator PUBLIC dpw_scheduler dpw_store dpw_idl dpw_envs dpw_common

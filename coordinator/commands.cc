@@ -15,6 +15,8 @@
 #include "common/job_id.h"
 #include "common/logging.h"
 #include "common/sweep_spec.h"
+#include "coordinator/compare.h"
+#include "coordinator/plot.h"
 #include "coordinator/report.h"
 #include "coordinator/store/results_store.h"
 #include "coordinator/sweep_runner.h"
@@ -49,6 +51,10 @@ struct Args {
   std::string format;
   int64_t window = 20;
   std::string out;
+  // plot / compare
+  std::string metric = "train";
+  int64_t at_episode = -1;
+  int64_t last = -1;  // -1: the default (20 episodes for train, 1 evaluation for test)
 };
 
 Args& A() {
@@ -66,8 +72,11 @@ enum class SweepOption { kNone, kOptional, kRequired };
 void AddDbOption(CLI::App* c, SweepOption sweep) {
   c->add_option("--db", A().db, "results DB file")->capture_default_str();
   if (sweep != SweepOption::kNone) {
-    auto* o = c->add_option("--sweep", A().sweep, "sweep name (default: the newest sweep in the DB)");
-    if (sweep == SweepOption::kRequired) o->required();
+    const bool required = sweep == SweepOption::kRequired;
+    auto* o =
+        c->add_option("--sweep", A().sweep,
+                      required ? "sweep name" : "sweep name (default: the newest sweep in the DB)");
+    if (required) o->required();
   }
   c->add_flag("--quiet,-q", A().quiet, "only warnings and errors");
   c->add_flag("--verbose,-v", A().verbose, "debug messages");
@@ -274,6 +283,67 @@ int ExportCmd() {
   return s.ok() ? kExitOk : Fail(s.message(), kExitFailedJobs);
 }
 
+// The exit code of a failed plot or compare: what the user asked cannot be done with
+// this sweep (bad option, nothing to plot or compare) is bad input; the rest (gnuplot
+// failing, I/O) a runtime error.
+int ExitCodeOf(const Status& s) {
+  const bool input =
+      s.code() == Status::Code::kInvalidArgument || s.code() == Status::Code::kNotFound;
+  return input ? kExitBadInput : kExitFailedJobs;
+}
+
+StatusOr<Metric> ParseMetric(const std::string& m) {
+  if (m == "train") return Metric::kTrain;
+  if (m == "test") return Metric::kTest;
+  return Status::InvalidArgument("--metric: unknown metric '" + m + "' (train or test)");
+}
+
+// Returns the description of sweep `rec` from its stored spec ("" when it cannot be read).
+std::string Description(const SweepRecord& rec) {
+  auto spec = ParseSweepSpec(rec.spec, FindTask, TaskNames());
+  return spec.ok() ? spec->description : std::string();
+}
+
+int PlotCmd() {
+  Args& a = A();
+  auto metric = ParseMetric(a.metric);
+  if (!metric.ok()) return Fail(metric.status().message());
+  auto store = OpenForSweep(ResultsStore::Mode::kReadOnly, &a.sweep);
+  if (!store.ok()) return Fail(store.status().message());
+  auto rec = (*store)->GetSweep(a.sweep);
+  if (!rec.ok() || !*rec) return Fail("cannot read sweep " + a.sweep);
+  PlotOptions opt;
+  opt.out = a.out;
+  opt.metric = *metric;
+  opt.sweep = a.sweep;
+  opt.description = Description(**rec);
+  opt.db = a.db;
+  Status s = WritePlot(**store, opt);
+  if (!s.ok()) return Fail(s.message(), ExitCodeOf(s));
+  if (!a.quiet) {
+    const std::string stem = a.out.substr(0, a.out.rfind('.'));
+    std::fprintf(stdout, "plot: %s (data %s.dat, gnuplot script %s.gp)\n", a.out.c_str(),
+                 stem.c_str(), stem.c_str());
+  }
+  return kExitOk;
+}
+
+int CompareCmd() {
+  Args& a = A();
+  auto metric = ParseMetric(a.metric);
+  if (!metric.ok()) return Fail(metric.status().message());
+  auto fmt = ParseFormat(a.format.empty() ? "table" : a.format, true);
+  if (!fmt.ok()) return Fail(fmt.status().message());
+  ValueRule rule;
+  rule.metric = *metric;
+  rule.at_episode = a.at_episode;
+  rule.last = a.last > 0 ? a.last : *metric == Metric::kTest ? 1 : 20;
+  auto store = OpenForSweep(ResultsStore::Mode::kReadOnly, &a.sweep);
+  if (!store.ok()) return Fail(store.status().message());
+  Status s = WriteComparison(**store, a.sweep, rule, *fmt, stdout);
+  return s.ok() ? kExitOk : Fail(s.message(), ExitCodeOf(s));
+}
+
 }  // namespace
 
 std::function<int()> AddCoordinatorCommands(CLI::App& app) {
@@ -303,12 +373,43 @@ std::function<int()> AddCoordinatorCommands(CLI::App& app) {
   exp->add_option("--format", a.format, "csv | json (default csv)");
   exp->add_option("--out", a.out, "output file (default: stdout)");
 
+  auto* plot = app.add_subcommand(
+      "plot", "Mean curves ± 95% CI, one line per λ, one panel per other grid value (gnuplot)");
+  AddDbOption(plot, SweepOption::kRequired);
+  plot->add_option("--out", a.out,
+                   "figure file, FIG.png or FIG.svg; FIG.dat (data) and FIG.gp (gnuplot "
+                   "script) are written beside it")
+      ->required();
+  plot->add_option("--metric", a.metric,
+                   "train (train_return, every episode) | test (test_return where evaluated)")
+      ->capture_default_str();
+
+  auto* compare = app.add_subcommand(
+      "compare",
+      "Every pair of λ in each cell: difference of mean return, 95% CI and verdict "
+      "(Welch's t-test)");
+  AddDbOption(compare, SweepOption::kRequired);
+  auto* at = compare
+                 ->add_option("--at-episode", a.at_episode,
+                              "compare each job's return at this episode (counting from 0)")
+                 ->check(CLI::NonNegativeNumber);
+  compare
+      ->add_option("--last", a.last,
+                   "compare the mean of each job's last N episodes (train; default 20) or "
+                   "last N test returns (test; default 1)")
+      ->check(CLI::PositiveNumber)
+      ->excludes(at);
+  compare->add_option("--metric", a.metric, "train | test")->capture_default_str();
+  compare->add_option("--format", a.format, "table | csv | json (default table)");
+
   return [=]() -> int {
     if (sweep->parsed()) return SweepCmd();
     if (resume->parsed()) return ResumeCmd();
     if (status->parsed()) return StatusCmd();
     if (results->parsed()) return ResultsCmd();
     if (exp->parsed()) return ExportCmd();
+    if (plot->parsed()) return PlotCmd();
+    if (compare->parsed()) return CompareCmd();
     return kExitBadInput;
   };
 }

@@ -1,4 +1,5 @@
-// The dpw-coordinator commands (DESIGN §1): sweep, resume, status, results, export.
+// The dpw-coordinator commands (DESIGN §1): sweep, resume, status, results, export,
+// plot, compare.
 #pragma once
 
 #include <CLI/CLI.hpp>

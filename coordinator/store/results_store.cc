@@ -2,6 +2,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cinttypes>
@@ -16,6 +17,7 @@
 #include "common/job_id.h"
 #include "coordinator/store/schema.h"
 #include "coordinator/store/sqlite_handle.h"
+#include "coordinator/store/student_t.h"
 
 namespace dpw {
 
@@ -819,6 +821,114 @@ StatusOr<std::vector<CellResult>> ResultsStore::CellResults(const std::string& s
     r.mean_test = s.DoubleOrNan(6);
     r.ci95_test = s.IsNull(7) ? (n_test == 1 ? 0.0 : nan) : s.Double(7);
     out.push_back(std::move(r));
+  }
+  return out;
+}
+
+StatusOr<std::vector<CellCurve>> ResultsStore::CellCurves(const std::string& sweep, Metric metric) {
+  Impl& m = *impl_;
+  STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
+  // The cells in first-membership order.
+  STORE_ASSIGN_OR_RETURN(order,
+                         m.db.Prepare("SELECT cell FROM sweep_jobs WHERE sweep = ?1 GROUP BY cell "
+                                      "ORDER BY MIN(position)"));
+  STORE_RETURN_IF_ERROR(order.BindText(1, sweep));
+  std::unordered_map<std::string, size_t> rank;
+  for (;;) {
+    STORE_ASSIGN_OR_RETURN(row, order.Step());
+    if (!row) break;
+    rank.emplace(order.Text(0), rank.size());
+  }
+  const bool test = metric == Metric::kTest;
+  const std::string sql =
+      test ? "SELECT cell, episode, lambda, n_test, mean_test, NULL, ci95_test FROM "
+             "curve_stats WHERE sweep = ?1 AND n_test > 0 ORDER BY cell, episode"
+           : "SELECT cell, episode, lambda, n, mean, stddev, ci95 FROM curve_stats "
+             "WHERE sweep = ?1 ORDER BY cell, episode";
+  STORE_ASSIGN_OR_RETURN(s, m.db.Prepare(sql));
+  STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
+  std::vector<std::pair<size_t, CellCurve>> found;
+  std::string last_cell;
+  for (;;) {
+    STORE_ASSIGN_OR_RETURN(row, s.Step());
+    if (!row) break;
+    std::string cell = s.Text(0);
+    if (found.empty() || cell != last_cell) {
+      CellCurve c;
+      STORE_ASSIGN_OR_RETURN(values, ParseParamJson(cell, m.path + ": sweep " + sweep + ": cell"));
+      c.cell = std::move(values);
+      c.lambda = s.DoubleOrNan(2);
+      auto it = rank.find(cell);
+      found.emplace_back(it == rank.end() ? rank.size() : it->second, std::move(c));
+      last_cell = std::move(cell);
+    }
+    CurvePoint p;
+    p.episode = s.Int(1);
+    p.n = s.Int(3);
+    p.mean = s.Double(4);
+    p.ci95 = s.IsNull(6) ? 0.0 : s.Double(6);
+    if (!test) {
+      p.stddev = s.IsNull(5) ? 0.0 : s.Double(5);
+    } else if (p.n > 1) {  // the view has no stddev_test: undo its ci95_test
+      const double t =
+          p.n - 1 <= store::kT95MaxDf ? store::StudentT95(static_cast<int>(p.n - 1)) : store::kZ975;
+      p.stddev = p.ci95 * std::sqrt(static_cast<double>(p.n)) / t;
+    }
+    found.back().second.points.push_back(p);
+  }
+  std::stable_sort(found.begin(), found.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<CellCurve> out;
+  out.reserve(found.size());
+  for (auto& f : found) out.push_back(std::move(f.second));
+  return out;
+}
+
+StatusOr<std::vector<JobValue>> ResultsStore::JobValues(const std::string& sweep,
+                                                        const ValueRule& rule) {
+  Impl& m = *impl_;
+  if (rule.at_episode < 0 && rule.last < 1)
+    return Status::InvalidArgument(m.path + ": last must be >= 1, got " +
+                                   std::to_string(rule.last));
+  STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
+  const bool test = rule.metric == Metric::kTest;
+  std::string value;
+  if (rule.at_episode >= 0) {
+    value = std::string("(SELECT c.") + (test ? "test_return" : "train_return") +
+            " FROM curve_rows AS c WHERE c.job = j.key AND c.episode = ?2)";
+  } else if (!test) {
+    value = store::FinalMeanExpr("?2");
+  } else {  // the mean of the last ?2 recorded test returns (NULL when fewer)
+    value =
+        "(SELECT AVG(c.test_return) FROM curve_rows AS c WHERE c.job = j.key AND "
+        "c.test_return IS NOT NULL AND c.episode >= (SELECT e.episode FROM curve_rows AS e "
+        "WHERE e.job = j.key AND e.test_return IS NOT NULL ORDER BY e.episode DESC "
+        "LIMIT 1 OFFSET ?2 - 1))";
+  }
+  STORE_ASSIGN_OR_RETURN(
+      s, m.db.Prepare("SELECT sj.cell, j.lambda, j.seed, " + value +
+                      " FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id "
+                      "WHERE sj.sweep = ?1 AND j.state = 'done' ORDER BY sj.position"));
+  STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
+  STORE_RETURN_IF_ERROR(s.BindInt(2, rule.at_episode >= 0 ? rule.at_episode : rule.last));
+  std::vector<JobValue> out;
+  std::string last_text;
+  std::map<std::string, ParamValue> last_cell;
+  for (;;) {
+    STORE_ASSIGN_OR_RETURN(row, s.Step());
+    if (!row) break;
+    JobValue v;
+    std::string text = s.Text(0);
+    if (out.empty() || text != last_text) {
+      STORE_ASSIGN_OR_RETURN(values, ParseParamJson(text, m.path + ": sweep " + sweep + ": cell"));
+      last_cell = std::move(values);
+      last_text = std::move(text);
+    }
+    v.cell = last_cell;
+    v.lambda = s.DoubleOrNan(1);
+    v.seed = static_cast<uint64_t>(s.Int(2));
+    v.value = s.DoubleOrNan(3);
+    out.push_back(std::move(v));
   }
   return out;
 }

@@ -99,6 +99,42 @@ struct ExportRow {
   EpisodeStats stats;
 };
 
+// Which return a curve statistic is over: every episode's train_return, or the
+// test_return of the episodes where a greedy evaluation ran (eval_every).
+enum class Metric { kTrain, kTest };
+
+// One episode of a cell's mean curve (view curve_stats). Value type.
+struct CurvePoint {
+  int64_t episode = 0;
+  int64_t n = 0;  // done jobs with a value at this episode (≥ 1)
+  double mean = 0.0;
+  double stddev = 0.0;  // sample standard deviation; 0 when n == 1
+  double ci95 = 0.0;    // Student t half-width, t95(n − 1) · stddev / √n; 0 when n == 1
+};
+
+// One parameter cell's mean curve over its done jobs. Value type.
+struct CellCurve {
+  std::map<std::string, ParamValue> cell;  // grid values
+  double lambda = 0.0;                     // the cell's λ (grid value or fixed parameter)
+  std::vector<CurvePoint> points;          // ascending episodes, only those with n ≥ 1
+};
+
+// How one number per job is taken from its curve (for comparisons). Value type.
+struct ValueRule {
+  Metric metric = Metric::kTrain;
+  int64_t at_episode = -1;  // ≥ 0: the return at this episode (0-based); else `last`
+  int64_t last = 20;        // ≥ 1: mean of the last `last` episodes (train) or of the last
+                            // `last` recorded test returns (test)
+};
+
+// One done job's value under a ValueRule. Value type.
+struct JobValue {
+  std::map<std::string, ParamValue> cell;  // grid values
+  double lambda = 0.0;
+  uint64_t seed = 0;
+  double value = 0.0;  // NaN when the job has none (episode beyond it, no test there)
+};
+
 // A results DB file. Open() in kReadWrite creates or migrates the schema; kReadOnly never
 // writes (and never blocks the writer). Not thread-safe; copying disabled.
 class ResultsStore {
@@ -171,6 +207,13 @@ class ResultsStore {
   // Returns every cell of `sweep` (cells in first-membership order) with its final
   // performance: per job the mean train_return of its last min(window, episodes) episodes.
   StatusOr<std::vector<CellResult>> CellResults(const std::string& sweep, int64_t window = 20);
+  // Returns the mean curve of `metric` of every cell of `sweep` with a done job (cells in
+  // first-membership order), from the curve_stats view: the same numbers a user's
+  // sqlite3 shell gets. Empty when no job is done (or, for kTest, none has a test return).
+  StatusOr<std::vector<CellCurve>> CellCurves(const std::string& sweep, Metric metric);
+  // Returns one value per done job of `sweep` under `rule`, in membership order;
+  // InvalidArgument for a rule out of range.
+  StatusOr<std::vector<JobValue>> JobValues(const std::string& sweep, const ValueRule& rule);
   // Calls `row` for every curve row of every done job of `sweep`, ordered by membership
   // then episode. Stops and returns the first error `row` returns.
   Status ExportCurves(const std::string& sweep, const std::function<Status(const ExportRow&)>& row);

@@ -38,14 +38,6 @@ std::string StddevExpr(const std::string& x) {
          ") / " + n + ") / (" + n + " - 1))) END END";
 }
 
-// SQL of a job's final performance: the mean train_return of the last min(window,
-// episodes) episodes stored for job row `j` (NULL without rows).
-std::string FinalMeanExpr(const std::string& window) {
-  return "(SELECT AVG(fm.train_return) FROM curve_rows AS fm WHERE fm.job = j.key AND fm.episode > "
-         "(SELECT MAX(le.episode) FROM curve_rows AS le WHERE le.job = j.key) - MIN(" +
-         window + ", j.episodes))";
-}
-
 // SQL of a job's last test_return (NULL when none).
 std::string FinalTestExpr() {
   return "(SELECT ft.test_return FROM curve_rows AS ft WHERE ft.job = j.key AND ft.test_return "
@@ -194,6 +186,12 @@ const std::vector<std::string>& CellParamColumns() {
                                                 "gamma",   "init",          "q_init", "state_rule",
                                                 "variant", "max_steps"};
   return cols;
+}
+
+std::string FinalMeanExpr(const std::string& window) {
+  return "(SELECT AVG(fm.train_return) FROM curve_rows AS fm WHERE fm.job = j.key AND fm.episode > "
+         "(SELECT MAX(le.episode) FROM curve_rows AS le WHERE le.job = j.key) - MIN(" +
+         window + ", j.episodes))";
 }
 
 std::string CellFinalSelect(const std::string& window, const std::string& sweep) {

@@ -30,6 +30,10 @@ const std::vector<std::string>& ParamColumns();
 // evaluation settings.
 const std::vector<std::string>& CellParamColumns();
 
+// Returns SQL of the mean train_return of the last min(`window`, episodes) episodes
+// stored for the job row aliased `j` (NULL without rows); `window` is SQL text.
+std::string FinalMeanExpr(const std::string& window);
+
 // Returns the SELECT behind the cell_final view with the final-performance window given
 // as SQL text `window` (a literal such as "20", or a parameter such as "?2"), restricted
 // to the sweep `sweep` (SQL text, e.g. "?1") unless that is empty. Columns: sweep, cell,

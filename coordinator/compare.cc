@@ -1,0 +1,258 @@
+#include "coordinator/compare.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <utility>
+
+#include "coordinator/grid_keys.h"
+
+namespace dpw {
+namespace {
+
+// "%.4g" of a λ or a cell value: 0.3333333333333333 → "0.3333".
+std::string Short(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+std::string ValueText(const ParamValue& v) {
+  if (const auto* d = std::get_if<double>(&v)) return Short(*d);
+  return ParamValueToString(v);
+}
+
+// Shortest round-trip text of `v` ("" for NaN), for CSV.
+std::string Num(double v) {
+  if (std::isnan(v)) return "";
+  char buf[32];
+  auto [p, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return ec == std::errc() ? std::string(buf, p) : "";
+}
+
+nlohmann::json JsonNum(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+
+nlohmann::json ToJson(const ParamValue& v) {
+  if (const auto* i = std::get_if<int64_t>(&v)) return *i;
+  if (const auto* d = std::get_if<double>(&v)) return *d;
+  return std::get<std::string>(v);
+}
+
+std::string CsvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::string PText(double p) {
+  if (p < 0.001) return "p<0.001";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "p=%.2g", p);
+  return buf;
+}
+
+std::string Signed(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%+.4g", v);
+  return buf;
+}
+
+Status Put(std::FILE* out, const std::string& s) {
+  if (std::fwrite(s.data(), 1, s.size(), out) != s.size())
+    return Status::IoError("writing output failed");
+  return Status::Ok();
+}
+
+}  // namespace
+
+std::string CompareVerdict(const LambdaComparison& c) {
+  const std::string la = "λ=" + Short(c.lambda_a), lb = "λ=" + Short(c.lambda_b);
+  const WelchResult& w = c.welch;
+  if (!w.valid)
+    return "too few seeds to test (" + std::to_string(c.a.n) + " and " + std::to_string(c.b.n) +
+           " values; need at least 2 each)";
+  char ci[32];
+  std::snprintf(ci, sizeof ci, "%.4g", w.ci95);
+  if (std::isnan(c.better))
+    return "no significant difference (" + lb + " − " + la + ": " + Signed(w.diff) + " ± " + ci +
+           ", " + PText(w.p) + ")";
+  const bool b_better = c.better == c.lambda_b;
+  return (b_better ? lb + " better than " + la : la + " better than " + lb) + " (diff " +
+         Signed(b_better ? w.diff : -w.diff) + " ± " + ci + ", " + PText(w.p) + ")";
+}
+
+StatusOr<std::vector<LambdaComparison>> CompareLambdas(const std::vector<JobValue>& values) {
+  // Cells without λ, in first-appearance order; in each, the values by λ.
+  std::vector<std::pair<std::map<std::string, ParamValue>, std::map<double, std::vector<double>>>>
+      cells;
+  for (const JobValue& v : values) {
+    if (std::isnan(v.value) || std::isnan(v.lambda)) continue;
+    std::map<std::string, ParamValue> key = v.cell;
+    key.erase("lambda");
+    auto it =
+        std::find_if(cells.begin(), cells.end(), [&](const auto& c) { return c.first == key; });
+    if (it == cells.end()) {
+      cells.emplace_back(std::move(key), std::map<double, std::vector<double>>{});
+      it = cells.end() - 1;
+    }
+    it->second[v.lambda].push_back(v.value);
+  }
+  std::vector<LambdaComparison> out;
+  for (const auto& [cell, by_lambda] : cells) {
+    for (auto a = by_lambda.begin(); a != by_lambda.end(); ++a) {
+      for (auto b = std::next(a); b != by_lambda.end(); ++b) {
+        LambdaComparison c;
+        c.cell = cell;
+        c.lambda_a = a->first;
+        c.lambda_b = b->first;
+        c.a = Summarize(a->second.data(), static_cast<int64_t>(a->second.size()));
+        c.b = Summarize(b->second.data(), static_cast<int64_t>(b->second.size()));
+        c.welch = WelchTest(c.a, c.b);
+        c.better = std::nan("");
+        if (c.welch.valid && c.welch.p < kCompareAlpha && c.welch.diff != 0.0)
+          c.better = c.welch.diff > 0 ? c.lambda_b : c.lambda_a;
+        c.verdict = CompareVerdict(c);
+        out.push_back(std::move(c));
+      }
+    }
+  }
+  if (out.empty())
+    return Status::InvalidArgument(
+        "no cell has two λ values to compare (λ must be a [grid] key of the sweep)");
+  return out;
+}
+
+std::string DescribeValueRule(const ValueRule& rule) {
+  const bool test = rule.metric == Metric::kTest;
+  const std::string what = test ? "test return" : "train return";
+  if (rule.at_episode >= 0) return what + " at episode " + std::to_string(rule.at_episode);
+  if (test)
+    return rule.last == 1
+               ? "last test return of each job"
+               : "mean of each job's last " + std::to_string(rule.last) + " test returns";
+  return "mean train return of each job's last " + std::to_string(rule.last) + " episodes";
+}
+
+Status WriteComparison(ResultsStore& store, const std::string& sweep, const ValueRule& rule,
+                       ReportFormat format, std::FILE* out) {
+  auto values = store.JobValues(sweep, rule);
+  if (!values.ok()) return values.status();
+  if (values->empty()) return Status::NotFound("sweep '" + sweep + "' has no done jobs yet");
+  const bool any = std::any_of(values->begin(), values->end(),
+                               [](const JobValue& v) { return !std::isnan(v.value); });
+  const bool test = rule.metric == Metric::kTest;
+  if (!any) {
+    if (rule.at_episode >= 0)
+      return Status::NotFound(
+          "sweep '" + sweep + "' has no " + (test ? "test return" : "train return") +
+          " at episode " + std::to_string(rule.at_episode) +
+          (test ? " (evaluations run every eval_every episodes)" : " (episodes count from 0)"));
+    return Status::NotFound(
+        "sweep '" + sweep + "' has " +
+        (test ? "no test returns (set eval_every in the spec to record them)" : "no curve rows"));
+  }
+  auto cmp = CompareLambdas(*values);
+  if (!cmp.ok()) return Status::InvalidArgument("sweep '" + sweep + "': " + cmp.status().message());
+  // The cell columns outermost first, as in the spec's grid.
+  std::vector<const std::map<std::string, ParamValue>*> cells;
+  for (const auto& v : *values) cells.push_back(&v.cell);
+  const std::vector<std::string> keys = OuterToInnerKeys(cells, {"lambda"});
+  auto cell_value = [](const LambdaComparison& c, const std::string& k) {
+    auto it = c.cell.find(k);
+    return it == c.cell.end() ? std::string() : ValueText(it->second);
+  };
+
+  std::string text;
+  if (format == ReportFormat::kJson) {
+    nlohmann::json pairs = nlohmann::json::array();
+    for (const auto& c : *cmp) {
+      nlohmann::json cell = nlohmann::json::object();
+      for (const auto& [k, v] : c.cell) cell[k] = ToJson(v);
+      const WelchResult& w = c.welch;
+      pairs.push_back({{"cell", cell},
+                       {"lambda_a", c.lambda_a},
+                       {"lambda_b", c.lambda_b},
+                       {"n_a", c.a.n},
+                       {"n_b", c.b.n},
+                       {"mean_a", c.a.mean},
+                       {"mean_b", c.b.mean},
+                       {"sd_a", JsonNum(c.a.n > 1 ? std::sqrt(c.a.variance) : NAN)},
+                       {"sd_b", JsonNum(c.b.n > 1 ? std::sqrt(c.b.variance) : NAN)},
+                       {"diff", w.diff},
+                       {"ci95", w.valid ? JsonNum(w.ci95) : nlohmann::json()},
+                       {"df", w.valid ? JsonNum(w.df) : nlohmann::json()},
+                       {"p", w.valid ? JsonNum(w.p) : nlohmann::json()},
+                       {"better_lambda", JsonNum(c.better)},
+                       {"verdict", c.verdict}});
+    }
+    nlohmann::json doc = {{"sweep", sweep},
+                          {"metric", test ? "test" : "train"},
+                          {"value", DescribeValueRule(rule)},
+                          {"test", "Welch two-sided t-test of mean(lambda_b) - mean(lambda_a)"},
+                          {"alpha", kCompareAlpha},
+                          {"pairs", pairs}};
+    if (rule.at_episode >= 0)
+      doc["at_episode"] = rule.at_episode;
+    else
+      doc["last"] = rule.last;
+    text = doc.dump(1) + "\n";
+  } else if (format == ReportFormat::kCsv) {
+    for (const auto& k : keys) text += CsvField(k) + ",";
+    text +=
+        "lambda_a,lambda_b,n_a,n_b,mean_a,mean_b,sd_a,sd_b,diff,ci95,ci_low,ci_high,df,p,"
+        "better_lambda,verdict\n";
+    for (const auto& c : *cmp) {
+      const WelchResult& w = c.welch;
+      for (const auto& k : keys) text += CsvField(cell_value(c, k)) + ",";
+      const double nan = std::nan("");
+      text += Num(c.lambda_a) + "," + Num(c.lambda_b) + "," + std::to_string(c.a.n) + "," +
+              std::to_string(c.b.n) + "," + Num(c.a.mean) + "," + Num(c.b.mean) + "," +
+              Num(c.a.n > 1 ? std::sqrt(c.a.variance) : nan) + "," +
+              Num(c.b.n > 1 ? std::sqrt(c.b.variance) : nan) + "," + Num(w.diff) + "," +
+              Num(w.valid ? w.ci95 : nan) + "," + Num(w.valid ? w.diff - w.ci95 : nan) + "," +
+              Num(w.valid ? w.diff + w.ci95 : nan) + "," + Num(w.valid ? w.df : nan) + "," +
+              Num(w.valid ? w.p : nan) + "," + Num(c.better) + "," + CsvField(c.verdict) + "\n";
+    }
+  } else {
+    text = "sweep " + sweep + ": " + DescribeValueRule(rule) +
+           "; Welch's t-test per pair of λ in each cell, 95% CI of the difference, α = 0.05 "
+           "(no correction for multiple comparisons)\n";
+    std::vector<std::string> head = keys;
+    for (const char* h : {"lambda_a", "lambda_b", "n_a", "n_b", "mean_a", "mean_b"})
+      head.push_back(h);
+    std::vector<std::vector<std::string>> rows;
+    for (const auto& c : *cmp) {
+      std::vector<std::string> r;
+      for (const auto& k : keys) r.push_back(cell_value(c, k));
+      char a[32], b[32];
+      std::snprintf(a, sizeof a, "%.2f", c.a.mean);
+      std::snprintf(b, sizeof b, "%.2f", c.b.mean);
+      for (std::string s : {Short(c.lambda_a), Short(c.lambda_b), std::to_string(c.a.n),
+                            std::to_string(c.b.n), std::string(a), std::string(b)})
+        r.push_back(std::move(s));
+      rows.push_back(std::move(r));
+    }
+    std::vector<size_t> width(head.size());
+    for (size_t i = 0; i < head.size(); ++i) {
+      width[i] = head[i].size();
+      for (const auto& r : rows) width[i] = std::max(width[i], r[i].size());
+    }
+    auto line = [&](const std::vector<std::string>& r, const std::string& last) {
+      std::string l;
+      for (size_t i = 0; i < r.size(); ++i) {
+        const bool right = i >= keys.size() + 2;  // numbers right-aligned
+        const std::string pad(width[i] - r[i].size(), ' ');
+        l += right ? pad + r[i] : r[i] + pad;
+        l += "  ";
+      }
+      return l + last + "\n";
+    };
+    text += line(head, "verdict");
+    for (size_t i = 0; i < rows.size(); ++i) text += line(rows[i], (*cmp)[i].verdict);
+  }
+  return Put(out, text);
+}
+
+}  // namespace dpw

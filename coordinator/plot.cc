@@ -1,0 +1,394 @@
+#include "coordinator/plot.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <set>
+
+#include "coordinator/grid_keys.h"
+
+namespace dpw {
+namespace {
+
+// Okabe–Ito colours (distinguishable with colour-blindness), by λ index.
+constexpr const char* kColours[] = {"#0072b2", "#d55e00", "#009e73", "#cc79a7",
+                                    "#e69f00", "#56b4e9", "#000000", "#f0e442"};
+constexpr int kPanelWidth = 560, kPanelHeight = 400, kTitleHeight = 70;
+
+std::string Short(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+std::string ValueText(const ParamValue& v) {
+  if (const auto* d = std::get_if<double>(&v)) return Short(*d);
+  return ParamValueToString(v);
+}
+
+// `s` as a gnuplot single-quoted string (no escapes; a quote is doubled).
+std::string Quote1(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("''") : std::string(1, c);
+  return q + "'";
+}
+
+// `s` as a gnuplot double-quoted string ("\n" for line breaks).
+std::string Quote2(const std::string& s) {
+  std::string q = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\')
+      q += std::string("\\") + c;
+    else if (c == '\n')
+      q += "\\n";
+    else
+      q += c;
+  }
+  return q + "\"";
+}
+
+// `%.17g`: data survive the round trip exactly.
+std::string Exact(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+bool HasBand(const CellCurve& c) {
+  return std::any_of(c.points.begin(), c.points.end(), [](const CurvePoint& p) { return p.n > 1; });
+}
+
+// Returns the smallest and largest n over every point.
+std::pair<int64_t, int64_t> SeedRange(const std::vector<CellCurve>& curves) {
+  int64_t lo = 0, hi = 0;
+  bool first = true;
+  for (const auto& c : curves)
+    for (const auto& p : c.points) {
+      lo = first ? p.n : std::min(lo, p.n);
+      hi = first ? p.n : std::max(hi, p.n);
+      first = false;
+    }
+  return {lo, hi};
+}
+
+// Returns the path of `program` (looked up on PATH unless it has a '/'), or "".
+std::string FindProgram(const std::string& program) {
+  if (program.find('/') != std::string::npos)
+    return access(program.c_str(), X_OK) == 0 ? program : "";
+  const char* path = std::getenv("PATH");
+  std::string dirs = path ? path : "/usr/bin:/bin";
+  size_t start = 0;
+  while (start <= dirs.size()) {
+    size_t end = dirs.find(':', start);
+    if (end == std::string::npos) end = dirs.size();
+    std::string dir = dirs.substr(start, end - start);
+    if (dir.empty()) dir = ".";
+    const std::string candidate = dir + "/" + program;
+    struct stat st;
+    if (stat(candidate.c_str(), &st) == 0 && S_ISREG(st.st_mode) &&
+        access(candidate.c_str(), X_OK) == 0)
+      return candidate;
+    start = end + 1;
+  }
+  return "";
+}
+
+Status WriteFile(const std::string& path, const std::string& text) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) return Status::IoError("cannot write " + path + ": " + std::strerror(errno));
+  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  if (std::fclose(f) != 0 || !ok) {
+    std::remove(path.c_str());
+    return Status::IoError("writing " + path + " failed");
+  }
+  return Status::Ok();
+}
+
+// Runs `argv` (argv[0] a path) in folder `dir` with stdin from /dev/null; returns its
+// exit status (128 + signal), its stdout and stderr together in `*output`.
+StatusOr<int> RunIn(const std::string& dir, const std::vector<std::string>& argv,
+                    std::string* output) {
+  int fds[2];
+  if (pipe2(fds, O_CLOEXEC) != 0)
+    return Status::IoError(std::string("pipe: ") + std::strerror(errno));
+  std::vector<char*> cargv;
+  for (const auto& a : argv) cargv.push_back(const_cast<char*>(a.c_str()));
+  cargv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) {
+    close(fds[0]);
+    close(fds[1]);
+    return Status::IoError(std::string("fork: ") + std::strerror(errno));
+  }
+  if (pid == 0) {  // the child: only async-signal-safe calls until exec
+    const int devnull = open("/dev/null", O_RDONLY);
+    if (devnull >= 0) dup2(devnull, STDIN_FILENO);
+    dup2(fds[1], STDOUT_FILENO);
+    dup2(fds[1], STDERR_FILENO);
+    if (chdir(dir.c_str()) != 0) _exit(126);
+    execv(cargv[0], cargv.data());
+    _exit(127);
+  }
+  close(fds[1]);
+  char buf[4096];
+  for (;;) {
+    const ssize_t n = read(fds[0], buf, sizeof buf);
+    if (n > 0) {
+      if (output->size() < (1u << 20)) output->append(buf, static_cast<size_t>(n));
+    } else if (n == 0 || errno != EINTR) {
+      break;
+    }
+  }
+  close(fds[0]);
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return Status::IoError(std::string("waitpid: ") + std::strerror(errno));
+  }
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+}
+
+// The last non-empty line of `text`, trimmed.
+std::string LastLine(const std::string& text) {
+  size_t end = text.size();
+  while (end > 0) {
+    while (end > 0 && (text[end - 1] == '\n' || text[end - 1] == ' ' || text[end - 1] == '\r'))
+      --end;
+    size_t start = text.rfind('\n', end == 0 ? 0 : end - 1);
+    start = start == std::string::npos ? 0 : start + 1;
+    std::string line = text.substr(start, end - start);
+    if (line.find_first_not_of(" \t^") != std::string::npos) return line;
+    end = start;
+  }
+  return "";
+}
+
+}  // namespace
+
+PlotLayout LayoutPlot(const std::vector<CellCurve>& curves) {
+  PlotLayout layout;
+  std::set<double> lambdas;
+  std::vector<const std::map<std::string, ParamValue>*> cells;
+  for (const auto& c : curves) {
+    lambdas.insert(c.lambda);
+    cells.push_back(&c.cell);
+  }
+  layout.lambdas.assign(lambdas.begin(), lambdas.end());
+  layout.dims = OuterToInnerKeys(cells, {"lambda"});
+  // Each key's values in order of first appearance ("" for a cell without the key).
+  std::vector<std::vector<std::string>> values(layout.dims.size());
+  auto value_of = [](const CellCurve& c, const std::string& k) {
+    auto it = c.cell.find(k);
+    return it == c.cell.end() ? std::string() : ValueText(it->second);
+  };
+  for (const auto& c : curves)
+    for (size_t d = 0; d < layout.dims.size(); ++d) {
+      const std::string v = value_of(c, layout.dims[d]);
+      if (std::find(values[d].begin(), values[d].end(), v) == values[d].end())
+        values[d].push_back(v);
+    }
+  // Panels keyed by their value indices, in row-major order.
+  std::map<std::vector<size_t>, std::vector<size_t>> by_panel;
+  for (size_t i = 0; i < curves.size(); ++i) {
+    std::vector<size_t> key;
+    for (size_t d = 0; d < layout.dims.size(); ++d) {
+      const std::string v = value_of(curves[i], layout.dims[d]);
+      key.push_back(static_cast<size_t>(std::find(values[d].begin(), values[d].end(), v) -
+                                        values[d].begin()));
+    }
+    by_panel[key].push_back(i);
+  }
+  for (auto& [key, members] : by_panel) {
+    PlotLayout::Panel p;
+    for (size_t d = 0; d < key.size(); ++d) {
+      if (!p.title.empty()) p.title += ", ";
+      p.title += layout.dims[d] + " = " + values[d][key[d]];
+    }
+    std::stable_sort(members.begin(), members.end(),
+                     [&](size_t a, size_t b) { return curves[a].lambda < curves[b].lambda; });
+    p.curves = members;
+    layout.panels.push_back(std::move(p));
+  }
+  const int n = static_cast<int>(layout.panels.size());
+  size_t full = 1;
+  for (const auto& v : values) full *= v.size();
+  if (layout.dims.size() >= 2 && static_cast<size_t>(n) == full) {
+    layout.cols = static_cast<int>(values.back().size());
+  } else if (n <= 4) {
+    layout.cols = std::max(1, n);
+  } else {
+    layout.cols = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
+  }
+  layout.rows = std::max(1, (n + layout.cols - 1) / layout.cols);
+  return layout;
+}
+
+PlotFiles RenderPlot(const std::vector<CellCurve>& curves, const PlotLayout& layout,
+                     const PlotOptions& options, const std::string& data_name,
+                     const std::string& figure_name) {
+  const bool test = options.metric == Metric::kTest;
+  const bool svg =
+      figure_name.size() >= 4 && figure_name.compare(figure_name.size() - 4, 4, ".svg") == 0;
+  PlotFiles f;
+  // The data: one block per panel × λ, blocks two blank lines apart (gnuplot's index).
+  f.data = "# " + data_name + ": generated by dpw-coordinator plot from sweep '" + options.sweep +
+           "' (" + (test ? "test_return" : "train_return") +
+           "); one block per panel and λ\n# columns: episode mean mean-ci95 mean+ci95 n "
+           "(ci95 = t95(n-1) * sd / sqrt(n), Student t; 0 when n = 1)\n";
+  std::string plots;
+  int block = 0;
+  for (size_t pi = 0; pi < layout.panels.size(); ++pi) {
+    const auto& panel = layout.panels[pi];
+    std::string clauses;
+    for (size_t ci : panel.curves) {
+      const CellCurve& c = curves[ci];
+      if (block > 0) f.data += "\n\n";
+      f.data += "# block " + std::to_string(block) + ": " +
+                (panel.title.empty() ? std::string() : panel.title + ", ") +
+                "lambda = " + Exact(c.lambda) + "\n";
+      for (const auto& p : c.points)
+        f.data += std::to_string(p.episode) + " " + Exact(p.mean) + " " + Exact(p.mean - p.ci95) +
+                  " " + Exact(p.mean + p.ci95) + " " + std::to_string(p.n) + "\n";
+      const size_t li = static_cast<size_t>(
+          std::lower_bound(layout.lambdas.begin(), layout.lambdas.end(), c.lambda) -
+          layout.lambdas.begin());
+      const std::string colour = kColours[li % (sizeof kColours / sizeof kColours[0])];
+      const std::string src = "datafile index " + std::to_string(block);
+      if (HasBand(c))
+        clauses += (clauses.empty() ? "" : ", \\\n     ") + src +
+                   " using 1:3:4 with filledcurves lc rgb '" + colour + "' notitle";
+      clauses += (clauses.empty() ? "" : ", \\\n     ") + src + " using 1:2 with " +
+                 (test ? "linespoints pt 7 ps 0.5" : "lines") + " lw 1.5 lc rgb '" + colour +
+                 "' title " + Quote1("λ = " + Short(c.lambda));
+      ++block;
+    }
+    plots += "\n# panel " + std::to_string(pi + 1) + "\nset title " + Quote1(panel.title) +
+             "\nplot " + clauses + "\n";
+  }
+
+  const auto [lo, hi] = SeedRange(curves);
+  const std::string seeds = lo == hi ? std::to_string(hi) + (hi == 1 ? " seed" : " seeds")
+                                     : std::to_string(lo) + "–" + std::to_string(hi) + " seeds";
+  std::string title = options.sweep + ": mean " +
+                      (test ? "test return (greedy evaluation)" : "cumulated reward per episode") +
+                      (hi > 1 ? " ± 95% CI" : "") + ", " + seeds;
+  if (!options.description.empty()) title += "\n" + options.description;
+  const int width = layout.cols * kPanelWidth;
+  const int height = layout.rows * kPanelHeight + kTitleHeight;
+  const std::string terminal = svg ? "set terminal svg size " + std::to_string(width) + "," +
+                                         std::to_string(height) +
+                                         " dynamic font 'sans,10' background rgb 'white'"
+                                   : "set terminal pngcairo size " + std::to_string(width) + "," +
+                                         std::to_string(height) + " font 'sans,10'";
+  f.script = "# " + figure_name.substr(0, figure_name.rfind('.')) +
+             ".gp: generated by dpw-coordinator plot (sweep '" + options.sweep + "', metric " +
+             (test ? "test" : "train") + (options.db.empty() ? "" : ", DB " + options.db) +
+             ").\n# Data: " + data_name +
+             ", one block (index) per panel and λ: episode, mean, mean - ci95, mean + ci95, n.\n"
+             "# Restyle at will and rerun from this folder: gnuplot " +
+             figure_name.substr(0, figure_name.rfind('.')) +
+             ".gp\n"
+             "if (!exists(\"datafile\")) datafile = " +
+             Quote1(data_name) + "\nif (!exists(\"outfile\")) outfile = " + Quote1(figure_name) +
+             "\nset encoding utf8\n" + terminal +
+             "\nset termoption noenhanced\nset output outfile\n"
+             "set style fill transparent solid 0.2 noborder\nset grid\nset key below horizontal "
+             "samplen 2\n"
+             "set xlabel 'episode'\nset ylabel " +
+             Quote1(test ? "test return" : "cumulated reward") + "\nset multiplot layout " +
+             std::to_string(layout.rows) + "," + std::to_string(layout.cols) + " rowsfirst title " +
+             Quote2(title) + " font ',12'\n" + plots + "\nunset multiplot\nunset output\n";
+  return f;
+}
+
+Status WritePlot(ResultsStore& store, const PlotOptions& options) {
+  const std::string& out = options.out;
+  const size_t slash = out.rfind('/');
+  const std::string dir = slash == std::string::npos ? "."
+                          : slash == 0               ? "/"
+                                                     : out.substr(0, slash);
+  const std::string name = slash == std::string::npos ? out : out.substr(slash + 1);
+  const size_t dot = name.rfind('.');
+  const std::string ext = dot == std::string::npos ? "" : name.substr(dot);
+  if (dot == 0 || (ext != ".png" && ext != ".svg"))
+    return Status::InvalidArgument("--out: '" + out + "' must end in .png or .svg");
+  struct stat st;
+  if (stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
+    return Status::InvalidArgument("--out: folder '" + dir + "' does not exist");
+  const std::string stem = name.substr(0, dot);
+  const std::string gnuplot = FindProgram(options.gnuplot);
+  if (gnuplot.empty())
+    return Status::NotFound(options.gnuplot +
+                            " not found on PATH; install gnuplot (Debian: apt-get install "
+                            "gnuplot-nox) to draw plots");
+
+  auto curves = store.CellCurves(options.sweep, options.metric);
+  if (!curves.ok()) return curves.status();
+  if (curves->empty()) {
+    auto progress = store.Progress(options.sweep);
+    if (!progress.ok()) return progress.status();
+    if (progress->done == 0)
+      return Status::NotFound("sweep '" + options.sweep + "' has no done jobs yet");
+    return Status::NotFound("sweep '" + options.sweep +
+                            "' has no test returns (set eval_every in the spec's [params] to "
+                            "record them, or plot --metric train)");
+  }
+  const PlotLayout layout = LayoutPlot(*curves);
+  const PlotFiles files = RenderPlot(*curves, layout, options, stem + ".dat", name);
+
+  // Everything under temporary names in the figure's folder, renamed once gnuplot is done.
+  const std::string tmp = ".partial-" + std::to_string(getpid());
+  const std::string final_names[3] = {stem + ".dat", stem + ".gp", name};
+  const std::string tmp_names[3] = {final_names[0] + tmp, final_names[1] + tmp,
+                                    final_names[2] + tmp};
+  auto in_dir = [&](const std::string& n) { return dir + "/" + n; };
+  auto cleanup = [&]() {
+    for (const auto& n : tmp_names) std::remove(in_dir(n).c_str());
+  };
+  Status s = WriteFile(in_dir(tmp_names[0]), files.data);
+  if (s.ok()) s = WriteFile(in_dir(tmp_names[1]), files.script);
+  if (!s.ok()) {
+    cleanup();
+    return s;
+  }
+  std::string output;
+  auto rc = RunIn(
+      dir,
+      {gnuplot, "-e", "datafile = " + Quote1(tmp_names[0]) + "; outfile = " + Quote1(tmp_names[2]),
+       tmp_names[1]},
+      &output);
+  if (!rc.ok() || *rc != 0) {
+    cleanup();
+    if (!rc.ok()) return rc.status();
+    std::string why = LastLine(output);
+    if (*rc == 127 && why.empty()) why = "cannot execute " + gnuplot;
+    return Status::Internal(gnuplot + " failed (exit status " + std::to_string(*rc) + ") on " +
+                            final_names[1] + (why.empty() ? "" : ": " + why));
+  }
+  if (stat(in_dir(tmp_names[2]).c_str(), &st) != 0 || st.st_size == 0) {
+    cleanup();
+    return Status::Internal(gnuplot + " wrote no figure (" + LastLine(output) + ")");
+  }
+  if (!output.empty()) {
+    // Warnings of a successful run (e.g. an empty data block), passed on.
+    std::fprintf(stderr, "warning: gnuplot: %s\n", LastLine(output).c_str());
+  }
+  for (int i = 0; i < 3; ++i) {
+    if (std::rename(in_dir(tmp_names[i]).c_str(), in_dir(final_names[i]).c_str()) != 0) {
+      cleanup();
+      return Status::IoError("renaming " + in_dir(tmp_names[i]) + ": " + std::strerror(errno));
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace dpw

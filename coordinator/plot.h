@@ -1,0 +1,66 @@
+// `plot`: the mean curve of every cell of a sweep with its 95% confidence band, one line
+// per λ, one panel per combination of the other grid values, drawn by gnuplot from a
+// generated script. The data (FIG.dat) and the script (FIG.gp) stay beside the figure so
+// that a user can restyle it and rerun `gnuplot FIG.gp`.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "common/status.h"
+#include "coordinator/store/results_store.h"
+
+namespace dpw {
+
+// What to plot and where. Value type.
+struct PlotOptions {
+  std::string out;                  // FIG.png or FIG.svg; FIG.dat and FIG.gp go beside it
+  Metric metric = Metric::kTrain;   // train_return at every episode, or test_return
+  std::string sweep;                // the sweep's name (title)
+  std::string description;          // the spec's description (subtitle); may be empty
+  std::string db;                   // the DB path, named in the script's header
+  std::string gnuplot = "gnuplot";  // the program: a name looked up on PATH, or a path
+};
+
+// The arrangement of a figure's panels. Value type.
+struct PlotLayout {
+  // One panel: its title and its curves (indices into the curves), ascending λ.
+  struct Panel {
+    std::string title;  // "init = 1, variant = plain"; empty when the grid has only λ
+    std::vector<size_t> curves;
+  };
+  std::vector<std::string> dims;  // the grid keys other than λ, outermost first
+  std::vector<Panel> panels;      // row by row
+  int rows = 1, cols = 1;
+  std::vector<double> lambdas;  // every λ, ascending: a line's colour is its λ's index
+};
+
+// Returns the layout of `curves` (cells in first-membership order, as CellCurves gives
+// them): the keys other than λ ordered outermost first by how rarely their value changes
+// from one cell to the next, panels in row-major order of those keys' values (in order
+// of first appearance); a full grid of two or more keys has the innermost key's values
+// as columns, else at most 4 panels are side by side and more fill a near-square grid.
+PlotLayout LayoutPlot(const std::vector<CellCurve>& curves);
+
+// The texts of a figure's files. Value type.
+struct PlotFiles {
+  std::string data;    // gnuplot data: one block (index) per panel × λ
+  std::string script;  // reads `data_name`, writes `figure_name` (unless overridden)
+};
+
+// Returns the data and the gnuplot script of `curves` laid out as `layout`, the script
+// reading `data_name` and writing `figure_name` (a .png or .svg name) by default; the
+// gnuplot variables `datafile` and `outfile`, when set (gnuplot -e), override them.
+PlotFiles RenderPlot(const std::vector<CellCurve>& curves, const PlotLayout& layout,
+                     const PlotOptions& options, const std::string& data_name,
+                     const std::string& figure_name);
+
+// Draws `options.sweep` of `store` into options.out (and its .dat and .gp beside it):
+// everything is written under temporary names and renamed into place only once gnuplot
+// has succeeded, so an error leaves no new file behind. Errors: InvalidArgument for an
+// --out that is not .png or .svg or whose folder is missing; NotFound for a sweep with no
+// done jobs or (kTest) no test returns, or when gnuplot is not found; Internal when
+// gnuplot fails (its last message in the error).
+Status WritePlot(ResultsStore& store, const PlotOptions& options);
+
+}  // namespace dpw
