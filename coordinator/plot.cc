@@ -22,7 +22,7 @@ namespace {
 // Okabe–Ito colours (distinguishable with colour-blindness), by λ index.
 constexpr const char* kColours[] = {"#0072b2", "#d55e00", "#009e73", "#cc79a7",
                                     "#e69f00", "#56b4e9", "#000000", "#f0e442"};
-constexpr int kPanelWidth = 560, kPanelHeight = 400, kTitleHeight = 70;
+constexpr int kPanelWidth = 640, kPanelHeight = 400, kTitleHeight = 70;
 
 std::string Short(double v) {
   char buf[32];
@@ -301,8 +301,8 @@ PlotFiles RenderPlot(const std::vector<CellCurve>& curves, const PlotLayout& lay
              Quote1(data_name) + "\nif (!exists(\"outfile\")) outfile = " + Quote1(figure_name) +
              "\nset encoding utf8\n" + terminal +
              "\nset termoption noenhanced\nset output outfile\n"
-             "set style fill transparent solid 0.2 noborder\nset grid\nset key below horizontal "
-             "samplen 2\n"
+             "set style fill transparent solid 0.2 noborder\nset grid\n"
+             "set key outside right top vertical samplen 2\n"
              "set xlabel 'episode'\nset ylabel " +
              Quote1(test ? "test return" : "cumulated reward") + "\nset multiplot layout " +
              std::to_string(layout.rows) + "," + std::to_string(layout.cols) + " rowsfirst title " +
@@ -327,7 +327,7 @@ Status WritePlot(ResultsStore& store, const PlotOptions& options) {
   const std::string stem = name.substr(0, dot);
   const std::string gnuplot = FindProgram(options.gnuplot);
   if (gnuplot.empty())
-    return Status::NotFound(options.gnuplot +
+    return Status::IoError(options.gnuplot +
                             " not found on PATH; install gnuplot (Debian: apt-get install "
                             "gnuplot-nox) to draw plots");
 

@@ -59,8 +59,8 @@ PlotFiles RenderPlot(const std::vector<CellCurve>& curves, const PlotLayout& lay
 // everything is written under temporary names and renamed into place only once gnuplot
 // has succeeded, so an error leaves no new file behind. Errors: InvalidArgument for an
 // --out that is not .png or .svg or whose folder is missing; NotFound for a sweep with no
-// done jobs or (kTest) no test returns, or when gnuplot is not found; Internal when
-// gnuplot fails (its last message in the error).
+// done jobs or (kTest) no test returns; IoError when gnuplot is not found (or a file
+// cannot be written); Internal when gnuplot fails (its last message in the error).
 Status WritePlot(ResultsStore& store, const PlotOptions& options);
 
 }  // namespace dpw

@@ -117,7 +117,7 @@ TEST_F(PlotTest, PngHasTheLayoutSizeAndFilesStayBeside) {
   ASSERT_GT(png.size(), 24u);
   EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
   EXPECT_EQ(png.substr(12, 4), "IHDR");
-  EXPECT_EQ(BigEndian32(png, 16), 2u * 560u);  // init 1 | init 5
+  EXPECT_EQ(BigEndian32(png, 16), 2u * 640u);  // init 1 | init 5
   EXPECT_EQ(BigEndian32(png, 20), 400u + 70u);
   // 2 panels × 2 λ blocks of 20 episodes; 4 bands and 4 lines.
   const std::string data = ReadBytes(dir_.File("fig.dat"));
@@ -181,7 +181,7 @@ TEST_F(PlotTest, OneLambdaOneSeedPlotsWithoutBand) {
   EXPECT_EQ(Count(gp, "title 'λ = 0.5'"), 1u);
   EXPECT_NE(gp.find("per episode, 1 seed"), std::string::npos);
   const std::string png = ReadBytes(dir_.File("one.png"));
-  EXPECT_EQ(BigEndian32(png, 16), 560u);
+  EXPECT_EQ(BigEndian32(png, 16), 640u);
 }
 
 TEST_F(PlotTest, TestMetricPlotsTheEvaluationEpisodesOnly) {
@@ -233,7 +233,7 @@ TEST_F(PlotTest, ErrorsLeaveNoFileBehind) {
   o = Options("g.png");
   o.gnuplot = "no-such-gnuplot-program";
   s = WritePlot(*store_, o);
-  EXPECT_EQ(s.code(), Status::Code::kNotFound);
+  EXPECT_EQ(s.code(), Status::Code::kIoError);
   EXPECT_NE(s.message().find("no-such-gnuplot-program not found on PATH"), std::string::npos);
 
   o.gnuplot = "false";  // runs and fails

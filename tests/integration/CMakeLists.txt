@@ -11,3 +11,9 @@ add_dependencies(sweep_test dpw-coordinator dpw-worker)
 
 dpw_test(bad_samples_test bad_samples_test.cc LIBS dpw_sweep_fixture dpw_worker_service)
 add_dependencies(bad_samples_test dpw-coordinator dpw-worker)
+
+# scripts/reproduce.sh --small end to end (the build's binaries, a temporary folder).
+add_test(NAME reproduce_small
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_test.sh ${PROJECT_SOURCE_DIR}
+                 ${PROJECT_BINARY_DIR})
+set_tests_properties(reproduce_small PROPERTIES TIMEOUT 300)
