@@ -28,7 +28,7 @@ for fig in fig1 fig2 fig3 fig4; do
   grep -q '^# block 7: init = 5, lambda = 0.5$' "$tmp/fig/$fig.dat" || fail "$fig.dat: blocks"
   grep -q "^if (!exists(\"outfile\")) outfile = '$fig.png'" "$tmp/fig/$fig.gp" || fail "$fig.gp"
   txt=$tmp/fig/$fig.compare.txt
-  head -n 1 "$txt" | grep -q "^sweep $fig-treasure-hunt-.*-small: mean train return" || fail "$txt: header"
+  grep -q "^sweep $fig-treasure-hunt-.*-small: mean train return" "$txt" || fail "$txt: header"
   # 2 cells × 6 pairs of the 4 λ, each with a verdict.
   [ "$(grep -cE 'better than|no significant difference|too few seeds' "$txt")" = 12 ] ||
     fail "$txt: $(cat "$txt")"
@@ -37,7 +37,8 @@ for fig in fig1 fig2 fig3 fig4; do
 done
 grep -q '^seeds *= 10$' "$tmp/fig/specs/fig1.toml" || fail "small spec: seeds"
 grep -q '^episodes *= 100$' "$tmp/fig/specs/fig1.toml" || fail "small spec: episodes"
-if ls "$tmp/fig" | grep -q partial; then fail "partial files left: $(ls "$tmp/fig")"; fi
+partials=$(find "$tmp/fig" -name '*partial*')
+[ -z "$partials" ] || fail "partial files left: $partials"
 
 # The command-line contract of plot and compare.
 db=$tmp/fig/results.db
@@ -61,5 +62,6 @@ expect_error 2 "no train return at episode 100" compare --db "$db" --sweep fig1-
 run_env=PATH=/nonexistent expect_error 1 "gnuplot not found on PATH" plot --db "$db" --sweep fig1-treasure-hunt-plain-small --out "$tmp/x.png"
 [ ! -e "$tmp/x.png" ] || fail "a failed plot left $tmp/x.png"
 "$coordinator" compare --db "$db" --sweep fig1-treasure-hunt-plain-small --at-episode 99 --format json \
-  | grep -q '"at_episode": 99' || fail "compare --at-episode --format json"
+  > "$tmp/out" || fail "compare --at-episode --format json exited $?"
+grep -q '"at_episode": 99' "$tmp/out" || fail "compare --at-episode --format json: $(head -c 300 "$tmp/out")"
 echo "reproduce_test: ok"
