@@ -328,8 +328,8 @@ Status WritePlot(ResultsStore& store, const PlotOptions& options) {
   const std::string gnuplot = FindProgram(options.gnuplot);
   if (gnuplot.empty())
     return Status::IoError(options.gnuplot +
-                            " not found on PATH; install gnuplot (Debian: apt-get install "
-                            "gnuplot-nox) to draw plots");
+                           " not found on PATH; install gnuplot (Debian: apt-get install "
+                           "gnuplot-nox) to draw plots");
 
   auto curves = store.CellCurves(options.sweep, options.metric);
   if (!curves.ok()) return curves.status();
