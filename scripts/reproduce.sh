@@ -81,7 +81,7 @@ for entry in "${figures[@]}"; do
     continue
   fi
   task=$(sed -nE 's/^task[[:space:]]*=[[:space:]]*"([^"]*)".*/\1/p' "$spec" | head -n 1)
-  if ! "$worker" run-one --help | grep -Eq -- "--task .*task: (.*[ ,])?$task([ ,]|\$)"; then
+  if ! "$worker" run-one --task "$task" --seed 0 --episodes 1 --quiet > /dev/null 2>&1; then
     echo "reproduce: skipping $fig: task '$task' is not in this build"
     continue
   fi

@@ -258,7 +258,7 @@ TEST(ParseSweepSpecErrorTest, ParamBothFixedAndSwept) {
 
 TEST(ParseSweepSpecErrorTest, UnknownTask) {
   EXPECT_EQ(ErrorOf(Spec({{"task", "task = \"x\""}})),
-            "task: unknown task 'x' (known: treasure_hunt)");
+            "task: unknown task 'x' (known: room3d, treasure_hunt)");
   auto no_list = ParseSweepSpec(Spec({{"task", "task = \"x\""}}), FindTask);
   ASSERT_FALSE(no_list.ok());
   EXPECT_EQ(no_list.status().message(), "task: unknown task 'x'");

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 
 #include "tests/integration/sweep_fixture.h"
 
@@ -43,6 +44,42 @@ TEST_F(SweepTest, TwoLocalWorkersCompleteIdenticalToRunOneAndRerunDoesNothing) {
   ASSERT_EQ(again.exit_code, 0) << again.err;
   EXPECT_NE(again.out.find("24 of 24 jobs done (0 this run)"), std::string::npos) << again.out;
   ExpectCompleteAndIdentical(spec);
+}
+
+TEST_F(SweepTest, Room3dSweepMatchesRunOneWithTestReturns) {
+  const std::string spec = WriteSpec(
+      "name = \"room\"\ntask = \"room3d\"\nseeds = 2\nepisodes = 8\n"
+      "[params]\nwidth = 40\nheight = 30\neval_every = 4\neval_episodes = 2\n"
+      "[grid]\nlambda = [0.0, 0.5]\nshaping = [\"on\", \"off\"]\n");
+  auto r = RunCoordinator({"sweep", spec, "--local-workers", "2"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("8 of 8 jobs done (8 this run)"), std::string::npos) << r.out;
+  // Every curve bit-identical to RunJob's (run-one's code), test returns included.
+  ExpectCompleteAndIdentical(spec);
+  auto test = RunCoordinator({"export", "--sweep", "room", "--format", "csv"});
+  ASSERT_EQ(test.exit_code, 0) << test.err;
+  // 8 jobs × 2 evaluation points (after episodes 4 and 8) carry a test_return.
+  int with_test = 0;
+  std::istringstream lines(test.out);
+  std::string line, header;
+  std::getline(lines, header);
+  const auto cols = std::count(header.begin(), header.end(), ',');
+  size_t test_col = 0;
+  {
+    std::istringstream h(header);
+    std::string name;
+    for (size_t i = 0; std::getline(h, name, ','); ++i)
+      if (name == "test_return") test_col = i;
+  }
+  ASSERT_GT(test_col, 0u) << header;
+  while (std::getline(lines, line)) {
+    ASSERT_EQ(std::count(line.begin(), line.end(), ','), cols) << line;
+    std::istringstream f(line);
+    std::string v;
+    for (size_t i = 0; i <= test_col; ++i) std::getline(f, v, ',');
+    with_test += !v.empty();
+  }
+  EXPECT_EQ(with_test, 16);
 }
 
 TEST_F(SweepTest, KillNineOneOfThreeWorkersReassignsAndMatches) {
