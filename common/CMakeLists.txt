@@ -2,6 +2,7 @@
 add_library(dpw_common
   curve.cc
   det_math.cc
+  heartbeat.cc
   job.cc
   job_id.cc
   learner_params.cc

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -9,6 +10,7 @@
 #include <memory>
 #include <thread>
 #include <unordered_map>
+#include <vector>
 
 #include <spdlog/spdlog.h>
 
@@ -44,7 +46,10 @@ struct Args {
   std::string service;
   int domain = 0;
   std::string dds_config;
+  std::string interface;
+  std::vector<std::string> peers;
   int64_t prefetch = 2;
+  std::string heartbeat;
   // results / export
   std::string format;
   int64_t window = 20;
@@ -88,6 +93,19 @@ void AddRunOptions(CLI::App* c) {
   c->add_option("--dds-config", A().dds_config,
                 "Cyclone DDS configuration (XML text or file://PATH) for this process and its "
                 "local workers");
+  auto* iface = c->add_option(
+      "--interface", A().interface,
+      "bind DDS to this network interface (NAME or ADDR) for this process and its local "
+      "workers, multicast discovery unless --peer is given; opens the sweep like --network");
+  c->add_option("--peer", A().peers,
+                "with --interface: discover by unicast to this host (ADDR or name; repeat for "
+                "each host, this one included), multicast off")
+      ->allow_extra_args(false)
+      ->needs(iface);
+  iface->excludes(c->get_option("--dds-config"));
+  c->add_option("--heartbeat", A().heartbeat,
+                "touch this file about once a second while the sweep runs (for health checks)")
+      ->envname("DPW_HEARTBEAT");
   c->add_option("--prefetch", A().prefetch,
                 "jobs queued per worker slot beyond the running one (credit flow control)")
       ->capture_default_str()->check(CLI::Range(0, 64));
@@ -111,17 +129,21 @@ StatusOr<std::unique_ptr<ResultsStore>> OpenForSweep(ResultsStore::Mode mode, st
 }
 
 // Returns how to run a sweep with `spec` from the command line's options.
-SweepRunOptions RunOptions(const SweepSpec& spec) {
+StatusOr<SweepRunOptions> RunOptions(const SweepSpec& spec) {
   const Args& a = A();
   SweepRunOptions opt;
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   opt.local_workers = a.local_workers < 0 ? cores : a.local_workers;
   const bool user_uri = std::getenv("CYCLONEDDS_URI") != nullptr;
-  const bool open = a.network || opt.local_workers == 0;
+  const bool open = a.network || !a.interface.empty() || opt.local_workers == 0;
   opt.service = !a.service.empty() ? a.service : open ? "default" : "local-" + std::to_string(getpid());
   opt.dds.partition = dds::PartitionOf(opt.service);
   opt.dds.domain = a.domain;
-  if (!a.dds_config.empty()) {
+  if (!a.interface.empty()) {
+    auto xml = dds::InterfaceConfig(a.interface, std::max(64, opt.local_workers + 16), a.peers);
+    if (!xml.ok()) return xml.status();
+    opt.dds.config = opt.worker_dds_config = *xml;
+  } else if (!a.dds_config.empty()) {
     opt.dds.config = opt.worker_dds_config = a.dds_config;
   } else if (!a.network && !user_uri) {
     // Room for the local workers, the coordinator and a few readers (status, tests).
@@ -133,6 +155,7 @@ SweepRunOptions RunOptions(const SweepSpec& spec) {
   opt.progress_bar = isatty(STDERR_FILENO) && !a.quiet;
   opt.quiet = a.quiet;
   opt.db_path = a.db;
+  opt.heartbeat = a.heartbeat;
   std::signal(SIGINT, OnStopSignal);
   std::signal(SIGTERM, OnStopSignal);
   return opt;
@@ -193,7 +216,9 @@ int SweepCmd() {
   rec.spec = spec->source;
   rec.n_jobs = static_cast<int64_t>(jobs->size());
   if (Status s = (*store)->PutSweep(rec); !s.ok()) return Fail(s.message());
-  SweepRunner runner(**store, spec->name, RunOptions(*spec));
+  auto run_options = RunOptions(*spec);
+  if (!run_options.ok()) return Fail(run_options.status().message());
+  SweepRunner runner(**store, spec->name, *run_options);
   // Unless everything is done already, the workers start and discover each other while
   // the jobs are recorded.
   if (!(*before && (*before)->state == "done")) {
@@ -221,7 +246,9 @@ int ResumeCmd() {
   if (!rec.ok() || !*rec) return Fail("cannot read sweep " + a.sweep);
   auto spec = ParseSweepSpec((*rec)->spec, FindTask, TaskNames());
   if (!spec.ok()) return Fail("stored spec of sweep " + a.sweep + ": " + spec.status().message());
-  SweepRunner runner(**store, a.sweep, RunOptions(*spec));
+  auto run_options = RunOptions(*spec);
+  if (!run_options.ok()) return Fail(run_options.status().message());
+  SweepRunner runner(**store, a.sweep, *run_options);
   return Report(**store, a.sweep, runner.Run(g_stop));
 }
 

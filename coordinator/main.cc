@@ -4,11 +4,13 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/version.h"
 #include "coordinator/commands.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"dpw-coordinator: parameter sweeps of DPW Q-learning over Cyclone DDS workers"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string(dpw::kDpwVersion));
   auto run = dpw::AddCoordinatorCommands(app);
   try {
     app.parse(argc, argv);

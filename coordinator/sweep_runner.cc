@@ -8,6 +8,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "common/heartbeat.h"
 #include "common/rng.h"
 #include "coordinator/dds_edge.h"
 #include "coordinator/local_workers.h"
@@ -52,6 +53,7 @@ class SweepRunner::Loop {
                                        std::to_string(opt_.dds.domain), "--quiet"};
       std::map<std::string, std::string> env;
       if (!opt_.worker_dds_config.empty()) env["CYCLONEDDS_URI"] = opt_.worker_dds_config;
+      env["DPW_HEARTBEAT"] = "";  // the heartbeat is this process's, not its children's
       Status st = local_.Start(opt_.local_workers, *bin, args, env);
       if (!st.ok()) return st;
       spdlog::info("started {} local worker(s) ({})", opt_.local_workers, *bin);
@@ -85,7 +87,13 @@ class SweepRunner::Loop {
     if (Status st = Start(); !st.ok()) return st;
 
     auto last_tick = Clock::now();
+    Heartbeat heartbeat(opt_.heartbeat);
+    bool heartbeat_warned = false;
     while (!scheduler_.finished() && !stop.load()) {
+      if (Status hb = heartbeat.Beat(); !hb.ok() && !heartbeat_warned) {
+        spdlog::warn("{}", hb.message());
+        heartbeat_warned = true;
+      }
       EdgeEvents ev;
       Status st = edge_->Wait(0.05, &ev);
       if (!st.ok()) return st;

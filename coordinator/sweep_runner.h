@@ -24,6 +24,7 @@ struct SweepRunOptions {
   bool progress_bar = false;    // draw a live bar (stderr is a terminal)
   bool quiet = false;
   std::string db_path;          // for messages
+  std::string heartbeat;        // a file touched about once a second while running
 };
 
 // The outcome of a run.

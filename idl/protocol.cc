@@ -19,6 +19,59 @@ std::string LoopbackConfig(int max_participants) {
          "</Domain></CycloneDDS>";
 }
 
+namespace {
+
+// True iff `s` is a non-empty run of characters interface names, addresses and host
+// names use (nothing that needs escaping in XML).
+bool PlainToken(const std::string& s) {
+  if (s.empty() || s.size() > 255) return false;
+  for (const char c : s) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '.' || c == '-' || c == '_' || c == ':' || c == '@' || c == '%';
+    if (!ok) return false;
+  }
+  return true;
+}
+
+// True iff `s` looks like an IPv4 or IPv6 address rather than an interface name.
+bool LooksLikeAddress(const std::string& s) {
+  if (s.find(':') != std::string::npos) return true;  // IPv6
+  for (const char c : s)
+    if (!((c >= '0' && c <= '9') || c == '.')) return false;
+  return true;
+}
+
+}  // namespace
+
+StatusOr<std::string> InterfaceConfig(const std::string& iface, int max_participants,
+                                      const std::vector<std::string>& peers) {
+  if (!PlainToken(iface))
+    return Status::InvalidArgument(
+        "--interface: '" + iface +
+        "' is not an interface name or address (letters, digits, . - _ : @ %)");
+  if (max_participants < 1 || max_participants > 1000)
+    return Status::InvalidArgument("max participants " + std::to_string(max_participants) +
+                                   " is out of range (must be in [1, 1000])");
+  for (const auto& p : peers)
+    if (!PlainToken(p))
+      return Status::InvalidArgument("--peer: '" + p + "' is not an address or host name");
+  std::string xml = "<CycloneDDS><Domain Id=\"any\"><General><Interfaces><NetworkInterface ";
+  xml += (LooksLikeAddress(iface) ? "address=\"" : "name=\"") + iface + "\"/></Interfaces>";
+  xml += peers.empty() ? "<AllowMulticast>true</AllowMulticast>"
+                       : "<AllowMulticast>false</AllowMulticast>";
+  xml += "</General><Discovery><LeaseDuration>3 s</LeaseDuration>";
+  if (!peers.empty()) {
+    xml += "<ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>" +
+           std::to_string(max_participants) + "</MaxAutoParticipantIndex><Peers>";
+    for (const auto& p : peers) xml += "<Peer address=\"" + p + "\"/>";
+    xml += "</Peers>";
+  }
+  xml +=
+      "</Discovery><Internal><Watermarks><WhcHigh>64 MB</WhcHigh></Watermarks></Internal>"
+      "</Domain></CycloneDDS>";
+  return xml;
+}
+
 std::string PartitionOf(const std::string& service) { return "dpwsweep." + service; }
 
 namespace {

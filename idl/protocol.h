@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <string>
+#include <vector>
 
 #include "common/status.h"
 #include "idl/dpw.h"
@@ -75,6 +76,15 @@ struct Options {
 // a 3 s participant lease (a killed process is noticed within seconds) and a writer
 // history high-watermark of 64 MB (a dead, not yet expired reader does not block writers).
 std::string LoopbackConfig(int max_participants);
+
+// Returns a Cyclone config that binds the one network interface `iface` (a name such as
+// eth0, or one of its IPv4/IPv6 addresses), with the loopback config's 3 s lease and
+// writer watermark. No `peers`: multicast discovery (a LAN). With `peers` (addresses or
+// host names): multicast off, unicast discovery to those hosts, participant indices up
+// to `max_participants` per host. InvalidArgument for an empty or malformed interface
+// or peer, or `max_participants` outside [1, 1000].
+StatusOr<std::string> InterfaceConfig(const std::string& iface, int max_participants,
+                                      const std::vector<std::string>& peers = {});
 
 // The partition name of service instance `service`.
 std::string PartitionOf(const std::string& service);

@@ -11,6 +11,7 @@ endfunction()
 
 add_subdirectory(common)
 add_subdirectory(envs)
+add_subdirectory(idl)
 add_subdirectory(worker)
 add_subdirectory(coordinator)
 add_subdirectory(integration)

@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/version.h"
 #include "worker/run_one_command.h"
 #include "worker/serve_command.h"
 
@@ -12,6 +13,7 @@ int main(int argc, char** argv) {
       "Without a subcommand: joins the service over Cyclone DDS and serves jobs until\n"
       "SIGTERM/SIGINT (running jobs are reported interrupted and reassigned)."};
   app.require_subcommand(0, 1);
+  app.set_version_flag("--version", std::string(dpw::kDpwVersion));
   dpw::AddServeOptions(app);
   CLI::App* run_one = dpw::AddRunOneCommand(app);
   try {

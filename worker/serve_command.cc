@@ -2,7 +2,9 @@
 
 #include <csignal>
 #include <cstdio>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "common/logging.h"
 #include "worker/worker_service.h"
@@ -14,6 +16,8 @@ struct ServeArgs {
   WorkerOptions opt;
   std::string service = "default";
   std::string dds_config;
+  std::string interface;
+  std::vector<std::string> peers;
   bool loopback = false;
   int max_participants = 64;
   bool quiet = false, verbose = false;
@@ -41,13 +45,26 @@ void AddServeOptions(CLI::App& app) {
   app.add_option("--domain", a.opt.dds.domain, "DDS domain id")->capture_default_str()->check(CLI::Range(0, 232));
   app.add_option("--dds-config", a.dds_config,
                  "Cyclone DDS configuration (XML text or file://PATH); default: $CYCLONEDDS_URI");
-  app.add_flag("--loopback", a.loopback, "keep DDS on the loopback interface (one-machine use)");
+  auto* loopback = app.add_flag("--loopback", a.loopback,
+                                "keep DDS on the loopback interface (one-machine use)");
+  auto* iface = app.add_option("--interface", a.interface,
+                               "bind DDS to this network interface (NAME or ADDR); multicast "
+                               "discovery unless --peer is given");
+  app.add_option("--peer", a.peers,
+                 "with --interface: discover by unicast to this host (ADDR or name; repeat for "
+                 "each host, this one included), multicast off")
+      ->allow_extra_args(false)
+      ->needs(iface);
+  iface->excludes(loopback)->excludes(app.get_option("--dds-config"));
   app.add_option("--max-participants", a.max_participants,
-                 "with --loopback: DDS processes per host to discover")
+                 "with --loopback or --peer: DDS processes per host to discover")
       ->capture_default_str()->check(CLI::Range(2, 1000));
   app.add_option("--chunk-interval", a.opt.chunk_interval_s,
                  "seconds between a running job's curve chunks")
       ->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--heartbeat", a.opt.heartbeat,
+                 "touch this file about once a second while serving (for health checks)")
+      ->envname("DPW_HEARTBEAT");
   app.add_flag("--quiet,-q", a.quiet, "log warnings and errors only");
   app.add_flag("--verbose,-v", a.verbose, "log debug messages");
 }
@@ -60,7 +77,16 @@ int ServeMain() {
     std::fprintf(stderr, "error: --dds-config and --loopback are mutually exclusive\n");
     return 2;
   }
-  a.opt.dds.config = a.loopback ? dds::LoopbackConfig(a.max_participants) : a.dds_config;
+  if (!a.interface.empty()) {
+    auto xml = dds::InterfaceConfig(a.interface, a.max_participants, a.peers);
+    if (!xml.ok()) {
+      std::fprintf(stderr, "error: %s\n", xml.status().message().c_str());
+      return 2;
+    }
+    a.opt.dds.config = *xml;
+  } else {
+    a.opt.dds.config = a.loopback ? dds::LoopbackConfig(a.max_participants) : a.dds_config;
+  }
   std::signal(SIGTERM, OnSignal);
   std::signal(SIGINT, OnSignal);
   const Status st = ServeWorker(a.opt, g_stop);

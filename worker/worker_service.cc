@@ -15,6 +15,7 @@
 #include <spdlog/spdlog.h>
 
 #include "common/rng.h"
+#include "common/heartbeat.h"
 #include "common/version.h"
 #include "worker/dds_edge.h"
 #include "worker/job_runner.h"
@@ -201,7 +202,13 @@ Status ServeWorker(const WorkerOptions& opt, const std::atomic<bool>& stop) {
                opt.dds.partition);
   bool shutdown = false;
   auto last_status = Clock::now();
+  Heartbeat heartbeat(opt.heartbeat);
+  bool heartbeat_warned = false;
   while (st.ok() && !stop.load() && !shutdown) {
+    if (Status hb = heartbeat.Beat(); !hb.ok() && !heartbeat_warned) {
+      spdlog::warn("{}", hb.message());
+      heartbeat_warned = true;
+    }
     std::vector<AssignedJob> jobs;
     std::vector<RejectedJob> rejected;
     std::vector<ControlMessage> controls;

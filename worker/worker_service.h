@@ -18,6 +18,7 @@ struct WorkerOptions {
   dds::Options dds;
   double chunk_interval_s = 0.5;  // a running job publishes its rows at least this often
   int64_t chunk_rows = 2000;      // … or every this many rows
+  std::string heartbeat;          // a file touched about once a second while serving
 };
 
 // Serves jobs until `stop` becomes true or a shutdown control message arrives. On stop,

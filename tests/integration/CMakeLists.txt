@@ -11,3 +11,7 @@ add_dependencies(sweep_test dpw-coordinator dpw-worker)
 
 dpw_test(bad_samples_test bad_samples_test.cc LIBS dpw_sweep_fixture dpw_worker_service)
 add_dependencies(bad_samples_test dpw-coordinator dpw-worker)
+
+# Several "hosts" in network namespaces of the test's own (needs root; skipped otherwise).
+dpw_test(netns_test netns_test.cc LIBS dpw_sweep_fixture)
+add_dependencies(netns_test dpw-coordinator dpw-worker)
