@@ -20,3 +20,4 @@ target_link_libraries(dpw_coordinator PUBLIC dpw_scheduler dpw_store dpw_idl dpw
 
 add_executable(dpw-coordinator main.cc)
 target_link_libraries(dpw-coordinator PRIVATE dpw_coordinator)
+install(TARGETS dpw-coordinator RUNTIME DESTINATION bin)

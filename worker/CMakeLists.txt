@@ -19,3 +19,4 @@ target_link_libraries(dpw_worker PUBLIC dpw_learner dpw_envs dpw_common CLI11::C
 
 add_executable(dpw-worker main.cc)
 target_link_libraries(dpw-worker PRIVATE dpw_worker_service)
+install(TARGETS dpw-worker RUNTIME DESTINATION bin)

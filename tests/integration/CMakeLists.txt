@@ -14,4 +14,5 @@ add_dependencies(bad_samples_test dpw-coordinator dpw-worker)
 
 # Several "hosts" in network namespaces of the test's own (needs root; skipped otherwise).
 dpw_test(netns_test netns_test.cc LIBS dpw_sweep_fixture)
+target_compile_definitions(netns_test PRIVATE DPW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(netns_test dpw-coordinator dpw-worker)

@@ -1,9 +1,9 @@
 // Sweeps across "hosts": three network namespaces on a bridge of the test's own (a
 // fourth namespace), a coordinator in one and a worker in each of the others, joined
-// with `--interface eth0` — multicast discovery, then unicast peers with multicast
-// off, then one worker host's link cut mid-sweep. Every interface involved lives in a
-// namespace this test creates and deletes; nothing touches the machine's real network.
-// Needs root (CAP_NET_ADMIN, CAP_SYS_ADMIN) and iproute2; skipped otherwise.
+// with `--interface eth0` or the DDS templates of docker/dds/ — multicast discovery, then
+// unicast peers with multicast off, then one worker host's link cut mid-sweep. Every interface
+// involved lives in a namespace this test creates and deletes; nothing touches the machine's real
+// network. Needs root (CAP_NET_ADMIN, CAP_SYS_ADMIN) and iproute2; skipped otherwise.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
@@ -111,7 +111,7 @@ class NetnsTest : public SweepFixture {
   }
 
   // The address of host `i` (1-based) on the bridge.
-  static std::string Addr(int i) { return "10.77.0." + std::to_string(i); }
+  static std::string Addr(int i) { return "10.0.0." + std::to_string(i); }
 
   // Starts `bin ARGS` in host `i`'s namespace; the child is owned by the fixture.
   ChildProcess* InHost(int i, const std::string& bin, std::vector<std::string> args) {
@@ -139,18 +139,28 @@ class NetnsTest : public SweepFixture {
     return InHost(1, DPW_COORDINATOR_BIN, args);
   }
 
-  // Starts a one-slot worker named `name` in host `i`.
-  ChildProcess* StartWorker(int i, const std::string& name, bool unicast) {
+  // Starts a one-slot worker named `name` in host `i`, with --interface eth0 (and the
+  // peers when `unicast`), or with `--dds-config file://docker/dds/TEMPLATE` when given.
+  ChildProcess* StartWorker(int i, const std::string& name, bool unicast,
+                            const std::string& dds_template = "") {
     std::vector<std::string> args = {"--slots", "1", "--name", name};
-    for (const auto& a : NetArgs(unicast)) args.push_back(a);
+    if (dds_template.empty()) {
+      for (const auto& a : NetArgs(unicast)) args.push_back(a);
+    } else {
+      args.insert(args.end(),
+                  {"--dds-config", "file://" DPW_SOURCE_DIR "/docker/dds/" + dds_template,
+                   "--domain", std::to_string(domain_), "--service", service_});
+    }
     return InHost(i, DPW_WORKER_BIN, args);
   }
 
-  // Runs the spec to completion with workers in hosts 2 and 3; checks the DB.
-  void SweepAcrossHosts(const std::string& name, bool unicast) {
+  // Runs the spec to completion with workers in hosts 2 and 3 (host 2's configured by the
+  // command line, or by `template2` when given; host 3's by `template3`); checks the DB.
+  void SweepAcrossHosts(const std::string& name, bool unicast, const std::string& template2,
+                        const std::string& template3) {
     const std::string spec = WriteSpec(Spec(name));
-    ChildProcess* w2 = StartWorker(2, "host2", unicast);
-    ChildProcess* w3 = StartWorker(3, "host3", unicast);
+    ChildProcess* w2 = StartWorker(2, "host2", unicast, template2);
+    ChildProcess* w3 = StartWorker(3, "host3", unicast, template3);
     ChildProcess* c = StartCoordinator(spec, unicast);
     const ProcessResult r = c->Wait(seconds(60));
     ASSERT_FALSE(r.timed_out) << "the sweep did not finish: " << r.err;
@@ -174,12 +184,16 @@ class NetnsTest : public SweepFixture {
   std::vector<std::unique_ptr<ChildProcess>> children_;
 };
 
-TEST_F(NetnsTest, SweepOverABridgeWithMulticastDiscovery) { SweepAcrossHosts("netns-mc", false); }
+TEST_F(NetnsTest, SweepOverABridgeWithMulticastDiscovery) {
+  // Host 3 uses the LAN template as shipped (autodetermined interface: eth0 here).
+  SweepAcrossHosts("netns-mc", false, "", "lan-multicast.xml");
+}
 
 TEST_F(NetnsTest, SweepOverABridgeWithUnicastPeersAndNoMulticast) {
   // No host interface can send or receive multicast: only the peer list can work.
   for (int i = 1; i <= 3; ++i) Ip({"-n", hosts_[i - 1], "link", "set", "eth0", "multicast", "off"});
-  SweepAcrossHosts("netns-uc", true);
+  // The templates as shipped: their example peers are these hosts' addresses.
+  SweepAcrossHosts("netns-uc", true, "many-per-host.xml", "unicast-peers.xml");
 }
 
 TEST_F(NetnsTest, CuttingAWorkerHostsLinkMidSweepReassignsItsJobs) {
