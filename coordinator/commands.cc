@@ -206,6 +206,8 @@ int SweepCmd() {
   if (!spec.ok()) return Fail(a.spec_path + ": " + spec.status().message());
   auto jobs = ExpandSweep(*spec, FindTask);
   if (!jobs.ok()) return Fail(a.spec_path + ": " + jobs.status().message());
+  auto run_options = RunOptions(*spec);  // checked, like the spec, before anything is written
+  if (!run_options.ok()) return Fail(run_options.status().message());
   auto store = ResultsStore::Open(a.db, ResultsStore::Mode::kReadWrite);
   if (!store.ok()) return Fail(store.status().message());
   auto before = (*store)->GetSweep(spec->name);
@@ -216,8 +218,6 @@ int SweepCmd() {
   rec.spec = spec->source;
   rec.n_jobs = static_cast<int64_t>(jobs->size());
   if (Status s = (*store)->PutSweep(rec); !s.ok()) return Fail(s.message());
-  auto run_options = RunOptions(*spec);
-  if (!run_options.ok()) return Fail(run_options.status().message());
   SweepRunner runner(**store, spec->name, *run_options);
   // Unless everything is done already, the workers start and discover each other while
   // the jobs are recorded.

@@ -164,6 +164,29 @@ TEST_F(SweepTest, BadSpecsAreRejectedBeforeAnythingIsWritten) {
   }
 }
 
+TEST_F(SweepTest, BadNetworkOptionsAreRejectedBeforeAnythingIsWritten) {
+  const std::string spec = WriteSpec(Spec("x", 2, 10));
+  struct Case {
+    std::vector<std::string> args;
+    std::string names;
+  };
+  const std::vector<Case> cases = {
+      {{"--interface", "eth0\"/><x"}, "--interface"},
+      {{"--interface", "lo", "--peer", "a b"}, "--peer"},
+      {{"--peer", "127.0.0.1"}, "--peer requires --interface"},
+      {{"--interface", "lo", "--dds-config", "file:///dev/null"}, "excludes"},
+  };
+  for (const auto& c : cases) {
+    std::vector<std::string> args = {"sweep", spec, "--local-workers", "0"};
+    args.insert(args.end(), c.args.begin(), c.args.end());
+    auto r = RunCoordinator(args);
+    EXPECT_EQ(r.exit_code, 2) << c.names << ": " << r.err;
+    EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find(c.names), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(db_)) << "a DB was written for bad options";
+  }
+}
+
 TEST_F(SweepTest, ForeignOrNewerDbIsRefusedAndUntouched) {
   const std::string spec = WriteSpec(Spec("x", 1, 5));
   {
