@@ -40,6 +40,9 @@ if ! grep -qs default_ulimits /etc/containers/containers.conf; then
   printf '[containers]\ndefault_ulimits = []\n' >> /etc/containers/containers.conf
 fi
 P=(podman --runtime runc --cgroup-manager=cgroupfs)
+# Without systemd podman cannot schedule health-check timers and says so on every
+# container start and removal; the check is run by hand below, so drop that line.
+exec 2> >(grep --line-buffered -v 'unable to get systemd connection' >&2)
 
 if ! "${P[@]}" image exists "$BASE_IMAGE"; then
   log "making $BASE_IMAGE with debootstrap (once)"
@@ -62,7 +65,7 @@ if ! "${P[@]}" build --network host --format docker --build-arg BASE="$BASE_IMAG
 fi
 grep -E '(STEP [0-9]+/[0-9]+: FROM|^runtime packages:)' "$build_log" | sed 's/^/  /'
 log "image size: $("${P[@]}" image inspect --format '{{.Size}}' "$IMAGE" | awk '{printf "%.0f MB", $1/1e6}')"
-"${P[@]}" run --rm --health-interval disable "$IMAGE" sh -c 'id -un; dpw-coordinator --version; dpw-worker --version' \
+"${P[@]}" run --rm "$IMAGE" sh -c 'id -un; dpw-coordinator --version; dpw-worker --version' \
   | tr '\n' ' ' | sed 's/^/container-test: user, versions: /'; echo
 
 # --- a sweep in containers --------------------------------------------------------------
@@ -84,14 +87,13 @@ trap cleanup EXIT
 
 log "starting workers $run-w1, $run-w2 (service $service, domain $domain)"
 for w in w1 w2; do
-  # No health timer (it needs systemd, absent here): the check is run below by hand.
-  "${P[@]}" run -d --name "$run-$w" --network host --health-interval disable "$IMAGE" \
+  "${P[@]}" run -d --name "$run-$w" --network host "$IMAGE" \
     dpw-worker --slots 1 --name "$run-$w" "${dds[@]}" >/dev/null
 done
 
 log "running the coordinator: sweep examples/$SPEC"
 set +e
-timeout 300 "${P[@]}" run --name "$run-c" --network host --health-interval disable -v "$vol:/data" "$IMAGE" \
+timeout 300 "${P[@]}" run --name "$run-c" --network host -v "$vol:/data" "$IMAGE" \
   dpw-coordinator sweep "/opt/dpwsweep/examples/$SPEC" --db /data/results.db \
   --local-workers 0 "${dds[@]}" > "/tmp/$run-coordinator.out" 2>&1
 rc=$?
@@ -109,7 +111,7 @@ done
 log "health check: both workers healthy"
 
 # --- the DB --------------------------------------------------------------------------------
-status=$("${P[@]}" run --rm --health-interval disable -v "$vol:/data" "$IMAGE" dpw-coordinator status --db /data/results.db)
+status=$("${P[@]}" run --rm -v "$vol:/data" "$IMAGE" dpw-coordinator status --db /data/results.db)
 echo "$status"
 echo "$status" | grep -qE '^sweep .*: done$' || die "the sweep is not done"
 total=$(echo "$status" | sed -nE 's/.*jobs: ([0-9]+) total, ([0-9]+) done.*/\1/p')
