@@ -17,3 +17,7 @@ add_test(NAME reproduce_small
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_test.sh ${PROJECT_SOURCE_DIR}
                  ${PROJECT_BINARY_DIR})
 set_tests_properties(reproduce_small PROPERTIES TIMEOUT 300)
+# Several "hosts" in network namespaces of the test's own (needs root; skipped otherwise).
+dpw_test(netns_test netns_test.cc LIBS dpw_sweep_fixture)
+target_compile_definitions(netns_test PRIVATE DPW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(netns_test dpw-coordinator dpw-worker)
