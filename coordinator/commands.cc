@@ -60,6 +60,8 @@ struct Args {
   std::string metric = "train";
   int64_t at_episode = -1;
   int64_t last = -1;  // -1: the default (20 episodes for train, 1 evaluation for test)
+  bool trend = false;
+  int64_t trend_window = -1;  // -1: the default (20 episodes for train, 5 evaluations for test)
 };
 
 Args& A() {
@@ -361,6 +363,14 @@ int CompareCmd() {
   if (!metric.ok()) return Fail(metric.status().message());
   auto fmt = ParseFormat(a.format.empty() ? "table" : a.format, true);
   if (!fmt.ok()) return Fail(fmt.status().message());
+  if (a.trend) {
+    auto store = OpenForSweep(ResultsStore::Mode::kReadOnly, &a.sweep);
+    if (!store.ok()) return Fail(store.status().message());
+    const int64_t window =
+        a.trend_window > 0 ? a.trend_window : *metric == Metric::kTest ? 5 : 20;
+    Status s = WriteTrend(**store, a.sweep, *metric, window, *fmt, stdout);
+    return s.ok() ? kExitOk : Fail(s.message(), ExitCodeOf(s));
+  }
   ValueRule rule;
   rule.metric = *metric;
   rule.at_episode = a.at_episode;
@@ -420,12 +430,24 @@ std::function<int()> AddCoordinatorCommands(CLI::App& app) {
                  ->add_option("--at-episode", a.at_episode,
                               "compare each job's return at this episode (counting from 0)")
                  ->check(CLI::NonNegativeNumber);
+  auto* last = compare
+                   ->add_option("--last", a.last,
+                                "compare the mean of each job's last N episodes (train; default "
+                                "20) or last N test returns (test; default 1)")
+                   ->check(CLI::PositiveNumber)
+                   ->excludes(at);
+  auto* trend = compare
+                    ->add_flag("--trend", a.trend,
+                               "instead: per cell and λ, each job's first W values against its "
+                               "last W (paired t-test): does the return rise with learning?")
+                    ->excludes(at)
+                    ->excludes(last);
   compare
-      ->add_option("--last", a.last,
-                   "compare the mean of each job's last N episodes (train; default 20) or "
-                   "last N test returns (test; default 1)")
+      ->add_option("--window", a.trend_window,
+                   "--trend: W episodes (train; default 20) or recorded test returns (test; "
+                   "default 5)")
       ->check(CLI::PositiveNumber)
-      ->excludes(at);
+      ->needs(trend);
   compare->add_option("--metric", a.metric, "train | test")->capture_default_str();
   compare->add_option("--format", a.format, "table | csv | json (default table)");
 

@@ -65,6 +65,53 @@ Status Put(std::FILE* out, const std::string& s) {
   return Status::Ok();
 }
 
+// Returns `sweep`'s job values under `rule`, or an error naming the sweep when there are
+// no done jobs or no value at all under the rule.
+StatusOr<std::vector<JobValue>> ReadValues(ResultsStore& store, const std::string& sweep,
+                                           const ValueRule& rule) {
+  auto values = store.JobValues(sweep, rule);
+  if (!values.ok()) return values.status();
+  if (values->empty()) return Status::NotFound("sweep '" + sweep + "' has no done jobs yet");
+  const bool any = std::any_of(values->begin(), values->end(),
+                               [](const JobValue& v) { return !std::isnan(v.value); });
+  const bool test = rule.metric == Metric::kTest;
+  if (!any) {
+    if (rule.at_episode >= 0)
+      return Status::NotFound(
+          "sweep '" + sweep + "' has no " + (test ? "test return" : "train return") +
+          " at episode " + std::to_string(rule.at_episode) +
+          (test ? " (evaluations run every eval_every episodes)" : " (episodes count from 0)"));
+    return Status::NotFound(
+        "sweep '" + sweep + "' has " +
+        (test ? "no test returns (set eval_every in the spec to record them)" : "no curve rows"));
+  }
+  return values;
+}
+
+// Writes a table: a header line, then `head` and each row left-aligned (numbers from
+// column `numbers_from` on right-aligned), with `last` (the verdict) appended unpadded.
+std::string Table(const std::vector<std::string>& head, const std::string& last_head,
+                  const std::vector<std::vector<std::string>>& rows,
+                  const std::vector<std::string>& last, size_t numbers_from) {
+  std::vector<size_t> width(head.size());
+  for (size_t i = 0; i < head.size(); ++i) {
+    width[i] = head[i].size();
+    for (const auto& r : rows) width[i] = std::max(width[i], r[i].size());
+  }
+  auto line = [&](const std::vector<std::string>& r, const std::string& tail) {
+    std::string l;
+    for (size_t i = 0; i < r.size(); ++i) {
+      const std::string pad(width[i] - r[i].size(), ' ');
+      l += i >= numbers_from ? pad + r[i] : r[i] + pad;
+      l += "  ";
+    }
+    return l + tail + "\n";
+  };
+  std::string text = line(head, last_head);
+  for (size_t i = 0; i < rows.size(); ++i) text += line(rows[i], last[i]);
+  return text;
+}
+
 }  // namespace
 
 std::string CompareVerdict(const LambdaComparison& c) {
@@ -137,22 +184,9 @@ std::string DescribeValueRule(const ValueRule& rule) {
 
 Status WriteComparison(ResultsStore& store, const std::string& sweep, const ValueRule& rule,
                        ReportFormat format, std::FILE* out) {
-  auto values = store.JobValues(sweep, rule);
+  auto values = ReadValues(store, sweep, rule);
   if (!values.ok()) return values.status();
-  if (values->empty()) return Status::NotFound("sweep '" + sweep + "' has no done jobs yet");
-  const bool any = std::any_of(values->begin(), values->end(),
-                               [](const JobValue& v) { return !std::isnan(v.value); });
   const bool test = rule.metric == Metric::kTest;
-  if (!any) {
-    if (rule.at_episode >= 0)
-      return Status::NotFound(
-          "sweep '" + sweep + "' has no " + (test ? "test return" : "train return") +
-          " at episode " + std::to_string(rule.at_episode) +
-          (test ? " (evaluations run every eval_every episodes)" : " (episodes count from 0)"));
-    return Status::NotFound(
-        "sweep '" + sweep + "' has " +
-        (test ? "no test returns (set eval_every in the spec to record them)" : "no curve rows"));
-  }
   auto cmp = CompareLambdas(*values);
   if (!cmp.ok()) return Status::InvalidArgument("sweep '" + sweep + "': " + cmp.status().message());
   // The cell columns outermost first, as in the spec's grid.
@@ -234,23 +268,177 @@ Status WriteComparison(ResultsStore& store, const std::string& sweep, const Valu
         r.push_back(std::move(s));
       rows.push_back(std::move(r));
     }
-    std::vector<size_t> width(head.size());
-    for (size_t i = 0; i < head.size(); ++i) {
-      width[i] = head[i].size();
-      for (const auto& r : rows) width[i] = std::max(width[i], r[i].size());
+    std::vector<std::string> verdicts;
+    for (const auto& c : *cmp) verdicts.push_back(c.verdict);
+    text += Table(head, "verdict", rows, verdicts, keys.size() + 2);  // numbers right-aligned
+  }
+  return Put(out, text);
+}
+
+StatusOr<std::vector<LearningTrend>> CompareEarlyLate(const std::vector<JobValue>& early,
+                                                      const std::vector<JobValue>& late) {
+  if (early.size() != late.size())
+    return Status::InvalidArgument("early and late values are not of the same jobs");
+  // Cells (with λ) in first-appearance order; in each, the paired values.
+  struct Group {
+    std::map<std::string, ParamValue> cell;
+    double lambda;
+    std::vector<double> e, l, d;
+  };
+  std::vector<Group> groups;
+  for (size_t i = 0; i < early.size(); ++i) {
+    const JobValue &a = early[i], &b = late[i];
+    if (a.seed != b.seed || a.cell != b.cell)
+      return Status::InvalidArgument("early and late values are not of the same jobs");
+    if (std::isnan(a.value) || std::isnan(b.value)) continue;
+    std::map<std::string, ParamValue> key = a.cell;
+    key.erase("lambda");
+    auto it = std::find_if(groups.begin(), groups.end(), [&](const Group& g) {
+      return g.cell == key && (g.lambda == a.lambda || (std::isnan(g.lambda) && std::isnan(a.lambda)));
+    });
+    if (it == groups.end()) {
+      groups.push_back({std::move(key), a.lambda, {}, {}, {}});
+      it = groups.end() - 1;
     }
-    auto line = [&](const std::vector<std::string>& r, const std::string& last) {
-      std::string l;
-      for (size_t i = 0; i < r.size(); ++i) {
-        const bool right = i >= keys.size() + 2;  // numbers right-aligned
-        const std::string pad(width[i] - r[i].size(), ' ');
-        l += right ? pad + r[i] : r[i] + pad;
-        l += "  ";
+    it->e.push_back(a.value);
+    it->l.push_back(b.value);
+    it->d.push_back(b.value - a.value);
+  }
+  // Grouped by cell (first appearance), λ ascending within each.
+  std::vector<const std::map<std::string, ParamValue>*> order;
+  for (const Group& g : groups)
+    if (std::find_if(order.begin(), order.end(), [&](auto* c) { return *c == g.cell; }) ==
+        order.end())
+      order.push_back(&g.cell);
+  auto rank = [&](const Group& g) {
+    return std::find_if(order.begin(), order.end(), [&](auto* c) { return *c == g.cell; }) -
+           order.begin();
+  };
+  std::vector<const Group*> sorted;
+  for (const Group& g : groups) sorted.push_back(&g);
+  std::stable_sort(sorted.begin(), sorted.end(), [&](const Group* x, const Group* y) {
+    const auto rx = rank(*x), ry = rank(*y);
+    return rx != ry ? rx < ry : x->lambda < y->lambda;
+  });
+  std::vector<LearningTrend> out;
+  for (const Group* gp : sorted) {
+    const Group& g = *gp;
+    LearningTrend t;
+    t.cell = g.cell;
+    t.lambda = g.lambda;
+    const int64_t n = static_cast<int64_t>(g.d.size());
+    t.early = Summarize(g.e.data(), n);
+    t.late = Summarize(g.l.data(), n);
+    t.diff = Summarize(g.d.data(), n);
+    t.valid = n >= 2;
+    const double m = t.diff.mean;
+    char ci[32];
+    if (!t.valid) {
+      t.verdict = "too few seeds to test (" + std::to_string(n) + " value; need at least 2)";
+    } else {
+      if (t.diff.variance == 0.0) {  // every job changed by exactly the same amount
+        t.ci95 = 0.0;
+        t.p = m == 0.0 ? 1.0 : 0.0;
+      } else {
+        const double se = std::sqrt(t.diff.variance / static_cast<double>(n));
+        const double df = static_cast<double>(n - 1);
+        t.ci95 = StudentTQuantile(0.975, df) * se;
+        t.p = 2.0 * (1.0 - StudentTCdf(std::fabs(m) / se, df));
       }
-      return l + last + "\n";
-    };
-    text += line(head, "verdict");
-    for (size_t i = 0; i < rows.size(); ++i) text += line(rows[i], (*cmp)[i].verdict);
+      std::snprintf(ci, sizeof ci, "%.4g", t.ci95);
+      const std::string numbers = Signed(m) + " ± " + ci + ", " + PText(t.p);
+      if (t.p < kCompareAlpha && m != 0.0)
+        t.verdict = std::string(m > 0 ? "rises" : "falls") + " (late − early " + numbers + ")";
+      else
+        t.verdict = "no significant change (late − early " + numbers + ")";
+    }
+    out.push_back(std::move(t));
+  }
+  if (out.empty()) return Status::InvalidArgument("no job has both early and late values");
+  return out;
+}
+
+Status WriteTrend(ResultsStore& store, const std::string& sweep, Metric metric, int64_t window,
+                  ReportFormat format, std::FILE* out) {
+  if (window < 1) return Status::InvalidArgument("--window: must be >= 1");
+  ValueRule first, last;
+  first.metric = last.metric = metric;
+  first.last = last.last = window;
+  first.from_start = true;
+  auto early = ReadValues(store, sweep, first);
+  if (!early.ok()) return early.status();
+  auto late = ReadValues(store, sweep, last);
+  if (!late.ok()) return late.status();
+  auto trends = CompareEarlyLate(*early, *late);
+  if (!trends.ok()) return Status::InvalidArgument("sweep '" + sweep + "': " + trends.status().message());
+  const bool test = metric == Metric::kTest;
+  const std::string unit = test ? " test returns" : " episodes";
+  const std::string what = std::string(test ? "test" : "train") + " return, mean of each job's first " +
+                           std::to_string(window) + unit + " (early) against its last " +
+                           std::to_string(window) + unit + " (late)";
+  std::vector<const std::map<std::string, ParamValue>*> cells;
+  for (const auto& v : *early) cells.push_back(&v.cell);
+  const std::vector<std::string> keys = OuterToInnerKeys(cells, {"lambda"});
+  auto cell_value = [](const LearningTrend& t, const std::string& k) {
+    auto it = t.cell.find(k);
+    return it == t.cell.end() ? std::string() : ValueText(it->second);
+  };
+  std::string text;
+  if (format == ReportFormat::kJson) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (const auto& t : *trends) {
+      nlohmann::json cell = nlohmann::json::object();
+      for (const auto& [k, v] : t.cell) cell[k] = ToJson(v);
+      rows.push_back({{"cell", cell},
+                      {"lambda", JsonNum(t.lambda)},
+                      {"n", t.diff.n},
+                      {"early", t.early.mean},
+                      {"late", t.late.mean},
+                      {"diff", t.diff.mean},
+                      {"ci95", t.valid ? JsonNum(t.ci95) : nlohmann::json()},
+                      {"p", t.valid ? JsonNum(t.p) : nlohmann::json()},
+                      {"verdict", t.verdict}});
+    }
+    text = nlohmann::json({{"sweep", sweep},
+                           {"metric", test ? "test" : "train"},
+                           {"value", what},
+                           {"window", window},
+                           {"test", "paired two-sided t-test of mean(late - early)"},
+                           {"alpha", kCompareAlpha},
+                           {"trends", rows}})
+               .dump(1) +
+           "\n";
+  } else if (format == ReportFormat::kCsv) {
+    for (const auto& k : keys) text += CsvField(k) + ",";
+    text += "lambda,n,early,late,diff,ci95,ci_low,ci_high,p,verdict\n";
+    const double nan = std::nan("");
+    for (const auto& t : *trends) {
+      for (const auto& k : keys) text += CsvField(cell_value(t, k)) + ",";
+      text += Num(t.lambda) + "," + std::to_string(t.diff.n) + "," + Num(t.early.mean) + "," +
+              Num(t.late.mean) + "," + Num(t.diff.mean) + "," + Num(t.valid ? t.ci95 : nan) + "," +
+              Num(t.valid ? t.diff.mean - t.ci95 : nan) + "," +
+              Num(t.valid ? t.diff.mean + t.ci95 : nan) + "," + Num(t.valid ? t.p : nan) + "," +
+              CsvField(t.verdict) + "\n";
+    }
+  } else {
+    text = "sweep " + sweep + ": " + what + "; paired t-test per cell and λ, 95% CI, α = 0.05\n";
+    std::vector<std::string> head = keys;
+    for (const char* h : {"lambda", "n", "early", "late"}) head.push_back(h);
+    std::vector<std::vector<std::string>> rows;
+    std::vector<std::string> verdicts;
+    for (const auto& t : *trends) {
+      std::vector<std::string> r;
+      for (const auto& k : keys) r.push_back(cell_value(t, k));
+      char e[32], l[32];
+      std::snprintf(e, sizeof e, "%.2f", t.early.mean);
+      std::snprintf(l, sizeof l, "%.2f", t.late.mean);
+      for (std::string v : {std::isnan(t.lambda) ? std::string() : Short(t.lambda),
+                            std::to_string(t.diff.n), std::string(e), std::string(l)})
+        r.push_back(std::move(v));
+      rows.push_back(std::move(r));
+      verdicts.push_back(t.verdict);
+    }
+    text += Table(head, "verdict", rows, verdicts, keys.size() + 1);
   }
   return Put(out, text);
 }

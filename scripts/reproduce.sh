@@ -2,7 +2,8 @@
 # Reproduces the paper's figures: runs examples/fig1.toml … fig4.toml (Treasure Hunt) and
 # examples/fig6.toml (the 3-D room, when that spec and the room3d task exist) with local
 # workers into one results DB, then for each sweep draws FIG.png (train return; test
-# return for fig6) with its FIG.dat and FIG.gp, and writes FIG.compare.txt (every λ pair
+# return for fig6) with its FIG.dat and FIG.gp, FIG.trend.txt (compare --trend: each
+# cell's early against late returns), and writes FIG.compare.txt (every λ pair
 # per cell, Welch's t-test) beside it.
 #
 # Usage: scripts/reproduce.sh [--small] [--out DIR] [--db FILE] [--build DIR]
@@ -113,6 +114,10 @@ for entry in "${figures[@]}"; do
     rm -f "$f.err"
     mv "$f.partial" "$f"
   done
+  # Does each cell's return rise with learning? (each job's first values against its last)
+  "$coordinator" compare --db "$db" --sweep "$name" --metric "$metric" --trend \
+    > "$out/$fig.trend.txt.partial"
+  mv "$out/$fig.trend.txt.partial" "$out/$fig.trend.txt"
   done_figs+=("$fig")
 done
 

@@ -896,6 +896,16 @@ StatusOr<std::vector<JobValue>> ResultsStore::JobValues(const std::string& sweep
   if (rule.at_episode >= 0) {
     value = std::string("(SELECT c.") + (test ? "test_return" : "train_return") +
             " FROM curve_rows AS c WHERE c.job = j.key AND c.episode = ?2)";
+  } else if (rule.from_start && !test) {  // the mean of the first ?2 episodes
+    value =
+        "(SELECT AVG(c.train_return) FROM curve_rows AS c WHERE c.job = j.key AND "
+        "c.episode < ?2)";
+  } else if (rule.from_start) {  // the mean of the first ?2 recorded test returns
+    value =
+        "(SELECT AVG(c.test_return) FROM curve_rows AS c WHERE c.job = j.key AND "
+        "c.test_return IS NOT NULL AND c.episode <= (SELECT e.episode FROM curve_rows AS e "
+        "WHERE e.job = j.key AND e.test_return IS NOT NULL ORDER BY e.episode "
+        "LIMIT 1 OFFSET ?2 - 1))";
   } else if (!test) {
     value = store::FinalMeanExpr("?2");
   } else {  // the mean of the last ?2 recorded test returns (NULL when fewer)

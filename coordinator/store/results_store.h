@@ -125,6 +125,7 @@ struct ValueRule {
   int64_t at_episode = -1;  // ≥ 0: the return at this episode (0-based); else `last`
   int64_t last = 20;        // ≥ 1: mean of the last `last` episodes (train) or of the last
                             // `last` recorded test returns (test)
+  bool from_start = false;  // with at_episode < 0: the first `last` instead of the last
 };
 
 // One done job's value under a ValueRule. Value type.

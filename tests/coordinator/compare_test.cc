@@ -222,5 +222,87 @@ TEST_F(CompareTest, Formats) {
   EXPECT_GT(json["pairs"][0]["diff"].get<double>(), 0.0);
 }
 
+// Runs WriteTrend; returns its output, or "error: …".
+std::string RunTrend(ResultsStore& store, Metric metric, int64_t window,
+                     ReportFormat format = ReportFormat::kTable) {
+  char* buf = nullptr;
+  size_t size = 0;
+  FILE* f = open_memstream(&buf, &size);
+  Status s = WriteTrend(store, "synthetic", metric, window, format, f);
+  std::fclose(f);
+  std::string out(buf, size);
+  free(buf);
+  return s.ok() ? out : "error: " + s.message();
+}
+
+TEST_F(CompareTest, TrendFindsAKnownRiseByCellAndLambda) {
+  SyntheticSweep sw;
+  sw.seeds = 8;
+  sw.episodes = 40;
+  // λ = 0.5 rises by 1 per episode; λ = 0 stays flat; seeds spread the level.
+  sw.value = [](double lambda, int64_t, int64_t seed, int64_t e) {
+    return (lambda > 0 ? static_cast<double>(e) : 0.0) + Spread(seed) + 0.01 * (seed * e % 3);
+  };
+  AddSyntheticSweep(*store_, sw);
+  ValueRule first, last;
+  first.last = last.last = 10;
+  first.from_start = true;
+  auto early = store_->JobValues("synthetic", first);
+  auto late = store_->JobValues("synthetic", last);
+  ASSERT_TRUE(early.ok() && late.ok());
+  auto trends = CompareEarlyLate(*early, *late);
+  ASSERT_TRUE(trends.ok()) << trends.status().message();
+  ASSERT_EQ(trends->size(), 4u);  // (init 1: λ 0, 0.5), (init 5: λ 0, 0.5)
+  EXPECT_EQ(std::get<int64_t>((*trends)[0].cell.at("init")), 1);
+  EXPECT_EQ((*trends)[0].lambda, 0.0);
+  EXPECT_EQ((*trends)[1].lambda, 0.5);
+  EXPECT_EQ(std::get<int64_t>((*trends)[2].cell.at("init")), 5);
+  for (const LearningTrend& t : *trends) {
+    EXPECT_EQ(t.diff.n, 8);
+    if (t.lambda == 0.5) {
+      EXPECT_NEAR(t.late.mean - t.early.mean, t.diff.mean, 1e-9);
+      EXPECT_NEAR(t.diff.mean, 30.0, 0.05);  // mean of episodes 30..39 − mean of 0..9
+      EXPECT_LT(t.p, 1e-6);
+      EXPECT_EQ(t.verdict.rfind("rises (late − early +30", 0), 0u) << t.verdict;
+    } else {
+      EXPECT_NEAR(t.diff.mean, 0.0, 0.05);
+      EXPECT_GT(t.p, 0.05);
+      EXPECT_EQ(t.verdict.rfind("no significant change", 0), 0u) << t.verdict;
+    }
+  }
+}
+
+TEST_F(CompareTest, TrendOfAFallAndOfTestReturns) {
+  SyntheticSweep sw;
+  sw.seeds = 6;
+  sw.episodes = 30;
+  sw.eval_every = 5;  // test returns after episodes 4, 9, …, 29 (train + 1)
+  sw.value = [](double, int64_t, int64_t seed, int64_t e) {
+    return -2.0 * static_cast<double>(e) + Spread(seed) + 0.1 * static_cast<double>(seed % 2);
+  };
+  AddSyntheticSweep(*store_, sw);
+  const std::string out = RunTrend(*store_, Metric::kTest, 2);
+  // First 2 test returns: episodes 4, 9 → mean −13 + 1; last 2: 24, 29 → −53 + 1: −40.
+  EXPECT_NE(out.find("first 2 test returns (early) against its last 2 test returns"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("falls (late − early -40 ± 0"), std::string::npos) << out;
+  const std::string csv = RunTrend(*store_, Metric::kTrain, 5, ReportFormat::kCsv);
+  EXPECT_EQ(csv.rfind("init,lambda,n,early,late,diff,ci95,ci_low,ci_high,p,verdict\n", 0), 0u)
+      << csv;
+  const auto doc = nlohmann::json::parse(RunTrend(*store_, Metric::kTrain, 5, ReportFormat::kJson));
+  EXPECT_EQ(doc["trends"].size(), 4u);
+  EXPECT_NEAR(doc["trends"][0]["diff"].get<double>(), -50.0, 1e-9);  // 25..29 vs 0..4
+}
+
+TEST_F(CompareTest, TrendErrors) {
+  SyntheticSweep sw;
+  AddSyntheticSweep(*store_, sw);
+  EXPECT_NE(RunTrend(*store_, Metric::kTest, 2).find("no test returns"), std::string::npos);
+  EXPECT_NE(RunTrend(*store_, Metric::kTrain, 0).find("--window"), std::string::npos);
+  std::vector<JobValue> a(1), b(2);
+  EXPECT_FALSE(CompareEarlyLate(a, b).ok());
+}
+
 }  // namespace
 }  // namespace dpw

@@ -34,7 +34,20 @@ for fig in fig1 fig2 fig3 fig4; do
     fail "$txt: $(cat "$txt")"
   [ "$(wc -l < "$tmp/fig/$fig.compare.csv")" = 13 ] || fail "$fig.compare.csv: rows"
   [ -f "$tmp/fig/specs/$fig.toml" ] || fail "specs/$fig.toml missing"
+  trend=$tmp/fig/$fig.trend.txt
+  grep -q "first 20 episodes (early) against its last 20 episodes (late)" "$trend" ||
+    fail "$trend: header"
+  # 2 cells × 4 λ, each with a verdict.
+  [ "$(grep -cE 'rises|falls|no significant change|too few seeds' "$trend")" = 8 ] ||
+    fail "$trend: $(cat "$trend")"
 done
+# The 3-D room: the test-return plot and its trend (3 λ × shaping on/off).
+[ "$(od -An -tx1 -N 8 "$tmp/fig/fig6.png" | tr -d ' \n')" = 89504e470d0a1a0a ] ||
+  fail "fig6.png: not a PNG"
+grep -q "test return, mean of each job's first 5 test returns" "$tmp/fig/fig6.trend.txt" ||
+  fail "fig6.trend.txt: $(cat "$tmp/fig/fig6.trend.txt")"
+[ "$(grep -cE 'rises|falls|no significant change|too few seeds' "$tmp/fig/fig6.trend.txt")" = 6 ] ||
+  fail "fig6.trend.txt: $(cat "$tmp/fig/fig6.trend.txt")"
 grep -q '^seeds *= 10$' "$tmp/fig/specs/fig1.toml" || fail "small spec: seeds"
 grep -q '^episodes *= 100$' "$tmp/fig/specs/fig1.toml" || fail "small spec: episodes"
 partials=$(find "$tmp/fig" -name '*partial*')
