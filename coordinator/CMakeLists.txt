@@ -18,6 +18,7 @@ add_library(dpw_coordinator
   report.cc
   stats.cc
   sweep_runner.cc
+  text_format.cc
 )
 target_link_libraries(dpw_coordinator PUBLIC dpw_scheduler dpw_store dpw_idl dpw_envs dpw_common
                                       CLI11::CLI11 PRIVATE nlohmann_json::nlohmann_json)

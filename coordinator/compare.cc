@@ -7,44 +7,10 @@
 #include <utility>
 
 #include "coordinator/grid_keys.h"
+#include "coordinator/text_format.h"
 
 namespace dpw {
 namespace {
-
-// "%.4g" of a λ or a cell value: 0.3333333333333333 → "0.3333".
-std::string Short(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
-}
-
-std::string ValueText(const ParamValue& v) {
-  if (const auto* d = std::get_if<double>(&v)) return Short(*d);
-  return ParamValueToString(v);
-}
-
-// Shortest round-trip text of `v` ("" for NaN), for CSV.
-std::string Num(double v) {
-  if (std::isnan(v)) return "";
-  char buf[32];
-  auto [p, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  return ec == std::errc() ? std::string(buf, p) : "";
-}
-
-nlohmann::json JsonNum(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
-
-nlohmann::json ToJson(const ParamValue& v) {
-  if (const auto* i = std::get_if<int64_t>(&v)) return *i;
-  if (const auto* d = std::get_if<double>(&v)) return *d;
-  return std::get<std::string>(v);
-}
-
-std::string CsvField(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
 
 std::string PText(double p) {
   if (p < 0.001) return "p<0.001";
@@ -57,12 +23,6 @@ std::string Signed(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%+.4g", v);
   return buf;
-}
-
-Status Put(std::FILE* out, const std::string& s) {
-  if (std::fwrite(s.data(), 1, s.size(), out) != s.size())
-    return Status::IoError("writing output failed");
-  return Status::Ok();
 }
 
 // Returns `sweep`'s job values under `rule`, or an error naming the sweep when there are
@@ -115,7 +75,7 @@ std::string Table(const std::vector<std::string>& head, const std::string& last_
 }  // namespace
 
 std::string CompareVerdict(const LambdaComparison& c) {
-  const std::string la = "λ=" + Short(c.lambda_a), lb = "λ=" + Short(c.lambda_b);
+  const std::string la = "λ=" + ShortNumber(c.lambda_a), lb = "λ=" + ShortNumber(c.lambda_b);
   const WelchResult& w = c.welch;
   if (!w.valid)
     return "too few seeds to test (" + std::to_string(c.a.n) + " and " + std::to_string(c.b.n) +
@@ -195,7 +155,7 @@ Status WriteComparison(ResultsStore& store, const std::string& sweep, const Valu
   const std::vector<std::string> keys = OuterToInnerKeys(cells, {"lambda"});
   auto cell_value = [](const LambdaComparison& c, const std::string& k) {
     auto it = c.cell.find(k);
-    return it == c.cell.end() ? std::string() : ValueText(it->second);
+    return it == c.cell.end() ? std::string() : CellValueText(it->second);
   };
 
   std::string text;
@@ -203,7 +163,7 @@ Status WriteComparison(ResultsStore& store, const std::string& sweep, const Valu
     nlohmann::json pairs = nlohmann::json::array();
     for (const auto& c : *cmp) {
       nlohmann::json cell = nlohmann::json::object();
-      for (const auto& [k, v] : c.cell) cell[k] = ToJson(v);
+      for (const auto& [k, v] : c.cell) cell[k] = ParamJson(v);
       const WelchResult& w = c.welch;
       pairs.push_back({{"cell", cell},
                        {"lambda_a", c.lambda_a},
@@ -212,13 +172,13 @@ Status WriteComparison(ResultsStore& store, const std::string& sweep, const Valu
                        {"n_b", c.b.n},
                        {"mean_a", c.a.mean},
                        {"mean_b", c.b.mean},
-                       {"sd_a", JsonNum(c.a.n > 1 ? std::sqrt(c.a.variance) : NAN)},
-                       {"sd_b", JsonNum(c.b.n > 1 ? std::sqrt(c.b.variance) : NAN)},
+                       {"sd_a", JsonNumber(c.a.n > 1 ? std::sqrt(c.a.variance) : NAN)},
+                       {"sd_b", JsonNumber(c.b.n > 1 ? std::sqrt(c.b.variance) : NAN)},
                        {"diff", w.diff},
-                       {"ci95", w.valid ? JsonNum(w.ci95) : nlohmann::json()},
-                       {"df", w.valid ? JsonNum(w.df) : nlohmann::json()},
-                       {"p", w.valid ? JsonNum(w.p) : nlohmann::json()},
-                       {"better_lambda", JsonNum(c.better)},
+                       {"ci95", w.valid ? JsonNumber(w.ci95) : nlohmann::json()},
+                       {"df", w.valid ? JsonNumber(w.df) : nlohmann::json()},
+                       {"p", w.valid ? JsonNumber(w.p) : nlohmann::json()},
+                       {"better_lambda", JsonNumber(c.better)},
                        {"verdict", c.verdict}});
     }
     nlohmann::json doc = {{"sweep", sweep},
@@ -241,13 +201,16 @@ Status WriteComparison(ResultsStore& store, const std::string& sweep, const Valu
       const WelchResult& w = c.welch;
       for (const auto& k : keys) text += CsvField(cell_value(c, k)) + ",";
       const double nan = std::nan("");
-      text += Num(c.lambda_a) + "," + Num(c.lambda_b) + "," + std::to_string(c.a.n) + "," +
-              std::to_string(c.b.n) + "," + Num(c.a.mean) + "," + Num(c.b.mean) + "," +
-              Num(c.a.n > 1 ? std::sqrt(c.a.variance) : nan) + "," +
-              Num(c.b.n > 1 ? std::sqrt(c.b.variance) : nan) + "," + Num(w.diff) + "," +
-              Num(w.valid ? w.ci95 : nan) + "," + Num(w.valid ? w.diff - w.ci95 : nan) + "," +
-              Num(w.valid ? w.diff + w.ci95 : nan) + "," + Num(w.valid ? w.df : nan) + "," +
-              Num(w.valid ? w.p : nan) + "," + Num(c.better) + "," + CsvField(c.verdict) + "\n";
+      text += RoundTripNumber(c.lambda_a) + "," + RoundTripNumber(c.lambda_b) + "," +
+              std::to_string(c.a.n) + "," + std::to_string(c.b.n) + "," +
+              RoundTripNumber(c.a.mean) + "," + RoundTripNumber(c.b.mean) + "," +
+              RoundTripNumber(c.a.n > 1 ? std::sqrt(c.a.variance) : nan) + "," +
+              RoundTripNumber(c.b.n > 1 ? std::sqrt(c.b.variance) : nan) + "," +
+              RoundTripNumber(w.diff) + "," + RoundTripNumber(w.valid ? w.ci95 : nan) + "," +
+              RoundTripNumber(w.valid ? w.diff - w.ci95 : nan) + "," +
+              RoundTripNumber(w.valid ? w.diff + w.ci95 : nan) + "," +
+              RoundTripNumber(w.valid ? w.df : nan) + "," + RoundTripNumber(w.valid ? w.p : nan) +
+              "," + RoundTripNumber(c.better) + "," + CsvField(c.verdict) + "\n";
     }
   } else {
     text = "sweep " + sweep + ": " + DescribeValueRule(rule) +
@@ -263,7 +226,7 @@ Status WriteComparison(ResultsStore& store, const std::string& sweep, const Valu
       char a[32], b[32];
       std::snprintf(a, sizeof a, "%.2f", c.a.mean);
       std::snprintf(b, sizeof b, "%.2f", c.b.mean);
-      for (std::string s : {Short(c.lambda_a), Short(c.lambda_b), std::to_string(c.a.n),
+      for (std::string s : {ShortNumber(c.lambda_a), ShortNumber(c.lambda_b), std::to_string(c.a.n),
                             std::to_string(c.b.n), std::string(a), std::string(b)})
         r.push_back(std::move(s));
       rows.push_back(std::move(r));
@@ -272,7 +235,7 @@ Status WriteComparison(ResultsStore& store, const std::string& sweep, const Valu
     for (const auto& c : *cmp) verdicts.push_back(c.verdict);
     text += Table(head, "verdict", rows, verdicts, keys.size() + 2);  // numbers right-aligned
   }
-  return Put(out, text);
+  return WriteAll(out, text);
 }
 
 StatusOr<std::vector<LearningTrend>> CompareEarlyLate(const std::vector<JobValue>& early,
@@ -294,7 +257,8 @@ StatusOr<std::vector<LearningTrend>> CompareEarlyLate(const std::vector<JobValue
     std::map<std::string, ParamValue> key = a.cell;
     key.erase("lambda");
     auto it = std::find_if(groups.begin(), groups.end(), [&](const Group& g) {
-      return g.cell == key && (g.lambda == a.lambda || (std::isnan(g.lambda) && std::isnan(a.lambda)));
+      return g.cell == key &&
+             (g.lambda == a.lambda || (std::isnan(g.lambda) && std::isnan(a.lambda)));
     });
     if (it == groups.end()) {
       groups.push_back({std::move(key), a.lambda, {}, {}, {}});
@@ -370,33 +334,34 @@ Status WriteTrend(ResultsStore& store, const std::string& sweep, Metric metric, 
   auto late = ReadValues(store, sweep, last);
   if (!late.ok()) return late.status();
   auto trends = CompareEarlyLate(*early, *late);
-  if (!trends.ok()) return Status::InvalidArgument("sweep '" + sweep + "': " + trends.status().message());
+  if (!trends.ok())
+    return Status::InvalidArgument("sweep '" + sweep + "': " + trends.status().message());
   const bool test = metric == Metric::kTest;
   const std::string unit = test ? " test returns" : " episodes";
-  const std::string what = std::string(test ? "test" : "train") + " return, mean of each job's first " +
-                           std::to_string(window) + unit + " (early) against its last " +
-                           std::to_string(window) + unit + " (late)";
+  const std::string what = std::string(test ? "test" : "train") +
+                           " return, mean of each job's first " + std::to_string(window) + unit +
+                           " (early) against its last " + std::to_string(window) + unit + " (late)";
   std::vector<const std::map<std::string, ParamValue>*> cells;
   for (const auto& v : *early) cells.push_back(&v.cell);
   const std::vector<std::string> keys = OuterToInnerKeys(cells, {"lambda"});
   auto cell_value = [](const LearningTrend& t, const std::string& k) {
     auto it = t.cell.find(k);
-    return it == t.cell.end() ? std::string() : ValueText(it->second);
+    return it == t.cell.end() ? std::string() : CellValueText(it->second);
   };
   std::string text;
   if (format == ReportFormat::kJson) {
     nlohmann::json rows = nlohmann::json::array();
     for (const auto& t : *trends) {
       nlohmann::json cell = nlohmann::json::object();
-      for (const auto& [k, v] : t.cell) cell[k] = ToJson(v);
+      for (const auto& [k, v] : t.cell) cell[k] = ParamJson(v);
       rows.push_back({{"cell", cell},
-                      {"lambda", JsonNum(t.lambda)},
+                      {"lambda", JsonNumber(t.lambda)},
                       {"n", t.diff.n},
                       {"early", t.early.mean},
                       {"late", t.late.mean},
                       {"diff", t.diff.mean},
-                      {"ci95", t.valid ? JsonNum(t.ci95) : nlohmann::json()},
-                      {"p", t.valid ? JsonNum(t.p) : nlohmann::json()},
+                      {"ci95", t.valid ? JsonNumber(t.ci95) : nlohmann::json()},
+                      {"p", t.valid ? JsonNumber(t.p) : nlohmann::json()},
                       {"verdict", t.verdict}});
     }
     text = nlohmann::json({{"sweep", sweep},
@@ -414,11 +379,12 @@ Status WriteTrend(ResultsStore& store, const std::string& sweep, Metric metric, 
     const double nan = std::nan("");
     for (const auto& t : *trends) {
       for (const auto& k : keys) text += CsvField(cell_value(t, k)) + ",";
-      text += Num(t.lambda) + "," + std::to_string(t.diff.n) + "," + Num(t.early.mean) + "," +
-              Num(t.late.mean) + "," + Num(t.diff.mean) + "," + Num(t.valid ? t.ci95 : nan) + "," +
-              Num(t.valid ? t.diff.mean - t.ci95 : nan) + "," +
-              Num(t.valid ? t.diff.mean + t.ci95 : nan) + "," + Num(t.valid ? t.p : nan) + "," +
-              CsvField(t.verdict) + "\n";
+      text += RoundTripNumber(t.lambda) + "," + std::to_string(t.diff.n) + "," +
+              RoundTripNumber(t.early.mean) + "," + RoundTripNumber(t.late.mean) + "," +
+              RoundTripNumber(t.diff.mean) + "," + RoundTripNumber(t.valid ? t.ci95 : nan) + "," +
+              RoundTripNumber(t.valid ? t.diff.mean - t.ci95 : nan) + "," +
+              RoundTripNumber(t.valid ? t.diff.mean + t.ci95 : nan) + "," +
+              RoundTripNumber(t.valid ? t.p : nan) + "," + CsvField(t.verdict) + "\n";
     }
   } else {
     text = "sweep " + sweep + ": " + what + "; paired t-test per cell and λ, 95% CI, α = 0.05\n";
@@ -432,7 +398,7 @@ Status WriteTrend(ResultsStore& store, const std::string& sweep, Metric metric, 
       char e[32], l[32];
       std::snprintf(e, sizeof e, "%.2f", t.early.mean);
       std::snprintf(l, sizeof l, "%.2f", t.late.mean);
-      for (std::string v : {std::isnan(t.lambda) ? std::string() : Short(t.lambda),
+      for (std::string v : {std::isnan(t.lambda) ? std::string() : ShortNumber(t.lambda),
                             std::to_string(t.diff.n), std::string(e), std::string(l)})
         r.push_back(std::move(v));
       rows.push_back(std::move(r));
@@ -440,7 +406,7 @@ Status WriteTrend(ResultsStore& store, const std::string& sweep, Metric metric, 
     }
     text += Table(head, "verdict", rows, verdicts, keys.size() + 1);
   }
-  return Put(out, text);
+  return WriteAll(out, text);
 }
 
 }  // namespace dpw

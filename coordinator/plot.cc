@@ -15,6 +15,7 @@
 #include <set>
 
 #include "coordinator/grid_keys.h"
+#include "coordinator/text_format.h"
 
 namespace dpw {
 namespace {
@@ -23,17 +24,6 @@ namespace {
 constexpr const char* kColours[] = {"#0072b2", "#d55e00", "#009e73", "#cc79a7",
                                     "#e69f00", "#56b4e9", "#000000", "#f0e442"};
 constexpr int kPanelWidth = 640, kPanelHeight = 400, kTitleHeight = 70;
-
-std::string Short(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
-}
-
-std::string ValueText(const ParamValue& v) {
-  if (const auto* d = std::get_if<double>(&v)) return Short(*d);
-  return ParamValueToString(v);
-}
 
 // `s` as a gnuplot single-quoted string (no escapes; a quote is doubled).
 std::string Quote1(const std::string& s) {
@@ -188,7 +178,7 @@ PlotLayout LayoutPlot(const std::vector<CellCurve>& curves) {
   std::vector<std::vector<std::string>> values(layout.dims.size());
   auto value_of = [](const CellCurve& c, const std::string& k) {
     auto it = c.cell.find(k);
-    return it == c.cell.end() ? std::string() : ValueText(it->second);
+    return it == c.cell.end() ? std::string() : CellValueText(it->second);
   };
   for (const auto& c : curves)
     for (size_t d = 0; d < layout.dims.size(); ++d) {
@@ -268,7 +258,7 @@ PlotFiles RenderPlot(const std::vector<CellCurve>& curves, const PlotLayout& lay
                    " using 1:3:4 with filledcurves lc rgb '" + colour + "' notitle";
       clauses += (clauses.empty() ? "" : ", \\\n     ") + src + " using 1:2 with " +
                  (test ? "linespoints pt 7 ps 0.5" : "lines") + " lw 1.5 lc rgb '" + colour +
-                 "' title " + Quote1("λ = " + Short(c.lambda));
+                 "' title " + Quote1("λ = " + ShortNumber(c.lambda));
       ++block;
     }
     plots += "\n# panel " + std::to_string(pi + 1) + "\nset title " + Quote1(panel.title) +

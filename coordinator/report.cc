@@ -8,35 +8,10 @@
 #include <nlohmann/json.hpp>
 
 #include "coordinator/progress.h"
+#include "coordinator/text_format.h"
 
 namespace dpw {
 namespace {
-
-std::string Num(double v) {
-  if (std::isnan(v)) return "";
-  char buf[32];
-  auto [p, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  return ec == std::errc() ? std::string(buf, p) : "";
-}
-
-nlohmann::json ToJson(const ParamValue& v) {
-  if (const auto* i = std::get_if<int64_t>(&v)) return *i;
-  if (const auto* d = std::get_if<double>(&v)) return *d;
-  return std::get<std::string>(v);
-}
-
-std::string CsvField(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
-
-Status Put(std::FILE* out, const std::string& s) {
-  if (std::fwrite(s.data(), 1, s.size(), out) != s.size())
-    return Status::IoError("writing output failed");
-  return Status::Ok();
-}
 
 std::vector<std::string> CellKeys(const std::vector<CellResult>& cells) {
   std::set<std::string> keys;
@@ -59,7 +34,7 @@ Status WriteResults(ResultsStore& store, const std::string& sweep, ReportFormat 
     nlohmann::json arr = nlohmann::json::array();
     for (const auto& c : *cells) {
       nlohmann::json cell = nlohmann::json::object();
-      for (const auto& [k, v] : c.cell) cell[k] = ToJson(v);
+      for (const auto& [k, v] : c.cell) cell[k] = ParamJson(v);
       nlohmann::json row = {{"cell", cell}, {"seeds_done", c.seeds_done}, {"final_mean", c.mean},
                             {"final_stddev", c.stddev}, {"final_ci95", c.ci95}};
       if (any_test) {
@@ -78,8 +53,8 @@ Status WriteResults(ResultsStore& store, const std::string& sweep, ReportFormat 
         auto it = c.cell.find(k);
         text += (it == c.cell.end() ? "" : CsvField(ParamValueToString(it->second))) + ",";
       }
-      text += std::to_string(c.seeds_done) + "," + Num(c.mean) + "," + Num(c.stddev) + "," + Num(c.ci95);
-      if (any_test) text += "," + Num(c.mean_test) + "," + Num(c.ci95_test);
+      text += std::to_string(c.seeds_done) + "," + RoundTripNumber(c.mean) + "," + RoundTripNumber(c.stddev) + "," + RoundTripNumber(c.ci95);
+      if (any_test) text += "," + RoundTripNumber(c.mean_test) + "," + RoundTripNumber(c.ci95_test);
       text += "\n";
     }
   } else {
@@ -115,7 +90,7 @@ Status WriteResults(ResultsStore& store, const std::string& sweep, ReportFormat 
     }
     if (cells->empty()) text += "(no finished jobs yet)\n";
   }
-  return Put(out, text);
+  return WriteAll(out, text);
 }
 
 Status WriteStatus(ResultsStore& store, const SweepRecord& sweep, std::FILE* out) {
@@ -143,7 +118,7 @@ Status WriteStatus(ResultsStore& store, const SweepRecord& sweep, std::FILE* out
                 eta.c_str(), static_cast<long long>(p->episodes_stored), p->cpu_seconds,
                 sweep.created_at.c_str(), sweep.finished_at.empty() ? "" : ", finished ",
                 sweep.finished_at.c_str());
-  return Put(out, buf);
+  return WriteAll(out, buf);
 }
 
 Status WriteExport(ResultsStore& store, const std::string& sweep, ReportFormat format,
@@ -151,13 +126,13 @@ Status WriteExport(ResultsStore& store, const std::string& sweep, ReportFormat f
   bool first = true;
   std::vector<std::string> keys;
   if (format == ReportFormat::kJson) {
-    if (Status s = Put(out, "["); !s.ok()) return s;
+    if (Status s = WriteAll(out, "["); !s.ok()) return s;
   }
   Status st = store.ExportCurves(sweep, [&](const ExportRow& r) -> Status {
     const EpisodeStats& e = r.stats;
     if (format == ReportFormat::kJson) {
       nlohmann::json o = {{"job_id", r.job_id}, {"seed", r.seed}};
-      for (const auto& [k, v] : r.cell) o[k] = ToJson(v);
+      for (const auto& [k, v] : r.cell) o[k] = ParamJson(v);
       o["episode"] = e.episode;
       o["train_return"] = e.train_return;
       o["test_return"] = e.has_test() ? nlohmann::json(e.test_return) : nlohmann::json();
@@ -166,7 +141,7 @@ Status WriteExport(ResultsStore& store, const std::string& sweep, ReportFormat f
       o["n_actions"] = e.n_actions;
       const std::string s = (first ? "\n" : ",\n") + o.dump();
       first = false;
-      return Put(out, s);
+      return WriteAll(out, s);
     }
     std::string line;
     if (first) {
@@ -181,14 +156,14 @@ Status WriteExport(ResultsStore& store, const std::string& sweep, ReportFormat f
       auto it = r.cell.find(k);
       line += (it == r.cell.end() ? "" : CsvField(ParamValueToString(it->second))) + ",";
     }
-    line += std::to_string(e.episode) + "," + Num(e.train_return) + "," +
-            (e.has_test() ? Num(e.test_return) : "") + "," + std::to_string(e.steps) + "," +
+    line += std::to_string(e.episode) + "," + RoundTripNumber(e.train_return) + "," +
+            (e.has_test() ? RoundTripNumber(e.test_return) : "") + "," + std::to_string(e.steps) + "," +
             std::to_string(e.n_states) + "," + std::to_string(e.n_actions) + "\n";
-    return Put(out, line);
+    return WriteAll(out, line);
   });
   if (!st.ok()) return st;
-  if (format == ReportFormat::kJson) return Put(out, first ? "]\n" : "\n]\n");
-  if (first) return Put(out, "job_id,seed,episode,train_return,test_return,steps,n_states,n_actions\n");
+  if (format == ReportFormat::kJson) return WriteAll(out, first ? "]\n" : "\n]\n");
+  if (first) return WriteAll(out, "job_id,seed,episode,train_return,test_return,steps,n_states,n_actions\n");
   return Status::Ok();
 }
 

@@ -69,11 +69,15 @@ StatusOr<int64_t> ParseInt(const std::string& name, const std::string& text) {
 
 void JobOptions::AddTo(CLI::App* cmd, int64_t episodes_min, const std::string& episodes_help) {
   episodes_min_ = episodes_min;
-  cmd->add_option("--task", task_, "task: " + [] {
-    std::string s;
-    for (const auto& n : TaskNames()) s += (s.empty() ? "" : " | ") + n;
-    return s;
-  }())->required();
+  cmd->add_option(
+         "--task", task_,
+         "task: " +
+             [] {
+               std::string s;
+               for (const auto& n : TaskNames()) s += (s.empty() ? "" : " | ") + n;
+               return s;
+             }())
+      ->required();
   cmd->add_option("--seed", seed_, "job seed (integer >= 0)")->required();
   cmd->add_option("--episodes", episodes_, episodes_help)->required();
 
@@ -81,8 +85,8 @@ void JobOptions::AddTo(CLI::App* cmd, int64_t episodes_min, const std::string& e
   std::set<std::string> seen;
   auto add_param = [&](const ParamDef& d, const std::string& task) {
     if (!seen.insert(d.name).second) return;
-    std::string help = d.help + " [" + ParamValueToString(d.default_value) + "; " +
-                       d.RuleText() + "]" + (task.empty() ? "" : " (" + task + ")");
+    std::string help = d.help + " [" + ParamValueToString(d.default_value) + "; " + d.RuleText() +
+                       "]" + (task.empty() ? "" : " (" + task + ")");
     if (!d.default_from.empty()) help = d.help + " [" + d.RuleText() + "]";
     cmd->add_option_function<std::string>(
         OptionName(d.name), [this, name = d.name](const std::string& v) { params_[name] = v; },

@@ -2,10 +2,9 @@
 // option per parameter of any task), shared by `run-one` and `render`.
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <map>
 #include <string>
-
-#include <CLI/CLI.hpp>
 
 #include "common/job.h"
 #include "common/status.h"

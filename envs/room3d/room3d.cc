@@ -16,8 +16,8 @@ constexpr size_t kRenderersPerThread = 4;
 using RendererKey = std::tuple<double, double, double, double, double, double, int64_t, int64_t>;
 
 RendererKey KeyOf(const Room3dConfig& c) {
-  return {c.room_size, c.wall_height, c.flag_radius, c.flag_height,
-          c.eye_height, c.fov_y,      c.width,       c.height};
+  return {c.room_size,  c.wall_height, c.flag_radius, c.flag_height,
+          c.eye_height, c.fov_y,       c.width,       c.height};
 }
 
 }  // namespace

@@ -31,8 +31,8 @@ StatusOr<std::shared_ptr<RoomRenderer>> ThreadRenderer(const Room3dConfig& confi
 // The environment. An action is (turn in radians ∈ [−max_turn, max_turn], forward metres
 // ∈ [0, max_forward]); an observation is FrameFeatures' vector of the frame seen after
 // the action. Rewards: wall_reward when a move is stopped by a wall; flag_reward, terminal,
-// when the robot touches the flag; while training with shaping on, plus shaping_middle when the flag is
-// seen in the middle third of the image (|centroid_x| ≤ 1/3) or shaping_side when in the
+// when the robot touches the flag; while training with shaping on, plus shaping_middle when the
+// flag is seen in the middle third of the image (|centroid_x| ≤ 1/3) or shaping_side when in the
 // left or right third (no shaping on the terminal step). Must be used on the thread that
 // created it (it draws with that thread's renderer). Movable, not copyable.
 class Room3d {

@@ -31,10 +31,9 @@ TaskSchema BuildSchema() {
                         "robot and flag start at least this far from every wall, m"));
   p.push_back(RealParam("flag_distance", d.flag_distance, 0, false, kInf, false,
                         "the robot starts at least this far from the flag (centres), m"));
-  p.push_back(RealParam("eye_height", d.eye_height, 1.0, false, 1.75, false,
-                        "camera height, m"));
-  p.push_back(RealParam("fov_y", d.fov_y, 0, true, 180, true,
-                        "camera vertical field of view, degrees"));
+  p.push_back(RealParam("eye_height", d.eye_height, 1.0, false, 1.75, false, "camera height, m"));
+  p.push_back(
+      RealParam("fov_y", d.fov_y, 0, true, 180, true, "camera vertical field of view, degrees"));
   p.push_back(IntParam("width", d.width, 1, kRoom3dMaxWidth, "image width, pixels"));
   p.push_back(IntParam("height", d.height, 1, kRoom3dMaxHeight, "image height, pixels"));
   p.push_back(RealParam("max_turn", d.max_turn, 0, true, 180, false,
@@ -49,7 +48,8 @@ TaskSchema BuildSchema() {
       "training only: reward when the flag is seen in the left or right third");
   any("shaping_middle", d.shaping_middle,
       "training only: reward when the flag is seen in the middle third");
-  p.push_back(IntParam("max_steps", d.max_steps, 1, 100000000, "step cap per episode (truncation)"));
+  p.push_back(
+      IntParam("max_steps", d.max_steps, 1, 100000000, "step cap per episode (truncation)"));
   p.push_back(IntParam("min_area", d.min_area, 1, kRoom3dMaxWidth * kRoom3dMaxHeight,
                        "the flag is visible iff at least this many red pixels"));
   positive("size_scale", d.size_scale, "the size feature is size_scale * sqrt(red area fraction)");

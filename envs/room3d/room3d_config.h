@@ -14,23 +14,23 @@ namespace dpw {
 // Every value of DESIGN §4.2. Lengths in metres, angles in degrees. Value type.
 struct Room3dConfig {
   // Room and flag.
-  double room_size = 10.0;      // the floor is [0, room_size]²
+  double room_size = 10.0;  // the floor is [0, room_size]²
   double wall_height = 2.5;
-  double flag_radius = 0.25;    // a red vertical cylinder standing on the floor
+  double flag_radius = 0.25;  // a red vertical cylinder standing on the floor
   double flag_height = 2.0;
   // Robot and placements.
-  double robot_radius = 0.25;   // a disk; it touches a wall at distance robot_radius
-  double wall_margin = 0.8;     // robot and flag start at least this far from every wall
-  double flag_distance = 2.0;   // the robot starts at least this far from the flag (centres)
+  double robot_radius = 0.25;  // a disk; it touches a wall at distance robot_radius
+  double wall_margin = 0.8;    // robot and flag start at least this far from every wall
+  double flag_distance = 2.0;  // the robot starts at least this far from the flag (centres)
   // Camera.
-  double eye_height = 1.5;      // in [1.0, 1.75]
-  double fov_y = 45.0;          // vertical field of view, degrees
-  int64_t width = 80;           // image size, pixels (at most 320 × 240)
+  double eye_height = 1.5;  // in [1.0, 1.75]
+  double fov_y = 45.0;      // vertical field of view, degrees
+  int64_t width = 80;       // image size, pixels (at most 320 × 240)
   int64_t height = 60;
   // Actions: turn in [−max_turn, max_turn] degrees, then forward in [0, max_forward].
   double max_turn = 45.0;
   double max_forward = 0.5;
-  double substep = 0.1;         // forward motion is checked for contact every ≤ substep
+  double substep = 0.1;  // forward motion is checked for contact every ≤ substep
   // Rewards.
   double wall_reward = -1.0;    // a move stopped by a wall
   double flag_reward = 10.0;    // robot touches flag: terminal
@@ -39,8 +39,8 @@ struct Room3dConfig {
   double shaping_middle = 5.0;  // training only: flag seen in the middle third
   int64_t max_steps = 100;      // step cap (truncation)
   // Image features (envs/room3d/features.h).
-  int64_t min_area = 3;         // the flag is visible iff ≥ min_area red pixels
-  double size_scale = 2.0;      // the size feature is size_scale · sqrt(red area fraction)
+  int64_t min_area = 3;     // the flag is visible iff ≥ min_area red pixels
+  double size_scale = 2.0;  // the size feature is size_scale · sqrt(red area fraction)
 
   // Returns the configuration read from a complete job parameter set of task room3d.
   static Room3dConfig FromParamSet(const ParamSet& set);

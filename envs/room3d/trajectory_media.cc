@@ -63,8 +63,7 @@ void DrawMap(const Trajectory& t, size_t i, cv::Mat map) {
   std::vector<cv::Point> path;
   for (size_t j = 0; j <= i && j < t.frames.size(); ++j)
     path.push_back(m.At(t.frames[j].pose.x, t.frames[j].pose.y));
-  if (path.size() > 1)
-    cv::polylines(map, path, false, cv::Scalar(200, 110, 20), thin, cv::LINE_AA);
+  if (path.size() > 1) cv::polylines(map, path, false, cv::Scalar(200, 110, 20), thin, cv::LINE_AA);
   // The robot, its heading and its horizontal field of view.
   const Pose& p = t.frames[i].pose;
   const double aspect = static_cast<double>(c.width) / static_cast<double>(c.height);
@@ -77,7 +76,8 @@ void DrawMap(const Trajectory& t, size_t i, cv::Mat map) {
   cv::circle(map, m.At(p.x, p.y), std::max(2, static_cast<int>(c.robot_radius * m.k)),
              cv::Scalar(40, 40, 40), thin, cv::LINE_AA);
   const double nose = 2.0 * c.robot_radius;
-  cv::line(map, m.At(p.x, p.y), m.At(p.x + nose * std::cos(p.theta), p.y + nose * std::sin(p.theta)),
+  cv::line(map, m.At(p.x, p.y),
+           m.At(p.x + nose * std::cos(p.theta), p.y + nose * std::sin(p.theta)),
            cv::Scalar(40, 40, 40), thin, cv::LINE_AA);
 }
 

@@ -4,10 +4,9 @@
 #pragma once
 
 #include <cstdint>
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "common/box.h"
 #include "common/status.h"
@@ -22,9 +21,9 @@ struct TrajectoryFrame {
   std::vector<uint8_t> rgba;  // width × height RGBA, row 0 the top
   Pose pose;
   int64_t step = 0;
-  double reward = 0.0;        // of this step (0 at the reset)
-  double total = 0.0;         // return so far
-  bool visible = false;       // the flag is seen in this view
+  double reward = 0.0;   // of this step (0 at the reset)
+  double total = 0.0;    // return so far
+  bool visible = false;  // the flag is seen in this view
 };
 
 // A whole recorded episode. Value type.

@@ -36,14 +36,14 @@ const Room3d::Action kStill{0.0, 0.0};
 TEST(Room3dEnv, ObservesTheFlagAheadAndToTheLeft) {
   Room3d env = MakeEnv();
   Room3d::Obs o = env.ResetTo(Facing(3.0, 0.0));
-  EXPECT_EQ(o[0], 1.0);                 // visible
-  EXPECT_NEAR(o[1], 0.0, 0.05);         // centred
-  EXPECT_GT(o[2], 0.1);                 // a size
+  EXPECT_EQ(o[0], 1.0);          // visible
+  EXPECT_NEAR(o[1], 0.0, 0.05);  // centred
+  EXPECT_GT(o[2], 0.1);          // a size
   o = env.ResetTo(Facing(3.0, 15.0 * kPi / 180.0));
   EXPECT_EQ(o[0], 1.0);
-  EXPECT_LT(o[1], -1.0 / 3.0);          // in the left third
+  EXPECT_LT(o[1], -1.0 / 3.0);  // in the left third
   o = env.ResetTo(Facing(3.0, kPi));
-  EXPECT_EQ(o[0], 0.0);                 // behind: not visible
+  EXPECT_EQ(o[0], 0.0);  // behind: not visible
   EXPECT_EQ(o[1], 0.0);
   EXPECT_EQ(o[2], 0.0);
 }

@@ -1,6 +1,5 @@
 // room3d trajectory pictures: the composed frame, the video and the film strip, read back.
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <cstdio>

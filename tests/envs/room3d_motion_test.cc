@@ -1,12 +1,13 @@
 // room3d's pure rules: movement, wall and flag contact, placements, and the parameter
 // checks of the task schema.
+#include "envs/room3d/room3d_motion.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "common/job.h"
 #include "envs/room3d/room3d_config.h"
-#include "envs/room3d/room3d_motion.h"
 #include "envs/task_registry.h"
 
 namespace dpw {
@@ -41,7 +42,7 @@ TEST(Room3dMotion, TurnsFirstAndKeepsTheHeadingInRange) {
 }
 
 TEST(Room3dMotion, AWallStopsTheRobotAtContact) {
-  Room3dConfig c;  // robot radius 0.25
+  Room3dConfig c;         // robot radius 0.25
   Pose p{0.4, 5.0, kPi};  // facing −x, 0.15 m from contact
   const MoveOutcome m = Move(c, kFarFlag, 0.0, 0.5, &p);
   EXPECT_TRUE(m.hit_wall);

@@ -1,7 +1,6 @@
 // dpw-worker render and run-one --task room3d as a user runs them: real processes, real
 // files.
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <filesystem>
@@ -55,8 +54,8 @@ TEST_F(RenderTest, WritesAVideoAndAFilmStrip) {
 
 TEST_F(RenderTest, ZeroEpisodesRendersAnUntrainedRobot) {
   const std::string out = (dir_ / "none").string();
-  const auto r = Worker({"render", "--task", "room3d", "--seed", "1", "--episodes", "0",
-                         "--out", out, "--max-steps", "5"});
+  const auto r = Worker({"render", "--task", "room3d", "--seed", "1", "--episodes", "0", "--out",
+                         out, "--max-steps", "5"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("after 0 episodes"), std::string::npos) << r.err;
   EXPECT_TRUE(fs::exists(out + ".png"));
@@ -70,8 +69,8 @@ TEST_F(RenderTest, BadInputIsAOneLineError) {
   r = Worker({"render", "--task", "room3d", "--seed", "1", "--episodes", "-1"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--episodes: must be >= 0"), std::string::npos) << r.err;
-  r = Worker({"render", "--task", "room3d", "--seed", "1", "--episodes", "0", "--wall-height",
-              "1.2"});
+  r = Worker(
+      {"render", "--task", "room3d", "--seed", "1", "--episodes", "0", "--wall-height", "1.2"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--eye-height, --wall-height"), std::string::npos) << r.err;
   r = Worker({"render", "--task", "room3d", "--seed", "1", "--episodes", "0", "--out",
