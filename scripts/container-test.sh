@@ -67,6 +67,11 @@ grep -E '(STEP [0-9]+/[0-9]+: FROM|^runtime packages:)' "$build_log" | sed 's/^/
 log "image size: $("${P[@]}" image inspect --format '{{.Size}}' "$IMAGE" | awk '{printf "%.0f MB", $1/1e6}')"
 "${P[@]}" run --rm "$IMAGE" sh -c 'id -un; dpw-coordinator --version; dpw-worker --version' \
   | tr '\n' ' ' | sed 's/^/container-test: user, versions: /'; echo
+# The 3-D room renders inside the image (OSMesa + OpenCV runtime libraries present).
+room=$("${P[@]}" run --rm "$IMAGE" dpw-worker run-one --task room3d --lambda 0.5 --seed 1 \
+  --episodes 3 2>&1 >/dev/null | grep -v 'unable to get systemd connection') ||
+  die "room3d run-one failed in the image: $room"
+echo "container-test: in the image: $room"
 
 # --- a sweep in containers --------------------------------------------------------------
 run=ct$$
