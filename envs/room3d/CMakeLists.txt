@@ -9,9 +9,19 @@ add_library(dpw_room3d
   features.cc
   room3d.cc
   trajectory_media.cc
+  media_io_loader.cc
 )
 target_include_directories(dpw_room3d PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dpw_room3d
   PUBLIC dpw_envs dpw_common Eigen3::Eigen opencv_core
-  PRIVATE PkgConfig::OSMESA opencv_imgproc opencv_imgcodecs opencv_videoio
+  PRIVATE PkgConfig::OSMESA opencv_imgproc ${CMAKE_DL_LIBS}
 )
+# Writing videos and PNGs (imgcodecs, videoio: ~240 shared objects) lives in a module
+# that trajectory_media loads on first use, so that every other dpw-worker start (a
+# sweep's workers) does not pay for loading them (media_io.h).
+add_library(dpw_room3d_media_io MODULE media_io.cc)
+target_include_directories(dpw_room3d_media_io PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(dpw_room3d_media_io PRIVATE opencv_core opencv_imgcodecs opencv_videoio)
+add_dependencies(dpw_room3d dpw_room3d_media_io)
+target_compile_definitions(dpw_room3d PRIVATE
+  DPW_MEDIA_MODULE_PATH="$<TARGET_FILE:dpw_room3d_media_io>")

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
+
+#include "envs/room3d/media_io.h"
 
 namespace dpw {
 namespace room3d {
@@ -111,18 +111,22 @@ cv::Mat ComposeFrame(const Trajectory& t, size_t i, int scale) {
 
 Status WriteVideo(const Trajectory& t, const std::string& path, double fps, int scale) {
   if (t.frames.empty()) return Status::InvalidArgument("video: no frames to write");
+  const MediaIo& io = LoadMediaIo();
+  if (io.error) return Status::IoError("cannot write video " + path + ": " + io.error);
   const cv::Mat first = ComposeFrame(t, 0, scale);
   const std::string partial = PartialPath(path);
-  cv::VideoWriter writer(partial, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps, first.size(),
-                         true);
-  if (!writer.isOpened())
+  void* writer = nullptr;
+  if (io.video_open(partial.c_str(), fps, first.cols, first.rows, &writer) != 0)
     return Status::IoError("cannot write video " + path + " (Motion-JPEG AVI)");
-  writer.write(first);
-  for (size_t i = 1; i < t.frames.size(); ++i) writer.write(ComposeFrame(t, i, scale));
+  io.video_write(writer, &first);
+  for (size_t i = 1; i < t.frames.size(); ++i) {
+    const cv::Mat f = ComposeFrame(t, i, scale);
+    io.video_write(writer, &f);
+  }
   // Hold the last frame for a second.
   const cv::Mat last = ComposeFrame(t, t.frames.size() - 1, scale);
-  for (int k = 0; k < static_cast<int>(std::ceil(fps)); ++k) writer.write(last);
-  writer.release();
+  for (int k = 0; k < static_cast<int>(std::ceil(fps)); ++k) io.video_write(writer, &last);
+  io.video_close(writer);
   return Commit(partial, path);
 }
 
@@ -159,17 +163,13 @@ Status WriteFilmStrip(const Trajectory& t, const std::string& path, int scale, s
     tile.copyTo(strip(cv::Rect(gap + c * (probe.cols + gap), gap + r * (probe.rows + gap),
                                tile.cols, tile.rows)));
   }
+  const MediaIo& io = LoadMediaIo();
+  if (io.error) return Status::IoError("cannot write film strip " + path + ": " + io.error);
   const std::string partial = PartialPath(path);
-  bool ok = false;
-  try {
-    ok = cv::imwrite(partial, strip);
-  } catch (const cv::Exception& e) {
+  char err[512] = {0};
+  if (io.image_write(partial.c_str(), &strip, err, sizeof err) != 0) {
     std::remove(partial.c_str());
-    return Status::IoError("cannot write film strip " + path + ": " + e.what());
-  }
-  if (!ok) {
-    std::remove(partial.c_str());
-    return Status::IoError("cannot write film strip " + path);
+    return Status::IoError("cannot write film strip " + path + (err[0] ? std::string(": ") + err : ""));
   }
   return Commit(partial, path);
 }
