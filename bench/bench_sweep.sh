@@ -23,8 +23,10 @@ coord=$build/coordinator/dpw-coordinator
 cores=$(nproc)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-# Loopback only, whatever the caller's environment says.
-export CYCLONEDDS_URI="<CycloneDDS><Domain Id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\"/></Interfaces><AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>32</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery></Domain></CycloneDDS>"
+# Loopback only, whatever the caller's environment says: without CYCLONEDDS_URI the
+# coordinator and its local workers use dpwsweep's own loopback configuration (as a plain
+# `sweep --local-workers 2` does), in a partition private to the run.
+unset CYCLONEDDS_URI
 
 median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
 

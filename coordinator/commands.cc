@@ -208,16 +208,24 @@ int SweepCmd() {
   if (!(*before && (*before)->state == "done")) {
     if (Status s = runner.Start(); !s.ok()) return Fail(s.message(), kExitFailedJobs);
   }
-  std::vector<NewJob> nj;
   std::unordered_map<std::string, Job> by_id;
-  nj.reserve(jobs->size());
-  for (auto& j : *jobs) {
-    by_id.emplace(j.id, j.job);
-    nj.push_back({j.id, std::move(j.job), std::move(j.cell)});
+  std::vector<SweepJob> expanded = std::move(jobs).value();
+  const size_t n_jobs = expanded.size();
+  {
+    // Freed before the run: freeing these maps after it, in a heap the run has
+    // fragmented, costs ~0.1 s of an otherwise idle machine.
+    std::vector<NewJob> nj;
+    nj.reserve(n_jobs);
+    for (auto& j : expanded) {
+      by_id.emplace(j.id, j.job);
+      nj.push_back({std::move(j.id), std::move(j.job), std::move(j.cell)});
+    }
+    std::vector<SweepJob>().swap(expanded);
+    if (Status s = (*store)->AddSweepJobs(spec->name, nj); !s.ok())
+      return Fail(s.message(), kExitFailedJobs);
   }
-  if (Status s = (*store)->AddSweepJobs(spec->name, nj); !s.ok()) return Fail(s.message(), kExitFailedJobs);
-  spdlog::info("sweep {}: {} jobs ({} × {} seeds) in {}", spec->name, nj.size(),
-               nj.size() / std::max<size_t>(1, spec->seeds.size()), spec->seeds.size(), a.db);
+  spdlog::info("sweep {}: {} jobs ({} × {} seeds) in {}", spec->name, n_jobs,
+               n_jobs / std::max<size_t>(1, spec->seeds.size()), spec->seeds.size(), a.db);
   return Report(**store, spec->name, runner.Run(g_stop, &by_id));
 }
 

@@ -56,21 +56,17 @@ int LocalWorkers::Reap() {
   return static_cast<int>(pids_.size());
 }
 
-void LocalWorkers::Stop(std::chrono::milliseconds timeout) {
+void LocalWorkers::Stop(std::chrono::milliseconds timeout, std::chrono::milliseconds grace) {
   if (pids_.empty()) return;
+  // Children exit within a job episode of SIGTERM (or of a shutdown message); wait for
+  // each with the deadline, polling every 2 ms.
+  auto wait_until = [&](std::chrono::steady_clock::time_point deadline) {
+    while (Reap() > 0 && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  };
+  if (grace.count() > 0) wait_until(std::chrono::steady_clock::now() + grace);
   for (pid_t p : pids_) kill(p, SIGTERM);
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  // Children exit within a job episode of SIGTERM; wait for each with the deadline.
-  while (Reap() > 0 && std::chrono::steady_clock::now() < deadline) {
-    int st;
-    // Block until any child changes state, bounded by a short alarm-free wait.
-    const pid_t r = waitpid(-1, &st, WNOHANG);
-    if (r > 0) {
-      pids_.erase(std::remove(pids_.begin(), pids_.end(), r), pids_.end());
-      continue;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
+  wait_until(std::chrono::steady_clock::now() + timeout);
   for (pid_t p : pids_) kill(p, SIGKILL);
   for (pid_t p : pids_) {
     int st;

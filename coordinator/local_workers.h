@@ -27,8 +27,11 @@ class LocalWorkers {
                const std::map<std::string, std::string>& env);
   // Reaps children that exited; returns how many are still running.
   int Reap();
-  // Sends SIGTERM to every child and waits up to `timeout` for them, then SIGKILLs the rest.
-  void Stop(std::chrono::milliseconds timeout);
+  // Waits up to `grace` for the children to exit by themselves (after they were told to
+  // over DDS), then sends SIGTERM to the rest and waits up to `timeout` for them, then
+  // SIGKILLs the rest.
+  void Stop(std::chrono::milliseconds timeout,
+            std::chrono::milliseconds grace = std::chrono::milliseconds(0));
   // Returns the number started.
   int started() const { return started_; }
   // Returns the pids still running.

@@ -229,18 +229,23 @@ class SweepRunner::Loop {
       if (Status s = store_.JobRetry(id, scheduler_.failures(id), "coordinator stopped"); !s.ok())
         return s;
     if (Status s = store_.Flush(); !s.ok()) return s;
-    if (edge_ && opt_.local_workers > 0) edge_->Shutdown("");
-    local_.Stop(std::chrono::seconds(10));
-    // Results that arrived while the workers stopped are not needed: the store is final.
+    // The store is final: results that arrive while the workers stop are not needed. The
+    // workers exit on the shutdown message (SIGTERM after a grace period) while the
+    // sweep's state is written.
+    const bool told = edge_ && opt_.local_workers > 0;
+    if (told) edge_->Shutdown("");
     const SchedulerCounts c = scheduler_.counts();
     out.done = c.done;
     out.failed = c.failed;
     out.total = c.total();
     out.done_this_run = done_this_run_;
     out.interrupted = interrupted;
-    out.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     const std::string state = interrupted ? "interrupted" : c.failed > 0 ? "failed" : "done";
-    if (Status s = store_.SetSweepState(sweep_, state); !s.ok()) return s;
+    const Status set = store_.SetSweepState(sweep_, state);
+    local_.Stop(std::chrono::seconds(10), told ? std::chrono::milliseconds(500)
+                                               : std::chrono::milliseconds(0));
+    out.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (!set.ok()) return set;
     return out;
   }
 

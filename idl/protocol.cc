@@ -15,7 +15,13 @@ std::string LoopbackConfig(int max_participants) {
          "<MaxAutoParticipantIndex>" +
          std::to_string(max_participants) +
          "</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery>"
-         "<Internal><Watermarks><WhcHigh>64 MB</WhcHigh></Watermarks></Internal>"
+         "<Internal><Watermarks><WhcHigh>64 MB</WhcHigh></Watermarks>"
+         // A deleted writer does not wait for acknowledgements (Cyclone waits up to 1 s,
+         // ~0.15 s in practice, readers acknowledging on the next heartbeat): every
+         // sample was sent when written, and on loopback it arrives; were a stopping
+         // worker's last report lost, the coordinator would still reassign its jobs when
+         // the worker's participant goes (a running one then counts a failure).
+         "<WriterLingerDuration>0 s</WriterLingerDuration></Internal>"
          "</Domain></CycloneDDS>";
 }
 

@@ -73,7 +73,8 @@ struct Options {
 // Returns a Cyclone config that keeps all traffic on the loopback interface: unicast
 // discovery to 127.0.0.1, multicast off, participant indices up to `max_participants`,
 // a 3 s participant lease (a killed process is noticed within seconds) and a writer
-// history high-watermark of 64 MB (a dead, not yet expired reader does not block writers).
+// history high-watermark of 64 MB (a dead, not yet expired reader does not block writers)
+// and no writer linger (a process that stops does not wait ~0.15 s for acknowledgements).
 std::string LoopbackConfig(int max_participants);
 
 // The partition name of service instance `service`.
