@@ -24,10 +24,18 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// An assignment is acknowledged only if its attempt has reported nothing (a chunk, or its
+// end) this long after it arrived: the coordinator takes any report as the
+// acknowledgement and resends after 0.3 s, and most jobs end well within this, so they
+// cost no acknowledgement message at all.
+constexpr auto kAckDelay = std::chrono::milliseconds(100);
+
 // One assigned attempt, shared between the main thread and the slot running it.
 struct Task {
   AssignedJob a;
   std::atomic<bool> cancel{false};
+  std::atomic<bool> reported{false};  // a chunk or the end was published
+  Clock::time_point arrived;
 };
 
 // The job queue and the set of running tasks. Thread-safe.
@@ -127,6 +135,7 @@ void RunAttempt(WorkerEdge& edge, const WorkerOptions& opt, Task& task) {
   Status pub;
   auto flush = [&](const WorkerEdge::Final* final) {
     if ((buf.empty() && !final) || !pub.ok()) return;
+    task.reported = true;
     pub = edge.PublishChunk(a, first, buf.data(), buf.size(), final);
     first += static_cast<int64_t>(buf.size());
     buf.clear();
@@ -143,10 +152,12 @@ void RunAttempt(WorkerEdge& edge, const WorkerOptions& opt, Task& task) {
   auto summary = RunJob(a.job, sink, &task.cancel);
   Status st;
   if (!summary.ok()) {
+    task.reported = true;
     st = edge.PublishEnd(a.job_id, a.attempt, a.coordinator_id, AttemptEnd::kFailed, first, 0, 0,
                          summary.status().message());
   } else if (summary->episodes < a.job.episodes) {
     flush(nullptr);
+    task.reported = true;
     st = edge.PublishEnd(a.job_id, a.attempt, a.coordinator_id, AttemptEnd::kInterrupted, summary->episodes,
                          summary->cpu_seconds, summary->digest, "interrupted by the worker");
   } else {
@@ -201,11 +212,18 @@ Status ServeWorker(const WorkerOptions& opt, const std::atomic<bool>& stop) {
                opt.dds.partition);
   bool shutdown = false;
   auto last_status = Clock::now();
+  std::deque<std::shared_ptr<Task>> unacked;  // in arrival order
+  auto ended = [](const std::shared_ptr<Task>& t) { t->reported = true; };
   while (st.ok() && !stop.load() && !shutdown) {
     std::vector<AssignedJob> jobs;
     std::vector<RejectedJob> rejected;
     std::vector<ControlMessage> controls;
-    st = edge.Wait(0.2, &jobs, &rejected, &controls);
+    double timeout = 0.2;
+    if (!unacked.empty())
+      timeout = std::min(timeout, std::max(0.0, std::chrono::duration<double>(
+                                                    unacked.front()->arrived + kAckDelay -
+                                                    Clock::now()).count()));
+    st = edge.Wait(timeout, &jobs, &rejected, &controls);
     if (!st.ok()) break;
     for (const auto& r : rejected) {
       spdlog::warn("job {} attempt {}: {}", r.job_id, r.attempt, r.error);
@@ -215,20 +233,36 @@ Status ServeWorker(const WorkerOptions& opt, const std::atomic<bool>& stop) {
       if (c.kind == ControlMessage::Kind::kShutdown) {
         shutdown = true;
       } else {
-        for (const auto& t : queue.Cancel(c.job_id))
+        for (const auto& t : queue.Cancel(c.job_id)) {
+          ended(t);
           edge.PublishEnd(t->a.job_id, t->a.attempt, t->a.coordinator_id, AttemptEnd::kInterrupted, 0, 0, 0, "cancelled");
+        }
       }
     }
     for (auto& j : jobs) {
-      // Acknowledge every copy (the coordinator resends until it hears this), run once.
-      st = edge.PublishEnd(j.job_id, j.attempt, j.coordinator_id, AttemptEnd::kAccepted, 0, 0, 0, "");
-      if (!seen.Insert(j.coordinator_id + "/" + j.job_id + "#" + std::to_string(j.attempt))) continue;
+      // Run once; acknowledge a copy seen before at once (the coordinator resends until
+      // it hears from the attempt), a new one later unless it has reported by then.
+      if (!seen.Insert(j.coordinator_id + "/" + j.job_id + "#" + std::to_string(j.attempt))) {
+        st = edge.PublishEnd(j.job_id, j.attempt, j.coordinator_id, AttemptEnd::kAccepted, 0, 0, 0, "");
+        continue;
+      }
       // A newer attempt of a job this worker holds supersedes the old one.
-      for (const auto& t : queue.Cancel(j.job_id))
+      for (const auto& t : queue.Cancel(j.job_id)) {
+        ended(t);
         edge.PublishEnd(t->a.job_id, t->a.attempt, t->a.coordinator_id, AttemptEnd::kInterrupted, 0, 0, 0, "superseded");
+      }
       auto t = std::make_shared<Task>();
       t->a = std::move(j);
+      t->arrived = Clock::now();
+      unacked.push_back(t);
       queue.Push(std::move(t));
+    }
+    const auto now = Clock::now();
+    while (!unacked.empty() && (unacked.front()->reported || unacked.front()->arrived + kAckDelay <= now)) {
+      const auto& t = unacked.front();
+      if (!t->reported.load())
+        st = edge.PublishEnd(t->a.job_id, t->a.attempt, t->a.coordinator_id, AttemptEnd::kAccepted, 0, 0, 0, "");
+      unacked.pop_front();
     }
     int64_t busy, queued;
     uint64_t done;
