@@ -18,7 +18,7 @@ RUN cmake -S /src -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release \
 # The runtime stage installs exactly the packages that own the libraries the binaries
 # load (by ldd), so that linking a new library never needs an edit here.
 RUN set -e; \
-    for b in /opt/dpwsweep/bin/*; do ldd "$b"; done > /tmp/ldd; \
+    for b in /opt/dpwsweep/bin/* /opt/dpwsweep/lib/*.so; do ldd "$b"; done > /tmp/ldd; \
     if grep -q "not found" /tmp/ldd; then cat /tmp/ldd >&2; exit 1; fi; \
     awk '$3 ~ /^\// {print $3}' /tmp/ldd | sort -u > /tmp/libs; \
     : > /tmp/pkgs; \

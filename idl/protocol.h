@@ -75,6 +75,8 @@ struct Options {
 // discovery to 127.0.0.1, multicast off, participant indices up to `max_participants`,
 // a 3 s participant lease (a killed process is noticed within seconds) and a writer
 // history high-watermark of 64 MB (a dead, not yet expired reader does not block writers).
+// Writers keep Cyclone's default linger: a stopping worker's last report (its job
+// interrupted) is delivered before its participant goes.
 std::string LoopbackConfig(int max_participants);
 
 // Returns a Cyclone config that binds the one network interface `iface` (a name such as
