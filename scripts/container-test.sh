@@ -72,6 +72,11 @@ room=$("${P[@]}" run --rm "$IMAGE" dpw-worker run-one --task room3d --lambda 0.5
   --episodes 3 2>&1 >/dev/null | grep -v 'unable to get systemd connection') ||
   die "room3d run-one failed in the image: $room"
 echo "container-test: in the image: $room"
+# render: the video and PNG writers (a module loaded on first use) work in the image too.
+render=$("${P[@]}" run --rm "$IMAGE" sh -c 'dpw-worker render --task room3d --seed 1 \
+  --episodes 0 --max-steps 5 --out /tmp/ep && ls -s /tmp/ep.avi /tmp/ep.png' 2>&1 |
+  grep -v 'unable to get systemd connection') || die "render failed in the image: $render"
+echo "container-test: in the image: $render" | tr '\n' ' '; echo
 
 # --- a sweep in containers --------------------------------------------------------------
 run=ct$$
