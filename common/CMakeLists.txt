@@ -9,6 +9,7 @@ add_library(dpw_common
   logging.cc
   param.cc
   rng.cc
+  self_path.cc
   sweep_spec.cc
 )
 target_include_directories(dpw_common PUBLIC ${PROJECT_SOURCE_DIR})

@@ -7,10 +7,11 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <climits>
 #include <cstdlib>
 #include <cstring>
 #include <thread>
+
+#include "common/self_path.h"
 
 namespace dpw {
 
@@ -80,12 +81,7 @@ StatusOr<std::string> FindWorkerBinary() {
     if (access(e, X_OK) == 0) return std::string(e);
     return Status::NotFound(std::string("$DPW_WORKER=") + e + " is not an executable");
   }
-  char self[PATH_MAX];
-  const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
-  if (n > 0) {
-    self[n] = '\0';
-    std::string dir(self);
-    dir = dir.substr(0, dir.rfind('/'));
+  if (const std::string dir = ExecutableDir(); !dir.empty()) {
     for (const std::string& c : {dir + "/dpw-worker", dir + "/../worker/dpw-worker"})
       if (access(c.c_str(), X_OK) == 0) return c;
   }

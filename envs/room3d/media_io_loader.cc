@@ -2,12 +2,12 @@
 #include <dlfcn.h>
 #include <unistd.h>
 
-#include <climits>
 #include <cstdlib>
 #include <mutex>
 #include <string>
 #include <vector>
 
+#include "common/self_path.h"
 #include "envs/room3d/media_io.h"
 
 namespace dpw::room3d {
@@ -21,12 +21,7 @@ std::vector<std::string> Candidates() {
 #ifdef DPW_MEDIA_MODULE_PATH
   c.push_back(DPW_MEDIA_MODULE_PATH);
 #endif
-  char self[PATH_MAX];
-  const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
-  if (n > 0) {
-    self[n] = '\0';
-    std::string dir(self);
-    dir = dir.substr(0, dir.rfind('/'));
+  if (const std::string dir = ExecutableDir(); !dir.empty()) {
     c.push_back(dir + "/" + kModuleName);
     c.push_back(dir + "/../envs/room3d/" + kModuleName);
     c.push_back(dir + "/../lib/" + kModuleName);
