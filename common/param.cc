@@ -1,5 +1,6 @@
 #include "common/param.h"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -27,6 +28,14 @@ std::string ParamValueToString(const ParamValue& v) {
   if (const auto* i = std::get_if<int64_t>(&v)) return std::to_string(*i);
   if (const auto* d = std::get_if<double>(&v)) return FormatReal(*d);
   return std::get<std::string>(v);
+}
+
+std::string ParamValueToDisplayString(const ParamValue& v) {
+  const auto* d = std::get_if<double>(&v);
+  if (d == nullptr) return ParamValueToString(v);
+  char buf[32];
+  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, *d);
+  return ec == std::errc() ? std::string(buf, end) : FormatReal(*d);
 }
 
 std::string ParamDef::RuleText() const {
@@ -59,7 +68,8 @@ StatusOr<ParamValue> ParamDef::Check(const ParamValue& v) const {
     x = static_cast<double>(*i);
   } else if (const auto* d = std::get_if<double>(&v)) {
     if (kind == ParamKind::kInt) {
-      if (std::floor(*d) != *d || !std::isfinite(*d)) return bad("expected an integer, got " + ParamValueToString(v));
+      if (std::floor(*d) != *d || !std::isfinite(*d))
+        return bad("expected an integer, got " + ParamValueToString(v));
     }
     x = *d;
   } else {

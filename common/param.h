@@ -17,6 +17,9 @@ using ParamValue = std::variant<int64_t, double, std::string>;
 // Returns `v` as text: integers in decimal, reals with 17 significant digits (round-trip),
 // strings as they are.
 std::string ParamValueToString(const ParamValue& v);
+// Returns `v` as text for people: as ParamValueToString, but reals in the shortest form that
+// reads back as the same double (0.15, not 0.14999999999999999). Not for job ids.
+std::string ParamValueToDisplayString(const ParamValue& v);
 
 // The type of a parameter.
 enum class ParamKind { kInt, kReal, kChoice };

@@ -72,6 +72,61 @@ std::string Table(const std::vector<std::string>& head, const std::string& last_
   return text;
 }
 
+// Values grouped by cell without λ (cells in first-appearance order), then by λ ascending.
+template <class T>
+using ByCellAndLambda =
+    std::vector<std::pair<std::map<std::string, ParamValue>, std::map<double, std::vector<T>>>>;
+
+// Returns the group of `v`'s cell and λ in *cells, added if new.
+template <class T>
+std::vector<T>& GroupOf(ByCellAndLambda<T>* cells, const JobValue& v) {
+  std::map<std::string, ParamValue> key = v.cell;
+  key.erase("lambda");
+  auto it =
+      std::find_if(cells->begin(), cells->end(), [&](const auto& c) { return c.first == key; });
+  if (it == cells->end()) {
+    cells->emplace_back(std::move(key), std::map<double, std::vector<T>>{});
+    it = cells->end() - 1;
+  }
+  return it->second[v.lambda];
+}
+
+// Returns the paired test of late − early over one cell × λ's jobs.
+LearningTrend TestTrend(const std::map<std::string, ParamValue>& cell, double lambda,
+                        const std::vector<double>& early, const std::vector<double>& late,
+                        const std::vector<double>& diff) {
+  LearningTrend t;
+  t.cell = cell;
+  t.lambda = lambda;
+  const int64_t n = static_cast<int64_t>(diff.size());
+  t.early = Summarize(early.data(), n);
+  t.late = Summarize(late.data(), n);
+  t.diff = Summarize(diff.data(), n);
+  t.valid = n >= 2;
+  if (!t.valid) {
+    t.verdict = "too few seeds to test (" + std::to_string(n) + " value; need at least 2)";
+    return t;
+  }
+  const double m = t.diff.mean;
+  if (t.diff.variance == 0.0) {  // every job changed by exactly the same amount
+    t.ci95 = 0.0;
+    t.p = m == 0.0 ? 1.0 : 0.0;
+  } else {
+    const double se = std::sqrt(t.diff.variance / static_cast<double>(n));
+    const double df = static_cast<double>(n - 1);
+    t.ci95 = StudentTQuantile(0.975, df) * se;
+    t.p = 2.0 * (1.0 - StudentTCdf(std::fabs(m) / se, df));
+  }
+  char ci[32];
+  std::snprintf(ci, sizeof ci, "%.4g", t.ci95);
+  const std::string numbers = Signed(m) + " ± " + ci + ", " + PText(t.p);
+  if (t.p < kCompareAlpha && m != 0.0)
+    t.verdict = std::string(m > 0 ? "rises" : "falls") + " (late − early " + numbers + ")";
+  else
+    t.verdict = "no significant change (late − early " + numbers + ")";
+  return t;
+}
+
 }  // namespace
 
 std::string CompareVerdict(const LambdaComparison& c) {
@@ -91,20 +146,10 @@ std::string CompareVerdict(const LambdaComparison& c) {
 }
 
 StatusOr<std::vector<LambdaComparison>> CompareLambdas(const std::vector<JobValue>& values) {
-  // Cells without λ, in first-appearance order; in each, the values by λ.
-  std::vector<std::pair<std::map<std::string, ParamValue>, std::map<double, std::vector<double>>>>
-      cells;
+  ByCellAndLambda<double> cells;
   for (const JobValue& v : values) {
     if (std::isnan(v.value) || std::isnan(v.lambda)) continue;
-    std::map<std::string, ParamValue> key = v.cell;
-    key.erase("lambda");
-    auto it =
-        std::find_if(cells.begin(), cells.end(), [&](const auto& c) { return c.first == key; });
-    if (it == cells.end()) {
-      cells.emplace_back(std::move(key), std::map<double, std::vector<double>>{});
-      it = cells.end() - 1;
-    }
-    it->second[v.lambda].push_back(v.value);
+    GroupOf(&cells, v).push_back(v.value);
   }
   std::vector<LambdaComparison> out;
   for (const auto& [cell, by_lambda] : cells) {
@@ -242,81 +287,25 @@ StatusOr<std::vector<LearningTrend>> CompareEarlyLate(const std::vector<JobValue
                                                       const std::vector<JobValue>& late) {
   if (early.size() != late.size())
     return Status::InvalidArgument("early and late values are not of the same jobs");
-  // Cells (with λ) in first-appearance order; in each, the paired values.
-  struct Group {
-    std::map<std::string, ParamValue> cell;
-    double lambda;
-    std::vector<double> e, l, d;
-  };
-  std::vector<Group> groups;
+  ByCellAndLambda<std::pair<double, double>> cells;  // (early, late) per job
   for (size_t i = 0; i < early.size(); ++i) {
     const JobValue &a = early[i], &b = late[i];
     if (a.seed != b.seed || a.cell != b.cell)
       return Status::InvalidArgument("early and late values are not of the same jobs");
-    if (std::isnan(a.value) || std::isnan(b.value)) continue;
-    std::map<std::string, ParamValue> key = a.cell;
-    key.erase("lambda");
-    auto it = std::find_if(groups.begin(), groups.end(), [&](const Group& g) {
-      return g.cell == key &&
-             (g.lambda == a.lambda || (std::isnan(g.lambda) && std::isnan(a.lambda)));
-    });
-    if (it == groups.end()) {
-      groups.push_back({std::move(key), a.lambda, {}, {}, {}});
-      it = groups.end() - 1;
-    }
-    it->e.push_back(a.value);
-    it->l.push_back(b.value);
-    it->d.push_back(b.value - a.value);
+    if (std::isnan(a.value) || std::isnan(b.value) || std::isnan(a.lambda)) continue;
+    GroupOf(&cells, a).emplace_back(a.value, b.value);
   }
-  // Grouped by cell (first appearance), λ ascending within each.
-  std::vector<const std::map<std::string, ParamValue>*> order;
-  for (const Group& g : groups)
-    if (std::find_if(order.begin(), order.end(), [&](auto* c) { return *c == g.cell; }) ==
-        order.end())
-      order.push_back(&g.cell);
-  auto rank = [&](const Group& g) {
-    return std::find_if(order.begin(), order.end(), [&](auto* c) { return *c == g.cell; }) -
-           order.begin();
-  };
-  std::vector<const Group*> sorted;
-  for (const Group& g : groups) sorted.push_back(&g);
-  std::stable_sort(sorted.begin(), sorted.end(), [&](const Group* x, const Group* y) {
-    const auto rx = rank(*x), ry = rank(*y);
-    return rx != ry ? rx < ry : x->lambda < y->lambda;
-  });
   std::vector<LearningTrend> out;
-  for (const Group* gp : sorted) {
-    const Group& g = *gp;
-    LearningTrend t;
-    t.cell = g.cell;
-    t.lambda = g.lambda;
-    const int64_t n = static_cast<int64_t>(g.d.size());
-    t.early = Summarize(g.e.data(), n);
-    t.late = Summarize(g.l.data(), n);
-    t.diff = Summarize(g.d.data(), n);
-    t.valid = n >= 2;
-    const double m = t.diff.mean;
-    char ci[32];
-    if (!t.valid) {
-      t.verdict = "too few seeds to test (" + std::to_string(n) + " value; need at least 2)";
-    } else {
-      if (t.diff.variance == 0.0) {  // every job changed by exactly the same amount
-        t.ci95 = 0.0;
-        t.p = m == 0.0 ? 1.0 : 0.0;
-      } else {
-        const double se = std::sqrt(t.diff.variance / static_cast<double>(n));
-        const double df = static_cast<double>(n - 1);
-        t.ci95 = StudentTQuantile(0.975, df) * se;
-        t.p = 2.0 * (1.0 - StudentTCdf(std::fabs(m) / se, df));
+  for (const auto& [cell, by_lambda] : cells) {
+    for (const auto& [lambda, pairs] : by_lambda) {
+      std::vector<double> e, l, d;
+      for (const auto& [x, y] : pairs) {
+        e.push_back(x);
+        l.push_back(y);
+        d.push_back(y - x);
       }
-      std::snprintf(ci, sizeof ci, "%.4g", t.ci95);
-      const std::string numbers = Signed(m) + " ± " + ci + ", " + PText(t.p);
-      if (t.p < kCompareAlpha && m != 0.0)
-        t.verdict = std::string(m > 0 ? "rises" : "falls") + " (late − early " + numbers + ")";
-      else
-        t.verdict = "no significant change (late − early " + numbers + ")";
+      out.push_back(TestTrend(cell, lambda, e, l, d));
     }
-    out.push_back(std::move(t));
   }
   if (out.empty()) return Status::InvalidArgument("no job has both early and late values");
   return out;

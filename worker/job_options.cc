@@ -85,8 +85,8 @@ void JobOptions::AddTo(CLI::App* cmd, int64_t episodes_min, const std::string& e
   std::set<std::string> seen;
   auto add_param = [&](const ParamDef& d, const std::string& task) {
     if (!seen.insert(d.name).second) return;
-    std::string help = d.help + " [" + ParamValueToString(d.default_value) + "; " + d.RuleText() +
-                       "]" + (task.empty() ? "" : " (" + task + ")");
+    std::string help = d.help + " [" + ParamValueToDisplayString(d.default_value) + "; " +
+                       d.RuleText() + "]" + (task.empty() ? "" : " (" + task + ")");
     if (!d.default_from.empty()) help = d.help + " [" + d.RuleText() + "]";
     cmd->add_option_function<std::string>(
         OptionName(d.name), [this, name = d.name](const std::string& v) { params_[name] = v; },

@@ -81,5 +81,13 @@ TEST(ParamValueToString, RoundTrips) {
   EXPECT_EQ(ParamValueToString(ParamValue(std::string("hole"))), "hole");
 }
 
+TEST(ParamValueToDisplayString, ShortestTextThatReadsBack) {
+  EXPECT_EQ(ParamValueToDisplayString(ParamValue(0.15)), "0.15");
+  EXPECT_EQ(ParamValueToDisplayString(ParamValue(1.0 / 3.0)), "0.3333333333333333");
+  EXPECT_EQ(std::stod(ParamValueToDisplayString(ParamValue(1.0 / 3.0))), 1.0 / 3.0);
+  EXPECT_EQ(ParamValueToDisplayString(ParamValue(int64_t{5})), "5");
+  EXPECT_EQ(ParamValueToDisplayString(ParamValue(std::string("hole"))), "hole");
+}
+
 }  // namespace
 }  // namespace dpw
