@@ -210,6 +210,17 @@ int Report(ResultsStore& store, const std::string& sweep, const StatusOr<SweepOu
   return kExitOk;
 }
 
+// Runs the sweep, then reports its outcome from the store while the workers exit and
+// the DDS domain is left (both take a while and need no CPU of this process's reporting).
+int RunAndReport(SweepRunner& runner, ResultsStore& store, const std::string& sweep,
+                 std::unordered_map<std::string, Job>* jobs) {
+  const StatusOr<SweepOutcome> out = runner.Run(g_stop, jobs);
+  std::thread closer([&runner] { runner.Close(); });
+  const int rc = Report(store, sweep, out);
+  closer.join();
+  return rc;
+}
+
 int SweepCmd() {
   const Args& a = A();
   SetUpLogging("dpw-coordinator", a.quiet, a.verbose);
@@ -253,7 +264,7 @@ int SweepCmd() {
   }
   spdlog::info("sweep {}: {} jobs ({} × {} seeds) in {}", spec->name, n_jobs,
                n_jobs / std::max<size_t>(1, spec->seeds.size()), spec->seeds.size(), a.db);
-  return Report(**store, spec->name, runner.Run(g_stop, &by_id));
+  return RunAndReport(runner, **store, spec->name, &by_id);
 }
 
 int ResumeCmd() {
@@ -268,7 +279,7 @@ int ResumeCmd() {
   auto run_options = RunOptions(*spec);
   if (!run_options.ok()) return Fail(run_options.status().message());
   SweepRunner runner(**store, a.sweep, *run_options);
-  return Report(**store, a.sweep, runner.Run(g_stop));
+  return RunAndReport(runner, **store, a.sweep, nullptr);
 }
 
 StatusOr<ReportFormat> ParseFormat(const std::string& f, bool table_ok) {

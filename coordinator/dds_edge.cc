@@ -3,6 +3,8 @@
 #include <cmath>
 #include <vector>
 
+#include <spdlog/spdlog.h>
+
 namespace dpw {
 
 CoordinatorEdge::~CoordinatorEdge() = default;
@@ -11,6 +13,7 @@ StatusOr<std::unique_ptr<CoordinatorEdge>> CoordinatorEdge::Create(const dds::Op
                                                                    const std::string& id) {
   std::unique_ptr<CoordinatorEdge> e(new CoordinatorEdge());
   e->id_ = id;
+  e->partition_ = options.partition;
   Status st = dds::CreateDomain(options, &e->d_);
   if (!st.ok()) return st;
   struct E {
@@ -18,8 +21,7 @@ StatusOr<std::unique_ptr<CoordinatorEdge>> CoordinatorEdge::Create(const dds::Op
     dds_entity_t topic;
     bool writer;
   };
-  for (const E& x : {E{&e->assign_w_, e->d_.job_assignment.get(), true},
-                     E{&e->control_w_, e->d_.control.get(), true},
+  for (const E& x : {E{&e->control_w_, e->d_.control.get(), true},
                      E{&e->status_r_, e->d_.worker_status.get(), false},
                      E{&e->chunk_r_, e->d_.curve_chunk.get(), false},
                      E{&e->end_r_, e->d_.job_status.get(), false}}) {
@@ -40,6 +42,34 @@ StatusOr<std::unique_ptr<CoordinatorEdge>> CoordinatorEdge::Create(const dds::Op
     if (rc < 0) return dds::DdsError("attaching to waitset", rc);
   }
   return e;
+}
+
+StatusOr<CoordinatorEdge::Assignee*> CoordinatorEdge::AssigneeOf(const std::string& worker_id) {
+  auto it = assignees_.find(worker_id);
+  if (it != assignees_.end()) return &it->second;
+  auto part = dds::WorkerPartitionOf(partition_, worker_id);
+  if (!part.ok()) return part.status();
+  Assignee a;
+  auto w = dds::CreateInPartition(d_, d_.job_assignment.get(), /*writer=*/true, *part, &a.publisher);
+  if (!w.ok()) return w.status();
+  a.writer = *w;
+  // Wake the waitset when it matches (see ReleaseMatched).
+  dds_return_t rc = dds_set_status_mask(a.writer, DDS_PUBLICATION_MATCHED_STATUS);
+  if (rc >= 0) rc = dds_waitset_attach(waitset_.get(), a.writer, a.writer);
+  if (rc < 0) return dds::DdsError("watching the assignment writer of " + worker_id, rc);
+  return &assignees_.emplace(worker_id, std::move(a)).first->second;
+}
+
+void CoordinatorEdge::ReleaseMatched(EdgeEvents* ev) {
+  for (auto& [id, a] : assignees_) {
+    if (a.matched) continue;
+    dds_publication_matched_status_t st;
+    if (dds_get_publication_matched_status(a.writer, &st) != DDS_RETCODE_OK || st.current_count == 0)
+      continue;
+    a.matched = true;
+    dds_waitset_detach(waitset_.get(), a.writer);
+    if (!a.held.worker_id.empty()) ev->workers_up.push_back(std::move(a.held));
+  }
 }
 
 Status CoordinatorEdge::Assign(const std::string& job_id, int64_t attempt,
@@ -75,8 +105,10 @@ Status CoordinatorEdge::Assign(const std::string& job_id, int64_t attempt,
   a.params._release = false;
   a.seed = job.seed;
   a.episodes = job.episodes;
+  auto to = AssigneeOf(worker_id);
+  if (!to.ok()) return to.status();
   // A worker that died and has not expired yet may hold the writer up for a while.
-  return dds::Write(assign_w_.get(), &a, /*one_shot=*/true, DDS_SECS(10));
+  return dds::Write((*to)->writer, &a, /*one_shot=*/true, DDS_SECS(10));
 }
 
 Status CoordinatorEdge::Cancel(const std::string& worker_id, const std::string& job_id) {
@@ -102,9 +134,19 @@ Status CoordinatorEdge::Wait(double timeout_s, EdgeEvents* ev) {
       status_r_.get(), "worker status", [&](const dpw_idl_WorkerStatus& s, const dds_sample_info_t& info) {
         if (info.instance_state != DDS_IST_ALIVE) {
           ev->workers_lost.push_back(s.worker_id);  // key fields are valid in invalid samples
+          if (auto it = assignees_.find(s.worker_id); it != assignees_.end()) {
+            dds_waitset_detach(waitset_.get(), it->second.writer);
+            assignees_.erase(it);
+          }
           return;
         }
         if (!info.valid_data) return;
+        auto to = AssigneeOf(s.worker_id);
+        if (!to.ok()) {  // a worker this coordinator cannot address: not used
+          if (refused_.insert(s.worker_id).second)
+            spdlog::warn("ignoring worker {}: {}", s.worker_id, to.status().message());
+          return;
+        }
         WorkerUpdate u;
         u.worker_id = s.worker_id;
         u.host = s.host;
@@ -114,9 +156,13 @@ Status CoordinatorEdge::Wait(double timeout_s, EdgeEvents* ev) {
         u.busy = s.busy;
         u.queued = s.queued;
         u.jobs_done = s.jobs_done;
-        ev->workers_up.push_back(std::move(u));
+        if ((*to)->matched)
+          ev->workers_up.push_back(std::move(u));
+        else
+          (*to)->held = std::move(u);
       });
   if (!st.ok()) return st;
+  ReleaseMatched(ev);
   st = dds::TakeAll<dpw_idl_CurveChunk>(
       chunk_r_.get(), "curve chunks", [&](const dpw_idl_CurveChunk& c, const dds_sample_info_t& info) {
         if (!info.valid_data || id_ != c.coordinator_id) return;  // another coordinator's

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
+#include <set>
 #include <memory>
 #include <string>
 #include <vector>
@@ -69,15 +71,32 @@ class CoordinatorEdge {
   // Asks `worker_id` (every worker when empty) to shut down.
   Status Shutdown(const std::string& worker_id);
   // Waits up to `timeout_s` for samples, then takes everything available into `events`.
+  // A worker is reported up only once the writer of its assignments has matched its
+  // reader, so that nothing assigned to it is written into the void.
   Status Wait(double timeout_s, EdgeEvents* events);
 
  private:
+  // The writer of one worker's assignments, in that worker's partition.
+  struct Assignee {
+    dds::Entity publisher;  // owns the writer
+    dds_entity_t writer = 0;
+    bool matched = false;
+    WorkerUpdate held;      // its latest announcement, until matched
+  };
+
   CoordinatorEdge() = default;
+  // Returns the assignee of `worker_id`, creating its writer when new.
+  StatusOr<Assignee*> AssigneeOf(const std::string& worker_id);
+  // Moves the held announcements of newly matched assignees into `ev`.
+  void ReleaseMatched(EdgeEvents* ev);
 
   std::string id_;
+  std::string partition_;  // the service's
   dds::Domain d_;
-  dds::Entity assign_w_, control_w_, status_r_, chunk_r_, end_r_;
+  dds::Entity control_w_, status_r_, chunk_r_, end_r_;
   dds::Entity waitset_, c_status_, c_chunk_, c_end_;
+  std::map<std::string, Assignee> assignees_;  // by worker id; erased when it is lost
+  std::set<std::string> refused_;              // workers with ids that cannot be addressed
 };
 
 }  // namespace dpw

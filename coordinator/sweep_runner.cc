@@ -250,12 +250,20 @@ class SweepRunner::Loop {
     out.interrupted = interrupted;
     const std::string state = interrupted ? "interrupted" : c.failed > 0 ? "failed" : "done";
     const Status set = store_.SetSweepState(sweep_, state);
-    local_.Stop(std::chrono::seconds(10), told ? std::chrono::milliseconds(500)
-                                               : std::chrono::milliseconds(0));
+    told_ = told;
     out.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     if (!set.ok()) return set;
     return out;
   }
+
+ public:
+  void Close() {
+    local_.Stop(std::chrono::seconds(10), told_ ? std::chrono::milliseconds(500)
+                                                : std::chrono::milliseconds(0));
+    edge_.reset();
+  }
+
+ private:
 
   ResultsStore& store_;
   std::string sweep_;
@@ -268,6 +276,7 @@ class SweepRunner::Loop {
   std::unordered_map<std::string, double> seen_;  // live workers → last recorded
   int64_t episodes_ = 0;
   int64_t done_this_run_ = 0;
+  bool told_ = false;  // the local workers were sent the shutdown message
   Clock::time_point epoch_ = Clock::now();
   Clock::time_point t0_ = Clock::now();
 };
@@ -276,7 +285,9 @@ SweepRunner::SweepRunner(ResultsStore& store, const std::string& sweep,
                          const SweepRunOptions& options)
     : loop_(std::make_unique<Loop>(store, sweep, options)) {}
 
-SweepRunner::~SweepRunner() = default;
+SweepRunner::~SweepRunner() { Close(); }
+
+void SweepRunner::Close() { loop_->Close(); }
 
 Status SweepRunner::Start() { return loop_->Start(); }
 

@@ -54,6 +54,11 @@ class SweepRunner {
   // DDS end the run with that status.
   StatusOr<SweepOutcome> Run(const std::atomic<bool>& stop,
                              std::unordered_map<std::string, Job>* jobs = nullptr);
+  // Waits for the local workers to exit (they were told to at the end of Run; SIGTERM
+  // after a grace period) and leaves the DDS domain. Touches neither the store nor the
+  // caller's state, so a caller may report from the store on another thread meanwhile.
+  // Idempotent; the destructor calls it.
+  void Close();
 
  private:
   class Loop;

@@ -74,6 +74,13 @@ StatusOr<std::string> InterfaceConfig(const std::string& iface, int max_particip
 
 std::string PartitionOf(const std::string& service) { return "dpwsweep." + service; }
 
+StatusOr<std::string> WorkerPartitionOf(const std::string& partition, const std::string& worker_id) {
+  if (worker_id.empty() || worker_id.find_first_of("*?\\") != std::string::npos)
+    return Status::InvalidArgument("worker id '" + worker_id +
+                                   "' is empty or holds a partition wildcard (* ? \\)");
+  return partition + "/worker/" + worker_id;
+}
+
 namespace {
 
 StatusOr<dds_entity_t> Check(const std::string& what, dds_entity_t e) {
@@ -152,6 +159,23 @@ StatusOr<dds_entity_t> CreateReader(const Domain& d, dds_entity_t topic) {
   Qos q;
   SetTopicQos(topic, d, q.get());
   return Check("creating reader", dds_create_reader(d.subscriber.get(), topic, q.get(), nullptr));
+}
+
+StatusOr<dds_entity_t> CreateInPartition(const Domain& d, dds_entity_t topic, bool writer,
+                                         const std::string& partition, Entity* group) {
+  Qos gq;
+  const char* part = partition.c_str();
+  dds_qset_partition(gq.get(), 1, &part);
+  auto g = Check(writer ? "creating publisher" : "creating subscriber",
+                 writer ? dds_create_publisher(d.participant.get(), gq.get(), nullptr)
+                        : dds_create_subscriber(d.participant.get(), gq.get(), nullptr));
+  if (!g.ok()) return g.status();
+  *group = Entity(*g);
+  Qos q;
+  SetTopicQos(topic, d, q.get());
+  return Check(writer ? "creating writer" : "creating reader",
+               writer ? dds_create_writer(group->get(), topic, q.get(), nullptr)
+                      : dds_create_reader(group->get(), topic, q.get(), nullptr));
 }
 
 Status Write(dds_entity_t writer, const void* sample, bool one_shot, dds_duration_t patience,

@@ -91,6 +91,12 @@ StatusOr<std::string> InterfaceConfig(const std::string& iface, int max_particip
 // The partition name of service instance `service`.
 std::string PartitionOf(const std::string& service);
 
+// The partition in which worker `worker_id` of the service in `partition` reads its
+// JobAssignments: the coordinator writes each one to its worker alone, so an assignment
+// costs one message and one wake-up however many workers there are. InvalidArgument if
+// `worker_id` is empty or holds a partition wildcard (* or ?) or a backslash.
+StatusOr<std::string> WorkerPartitionOf(const std::string& partition, const std::string& worker_id);
+
 // One process's participant and the five topics of the protocol.
 struct Domain {
   Entity domain;       // only when a config was given (dds_create_domain)
@@ -111,6 +117,11 @@ inline constexpr dds_duration_t kWorkerLease = DDS_SECS(3);
 StatusOr<dds_entity_t> CreateWriter(const Domain& d, dds_entity_t topic);
 // Creates the reader of `topic` with the protocol's QoS for it.
 StatusOr<dds_entity_t> CreateReader(const Domain& d, dds_entity_t topic);
+// Creates, in `*group`, a publisher (`writer` true) or subscriber in `partition` alone,
+// and in it the writer or reader of `topic` with the protocol's QoS, returned. Resetting
+// `*group` deletes both.
+StatusOr<dds_entity_t> CreateInPartition(const Domain& d, dds_entity_t topic, bool writer,
+                                         const std::string& partition, Entity* group);
 
 // Writes `sample` with `writer` (and, when `one_shot`, disposes and unregisters its
 // instance), then flushes the writer. A reliable keep-all writer whose reader does not

@@ -55,12 +55,18 @@ StatusOr<std::unique_ptr<WorkerEdge>> WorkerEdge::Create(const dds::Options& opt
   for (const W& w : {W{&e->status_w_, e->d_.worker_status.get(), true},
                      W{&e->chunk_w_, e->d_.curve_chunk.get(), true},
                      W{&e->end_w_, e->d_.job_status.get(), true},
-                     W{&e->assign_r_, e->d_.job_assignment.get(), false},
                      W{&e->control_r_, e->d_.control.get(), false}}) {
     auto ent = w.writer ? dds::CreateWriter(e->d_, w.topic) : dds::CreateReader(e->d_, w.topic);
     if (!ent.ok()) return ent.status();
     *w.slot = dds::Entity(*ent);
   }
+  // Assignments come in this worker's own partition.
+  auto part = dds::WorkerPartitionOf(options.partition, worker_id);
+  if (!part.ok()) return part.status();
+  auto reader = dds::CreateInPartition(e->d_, e->d_.job_assignment.get(), /*writer=*/false, *part,
+                                       &e->assign_sub_);
+  if (!reader.ok()) return reader.status();
+  e->assign_r_ = dds::Entity(*reader);
   const dds_entity_t ws = dds_create_waitset(e->d_.participant.get());
   if (ws < 0) return dds::DdsError("creating waitset", ws);
   e->waitset_ = dds::Entity(ws);

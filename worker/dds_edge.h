@@ -93,6 +93,7 @@ class WorkerEdge {
   std::string worker_id_;
   std::atomic<bool> stopping_{false};
   dds::Domain d_;
+  dds::Entity assign_sub_;  // the subscriber of this worker's own partition
   dds::Entity status_w_, chunk_w_, end_w_, assign_r_, control_r_;
   dds::Entity waitset_, assign_cond_, control_cond_;
 };

@@ -21,3 +21,6 @@ set_tests_properties(reproduce_small PROPERTIES TIMEOUT 300)
 dpw_test(netns_test netns_test.cc LIBS dpw_sweep_fixture)
 target_compile_definitions(netns_test PRIVATE DPW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(netns_test dpw-coordinator dpw-worker)
+
+# The three DDS edges in one process: per-worker assignment partitions.
+dpw_test(assignment_routing_test assignment_routing_test.cc LIBS dpw_coordinator dpw_worker_service dpw_envs)
