@@ -8,8 +8,11 @@
 namespace dpw {
 namespace {
 
+// "%.17g": to_chars with a precision is printf's conversion, several times faster.
 std::string FormatReal(double v) {
   char buf[40];
+  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 17);
+  if (ec == std::errc()) return std::string(buf, end);
   std::snprintf(buf, sizeof buf, "%.17g", v);
   return buf;
 }

@@ -254,13 +254,12 @@ int SweepCmd() {
     // fragmented, costs ~0.1 s of an otherwise idle machine.
     std::vector<NewJob> nj;
     nj.reserve(n_jobs);
-    for (auto& j : expanded) {
-      by_id.emplace(j.id, j.job);
-      nj.push_back({std::move(j.id), std::move(j.job), std::move(j.cell)});
-    }
+    for (auto& j : expanded) nj.push_back({std::move(j.id), std::move(j.job), std::move(j.cell)});
     std::vector<SweepJob>().swap(expanded);
     if (Status s = (*store)->AddSweepJobs(spec->name, nj); !s.ok())
       return Fail(s.message(), kExitFailedJobs);
+    by_id.reserve(n_jobs);
+    for (auto& j : nj) by_id.emplace(std::move(j.id), std::move(j.job));
   }
   spdlog::info("sweep {}: {} jobs ({} × {} seeds) in {}", spec->name, n_jobs,
                n_jobs / std::max<size_t>(1, spec->seeds.size()), spec->seeds.size(), a.db);

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <map>
+#include <thread>
 #include <unordered_map>
 
 #include <spdlog/spdlog.h>
@@ -258,9 +259,11 @@ class SweepRunner::Loop {
 
  public:
   void Close() {
+    // The domain is left (Cyclone delivers what is written first) while the workers exit.
+    std::thread leave([this] { edge_.reset(); });
     local_.Stop(std::chrono::seconds(10), told_ ? std::chrono::milliseconds(500)
                                                 : std::chrono::milliseconds(0));
-    edge_.reset();
+    leave.join();
   }
 
  private:
