@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # dpw-bench-sweep: end-to-end figures of the sweep service on this machine, each the
 # median of several runs, every run a fresh DB with local workers on loopback DDS:
-#   1. per-job overhead: 10 000 one-episode jobs, 2 local workers → jobs/s
+#   1. per-job overhead: 10 000 one-episode jobs, 2 local workers → jobs/s; the same
+#      with 16 local workers (every assignment must reach its one worker only)
 #   2. ingest: one-step episodes, 20 jobs × 50 000 episodes → curve points/s into the store
 #   3. scheduling efficiency on fig1.toml with a subset of seeds: Σ job CPU ÷ (cores × wall)
 # Usage: bench/bench_sweep.sh [BUILD_DIR] [--runs N] [--fig1-seeds S]
@@ -30,12 +31,12 @@ unset CYCLONEDDS_URI
 
 median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
 
-# run_sweep SPEC → prints wall seconds; the DB is $work/db
+# run_sweep SPEC [WORKERS] → prints wall seconds; the DB is $work/db
 run_sweep() {
   rm -f "$work"/db*
   local t0 t1
   t0=$(date +%s.%N)
-  "$coord" sweep "$1" --db "$work/db" --local-workers 2 --quiet --domain 77 >/dev/null
+  "$coord" sweep "$1" --db "$work/db" --local-workers "${2:-2}" --quiet --domain 77 >/dev/null
   t1=$(date +%s.%N)
   awk -v a="$t0" -v b="$t1" 'BEGIN { print b - a }'
 }
@@ -65,6 +66,14 @@ for i in $(seq "$runs"); do
   rates+=("$(awk -v w="$w" 'BEGIN { print 10000 / w }')")
 done
 printf 'per-job overhead: 10000 one-episode jobs: %.0f jobs/s (runs: %s)\n' \
+  "$(printf '%s\n' "${rates[@]}" | median)" "$(printf '%.0f ' "${rates[@]}")"
+
+rates=()
+for i in $(seq "$runs"); do
+  w=$(run_sweep "$work/tiny.toml" 16)
+  rates+=("$(awk -v w="$w" 'BEGIN { print 10000 / w }')")
+done
+printf 'per-job overhead, 16 local workers: 10000 one-episode jobs: %.0f jobs/s (runs: %s)\n' \
   "$(printf '%s\n' "${rates[@]}" | median)" "$(printf '%.0f ' "${rates[@]}")"
 
 rates=()
