@@ -1,5 +1,6 @@
 #include "worker/dds_edge.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <thread>
@@ -91,17 +92,18 @@ bool WorkerEdge::WaitMatched(dds_entity_t writer, double timeout_s) {
       dds_waitset_attach(ws.get(), writer, writer) < 0)
     return false;
   const dds_time_t deadline = dds_time() + static_cast<dds_duration_t>(timeout_s * 1e9);
-  while (dds_time() < deadline) {
+  while (dds_time() < deadline && !stopping_.load()) {
     if (dds_get_publication_matched_status(writer, &st) == DDS_RETCODE_OK && st.current_count > 0)
       return true;
-    dds_waitset_wait_until(ws.get(), nullptr, 0, deadline);
+    // In slices, so that Stop() is seen.
+    dds_waitset_wait_until(ws.get(), nullptr, 0, std::min(deadline, dds_time() + DDS_MSECS(50)));
   }
   return false;
 }
 
 Status WorkerEdge::Write(dds_entity_t writer, const void* sample, bool one_shot) {
   // Results written before discovery has matched the coordinator's reader would be lost.
-  if (writer != status_w_.get()) WaitMatched(writer, 10.0);
+  if (writer != status_w_.get() && !stopping_.load()) WaitMatched(writer, 10.0);
   // Wait out a coordinator that died (until its lease expires), not a stopping worker.
   return dds::Write(writer, sample, one_shot, DDS_SECS(60), &stopping_);
 }

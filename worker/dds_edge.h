@@ -81,7 +81,8 @@ class WorkerEdge {
   // takes everything available.
   Status Wait(double timeout_s, std::vector<AssignedJob>* jobs, std::vector<RejectedJob>* rejected,
               std::vector<ControlMessage>* controls);
-  // Makes publishing give up instead of waiting for an unresponsive reader (on shutdown).
+  // Makes publishing give up instead of waiting for an unresponsive or departed reader
+  // (on shutdown); a publish already waiting for its reader to match returns within 50 ms.
   void Stop();
 
  private:

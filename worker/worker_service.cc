@@ -285,8 +285,11 @@ Status ServeWorker(const WorkerOptions& opt, const std::atomic<bool>& stop) {
     }
   }
   // Stop: running jobs end after their current episode and report interrupted; queued
-  // ones are reported interrupted so they are reassigned without a failure.
-  if (!shutdown && !stop.load()) edge.Stop();  // a DDS error: do not wait on readers
+  // ones are reported interrupted so they are reassigned without a failure. Stopped by a
+  // signal, the worker waits for the coordinator to take those reports; told to shut down
+  // (the coordinator has made its store final and is leaving) or after a DDS error, it
+  // does not wait for readers.
+  if (!stop.load()) edge.Stop();
   for (const auto& t : queue.Close())
     edge.PublishEnd(t->a.job_id, t->a.attempt, t->a.coordinator_id, AttemptEnd::kInterrupted, 0, 0, 0, "worker stopping");
   for (auto& th : slots) th.join();

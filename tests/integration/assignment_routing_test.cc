@@ -1,12 +1,13 @@
-// Assignment routing over real loopback DDS, all three edges in this process: the
+// The DDS edges over real loopback DDS, all in this process. Assignment routing: the
 // coordinator reports a worker up only once the writer of its assignments has matched
 // the worker's reader, and each assignment travels in its worker's own partition, so a
 // reader in another worker's partition, or in the service's partition itself, never
-// receives it.
+// receives it. A stopping worker does not wait for a reader that is gone.
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <cstdlib>
+#include <future>
 #include <memory>
 #include <set>
 #include <string>
@@ -141,6 +142,19 @@ TEST_F(AssignmentRoutingTest, EachAssignmentReachesOnlyItsWorkersPartition) {
   EXPECT_EQ(Received(*a), std::vector<std::string>{for_a});
   EXPECT_EQ(spy_a->Take(std::chrono::seconds(10)), std::vector<std::string>{for_a});
   EXPECT_TRUE(spy_service->Take(std::chrono::milliseconds(0)).empty());
+}
+
+TEST_F(AssignmentRoutingTest, StopReleasesAPublishWaitingForItsReader) {
+  // No coordinator: a report waits (up to 10 s) for a reader to match, until Stop().
+  auto w = StartWorker("routing-lonely:3:cccc");
+  ASSERT_TRUE(w);
+  auto publish = std::async(std::launch::async, [&] {
+    return w->PublishEnd("job", 1, "coordinator:1:gone", AttemptEnd::kInterrupted, 0, 0, 0, "x");
+  });
+  EXPECT_EQ(publish.wait_for(std::chrono::milliseconds(300)), std::future_status::timeout);
+  w->Stop();
+  ASSERT_EQ(publish.wait_for(std::chrono::seconds(2)), std::future_status::ready);
+  EXPECT_TRUE(publish.get().ok());
 }
 
 TEST(WorkerPartitionOfTest, WildcardsAndEmptyIdsAreRejected) {
