@@ -53,6 +53,7 @@ StatusOr<CoordinatorEdge::Assignee*> CoordinatorEdge::AssigneeOf(const std::stri
   auto w = dds::CreateInPartition(d_, d_.job_assignment.get(), /*writer=*/true, *part, &a.publisher);
   if (!w.ok()) return w.status();
   a.writer = *w;
+  a.since = dds_time();
   // Wake the waitset when it matches (see ReleaseMatched).
   dds_return_t rc = dds_set_status_mask(a.writer, DDS_PUBLICATION_MATCHED_STATUS);
   if (rc >= 0) rc = dds_waitset_attach(waitset_.get(), a.writer, a.writer);
@@ -64,8 +65,15 @@ void CoordinatorEdge::ReleaseMatched(EdgeEvents* ev) {
   for (auto& [id, a] : assignees_) {
     if (a.matched) continue;
     dds_publication_matched_status_t st;
-    if (dds_get_publication_matched_status(a.writer, &st) != DDS_RETCODE_OK || st.current_count == 0)
+    if (dds_get_publication_matched_status(a.writer, &st) != DDS_RETCODE_OK || st.current_count == 0) {
+      if (!a.warned && !a.held.worker_id.empty() && dds_time() - a.since > DDS_SECS(5)) {
+        a.warned = true;
+        spdlog::warn("worker {} (version {}) is not used: it announced itself, but no reader of "
+                     "assignments in its partition matched within 5 s (an older dpw-worker?)",
+                     id, a.held.version);
+      }
       continue;
+    }
     a.matched = true;
     dds_waitset_detach(waitset_.get(), a.writer);
     if (!a.held.worker_id.empty()) ev->workers_up.push_back(std::move(a.held));

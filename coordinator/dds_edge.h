@@ -82,6 +82,8 @@ class CoordinatorEdge {
     dds_entity_t writer = 0;
     bool matched = false;
     WorkerUpdate held;      // its latest announcement, until matched
+    dds_time_t since = 0;   // when the writer was made
+    bool warned = false;    // that it has not matched for a while
   };
 
   CoordinatorEdge() = default;

@@ -144,6 +144,37 @@ TEST_F(AssignmentRoutingTest, EachAssignmentReachesOnlyItsWorkersPartition) {
   EXPECT_TRUE(spy_service->Take(std::chrono::milliseconds(0)).empty());
 }
 
+TEST_F(AssignmentRoutingTest, AWorkerWithoutAnAssignmentReaderIsNeverUp) {
+  // An announcement with no reader in the worker's partition (as from a dpw-worker of
+  // the shared-partition protocol): the coordinator must never count it as up.
+  auto coord = CoordinatorEdge::Create(opt_, "coordinator:1:test");
+  ASSERT_TRUE(coord.ok()) << coord.status().message();
+  dds::Domain d;
+  ASSERT_TRUE(dds::CreateDomain(opt_, &d).ok());
+  auto writer = dds::CreateWriter(d, d.worker_status.get());
+  ASSERT_TRUE(writer.ok());
+  dpw_idl_WorkerStatus ghost{};
+  dds::CopyBounded("routing-ghost:4:dddd", ghost.worker_id, sizeof ghost.worker_id);
+  dds::CopyBounded("0.0-old", ghost.version, sizeof ghost.version);
+  ghost.slots = 1;
+  ASSERT_TRUE(dds::Write(*writer, &ghost, false, DDS_SECS(1)).ok());
+  auto real = StartWorker("routing-real:5:eeee");
+  ASSERT_TRUE(real);
+  // The real worker comes up; the ghost does not, through and past the 5 s after which
+  // the coordinator warns about it.
+  bool real_up = false;
+  for (const auto end = Clock::now() + std::chrono::seconds(6); Clock::now() < end;) {
+    EdgeEvents ev;
+    ASSERT_TRUE((*coord)->Wait(0.2, &ev).ok());
+    for (const auto& u : ev.workers_up) {
+      EXPECT_NE(u.worker_id, "routing-ghost:4:dddd");
+      real_up = real_up || u.worker_id == "routing-real:5:eeee";
+    }
+  }
+  EXPECT_TRUE(real_up);
+  dds_delete(*writer);
+}
+
 TEST_F(AssignmentRoutingTest, StopReleasesAPublishWaitingForItsReader) {
   // No coordinator: a report waits (up to 10 s) for a reader to match, until Stop().
   auto w = StartWorker("routing-lonely:3:cccc");
