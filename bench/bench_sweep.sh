@@ -85,11 +85,27 @@ done
 printf 'ingest: %d curve points per run: %.0f points/s (runs: %s)\n' "$rows" \
   "$(printf '%s\n' "${rates[@]}" | median)" "$(printf '%.0f ' "${rates[@]}")"
 
+# CPU seconds (user + system) of this shell's waited-for children, from `times` output in
+# FILE (`times` must run in this shell itself: a subshell does not see them).
+children_cpu() {
+  awk 'NR == 2 { t = 0; for (i = 1; i <= 2; ++i) { split($i, p, "m"); t += p[1] * 60 + p[2] } print t }' "$1"
+}
+
 effs=()
+splits=()
 for i in $(seq "$runs"); do
+  times > "$work/times0"
   w=$(run_sweep "$work/fig1.toml")
+  times > "$work/times1"
+  c0=$(children_cpu "$work/times0")
+  c1=$(children_cpu "$work/times1")
   cpu=$(sqlite3 "$work/db" "SELECT SUM(cpu_seconds) FROM jobs WHERE state = 'done'")
   effs+=("$(awk -v c="$cpu" -v n="$cores" -v w="$w" 'BEGIN { print c / (n * w) }')")
+  splits+=("$(awk -v c="$cpu" -v n="$cores" -v w="$w" -v t0="$c0" -v t1="$c1" 'BEGIN {
+    t = t1 - t0; printf "%.1f core-s: jobs %.2f, other CPU %.2f, idle %.2f", n * w, c, t - c, n * w - t }')")
 done
 printf 'scheduling efficiency: fig1.toml with %d seeds (%d jobs): %.3f (runs: %s)\n' "$fig1_seeds" \
   $((fig1_seeds * 8)) "$(printf '%s\n' "${effs[@]}" | median)" "$(printf '%.3f ' "${effs[@]}")"
+# Where each run's cores × wall went: the jobs' CPU as the workers report it, every other
+# CPU second of the coordinator and its workers (store, DDS, start-up), and idle time.
+printf '  run %s\n' "${splits[@]}"
