@@ -167,13 +167,17 @@ StatusOr<SweepRunOptions> RunOptions(const SweepSpec& spec) {
   opt.quiet = a.quiet;
   opt.db_path = a.db;
   opt.heartbeat = a.heartbeat;
+  opt.local_only = !open && !user_uri && a.dds_config.empty() && opt.local_workers > 0;
   std::signal(SIGINT, OnStopSignal);
   std::signal(SIGTERM, OnStopSignal);
   return opt;
 }
 
-// Prints the outcome of a run and returns the exit code.
-int Report(ResultsStore& store, const std::string& sweep, const StatusOr<SweepOutcome>& out) {
+// Prints the outcome of a run and returns the exit code. `local_cores` > 0: the jobs ran
+// on this machine's cores alone, that many of them at a time at most (their busy share
+// is shown).
+int Report(ResultsStore& store, const std::string& sweep, const StatusOr<SweepOutcome>& out,
+           int local_cores) {
   const Args& a = A();
   if (!out.ok()) {
     std::fprintf(stderr, "error: %s\nerror: resume with: dpw-coordinator resume --db %s --sweep %s\n",
@@ -190,9 +194,19 @@ int Report(ResultsStore& store, const std::string& sweep, const StatusOr<SweepOu
     return kExitInterrupted;
   }
   if (!a.quiet) {
-    std::fprintf(stdout, "sweep %s: %lld of %lld jobs done (%lld this run) in %.1f s; results in %s\n",
+    std::string busy;
+    if (local_cores > 0 && o.wall_seconds > 0 && o.done_this_run > 0) {
+      char b[64];
+      std::snprintf(b, sizeof b, ", %.0f%% of %d cores", 100.0 * o.job_cpu_seconds / (local_cores * o.wall_seconds),
+                    local_cores);
+      busy = b;
+    }
+    std::fprintf(stdout,
+                 "sweep %s: %lld of %lld jobs done (%lld this run) in %.1f s (%.1f s of job CPU%s); "
+                 "results in %s\n",
                  sweep.c_str(), static_cast<long long>(o.done), static_cast<long long>(o.total),
-                 static_cast<long long>(o.done_this_run), o.wall_seconds, a.db.c_str());
+                 static_cast<long long>(o.done_this_run), o.wall_seconds, o.job_cpu_seconds,
+                 busy.c_str(), a.db.c_str());
     WriteResults(store, sweep, ReportFormat::kTable, 20, stdout);
     std::fprintf(stdout, "more: dpw-coordinator results --db %s --sweep %s; curves: dpw-coordinator "
                          "export --db %s --sweep %s\n",
@@ -213,10 +227,12 @@ int Report(ResultsStore& store, const std::string& sweep, const StatusOr<SweepOu
 // Runs the sweep, then reports its outcome from the store while the workers exit and
 // the DDS domain is left (both take a while and need no CPU of this process's reporting).
 int RunAndReport(SweepRunner& runner, ResultsStore& store, const std::string& sweep,
-                 std::unordered_map<std::string, Job>* jobs) {
+                 const SweepRunOptions& options, std::unordered_map<std::string, Job>* jobs) {
   const StatusOr<SweepOutcome> out = runner.Run(g_stop, jobs);
   std::thread closer([&runner] { runner.Close(); });
-  const int rc = Report(store, sweep, out);
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int rc = Report(store, sweep, out,
+                        options.local_only ? std::min(options.local_workers, cores) : 0);
   closer.join();
   return rc;
 }
@@ -263,7 +279,7 @@ int SweepCmd() {
   }
   spdlog::info("sweep {}: {} jobs ({} × {} seeds) in {}", spec->name, n_jobs,
                n_jobs / std::max<size_t>(1, spec->seeds.size()), spec->seeds.size(), a.db);
-  return RunAndReport(runner, **store, spec->name, &by_id);
+  return RunAndReport(runner, **store, spec->name, *run_options, &by_id);
 }
 
 int ResumeCmd() {
@@ -278,7 +294,7 @@ int ResumeCmd() {
   auto run_options = RunOptions(*spec);
   if (!run_options.ok()) return Fail(run_options.status().message());
   SweepRunner runner(**store, a.sweep, *run_options);
-  return RunAndReport(runner, **store, a.sweep, nullptr);
+  return RunAndReport(runner, **store, a.sweep, *run_options, nullptr);
 }
 
 StatusOr<ReportFormat> ParseFormat(const std::string& f, bool table_ok) {

@@ -152,6 +152,7 @@ class SweepRunner::Loop {
     switch (e.kind) {
       case SchedulerEvent::Kind::kDone:
         ++done_this_run_;
+        job_cpu_seconds_ += e.cpu_seconds;
         jobs_.erase(e.job_id);
         spdlog::debug("job {} done by {}; jobs done: {}", e.job_id, e.worker_id,
                       scheduler_.counts().done);
@@ -248,6 +249,7 @@ class SweepRunner::Loop {
     out.failed = c.failed;
     out.total = c.total();
     out.done_this_run = done_this_run_;
+    out.job_cpu_seconds = job_cpu_seconds_;
     out.interrupted = interrupted;
     const std::string state = interrupted ? "interrupted" : c.failed > 0 ? "failed" : "done";
     const Status set = store_.SetSweepState(sweep_, state);
@@ -279,6 +281,7 @@ class SweepRunner::Loop {
   std::unordered_map<std::string, double> seen_;  // live workers → last recorded
   int64_t episodes_ = 0;
   int64_t done_this_run_ = 0;
+  double job_cpu_seconds_ = 0;
   bool told_ = false;  // the local workers were sent the shutdown message
   Clock::time_point epoch_ = Clock::now();
   Clock::time_point t0_ = Clock::now();

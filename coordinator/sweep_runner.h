@@ -25,6 +25,7 @@ struct SweepRunOptions {
   bool quiet = false;
   std::string db_path;          // for messages
   std::string heartbeat;        // a file touched about once a second while running
+  bool local_only = false;      // a private service: only the local workers serve it
 };
 
 // The outcome of a run.
@@ -33,6 +34,7 @@ struct SweepOutcome {
   int64_t done_this_run = 0;
   bool interrupted = false;
   double wall_seconds = 0;
+  double job_cpu_seconds = 0;   // the CPU time of the jobs done this run, as reported
 };
 
 // Runs one sweep's unfinished jobs: the event loop. Not thread-safe; not copyable.

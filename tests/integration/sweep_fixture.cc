@@ -141,6 +141,12 @@ int64_t SweepFixture::TotalFailures(const std::string& sweep) {
   return v.empty() ? -1 : std::atoll(v[0].c_str());
 }
 
+double SweepFixture::JobCpuSeconds(const std::string& sweep) {
+  const auto v = Query(db_, "SELECT COALESCE(SUM(j.cpu_seconds), 0) FROM jobs j JOIN sweep_jobs s ON "
+                            "s.job_id = j.id WHERE s.sweep = '" + sweep + "' AND j.state = 'done'");
+  return v.empty() ? -1 : std::atof(v[0].c_str());
+}
+
 std::vector<std::string> SweepFixture::WorkersThatDidJobs(const std::string& sweep) {
   return Query(db_, "SELECT DISTINCT j.worker FROM jobs j JOIN sweep_jobs s ON s.job_id = j.id "
                     "WHERE s.sweep = '" + sweep + "' AND j.state = 'done'");

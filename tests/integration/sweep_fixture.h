@@ -36,6 +36,8 @@ class SweepFixture : public ::testing::Test {
   void ExpectCompleteAndIdentical(const std::string& spec_path);
   // Returns the total failures recorded over the sweep's jobs.
   int64_t TotalFailures(const std::string& sweep);
+  // Returns the sum of the CPU seconds recorded for the sweep's done jobs.
+  double JobCpuSeconds(const std::string& sweep);
   // Returns the distinct workers that finished jobs of the sweep.
   std::vector<std::string> WorkersThatDidJobs(const std::string& sweep);
 

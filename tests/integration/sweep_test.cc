@@ -38,6 +38,13 @@ TEST_F(SweepTest, TwoLocalWorkersCompleteIdenticalToRunOneAndRerunDoesNothing) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("24 of 24 jobs done (24 this run)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("results in " + db_), std::string::npos);
+  // The summary's job CPU is the jobs' recorded CPU time (printed to 0.1 s).
+  const size_t cpu_at = r.out.find(" s of job CPU");
+  ASSERT_NE(cpu_at, std::string::npos) << r.out;
+  const size_t num_at = r.out.rfind('(', cpu_at);
+  ASSERT_NE(num_at, std::string::npos);
+  EXPECT_NEAR(std::stod(r.out.substr(num_at + 1, cpu_at - num_at - 1)), JobCpuSeconds("two"), 0.051)
+      << r.out;
   ExpectCompleteAndIdentical(spec);
   // The same spec again: everything is done already, nothing runs, nothing changes.
   auto again = RunCoordinator({"sweep", spec, "--local-workers", "2"});
