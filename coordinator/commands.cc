@@ -50,7 +50,7 @@ struct Args {
   std::string dds_config;
   std::string interface;
   std::vector<std::string> peers;
-  int64_t prefetch = 2;
+  int64_t prefetch = 3;
   std::string heartbeat;
   // results / export
   std::string format;
@@ -163,6 +163,7 @@ StatusOr<SweepRunOptions> RunOptions(const SweepSpec& spec) {
   opt.scheduler.max_attempts = spec.max_attempts;
   opt.scheduler.job_timeout_s = spec.job_timeout_s;
   opt.scheduler.queue_per_slot = a.prefetch;
+  opt.scheduler.refill_batch = 2;  // two assignments per packet, the queue never empty
   opt.progress_bar = isatty(STDERR_FILENO) && !a.quiet;
   opt.quiet = a.quiet;
   opt.db_path = a.db;

@@ -1,5 +1,6 @@
 #include "coordinator/dds_edge.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -116,7 +117,15 @@ Status CoordinatorEdge::Assign(const std::string& job_id, int64_t attempt,
   auto to = AssigneeOf(worker_id);
   if (!to.ok()) return to.status();
   // A worker that died and has not expired yet may hold the writer up for a while.
-  return dds::Write((*to)->writer, &a, /*one_shot=*/true, DDS_SECS(10));
+  // Sent by FlushAssignments, with the others of the same burst to the same worker.
+  const dds_entity_t w = (*to)->writer;
+  if (std::find(unflushed_.begin(), unflushed_.end(), w) == unflushed_.end()) unflushed_.push_back(w);
+  return dds::Write(w, &a, /*one_shot=*/true, DDS_SECS(10), nullptr, /*flush=*/false);
+}
+
+void CoordinatorEdge::FlushAssignments() {
+  for (dds_entity_t w : unflushed_) dds_write_flush(w);
+  unflushed_.clear();
 }
 
 Status CoordinatorEdge::Cancel(const std::string& worker_id, const std::string& job_id) {

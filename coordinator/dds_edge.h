@@ -63,9 +63,12 @@ class CoordinatorEdge {
   CoordinatorEdge(const CoordinatorEdge&) = delete;
   CoordinatorEdge& operator=(const CoordinatorEdge&) = delete;
 
-  // Sends attempt `attempt` of `job` (id `job_id`) to `worker_id`.
+  // Writes attempt `attempt` of `job` (id `job_id`) for `worker_id`; it leaves at the next
+  // FlushAssignments.
   Status Assign(const std::string& job_id, int64_t attempt, const std::string& worker_id,
                 const Job& job);
+  // Sends the assignments written since the last call (one packet per worker, mostly).
+  void FlushAssignments();
   // Asks `worker_id` to stop job `job_id`.
   Status Cancel(const std::string& worker_id, const std::string& job_id);
   // Asks `worker_id` (every worker when empty) to shut down.
@@ -98,6 +101,7 @@ class CoordinatorEdge {
   dds::Entity control_w_, status_r_, chunk_r_, end_r_;
   dds::Entity waitset_, c_status_, c_chunk_, c_end_;
   std::map<std::string, Assignee> assignees_;  // by worker id; erased when it is lost
+  std::vector<dds_entity_t> unflushed_;        // writers with assignments not yet sent
   std::set<std::string> refused_;              // workers with ids that cannot be addressed
 };
 

@@ -1,6 +1,7 @@
 #include "coordinator/scheduler.h"
 
 #include <algorithm>
+#include <unordered_set>
 
 namespace dpw {
 
@@ -106,12 +107,21 @@ std::vector<SchedulerEvent> Scheduler::WorkerLost(const std::string& worker, dou
 
 std::vector<Assignment> Scheduler::Assign(double now) {
   std::vector<Assignment> out;
+  // Who may be refilled now: a worker whose queue is empty (a slot is about to wait), or
+  // with at least refill_batch credits free (so assignments go out several at a time).
+  std::unordered_set<std::string> refill;
+  for (const auto& [name, w] : workers_) {
+    const int64_t credit = w.slots * (1 + opt_.queue_per_slot);
+    const int64_t held = static_cast<int64_t>(w.jobs.size());
+    if (held <= w.slots || credit - held >= std::min(opt_.refill_batch, credit)) refill.insert(name);
+  }
   bool progress = true;
   // Round-robin one job per worker per pass, so that workers fill evenly.
   while (progress && !pending_.empty()) {
     progress = false;
     for (auto& [name, w] : workers_) {
       if (pending_.empty()) break;
+      if (refill.count(name) == 0) continue;
       const int64_t credit = w.slots * (1 + opt_.queue_per_slot);
       if (static_cast<int64_t>(w.jobs.size()) >= credit) continue;
       const std::string id = pending_.front();

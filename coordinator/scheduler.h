@@ -20,6 +20,8 @@ struct SchedulerOptions {
   int64_t max_attempts = 3;      // failures after which a job is failed for good
   double job_timeout_s = 60.0;   // a started job silent this long is a failure
   int64_t queue_per_slot = 1;    // credits beyond busy slots, per slot (prefetch)
+  int64_t refill_batch = 1;      // a worker with jobs queued is refilled only once this
+                                 // many credits are free (several assignments per packet)
   double ack_timeout_s = 0.3;    // resend an assignment the worker has not acknowledged
   int64_t max_sends = 30;        // … this many times, then give it to another worker
 };
@@ -88,7 +90,8 @@ class Scheduler {
   std::vector<SchedulerEvent> WorkerLost(const std::string& worker, double now);
 
   // Returns new assignments filling the free credits of live workers, pending jobs in
-  // their order (retries first). Each assignment increments the job's attempt.
+  // their order (retries first); a worker that still has jobs queued is filled only once
+  // refill_batch of its credits are free. Each assignment increments the job's attempt.
   std::vector<Assignment> Assign(double now);
 
   // The worker acknowledged attempt `attempt` of job `id` (it holds it, queued or running).

@@ -125,6 +125,7 @@ class SweepRunner::Loop {
         if (Status s = edge_->Assign(a.job_id, a.attempt, a.worker_id, jobs_.at(a.job_id)); !s.ok())
           return s;
       }
+      edge_->FlushAssignments();
       if (Status s = store_.MaybeFlush(); !s.ok()) return s;
       progress_.Update(Snapshot());
     }

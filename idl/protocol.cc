@@ -179,7 +179,7 @@ StatusOr<dds_entity_t> CreateInPartition(const Domain& d, dds_entity_t topic, bo
 }
 
 Status Write(dds_entity_t writer, const void* sample, bool one_shot, dds_duration_t patience,
-             const std::atomic<bool>* stop) {
+             const std::atomic<bool>* stop, bool flush) {
   const dds_time_t give_up = dds_time() + patience;
   auto retry = [&](auto&& op, const char* what) -> Status {
     for (;;) {
@@ -193,7 +193,7 @@ Status Write(dds_entity_t writer, const void* sample, bool one_shot, dds_duratio
                     "publishing");
   if (st.ok() && one_shot)
     st = retry([&] { return dds_unregister_instance(writer, sample); }, "unregistering");
-  dds_write_flush(writer);  // batching is on (CreateDomain)
+  if (flush) dds_write_flush(writer);  // batching is on (CreateDomain)
   return st;
 }
 

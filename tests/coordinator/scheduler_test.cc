@@ -54,6 +54,35 @@ TEST(Scheduler, AssignsOnlyToFreeCreditsOfLiveWorkers) {
   EXPECT_EQ(s.counts().pending, 5);
 }
 
+TEST(Scheduler, RefillsInBatchesButNeverLetsTheQueueRunDry) {
+  SchedulerOptions opt;
+  opt.queue_per_slot = 3;  // 1 slot: 4 credits
+  opt.refill_batch = 2;
+  Scheduler s = WithJobs(20, opt);
+  s.WorkerUp("w", 1);
+  auto a = s.Assign(0);
+  ASSERT_EQ(a.size(), 4u);
+  Complete(s, a[0].job_id, 1);
+  EXPECT_TRUE(s.Assign(0).empty());  // one credit free, three jobs held: wait for a second
+  Complete(s, a[1].job_id, 1);
+  auto b = s.Assign(0);
+  ASSERT_EQ(b.size(), 2u);  // two at once
+  EXPECT_EQ(b[0].job_id, "j4");
+  EXPECT_EQ(b[1].job_id, "j5");
+
+  // A batch larger than the queue: the worker is refilled as soon as its queue is empty.
+  opt.refill_batch = 4;
+  Scheduler t = WithJobs(20, opt);
+  t.WorkerUp("w", 1);
+  auto c = t.Assign(0);
+  ASSERT_EQ(c.size(), 4u);
+  Complete(t, c[0].job_id, 1);
+  Complete(t, c[1].job_id, 1);
+  EXPECT_TRUE(t.Assign(0).empty());  // two held: one running, one queued
+  Complete(t, c[2].job_id, 1);
+  EXPECT_EQ(t.Assign(0).size(), 3u);  // only the running one held: refill
+}
+
 TEST(Scheduler, SpreadsOverWorkersAndHonoursPrefetch) {
   SchedulerOptions opt;
   opt.queue_per_slot = 0;
