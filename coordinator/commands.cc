@@ -198,8 +198,8 @@ int Report(ResultsStore& store, const std::string& sweep, const StatusOr<SweepOu
     std::string busy;
     if (local_cores > 0 && o.wall_seconds > 0 && o.done_this_run > 0) {
       char b[64];
-      std::snprintf(b, sizeof b, ", %.0f%% of %d cores", 100.0 * o.job_cpu_seconds / (local_cores * o.wall_seconds),
-                    local_cores);
+      std::snprintf(b, sizeof b, ", %.0f%% of %d cores",
+                    100.0 * o.job_cpu_seconds / (local_cores * o.wall_seconds), local_cores);
       busy = b;
     }
     std::fprintf(stdout,

@@ -77,7 +77,7 @@ std::string PartitionOf(const std::string& service) { return "dpwsweep." + servi
 StatusOr<std::string> WorkerPartitionOf(const std::string& partition, const std::string& worker_id) {
   if (worker_id.empty() || worker_id.find_first_of("*?\\") != std::string::npos)
     return Status::InvalidArgument("worker id '" + worker_id +
-                                   "' is empty or holds a partition wildcard (* ? \\)");
+                                   "' is empty or holds a partition wildcard (* ?) or a backslash");
   return partition + "/worker/" + worker_id;
 }
 

@@ -124,10 +124,10 @@ StatusOr<dds_entity_t> CreateInPartition(const Domain& d, dds_entity_t topic, bo
                                          const std::string& partition, Entity* group);
 
 // Writes `sample` with `writer` (and, when `one_shot`, disposes and unregisters its
-// instance), then flushes the writer unless `flush` is false (the caller flushes later). A reliable keep-all writer whose reader does not
-// acknowledge (full, or dead and not yet expired) returns TIMEOUT after
-// max_blocking_time: the write is retried until `patience` has passed or `*stop` (when
-// given) becomes true.
+// instance), then flushes the writer unless `flush` is false (the caller flushes later).
+// A reliable keep-all writer whose reader does not acknowledge (full, or dead and not yet
+// expired) returns TIMEOUT after max_blocking_time: the write is retried until `patience`
+// has passed or `*stop` (when given) becomes true.
 Status Write(dds_entity_t writer, const void* sample, bool one_shot, dds_duration_t patience,
              const std::atomic<bool>* stop = nullptr, bool flush = true);
 
