@@ -202,12 +202,13 @@ int Report(ResultsStore& store, const std::string& sweep, const StatusOr<SweepOu
                     100.0 * o.job_cpu_seconds / (local_cores * o.wall_seconds), local_cores);
       busy = b;
     }
-    std::fprintf(stdout,
-                 "sweep %s: %lld of %lld jobs done (%lld this run) in %.1f s (%.1f s of job CPU%s); "
-                 "results in %s\n",
-                 sweep.c_str(), static_cast<long long>(o.done), static_cast<long long>(o.total),
-                 static_cast<long long>(o.done_this_run), o.wall_seconds, o.job_cpu_seconds,
-                 busy.c_str(), a.db.c_str());
+    std::fprintf(
+        stdout,
+        "sweep %s: %lld of %lld jobs done (%lld this run) in %.1f s (%.1f s of job CPU%s); "
+        "results in %s\n",
+        sweep.c_str(), static_cast<long long>(o.done), static_cast<long long>(o.total),
+        static_cast<long long>(o.done_this_run), o.wall_seconds, o.job_cpu_seconds, busy.c_str(),
+        a.db.c_str());
     WriteResults(store, sweep, ReportFormat::kTable, 20, stdout);
     std::fprintf(stdout, "more: dpw-coordinator results --db %s --sweep %s; curves: dpw-coordinator "
                          "export --db %s --sweep %s\n",
@@ -232,8 +233,8 @@ int RunAndReport(SweepRunner& runner, ResultsStore& store, const std::string& sw
   const StatusOr<SweepOutcome> out = runner.Run(g_stop, jobs);
   std::thread closer([&runner] { runner.Close(); });
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int rc = Report(store, sweep, out,
-                        options.local_only ? std::min(options.local_workers, cores) : 0);
+  const int rc =
+      Report(store, sweep, out, options.local_only ? std::min(options.local_workers, cores) : 0);
   closer.join();
   return rc;
 }

@@ -51,7 +51,8 @@ StatusOr<CoordinatorEdge::Assignee*> CoordinatorEdge::AssigneeOf(const std::stri
   auto part = dds::WorkerPartitionOf(partition_, worker_id);
   if (!part.ok()) return part.status();
   Assignee a;
-  auto w = dds::CreateInPartition(d_, d_.job_assignment.get(), /*writer=*/true, *part, &a.publisher);
+  auto w =
+      dds::CreateInPartition(d_, d_.job_assignment.get(), /*writer=*/true, *part, &a.publisher);
   if (!w.ok()) return w.status();
   a.writer = *w;
   a.since = dds_time();
@@ -66,12 +67,14 @@ void CoordinatorEdge::ReleaseMatched(EdgeEvents* ev) {
   for (auto& [id, a] : assignees_) {
     if (a.matched) continue;
     dds_publication_matched_status_t st;
-    if (dds_get_publication_matched_status(a.writer, &st) != DDS_RETCODE_OK || st.current_count == 0) {
+    if (dds_get_publication_matched_status(a.writer, &st) != DDS_RETCODE_OK ||
+        st.current_count == 0) {
       if (!a.warned && !a.held.worker_id.empty() && dds_time() - a.since > DDS_SECS(5)) {
         a.warned = true;
-        spdlog::warn("worker {} (version {}) is not used: it announced itself, but no reader of "
-                     "assignments in its partition matched within 5 s (an older dpw-worker?)",
-                     id, a.held.version);
+        spdlog::warn(
+            "worker {} (version {}) is not used: it announced itself, but no reader of "
+            "assignments in its partition matched within 5 s (an older dpw-worker?)",
+            id, a.held.version);
       }
       continue;
     }
@@ -119,7 +122,8 @@ Status CoordinatorEdge::Assign(const std::string& job_id, int64_t attempt,
   // A worker that died and has not expired yet may hold the writer up for a while.
   // Sent by FlushAssignments, with the others of the same burst to the same worker.
   const dds_entity_t w = (*to)->writer;
-  if (std::find(unflushed_.begin(), unflushed_.end(), w) == unflushed_.end()) unflushed_.push_back(w);
+  if (std::find(unflushed_.begin(), unflushed_.end(), w) == unflushed_.end())
+    unflushed_.push_back(w);
   return dds::Write(w, &a, /*one_shot=*/true, DDS_SECS(10), nullptr, /*flush=*/false);
 }
 

@@ -5,8 +5,8 @@
 
 #include <cstdint>
 #include <map>
-#include <set>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -84,9 +84,9 @@ class CoordinatorEdge {
     dds::Entity publisher;  // owns the writer
     dds_entity_t writer = 0;
     bool matched = false;
-    WorkerUpdate held;      // its latest announcement, until matched
-    dds_time_t since = 0;   // when the writer was made
-    bool warned = false;    // that it has not matched for a while
+    WorkerUpdate held;     // its latest announcement, until matched
+    dds_time_t since = 0;  // when the writer was made
+    bool warned = false;   // that it has not matched for a while
   };
 
   CoordinatorEdge() = default;

@@ -113,7 +113,8 @@ std::vector<Assignment> Scheduler::Assign(double now) {
   for (const auto& [name, w] : workers_) {
     const int64_t credit = w.slots * (1 + opt_.queue_per_slot);
     const int64_t held = static_cast<int64_t>(w.jobs.size());
-    if (held <= w.slots || credit - held >= std::min(opt_.refill_batch, credit)) refill.insert(name);
+    if (held <= w.slots || credit - held >= std::min(opt_.refill_batch, credit))
+      refill.insert(name);
   }
   bool progress = true;
   // Round-robin one job per worker per pass, so that workers fill evenly.

@@ -264,13 +264,12 @@ class SweepRunner::Loop {
   void Close() {
     // The domain is left (Cyclone delivers what is written first) while the workers exit.
     std::thread leave([this] { edge_.reset(); });
-    local_.Stop(std::chrono::seconds(10), told_ ? std::chrono::milliseconds(500)
-                                                : std::chrono::milliseconds(0));
+    local_.Stop(std::chrono::seconds(10),
+                told_ ? std::chrono::milliseconds(500) : std::chrono::milliseconds(0));
     leave.join();
   }
 
  private:
-
   ResultsStore& store_;
   std::string sweep_;
   SweepRunOptions opt_;

@@ -34,7 +34,7 @@ struct SweepOutcome {
   int64_t done_this_run = 0;
   bool interrupted = false;
   double wall_seconds = 0;
-  double job_cpu_seconds = 0;   // the CPU time of the jobs done this run, as reported
+  double job_cpu_seconds = 0;  // the CPU time of the jobs done this run, as reported
 };
 
 // Runs one sweep's unfinished jobs: the event loop. Not thread-safe; not copyable.

@@ -74,7 +74,8 @@ StatusOr<std::string> InterfaceConfig(const std::string& iface, int max_particip
 
 std::string PartitionOf(const std::string& service) { return "dpwsweep." + service; }
 
-StatusOr<std::string> WorkerPartitionOf(const std::string& partition, const std::string& worker_id) {
+StatusOr<std::string> WorkerPartitionOf(const std::string& partition,
+                                        const std::string& worker_id) {
   if (worker_id.empty() || worker_id.find_first_of("*?\\") != std::string::npos)
     return Status::InvalidArgument("worker id '" + worker_id +
                                    "' is empty or holds a partition wildcard (* ?) or a backslash");

@@ -53,10 +53,10 @@ StatusOr<std::unique_ptr<WorkerEdge>> WorkerEdge::Create(const dds::Options& opt
     dds_entity_t topic;
     bool writer;
   };
-  for (const W& w : {W{&e->status_w_, e->d_.worker_status.get(), true},
-                     W{&e->chunk_w_, e->d_.curve_chunk.get(), true},
-                     W{&e->end_w_, e->d_.job_status.get(), true},
-                     W{&e->control_r_, e->d_.control.get(), false}}) {
+  for (const W& w :
+       {W{&e->status_w_, e->d_.worker_status.get(), true},
+        W{&e->chunk_w_, e->d_.curve_chunk.get(), true}, W{&e->end_w_, e->d_.job_status.get(), true},
+        W{&e->control_r_, e->d_.control.get(), false}}) {
     auto ent = w.writer ? dds::CreateWriter(e->d_, w.topic) : dds::CreateReader(e->d_, w.topic);
     if (!ent.ok()) return ent.status();
     *w.slot = dds::Entity(*ent);

@@ -39,7 +39,8 @@ void AddServeOptions(CLI::App& app) {
   a.opt.slots = std::max(1u, std::thread::hardware_concurrency());
   app.add_option("--slots", a.opt.slots, "job slots (threads); default: the number of cores")
       ->check(CLI::Range(1, 1024));
-  app.add_option("--name", a.opt.name, "worker name (its id is NAME:PID:RANDOM); default: host name")
+  app.add_option("--name", a.opt.name,
+                 "worker name (its id is NAME:PID:RANDOM); default: host name")
       ->check(CLI::Validator(
           [](std::string& v) -> std::string {
             return v.find_first_of("*?\\") == std::string::npos

@@ -54,33 +54,30 @@ TEST(Scheduler, AssignsOnlyToFreeCreditsOfLiveWorkers) {
   EXPECT_EQ(s.counts().pending, 5);
 }
 
-TEST(Scheduler, RefillsInBatchesButNeverLetsTheQueueRunDry) {
+// One 1-slot worker with 4 credits (prefetch 3) and `refill_batch`: fills it, completes
+// the first `done` jobs, and returns what Assign gives then.
+std::vector<Assignment> RefillAfter(int64_t refill_batch, int done) {
   SchedulerOptions opt;
-  opt.queue_per_slot = 3;  // 1 slot: 4 credits
-  opt.refill_batch = 2;
+  opt.queue_per_slot = 3;
+  opt.refill_batch = refill_batch;
   Scheduler s = WithJobs(20, opt);
   s.WorkerUp("w", 1);
-  auto a = s.Assign(0);
-  ASSERT_EQ(a.size(), 4u);
-  Complete(s, a[0].job_id, 1);
-  EXPECT_TRUE(s.Assign(0).empty());  // one credit free, three jobs held: wait for a second
-  Complete(s, a[1].job_id, 1);
-  auto b = s.Assign(0);
-  ASSERT_EQ(b.size(), 2u);  // two at once
-  EXPECT_EQ(b[0].job_id, "j4");
-  EXPECT_EQ(b[1].job_id, "j5");
+  const auto first = s.Assign(0);
+  EXPECT_EQ(first.size(), 4u);
+  for (int i = 0; i < done && i < static_cast<int>(first.size()); ++i)
+    Complete(s, first[i].job_id, 1);
+  return s.Assign(0);
+}
 
-  // A batch larger than the queue: the worker is refilled as soon as its queue is empty.
-  opt.refill_batch = 4;
-  Scheduler t = WithJobs(20, opt);
-  t.WorkerUp("w", 1);
-  auto c = t.Assign(0);
-  ASSERT_EQ(c.size(), 4u);
-  Complete(t, c[0].job_id, 1);
-  Complete(t, c[1].job_id, 1);
-  EXPECT_TRUE(t.Assign(0).empty());  // two held: one running, one queued
-  Complete(t, c[2].job_id, 1);
-  EXPECT_EQ(t.Assign(0).size(), 3u);  // only the running one held: refill
+TEST(Scheduler, RefillsInBatchesButNeverLetsTheQueueRunDry) {
+  EXPECT_TRUE(RefillAfter(2, 1).empty());  // one credit free, three jobs held: wait
+  const auto two = RefillAfter(2, 2);      // two free: both at once
+  ASSERT_EQ(two.size(), 2u);
+  EXPECT_EQ(two[0].job_id, "j4");
+  EXPECT_EQ(two[1].job_id, "j5");
+  // A batch larger than the queue: refilled as soon as the queue is empty.
+  EXPECT_TRUE(RefillAfter(4, 2).empty());   // two held: one running, one queued
+  EXPECT_EQ(RefillAfter(4, 3).size(), 3u);  // only the running one held
 }
 
 TEST(Scheduler, SpreadsOverWorkersAndHonoursPrefetch) {

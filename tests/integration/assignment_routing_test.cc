@@ -43,7 +43,8 @@ struct Spy {
       dds_waitset_attach(ws.get(), cond.get(), 0);
       dds_waitset_wait(ws.get(), nullptr, 0, DDS_MSECS(200));
       Status st = dds::TakeAll<dpw_idl_JobAssignment>(
-          reader.get(), "assignments", [&](const dpw_idl_JobAssignment& a, const dds_sample_info_t& info) {
+          reader.get(), "assignments",
+          [&](const dpw_idl_JobAssignment& a, const dds_sample_info_t& info) {
             if (info.valid_data) ids.push_back(a.job_id);
           });
       EXPECT_TRUE(st.ok()) << st.message();
@@ -127,7 +128,7 @@ TEST_F(AssignmentRoutingTest, EachAssignmentReachesOnlyItsWorkersPartition) {
   ASSERT_TRUE(a && b);
   auto a_part = dds::WorkerPartitionOf(opt_.partition, a_id);
   ASSERT_TRUE(a_part.ok());
-  auto spy_a = StartSpy(*a_part);          // beside worker A, in its partition
+  auto spy_a = StartSpy(*a_part);               // beside worker A, in its partition
   auto spy_service = StartSpy(opt_.partition);  // where a broadcast would go
   // Up means matched: an assignment written now is delivered.
   ASSERT_TRUE(WaitUp(**coord, {a_id, b_id}));

@@ -142,8 +142,10 @@ int64_t SweepFixture::TotalFailures(const std::string& sweep) {
 }
 
 double SweepFixture::JobCpuSeconds(const std::string& sweep) {
-  const auto v = Query(db_, "SELECT COALESCE(SUM(j.cpu_seconds), 0) FROM jobs j JOIN sweep_jobs s ON "
-                            "s.job_id = j.id WHERE s.sweep = '" + sweep + "' AND j.state = 'done'");
+  const auto v = Query(db_,
+                       "SELECT COALESCE(SUM(j.cpu_seconds), 0) FROM jobs j JOIN sweep_jobs s ON "
+                       "s.job_id = j.id WHERE s.sweep = '" +
+                           sweep + "' AND j.state = 'done'");
   return v.empty() ? -1 : std::atof(v[0].c_str());
 }
 
