@@ -198,17 +198,12 @@ Status WriteComparison(ResultsStore& store, const std::string& sweep, const Valu
   std::vector<const std::map<std::string, ParamValue>*> cells;
   for (const auto& v : *values) cells.push_back(&v.cell);
   const std::vector<std::string> keys = OuterToInnerKeys(cells, {"lambda"});
-  auto cell_value = [](const LambdaComparison& c, const std::string& k) {
-    auto it = c.cell.find(k);
-    return it == c.cell.end() ? std::string() : CellValueText(it->second);
-  };
 
   std::string text;
   if (format == ReportFormat::kJson) {
     nlohmann::json pairs = nlohmann::json::array();
     for (const auto& c : *cmp) {
-      nlohmann::json cell = nlohmann::json::object();
-      for (const auto& [k, v] : c.cell) cell[k] = ParamJson(v);
+      const nlohmann::json cell = CellJson(c.cell);
       const WelchResult& w = c.welch;
       pairs.push_back({{"cell", cell},
                        {"lambda_a", c.lambda_a},
@@ -244,7 +239,7 @@ Status WriteComparison(ResultsStore& store, const std::string& sweep, const Valu
         "better_lambda,verdict\n";
     for (const auto& c : *cmp) {
       const WelchResult& w = c.welch;
-      for (const auto& k : keys) text += CsvField(cell_value(c, k)) + ",";
+      for (const auto& k : keys) text += CsvField(CellValueText(c.cell, k)) + ",";
       const double nan = std::nan("");
       text += RoundTripNumber(c.lambda_a) + "," + RoundTripNumber(c.lambda_b) + "," +
               std::to_string(c.a.n) + "," + std::to_string(c.b.n) + "," +
@@ -267,7 +262,7 @@ Status WriteComparison(ResultsStore& store, const std::string& sweep, const Valu
     std::vector<std::vector<std::string>> rows;
     for (const auto& c : *cmp) {
       std::vector<std::string> r;
-      for (const auto& k : keys) r.push_back(cell_value(c, k));
+      for (const auto& k : keys) r.push_back(CellValueText(c.cell, k));
       char a[32], b[32];
       std::snprintf(a, sizeof a, "%.2f", c.a.mean);
       std::snprintf(b, sizeof b, "%.2f", c.b.mean);
@@ -333,16 +328,11 @@ Status WriteTrend(ResultsStore& store, const std::string& sweep, Metric metric, 
   std::vector<const std::map<std::string, ParamValue>*> cells;
   for (const auto& v : *early) cells.push_back(&v.cell);
   const std::vector<std::string> keys = OuterToInnerKeys(cells, {"lambda"});
-  auto cell_value = [](const LearningTrend& t, const std::string& k) {
-    auto it = t.cell.find(k);
-    return it == t.cell.end() ? std::string() : CellValueText(it->second);
-  };
   std::string text;
   if (format == ReportFormat::kJson) {
     nlohmann::json rows = nlohmann::json::array();
     for (const auto& t : *trends) {
-      nlohmann::json cell = nlohmann::json::object();
-      for (const auto& [k, v] : t.cell) cell[k] = ParamJson(v);
+      const nlohmann::json cell = CellJson(t.cell);
       rows.push_back({{"cell", cell},
                       {"lambda", JsonNumber(t.lambda)},
                       {"n", t.diff.n},
@@ -367,7 +357,7 @@ Status WriteTrend(ResultsStore& store, const std::string& sweep, Metric metric, 
     text += "lambda,n,early,late,diff,ci95,ci_low,ci_high,p,verdict\n";
     const double nan = std::nan("");
     for (const auto& t : *trends) {
-      for (const auto& k : keys) text += CsvField(cell_value(t, k)) + ",";
+      for (const auto& k : keys) text += CsvField(CellValueText(t.cell, k)) + ",";
       text += RoundTripNumber(t.lambda) + "," + std::to_string(t.diff.n) + "," +
               RoundTripNumber(t.early.mean) + "," + RoundTripNumber(t.late.mean) + "," +
               RoundTripNumber(t.diff.mean) + "," + RoundTripNumber(t.valid ? t.ci95 : nan) + "," +
@@ -383,7 +373,7 @@ Status WriteTrend(ResultsStore& store, const std::string& sweep, Metric metric, 
     std::vector<std::string> verdicts;
     for (const auto& t : *trends) {
       std::vector<std::string> r;
-      for (const auto& k : keys) r.push_back(cell_value(t, k));
+      for (const auto& k : keys) r.push_back(CellValueText(t.cell, k));
       char e[32], l[32];
       std::snprintf(e, sizeof e, "%.2f", t.early.mean);
       std::snprintf(l, sizeof l, "%.2f", t.late.mean);

@@ -176,13 +176,9 @@ PlotLayout LayoutPlot(const std::vector<CellCurve>& curves) {
   layout.dims = OuterToInnerKeys(cells, {"lambda"});
   // Each key's values in order of first appearance ("" for a cell without the key).
   std::vector<std::vector<std::string>> values(layout.dims.size());
-  auto value_of = [](const CellCurve& c, const std::string& k) {
-    auto it = c.cell.find(k);
-    return it == c.cell.end() ? std::string() : CellValueText(it->second);
-  };
   for (const auto& c : curves)
     for (size_t d = 0; d < layout.dims.size(); ++d) {
-      const std::string v = value_of(c, layout.dims[d]);
+      const std::string v = CellValueText(c.cell, layout.dims[d]);
       if (std::find(values[d].begin(), values[d].end(), v) == values[d].end())
         values[d].push_back(v);
     }
@@ -191,7 +187,7 @@ PlotLayout LayoutPlot(const std::vector<CellCurve>& curves) {
   for (size_t i = 0; i < curves.size(); ++i) {
     std::vector<size_t> key;
     for (size_t d = 0; d < layout.dims.size(); ++d) {
-      const std::string v = value_of(curves[i], layout.dims[d]);
+      const std::string v = CellValueText(curves[i].cell, layout.dims[d]);
       key.push_back(static_cast<size_t>(std::find(values[d].begin(), values[d].end(), v) -
                                         values[d].begin()));
     }

@@ -33,8 +33,7 @@ Status WriteResults(ResultsStore& store, const std::string& sweep, ReportFormat 
   if (format == ReportFormat::kJson) {
     nlohmann::json arr = nlohmann::json::array();
     for (const auto& c : *cells) {
-      nlohmann::json cell = nlohmann::json::object();
-      for (const auto& [k, v] : c.cell) cell[k] = ParamJson(v);
+      const nlohmann::json cell = CellJson(c.cell);
       nlohmann::json row = {{"cell", cell}, {"seeds_done", c.seeds_done}, {"final_mean", c.mean},
                             {"final_stddev", c.stddev}, {"final_ci95", c.ci95}};
       if (any_test) {
@@ -70,13 +69,7 @@ Status WriteResults(ResultsStore& store, const std::string& sweep, ReportFormat 
     text = head + "\n";
     for (const auto& c : *cells) {
       for (const auto& k : keys) {
-        auto it = c.cell.find(k);
-        std::string v = it == c.cell.end() ? "" : ParamValueToString(it->second);
-        if (it != c.cell.end() && std::holds_alternative<double>(it->second)) {
-          std::snprintf(buf, sizeof buf, "%.4g", std::get<double>(it->second));
-          v = buf;
-        }
-        std::snprintf(buf, sizeof buf, "%-12s ", v.c_str());
+        std::snprintf(buf, sizeof buf, "%-12s ", CellValueText(c.cell, k).c_str());
         text += buf;
       }
       std::snprintf(buf, sizeof buf, "%6lld  %10.2f ± %-10.2f", static_cast<long long>(c.seeds_done),

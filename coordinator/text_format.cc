@@ -16,6 +16,11 @@ std::string CellValueText(const ParamValue& v) {
   return ParamValueToString(v);
 }
 
+std::string CellValueText(const std::map<std::string, ParamValue>& cell, const std::string& key) {
+  auto it = cell.find(key);
+  return it == cell.end() ? std::string() : CellValueText(it->second);
+}
+
 std::string RoundTripNumber(double v) {
   if (std::isnan(v)) return "";
   char buf[32];
@@ -27,6 +32,12 @@ nlohmann::json ParamJson(const ParamValue& v) {
   if (const auto* i = std::get_if<int64_t>(&v)) return *i;
   if (const auto* d = std::get_if<double>(&v)) return *d;
   return std::get<std::string>(v);
+}
+
+nlohmann::json CellJson(const std::map<std::string, ParamValue>& cell) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [k, v] : cell) j[k] = ParamJson(v);
+  return j;
 }
 
 nlohmann::json JsonNumber(double v) {
