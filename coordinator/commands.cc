@@ -168,7 +168,7 @@ StatusOr<SweepRunOptions> RunOptions(const SweepSpec& spec) {
   opt.quiet = a.quiet;
   opt.db_path = a.db;
   opt.heartbeat = a.heartbeat;
-  opt.local_only = !open && !user_uri && a.dds_config.empty() && opt.local_workers > 0;
+  opt.local_only = a.service.empty() && !open;  // the service is "local-PID"
   std::signal(SIGINT, OnStopSignal);
   std::signal(SIGTERM, OnStopSignal);
   return opt;

@@ -60,10 +60,12 @@ StatusOr<CoordinatorEdge::Assignee*> CoordinatorEdge::AssigneeOf(const std::stri
   dds_return_t rc = dds_set_status_mask(a.writer, DDS_PUBLICATION_MATCHED_STATUS);
   if (rc >= 0) rc = dds_waitset_attach(waitset_.get(), a.writer, a.writer);
   if (rc < 0) return dds::DdsError("watching the assignment writer of " + worker_id, rc);
+  ++unmatched_;
   return &assignees_.emplace(worker_id, std::move(a)).first->second;
 }
 
 void CoordinatorEdge::ReleaseMatched(EdgeEvents* ev) {
+  if (unmatched_ == 0) return;  // the common case, every loop iteration
   for (auto& [id, a] : assignees_) {
     if (a.matched) continue;
     dds_publication_matched_status_t st;
@@ -79,6 +81,7 @@ void CoordinatorEdge::ReleaseMatched(EdgeEvents* ev) {
       continue;
     }
     a.matched = true;
+    --unmatched_;
     dds_waitset_detach(waitset_.get(), a.writer);
     if (!a.held.worker_id.empty()) ev->workers_up.push_back(std::move(a.held));
   }
@@ -157,6 +160,7 @@ Status CoordinatorEdge::Wait(double timeout_s, EdgeEvents* ev) {
           ev->workers_lost.push_back(s.worker_id);  // key fields are valid in invalid samples
           if (auto it = assignees_.find(s.worker_id); it != assignees_.end()) {
             dds_waitset_detach(waitset_.get(), it->second.writer);
+            if (!it->second.matched) --unmatched_;
             assignees_.erase(it);
           }
           return;

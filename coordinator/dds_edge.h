@@ -101,6 +101,7 @@ class CoordinatorEdge {
   dds::Entity control_w_, status_r_, chunk_r_, end_r_;
   dds::Entity waitset_, c_status_, c_chunk_, c_end_;
   std::map<std::string, Assignee> assignees_;  // by worker id; erased when it is lost
+  size_t unmatched_ = 0;                       // assignees not matched yet
   std::vector<dds_entity_t> unflushed_;        // writers with assignments not yet sent
   std::set<std::string> refused_;              // workers with ids that cannot be addressed
 };

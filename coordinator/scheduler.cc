@@ -1,7 +1,6 @@
 #include "coordinator/scheduler.h"
 
 #include <algorithm>
-#include <unordered_set>
 
 namespace dpw {
 
@@ -107,22 +106,24 @@ std::vector<SchedulerEvent> Scheduler::WorkerLost(const std::string& worker, dou
 
 std::vector<Assignment> Scheduler::Assign(double now) {
   std::vector<Assignment> out;
-  // Who may be refilled now: a worker whose queue is empty (a slot is about to wait), or
-  // with at least refill_batch credits free (so assignments go out several at a time).
-  std::unordered_set<std::string> refill;
+  // Who may be refilled now, in workers_ order: a worker whose queue is empty (a slot is
+  // about to wait), or with at least refill_batch credits free (so that assignments go
+  // out several at a time).
+  std::vector<char> refill;
+  refill.reserve(workers_.size());
   for (const auto& [name, w] : workers_) {
     const int64_t credit = w.slots * (1 + opt_.queue_per_slot);
     const int64_t held = static_cast<int64_t>(w.jobs.size());
-    if (held <= w.slots || credit - held >= std::min(opt_.refill_batch, credit))
-      refill.insert(name);
+    refill.push_back(held <= w.slots || credit - held >= std::min(opt_.refill_batch, credit));
   }
   bool progress = true;
   // Round-robin one job per worker per pass, so that workers fill evenly.
   while (progress && !pending_.empty()) {
     progress = false;
+    size_t i = 0;
     for (auto& [name, w] : workers_) {
       if (pending_.empty()) break;
-      if (refill.count(name) == 0) continue;
+      if (!refill[i++]) continue;
       const int64_t credit = w.slots * (1 + opt_.queue_per_slot);
       if (static_cast<int64_t>(w.jobs.size()) >= credit) continue;
       const std::string id = pending_.front();
