@@ -1,5 +1,6 @@
 # common: plain C++ shared by both roles (no DDS, no SQLite, no rendering).
 add_library(dpw_common
+  attempt_report.cc
   curve.cc
   det_math.cc
   heartbeat.cc

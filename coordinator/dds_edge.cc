@@ -17,6 +17,9 @@ StatusOr<std::unique_ptr<CoordinatorEdge>> CoordinatorEdge::Create(const dds::Op
   e->partition_ = options.partition;
   Status st = dds::CreateDomain(options, &e->d_);
   if (!st.ok()) return st;
+  auto guid = dds::ParticipantGuidOf(e->d_.participant.get());
+  if (!guid.ok()) return guid.status();
+  e->guid_ = *guid;
   struct E {
     dds::Entity* slot;
     dds_entity_t topic;
@@ -150,32 +153,63 @@ Status CoordinatorEdge::Shutdown(const std::string& worker_id) {
   return dds::Write(control_w_.get(), &c, /*one_shot=*/false, DDS_SECS(1));
 }
 
+bool CoordinatorEdge::FromItsWorker(dds_entity_t reader, const dds_sample_info_t& info,
+                                    const std::string& worker_id, const char* what) {
+  auto it = assignees_.find(worker_id);
+  const std::string origin = origins_.Of(reader, info.publication_handle);
+  if (it != assignees_.end() && !origin.empty() && origin == it->second.participant) return true;
+  // 1, 2, 4, 8, …: an attack is visible in the log without flooding it.
+  ++dropped_;
+  if (dropped_ & (dropped_ - 1)) return false;
+  spdlog::warn("dropped {} sample(s) in all; the latest, a {} naming worker {}, was written by "
+               "participant {}, which {}",
+               dropped_, what, worker_id.substr(0, 128), origin.empty() ? "(unknown)" : origin,
+               it == assignees_.end() ? "announced no such worker" : "did not announce that worker");
+  return false;
+}
+
 Status CoordinatorEdge::Wait(double timeout_s, EdgeEvents* ev) {
   const dds_return_t n = dds_waitset_wait(waitset_.get(), nullptr, 0,
                                           static_cast<dds_duration_t>(timeout_s * 1e9));
   if (n < 0) return dds::DdsError("waiting", n);
   Status st = dds::TakeAll<dpw_idl_WorkerStatus>(
       status_r_.get(), "worker status", [&](const dpw_idl_WorkerStatus& s, const dds_sample_info_t& info) {
+        const std::string origin = origins_.Of(status_r_.get(), info.publication_handle);
+        auto known = assignees_.find(s.worker_id);
         if (info.instance_state != DDS_IST_ALIVE) {
-          ev->workers_lost.push_back(s.worker_id);  // key fields are valid in invalid samples
-          if (auto it = assignees_.find(s.worker_id); it != assignees_.end()) {
-            dds_waitset_detach(waitset_.get(), it->second.writer);
-            if (!it->second.matched) --unmatched_;
-            assignees_.erase(it);
+          if (known == assignees_.end()) return;
+          // Only the worker's own participant, or DDS noticing it is gone (its writer no
+          // longer known), ends it: a stranger's dispose does not.
+          if (!origin.empty() && origin != known->second.participant) {
+            FromItsWorker(status_r_.get(), info, s.worker_id, "disposal");
+            return;
           }
+          ev->workers_lost.push_back(s.worker_id);  // key fields are valid in invalid samples
+          dds_waitset_detach(waitset_.get(), known->second.writer);
+          if (!known->second.matched) --unmatched_;
+          assignees_.erase(known);
           return;
         }
         if (!info.valid_data) return;
-        auto to = AssigneeOf(s.worker_id);
-        if (!to.ok()) {  // a worker this coordinator cannot address: not used
-          if (refused_.insert(s.worker_id).second)
-            spdlog::warn("ignoring worker {}: {}", s.worker_id, to.status().message());
+        if (s.serves[0] != '\0' && id_ != s.serves) return;  // another coordinator's worker
+        if (origin.empty()) return;  // its writer already gone
+        if (known != assignees_.end() && known->second.participant != origin) {
+          FromItsWorker(status_r_.get(), info, s.worker_id, "worker announcement");
           return;
         }
-        WorkerUpdate u;
+        auto to = AssigneeOf(s.worker_id);
+        if (!to.ok()) {  // a worker this coordinator cannot address: not used
+          if (refused_.size() < 1024 && refused_.insert(s.worker_id).second)
+            spdlog::warn("ignoring worker {}: {}", std::string(s.worker_id).substr(0, 128),
+                         to.status().message());
+          return;
+        }
+        (*to)->participant = origin;
+        WorkerInfo u;
         u.worker_id = s.worker_id;
         u.host = s.host;
         u.version = s.version;
+        u.serves = s.serves;
         u.pid = s.pid;
         u.slots = s.slots;
         u.busy = s.busy;
@@ -191,6 +225,7 @@ Status CoordinatorEdge::Wait(double timeout_s, EdgeEvents* ev) {
   st = dds::TakeAll<dpw_idl_CurveChunk>(
       chunk_r_.get(), "curve chunks", [&](const dpw_idl_CurveChunk& c, const dds_sample_info_t& info) {
         if (!info.valid_data || id_ != c.coordinator_id) return;  // another coordinator's
+        if (!FromItsWorker(chunk_r_.get(), info, c.worker_id, "curve chunk")) return;
         ChunkIn in;
         in.job_id = c.job_id;
         in.worker_id = c.worker_id;
@@ -216,19 +251,21 @@ Status CoordinatorEdge::Wait(double timeout_s, EdgeEvents* ev) {
   return dds::TakeAll<dpw_idl_JobStatus>(
       end_r_.get(), "job status", [&](const dpw_idl_JobStatus& s, const dds_sample_info_t& info) {
         if (!info.valid_data || id_ != s.coordinator_id) return;  // another coordinator's
+        if (!FromItsWorker(end_r_.get(), info, s.worker_id, "job status")) return;
         EndIn e;
-        e.job_id = s.job_id;
         e.worker_id = s.worker_id;
-        e.error = s.error;
-        e.attempt = s.attempt;
-        e.episodes_done = s.episodes_done;
-        e.cpu_seconds = s.cpu_seconds;
-        e.digest = s.curve_digest;
+        AttemptReport& r = e.report;
+        r.job_id = s.job_id;
+        r.error = s.error;
+        r.attempt = s.attempt;
+        r.episodes = s.episodes_done;
+        r.cpu_seconds = s.cpu_seconds;
+        r.digest = s.curve_digest;
         switch (s.state) {
-          case dpw_idl_JOB_DONE: e.kind = EndIn::Kind::kDone; break;
-          case dpw_idl_JOB_FAILED: e.kind = EndIn::Kind::kFailed; break;
-          case dpw_idl_JOB_INTERRUPTED: e.kind = EndIn::Kind::kInterrupted; break;
-          default: e.kind = EndIn::Kind::kAccepted; break;  // JOB_RUNNING: the worker holds it
+          case dpw_idl_JOB_DONE: r.kind = AttemptKind::kDone; break;
+          case dpw_idl_JOB_FAILED: r.kind = AttemptKind::kFailed; break;
+          case dpw_idl_JOB_INTERRUPTED: r.kind = AttemptKind::kInterrupted; break;
+          default: r.kind = AttemptKind::kAccepted; break;  // JOB_RUNNING: the worker holds it
         }
         ev->ends.push_back(std::move(e));
       });

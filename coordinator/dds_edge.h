@@ -10,21 +10,17 @@
 #include <string>
 #include <vector>
 
+#include "common/attempt_report.h"
 #include "common/curve.h"
 #include "common/job.h"
 #include "common/status.h"
+#include "common/worker_info.h"
 #include "idl/protocol.h"
 
 namespace dpw {
 
-// A live worker's announcement. Value type.
-struct WorkerUpdate {
-  std::string worker_id, host, version;
-  int64_t pid = 0, slots = 0, busy = 0, queued = 0;
-  uint64_t jobs_done = 0;
-};
-
-// Rows of one attempt, as received. Value type.
+// Rows of one attempt, as received. `worker_id` is the worker whose participant wrote
+// them (checked against its announcement, not taken on trust). Value type.
 struct ChunkIn {
   std::string job_id, worker_id;
   int64_t attempt = 0, first = 0;
@@ -34,19 +30,16 @@ struct ChunkIn {
   double cpu_seconds = 0;
 };
 
-// The end of one attempt, as reported. Value type.
+// One report of an attempt (its end, or an acknowledgement) from worker `worker_id`,
+// whose participant wrote it. Value type.
 struct EndIn {
-  enum class Kind { kDone, kFailed, kInterrupted, kAccepted };
-  std::string job_id, worker_id, error;
-  int64_t attempt = 0, episodes_done = 0;
-  Kind kind = Kind::kDone;
-  double cpu_seconds = 0;
-  uint64_t digest = 0;
+  std::string worker_id;
+  AttemptReport report;
 };
 
 // Everything one Wait took. Value type.
 struct EdgeEvents {
-  std::vector<WorkerUpdate> workers_up;
+  std::vector<WorkerInfo> workers_up;
   std::vector<std::string> workers_lost;
   std::vector<ChunkIn> chunks;
   std::vector<EndIn> ends;
@@ -59,6 +52,9 @@ class CoordinatorEdge {
   // Joins the domain of `options` as coordinator `coordinator_id`.
   static StatusOr<std::unique_ptr<CoordinatorEdge>> Create(const dds::Options& options,
                                                           const std::string& coordinator_id);
+  // Returns this coordinator's participant GUID (hex): the only participant whose
+  // assignments and control messages the workers it starts obey.
+  const std::string& participant_guid() const { return guid_; }
   ~CoordinatorEdge();
   CoordinatorEdge(const CoordinatorEdge&) = delete;
   CoordinatorEdge& operator=(const CoordinatorEdge&) = delete;
@@ -71,11 +67,15 @@ class CoordinatorEdge {
   void FlushAssignments();
   // Asks `worker_id` to stop job `job_id`.
   Status Cancel(const std::string& worker_id, const std::string& job_id);
-  // Asks `worker_id` (every worker when empty) to shut down.
+  // Asks `worker_id` (when empty: every worker that serves this coordinator alone) to
+  // shut down.
   Status Shutdown(const std::string& worker_id);
   // Waits up to `timeout_s` for samples, then takes everything available into `events`.
   // A worker is reported up only once the writer of its assignments has matched its
-  // reader, so that nothing assigned to it is written into the void.
+  // reader, so that nothing assigned to it is written into the void. A worker id belongs
+  // to the participant that first announced it; announcements of it from any other
+  // participant, and chunks and statuses of it that another participant wrote, are
+  // dropped (logged). Workers that serve another coordinator are not reported.
   Status Wait(double timeout_s, EdgeEvents* events);
 
  private:
@@ -84,7 +84,8 @@ class CoordinatorEdge {
     dds::Entity publisher;  // owns the writer
     dds_entity_t writer = 0;
     bool matched = false;
-    WorkerUpdate held;     // its latest announcement, until matched
+    WorkerInfo held;       // its latest announcement, until matched
+    std::string participant;  // GUID of the participant that announced it
     dds_time_t since = 0;  // when the writer was made
     bool warned = false;   // that it has not matched for a while
   };
@@ -94,9 +95,16 @@ class CoordinatorEdge {
   StatusOr<Assignee*> AssigneeOf(const std::string& worker_id);
   // Moves the held announcements of newly matched assignees into `ev`.
   void ReleaseMatched(EdgeEvents* ev);
+  // Returns true iff worker `worker_id` was announced by the participant that wrote the
+  // sample `info` of `reader`; logs (rate-limited) when not.
+  bool FromItsWorker(dds_entity_t reader, const dds_sample_info_t& info,
+                     const std::string& worker_id, const char* what);
 
   std::string id_;
+  std::string guid_;       // this participant's
   std::string partition_;  // the service's
+  dds::WriterOrigins origins_;
+  int64_t dropped_ = 0;    // samples dropped for their origin (logged now and then)
   dds::Domain d_;
   dds::Entity control_w_, status_r_, chunk_r_, end_r_;
   dds::Entity waitset_, c_status_, c_chunk_, c_end_;

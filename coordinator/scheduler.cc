@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include <fmt/format.h>
+
 namespace dpw {
 
 Scheduler::Scheduler(const SchedulerOptions& options) : opt_(options) {}
@@ -104,6 +106,32 @@ std::vector<SchedulerEvent> Scheduler::WorkerLost(const std::string& worker, dou
   return events;
 }
 
+bool Scheduler::MayRun(const JobEntry& job, const std::string& worker) const {
+  if (job.avoid.empty()) return true;
+  auto avoids = [&](const std::string& w) {
+    return std::find(job.avoid.begin(), job.avoid.end(), w) != job.avoid.end();
+  };
+  if (!avoids(worker)) return true;
+  for (const auto& [name, w] : workers_)
+    if (!w.set_aside && !avoids(name)) return false;  // someone else can take it
+  return true;
+}
+
+void Scheduler::Blame(JobEntry* job, bool strike) {
+  if (job->worker.empty()) return;
+  if (std::find(job->avoid.begin(), job->avoid.end(), job->worker) == job->avoid.end())
+    job->avoid.push_back(job->worker);
+  if (!strike) return;
+  auto it = workers_.find(job->worker);
+  if (it == workers_.end() || it->second.set_aside) return;
+  if (++it->second.strikes >= opt_.strikes_to_set_aside) {
+    it->second.set_aside = true;
+    set_aside_news_.emplace_back(job->worker, std::to_string(it->second.strikes) +
+                                                  " attempts in a row timed out, went "
+                                                  "unacknowledged or ended with a wrong curve");
+  }
+}
+
 std::vector<Assignment> Scheduler::Assign(double now) {
   std::vector<Assignment> out;
   // Who may be refilled now, in workers_ order: a worker whose queue is empty (a slot is
@@ -114,8 +142,11 @@ std::vector<Assignment> Scheduler::Assign(double now) {
   for (const auto& [name, w] : workers_) {
     const int64_t credit = w.slots * (1 + opt_.queue_per_slot);
     const int64_t held = static_cast<int64_t>(w.jobs.size());
-    refill.push_back(held <= w.slots || credit - held >= std::min(opt_.refill_batch, credit));
+    refill.push_back(!w.set_aside &&
+                     (held <= w.slots || credit - held >= std::min(opt_.refill_batch, credit)));
   }
+  // A job that avoids a worker is passed over for it; look this far into the queue.
+  constexpr size_t kLookahead = 64;
   bool progress = true;
   // Round-robin one job per worker per pass, so that workers fill evenly.
   while (progress && !pending_.empty()) {
@@ -126,8 +157,14 @@ std::vector<Assignment> Scheduler::Assign(double now) {
       if (!refill[i++]) continue;
       const int64_t credit = w.slots * (1 + opt_.queue_per_slot);
       if (static_cast<int64_t>(w.jobs.size()) >= credit) continue;
-      const std::string id = pending_.front();
-      pending_.pop_front();
+      auto pick = pending_.begin();
+      while (pick != pending_.end() && pick - pending_.begin() < static_cast<long>(kLookahead) &&
+             !MayRun(jobs_.at(*pick), name))
+        ++pick;
+      if (pick == pending_.end() || pick - pending_.begin() >= static_cast<long>(kLookahead))
+        continue;
+      const std::string id = *pick;
+      pending_.erase(pick);
       JobEntry& job = jobs_.at(id);
       job.worker = name;
       job.attempt += 1;
@@ -172,11 +209,13 @@ Scheduler::JobEntry* Scheduler::Current(const std::string& id, int64_t attempt,
   return &job;
 }
 
-ReportVerdict Scheduler::OnAccepted(const std::string& id, int64_t attempt, double now) {
+ReportVerdict Scheduler::OnAccepted(const std::string& id, int64_t attempt,
+                                    const std::string& worker, double now) {
   ReportVerdict verdict;
   JobEntry* current = Current(id, attempt, &verdict);
   if (!current) return verdict;
   JobEntry& job = *current;
+  if (job.worker != worker) return ReportVerdict::kNotAssignee;
   if (!job.acked) {
     job.acked = true;
     job.deadline = now + opt_.job_timeout_s;
@@ -197,6 +236,7 @@ std::vector<Assignment> Scheduler::DueResends(double now, std::vector<SchedulerE
   for (const auto& id : due) {
     JobEntry& job = jobs_.at(id);
     if (job.sends >= opt_.max_sends) {
+      Blame(&job, /*strike=*/true);
       events->push_back(Requeue(id, &job, "worker " + job.worker + " never acknowledged it"));
       continue;
     }
@@ -207,12 +247,14 @@ std::vector<Assignment> Scheduler::DueResends(double now, std::vector<SchedulerE
   return out;
 }
 
-ReportVerdict Scheduler::OnChunk(const std::string& id, int64_t attempt, int64_t first,
+ReportVerdict Scheduler::OnChunk(const std::string& id, int64_t attempt,
+                                 const std::string& worker, int64_t first,
                                  const EpisodeStats* rows, size_t n, double now) {
   ReportVerdict verdict;
   JobEntry* current = Current(id, attempt, &verdict);
   if (!current) return verdict;
   JobEntry& job = *current;
+  if (job.worker != worker) return ReportVerdict::kNotAssignee;
   if (first != job.received || job.received + static_cast<int64_t>(n) > job.episodes)
     return ReportVerdict::kRejected;
   for (size_t i = 0; i < n; ++i) {
@@ -227,25 +269,28 @@ ReportVerdict Scheduler::OnChunk(const std::string& id, int64_t attempt, int64_t
   return ReportVerdict::kAccepted;
 }
 
-ReportVerdict Scheduler::OnFinished(const std::string& id, int64_t attempt, bool ok,
-                                    bool interrupted, int64_t episodes_done, uint64_t digest,
-                                    double cpu_seconds, const std::string& error, double now,
-                                    SchedulerEvent* event) {
+ReportVerdict Scheduler::OnFinished(const AttemptReport& r, const std::string& worker,
+                                    double now, SchedulerEvent* event) {
+  if (r.kind == AttemptKind::kAccepted) return OnAccepted(r.job_id, r.attempt, worker, now);
   ReportVerdict verdict;
-  JobEntry* current = Current(id, attempt, &verdict);
+  JobEntry* current = Current(r.job_id, r.attempt, &verdict);
   if (!current) return verdict;
   JobEntry& job = *current;
-  const std::string worker = job.worker;
-  if (interrupted) {
-    *event = Requeue(id, &job, error.empty() ? "interrupted" : error);
-  } else if (!ok) {
-    *event = Fail(id, &job, error.empty() ? "failed" : error);
-  } else if (episodes_done != job.episodes || job.received != job.episodes) {
+  if (job.worker != worker) return ReportVerdict::kNotAssignee;
+  const std::string& id = r.job_id;
+  if (r.kind == AttemptKind::kInterrupted) {
+    *event = Requeue(id, &job, r.error.empty() ? "interrupted" : r.error);
+  } else if (r.kind == AttemptKind::kFailed) {
+    Blame(&job, /*strike=*/false);
+    *event = Fail(id, &job, r.error.empty() ? "failed" : r.error);
+  } else if (r.episodes != job.episodes || job.received != job.episodes) {
+    Blame(&job, /*strike=*/true);
     *event = Fail(id, &job,
                   "incomplete curve: " + std::to_string(job.received) + " of " +
                       std::to_string(job.episodes) + " episodes received, worker reported " +
-                      std::to_string(episodes_done));
-  } else if (digest != job.digest.value()) {
+                      std::to_string(r.episodes));
+  } else if (r.digest != job.digest.value()) {
+    Blame(&job, /*strike=*/true);
     *event = Fail(id, &job, "curve digest mismatch");
   } else {
     Detach(id, &job);
@@ -256,9 +301,11 @@ ReportVerdict Scheduler::OnFinished(const std::string& id, int64_t attempt, bool
     ev.worker_id = job.worker;
     ev.attempt = job.attempt;
     ev.failures = job.failures;
-    ev.digest = digest;
-    ev.cpu_seconds = cpu_seconds;
+    ev.digest = r.digest;
+    ev.cpu_seconds = r.cpu_seconds;
     job.worker.clear();
+    job.avoid.clear();
+    if (auto it = workers_.find(worker); it != workers_.end()) it->second.strikes = 0;
     *event = ev;
   }
   Progress(worker, now);
@@ -266,6 +313,17 @@ ReportVerdict Scheduler::OnFinished(const std::string& id, int64_t attempt, bool
 }
 
 std::vector<SchedulerEvent> Scheduler::CheckTimeouts(double now) {
+  std::vector<SchedulerEvent> events;
+  // A worker set aside keeps only what it has started; the rest goes to others.
+  for (auto& [name, w] : workers_) {
+    if (!w.set_aside) continue;
+    const std::set<std::string> held = w.jobs;
+    for (const auto& id : held) {
+      JobEntry& job = jobs_.at(id);
+      if (job.phase == JobPhase::kQueued)
+        events.push_back(Requeue(id, &job, "worker " + name + " was set aside"));
+    }
+  }
   std::vector<std::string> late;
   for (const auto& [name, w] : workers_) {
     for (const auto& id : w.jobs) {
@@ -273,14 +331,13 @@ std::vector<SchedulerEvent> Scheduler::CheckTimeouts(double now) {
       if (job.acked && job.deadline < now) late.push_back(id);  // unacked: DueResends
     }
   }
-  std::vector<SchedulerEvent> events;
   for (const auto& id : late) {
     JobEntry& job = jobs_.at(id);
     const bool started = job.phase == JobPhase::kRunning;
+    Blame(&job, /*strike=*/true);
     events.push_back(Fail(id, &job,
                           std::string(started ? "no progress" : "not started") + " for " +
-                              std::to_string(static_cast<int64_t>(opt_.job_timeout_s)) +
-                              " s (job timeout)"));
+                              fmt::format("{:g}", opt_.job_timeout_s) + " s (job timeout)"));
   }
   return events;
 }
@@ -308,8 +365,26 @@ std::vector<std::string> Scheduler::Outstanding() const {
 
 int64_t Scheduler::live_slots() const {
   int64_t s = 0;
-  for (const auto& [name, w] : workers_) s += w.slots;
+  for (const auto& [name, w] : workers_)
+    if (!w.set_aside) s += w.slots;
   return s;
+}
+
+int64_t Scheduler::set_aside_workers() const {
+  int64_t n = 0;
+  for (const auto& [name, w] : workers_) n += w.set_aside;
+  return n;
+}
+
+bool Scheduler::set_aside(const std::string& worker) const {
+  auto it = workers_.find(worker);
+  return it != workers_.end() && it->second.set_aside;
+}
+
+std::vector<std::pair<std::string, std::string>> Scheduler::TakeSetAside() {
+  std::vector<std::pair<std::string, std::string>> out;
+  out.swap(set_aside_news_);
+  return out;
 }
 
 std::vector<std::string> Scheduler::JobsOn(const std::string& worker) const {

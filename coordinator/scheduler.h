@@ -11,7 +11,9 @@
 #include <unordered_map>
 #include <vector>
 
+#include "common/attempt_report.h"
 #include "common/curve.h"
+#include "idl/timings.h"
 
 namespace dpw {
 
@@ -22,8 +24,11 @@ struct SchedulerOptions {
   int64_t queue_per_slot = 1;    // credits beyond busy slots, per slot (prefetch)
   int64_t refill_batch = 1;      // a worker with jobs queued is refilled only once this
                                  // many credits are free (several assignments per packet)
-  double ack_timeout_s = 0.3;    // resend an assignment the worker has not acknowledged
-  int64_t max_sends = 30;        // … this many times, then give it to another worker
+  double ack_timeout_s = protocol::kResendAfterS;  // resend an unacknowledged assignment
+  int64_t max_sends = protocol::kMaxSends;  // … this many sends, then give it to another worker
+  int64_t strikes_to_set_aside = protocol::kStrikesToSetAside;  // a worker this many times
+                                 // in a row silent (timed out, never acknowledged) or with a
+                                 // wrong curve gets no more work
 };
 
 // Where a job stands in the scheduler.
@@ -61,6 +66,7 @@ enum class ReportVerdict {
   kStale,       // for an attempt that is not the current one: ignored
   kUnknownJob,  // no such job: ignored
   kRejected,    // malformed for the current attempt (out of order, too many episodes)
+  kNotAssignee, // from a worker the current attempt was not given to: ignored
 };
 
 // Counts by phase. Value type.
@@ -70,8 +76,10 @@ struct SchedulerCounts {
 };
 
 // Assigns pending jobs to free credits of live workers (slots × (1 + queue_per_slot)
-// outstanding jobs each), numbers attempts, verifies results and retries failures.
-// Not thread-safe.
+// outstanding jobs each), numbers attempts, verifies results and retries failures. A
+// report counts only from the worker the attempt was given to. A job is not given again
+// to a worker it failed or timed out on while another worker could take it, and a worker
+// that is silent or wrong strikes_to_set_aside times in a row is set aside. Not thread-safe.
 class Scheduler {
  public:
   // Creates an empty scheduler.
@@ -89,30 +97,34 @@ class Scheduler {
   // back to pending (kRequeued). Returns the events.
   std::vector<SchedulerEvent> WorkerLost(const std::string& worker, double now);
 
-  // Returns new assignments filling the free credits of live workers, pending jobs in
-  // their order (retries first); a worker that still has jobs queued is filled only once
-  // refill_batch of its credits are free. Each assignment increments the job's attempt.
+  // Returns new assignments filling the free credits of live workers that are not set
+  // aside, pending jobs in their order (retries first) except that a job skips the workers
+  // it failed on while another live worker could take it; a worker that still has jobs
+  // queued is filled only once refill_batch of its credits are free. Each assignment
+  // increments the job's attempt.
   std::vector<Assignment> Assign(double now);
 
-  // The worker acknowledged attempt `attempt` of job `id` (it holds it, queued or running).
-  ReportVerdict OnAccepted(const std::string& id, int64_t attempt, double now);
+  // `worker` acknowledged attempt `attempt` of job `id` (it holds it, queued or running).
+  ReportVerdict OnAccepted(const std::string& id, int64_t attempt, const std::string& worker,
+                           double now);
   // Returns the assignments to send again: queued, not acknowledged, last sent more than
   // ack_timeout_s ago. An assignment sent max_sends times without an acknowledgement goes
   // back to pending instead (kRequeued in `events`).
   std::vector<Assignment> DueResends(double now, std::vector<SchedulerEvent>* events);
-  // Episodes [first, first + n) of attempt `attempt` of job `id` arrived; they must follow
-  // the ones already accepted. Folds them into the job's digest.
-  ReportVerdict OnChunk(const std::string& id, int64_t attempt, int64_t first,
-                        const EpisodeStats* rows, size_t n, double now);
-  // Attempt `attempt` of job `id` ended. `ok` with `episodes_done` == episodes and a
-  // matching digest → kDone; `ok` otherwise or !`ok` → a failure; `interrupted` → kRequeued.
-  // `event` receives what happened when the verdict is kAccepted.
-  ReportVerdict OnFinished(const std::string& id, int64_t attempt, bool ok, bool interrupted,
-                           int64_t episodes_done, uint64_t digest, double cpu_seconds,
-                           const std::string& error, double now, SchedulerEvent* event);
+  // Episodes [first, first + n) of attempt `attempt` of job `id` arrived from `worker`;
+  // they must follow the ones already accepted. Folds them into the job's digest.
+  ReportVerdict OnChunk(const std::string& id, int64_t attempt, const std::string& worker,
+                        int64_t first, const EpisodeStats* rows, size_t n, double now);
+  // `worker` reported the end of an attempt: kDone with every episode received and a
+  // matching digest → kDone; kDone otherwise or kFailed → a failure; kInterrupted →
+  // kRequeued; kAccepted is OnAccepted. `event` receives what happened when the verdict
+  // is kAccepted and the attempt ended.
+  ReportVerdict OnFinished(const AttemptReport& report, const std::string& worker, double now,
+                           SchedulerEvent* event);
 
   // Returns failures for started jobs silent past the timeout, and for acknowledged
-  // queued jobs whose worker has shown no progress past it.
+  // queued jobs whose worker has shown no progress past it (each a strike on the worker),
+  // and requeues (kRequeued) the unstarted jobs of workers set aside.
   std::vector<SchedulerEvent> CheckTimeouts(double now);
 
   // Returns the counts.
@@ -127,9 +139,15 @@ class Scheduler {
   int64_t failures(const std::string& id) const;
   // Returns every queued or running job.
   std::vector<std::string> Outstanding() const;
-  // Returns the number of live workers and their total slots.
+  // Returns the number of live workers (set aside or not) and the slots of those in use.
   int64_t live_workers() const { return static_cast<int64_t>(workers_.size()); }
   int64_t live_slots() const;
+  // Returns the number of live workers set aside.
+  int64_t set_aside_workers() const;
+  // Returns true iff `worker` is live and set aside.
+  bool set_aside(const std::string& worker) const;
+  // Returns the workers set aside since the last call, with why, and forgets them.
+  std::vector<std::pair<std::string, std::string>> TakeSetAside();
   // Returns the jobs outstanding on `worker` (queued or running).
   std::vector<std::string> JobsOn(const std::string& worker) const;
 
@@ -146,10 +164,13 @@ class Scheduler {
     bool acked = false;    // the worker acknowledged the current attempt
     int64_t sends = 0;     // times the current attempt was sent
     double sent_at = 0;    // last send
+    std::vector<std::string> avoid;  // workers it failed, timed out or went unheard on
   };
   struct WorkerEntry {
     int64_t slots = 0;
     std::set<std::string> jobs;  // queued or running here
+    int64_t strikes = 0;         // silent or wrong attempts in a row
+    bool set_aside = false;
   };
 
   void SetPhase(JobEntry* job, JobPhase phase);
@@ -160,6 +181,13 @@ class Scheduler {
   SchedulerEvent Fail(const std::string& id, JobEntry* job, const std::string& error);
   // Ends the current attempt of `id` without a failure; returns kRequeued.
   SchedulerEvent Requeue(const std::string& id, JobEntry* job, const std::string& why);
+  // The current attempt of `job` went wrong on its worker: the job avoids that worker
+  // from now on and, when `strike`, the worker gets a strike (set aside at the limit;
+  // CheckTimeouts then requeues what it holds but has not started).
+  void Blame(JobEntry* job, bool strike);
+  // Returns true iff `job` may go to `worker`: not one it avoids, unless every live
+  // worker in use is one it avoids.
+  bool MayRun(const JobEntry& job, const std::string& worker) const;
   void Detach(const std::string& id, JobEntry* job);
   void Progress(const std::string& worker, double now);
 
@@ -168,6 +196,7 @@ class Scheduler {
   std::deque<std::string> pending_;
   std::map<std::string, WorkerEntry> workers_;
   SchedulerCounts counts_;
+  std::vector<std::pair<std::string, std::string>> set_aside_news_;
 };
 
 }  // namespace dpw

@@ -14,6 +14,7 @@
 #include "coordinator/dds_edge.h"
 #include "coordinator/local_workers.h"
 #include "coordinator/progress.h"
+#include "common/attempt_report.h"
 #include "envs/task_registry.h"
 
 namespace dpw {
@@ -50,8 +51,11 @@ class SweepRunner::Loop {
     if (opt_.local_workers > 0) {
       auto bin = FindWorkerBinary();
       if (!bin.ok()) return bin.status();
+      // The children obey this coordinator's participant alone, and say so.
       std::vector<std::string> args = {"--slots", "1", "--service", opt_.service, "--domain",
-                                       std::to_string(opt_.dds.domain), "--quiet"};
+                                       std::to_string(opt_.dds.domain), "--quiet",
+                                       "--coordinator", id, "--coordinator-guid",
+                                       edge_->participant_guid()};
       std::map<std::string, std::string> env;
       if (!opt_.worker_dds_config.empty()) env["CYCLONEDDS_URI"] = opt_.worker_dds_config;
       env["DPW_HEARTBEAT"] = "";  // the heartbeat is this process's, not its children's
@@ -115,7 +119,11 @@ class SweepRunner::Loop {
           spdlog::warn("job {}: {}; reassigning", e.job_id, e.error);
           if (Status s = Record(e); !s.ok()) return s;
         }
-        if (opt_.local_workers > 0 && local_.Reap() == 0 && scheduler_.live_workers() == 0)
+        for (const auto& [worker, why] : scheduler_.TakeSetAside())
+          spdlog::warn("worker {} set aside: {}; it gets no more jobs from this coordinator",
+                       worker, why);
+        if (opt_.local_workers > 0 && local_.Reap() == 0 &&
+            scheduler_.live_workers() == scheduler_.set_aside_workers())
           return Status::Internal("every local worker exited; see their errors above");
       }
       // A coordinator that resumes after a crash may reuse attempt numbers it never
@@ -173,6 +181,26 @@ class SweepRunner::Loop {
     return Status::Ok();
   }
 
+  // Logs a report the scheduler did not take (stale ones are normal: not logged).
+  void Ignored(ReportVerdict v, const char* what, const std::string& job_id, int64_t attempt,
+               const std::string& worker) {
+    switch (v) {
+      case ReportVerdict::kUnknownJob:
+        spdlog::warn("ignored a {} from {} for job {}, which is not in sweep {}", what, worker,
+                     job_id, sweep_);
+        break;
+      case ReportVerdict::kNotAssignee:
+        // 1, 2, 4, 8, …: visible in the log without flooding it.
+        ++not_assignee_;
+        if ((not_assignee_ & (not_assignee_ - 1)) == 0)
+          spdlog::warn("ignored {} report(s) in all from workers not given the attempt; the "
+                       "latest, a {} of job {} attempt {}, came from {}",
+                       not_assignee_, what, job_id, attempt, worker);
+        break;
+      default: break;
+    }
+  }
+
   Status Apply(const EdgeEvents& ev, double now) {
     for (const auto& w : ev.workers_up) {
       const bool known = seen_.count(w.worker_id) > 0;
@@ -186,42 +214,40 @@ class SweepRunner::Loop {
       }
     }
     for (const auto& c : ev.chunks) {
-      const ReportVerdict v = scheduler_.OnChunk(c.job_id, c.attempt, c.first, c.rows.data(),
-                                                 c.rows.size(), now);
+      const ReportVerdict v = scheduler_.OnChunk(c.job_id, c.attempt, c.worker_id, c.first,
+                                                 c.rows.data(), c.rows.size(), now);
       if (v == ReportVerdict::kAccepted) {
         if (Status s = store_.AppendCurve(c.job_id, c.rows.data(), c.rows.size()); !s.ok()) return s;
         episodes_ += static_cast<int64_t>(c.rows.size());
         if (c.last) {
+          AttemptReport done;
+          done.job_id = c.job_id;
+          done.attempt = c.attempt;
+          done.kind = AttemptKind::kDone;
+          done.episodes = c.first + static_cast<int64_t>(c.rows.size());
+          done.digest = c.digest;
+          done.cpu_seconds = c.cpu_seconds;
           SchedulerEvent out;
-          if (scheduler_.OnFinished(c.job_id, c.attempt, true, false,
-                                    c.first + static_cast<int64_t>(c.rows.size()), c.digest,
-                                    c.cpu_seconds, "", now, &out) == ReportVerdict::kAccepted) {
+          if (scheduler_.OnFinished(done, c.worker_id, now, &out) == ReportVerdict::kAccepted) {
             if (Status s = Record(out); !s.ok()) return s;
           }
         }
       } else if (v == ReportVerdict::kRejected) {
         spdlog::warn("rejected a curve chunk of job {} attempt {} from {}: episodes {}..{} do not "
                      "continue the curve or exceed the job's episodes",
-                     c.job_id, c.attempt, c.worker_id, c.first, c.first + static_cast<int64_t>(c.rows.size()) - 1);
-      } else if (v == ReportVerdict::kUnknownJob) {
-        spdlog::warn("ignored a curve chunk from {} for job {}, which is not in sweep {}",
-                     c.worker_id, c.job_id, sweep_);
+                     c.job_id, c.attempt, c.worker_id, c.first,
+                     c.first + static_cast<int64_t>(c.rows.size()) - 1);
+      } else {
+        Ignored(v, "curve chunk", c.job_id, c.attempt, c.worker_id);
       }
     }
     for (const auto& e : ev.ends) {
-      if (e.kind == EndIn::Kind::kAccepted) {
-        scheduler_.OnAccepted(e.job_id, e.attempt, now);
-        continue;
-      }
       SchedulerEvent out;
-      const ReportVerdict v = scheduler_.OnFinished(
-          e.job_id, e.attempt, e.kind == EndIn::Kind::kDone, e.kind == EndIn::Kind::kInterrupted,
-          e.episodes_done, e.digest, e.cpu_seconds, e.error, now, &out);
-      if (v == ReportVerdict::kAccepted) {
+      const ReportVerdict v = scheduler_.OnFinished(e.report, e.worker_id, now, &out);
+      if (v != ReportVerdict::kAccepted) {
+        Ignored(v, "job status", e.report.job_id, e.report.attempt, e.worker_id);
+      } else if (e.report.kind != AttemptKind::kAccepted) {  // the attempt ended
         if (Status s = Record(out); !s.ok()) return s;
-      } else if (v == ReportVerdict::kUnknownJob) {
-        spdlog::warn("ignored a job status from {} for job {}, which is not in sweep {}",
-                     e.worker_id, e.job_id, sweep_);
       }
     }
     for (const auto& w : ev.workers_lost) {
@@ -280,6 +306,7 @@ class SweepRunner::Loop {
   std::unordered_map<std::string, Job> jobs_;  // unfinished jobs, for assignment
   std::unordered_map<std::string, double> seen_;  // live workers → last recorded
   int64_t episodes_ = 0;
+  int64_t not_assignee_ = 0;  // reports ignored because their worker was not the assignee
   int64_t done_this_run_ = 0;
   double job_cpu_seconds_ = 0;
   bool told_ = false;  // the local workers were sent the shutdown message

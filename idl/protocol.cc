@@ -198,6 +198,36 @@ Status Write(dds_entity_t writer, const void* sample, bool one_shot, dds_duratio
   return st;
 }
 
+std::string GuidHex(const dds_guid_t& g) {
+  static const char kDigits[] = "0123456789abcdef";
+  std::string out(2 * sizeof g.v, '0');
+  for (size_t i = 0; i < sizeof g.v; ++i) {
+    out[2 * i] = kDigits[g.v[i] >> 4];
+    out[2 * i + 1] = kDigits[g.v[i] & 15];
+  }
+  return out;
+}
+
+StatusOr<std::string> ParticipantGuidOf(dds_entity_t entity) {
+  const dds_entity_t p = dds_get_participant(entity);
+  if (p < 0) return DdsError("finding the participant", p);
+  dds_guid_t g;
+  const dds_return_t rc = dds_get_guid(p, &g);
+  if (rc < 0) return DdsError("reading the participant's GUID", rc);
+  return GuidHex(g);
+}
+
+std::string WriterOrigins::Of(dds_entity_t reader, dds_instance_handle_t publication) {
+  if (publication == 0) return "";
+  if (auto it = cache_.find(publication); it != cache_.end()) return it->second;
+  dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader, publication);
+  if (ep == nullptr) return "";
+  std::string guid = GuidHex(ep->participant_key);
+  dds_builtintopic_free_endpoint(ep);
+  cache_.emplace(publication, guid);
+  return guid;
+}
+
 bool CopyBounded(const std::string& s, char* dst, size_t cap) {
   if (s.size() + 1 > cap) return false;
   std::memcpy(dst, s.c_str(), s.size() + 1);

@@ -7,10 +7,12 @@
 
 #include <atomic>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "common/status.h"
 #include "idl/dpw.h"
+#include "idl/timings.h"
 
 namespace dpw::dds {
 
@@ -111,7 +113,8 @@ struct Domain {
 Status CreateDomain(const Options& options, Domain* out);
 
 // Liveliness lease of WorkerStatus writers: a silent worker is lost after this.
-inline constexpr dds_duration_t kWorkerLease = DDS_SECS(3);
+inline constexpr dds_duration_t kWorkerLease =
+    static_cast<dds_duration_t>(protocol::kWorkerLeaseS * 1e9);
 
 // Creates the writer of `topic` with the protocol's QoS for it.
 StatusOr<dds_entity_t> CreateWriter(const Domain& d, dds_entity_t topic);
@@ -147,6 +150,25 @@ Status TakeAll(dds_entity_t reader, const char* what, Fn&& fn) {
     if (got < kBatch) return Status::Ok();
   }
 }
+
+// Returns the GUID `g` as 32 lowercase hex digits.
+std::string GuidHex(const dds_guid_t& g);
+// Returns the GUID (hex) of the participant that owns `entity` (itself a participant, or
+// one of its readers or writers).
+StatusOr<std::string> ParticipantGuidOf(dds_entity_t entity);
+
+// Tells which participant wrote a sample: the sample info's publication handle resolved
+// through the reader's matched-publication data (what DDS itself knows of the writer;
+// nothing inside the sample counts), cached per handle. Not thread-safe.
+class WriterOrigins {
+ public:
+  // Returns the GUID (hex) of the participant owning the writer `publication` that
+  // `reader` matched, or "" when DDS no longer knows that writer.
+  std::string Of(dds_entity_t reader, dds_instance_handle_t publication);
+
+ private:
+  std::unordered_map<dds_instance_handle_t, std::string> cache_;
+};
 
 // Copies `s` into the bounded IDL string `dst` of capacity `cap` (including the NUL);
 // returns false if it does not fit.

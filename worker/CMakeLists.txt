@@ -11,7 +11,10 @@ add_library(dpw_worker
 # The serving side: DDS edge, slot threads, the serve command.
 add_library(dpw_worker_service
   dds_edge.cc
+  run_attempt.cc
   serve_command.cc
+  task_queue.cc
+  worker_loop.cc
   worker_service.cc
 )
 target_link_libraries(dpw_worker_service PUBLIC dpw_worker dpw_idl Threads::Threads)

@@ -43,9 +43,11 @@ StatusOr<Job> DecodeJob(const dpw_idl_JobAssignment& a) {
 WorkerEdge::~WorkerEdge() = default;
 
 StatusOr<std::unique_ptr<WorkerEdge>> WorkerEdge::Create(const dds::Options& options,
-                                                         const std::string& worker_id) {
+                                                         const std::string& worker_id,
+                                                         const std::string& coordinator_guid) {
   std::unique_ptr<WorkerEdge> e(new WorkerEdge());
   e->worker_id_ = worker_id;
+  e->coordinator_guid_ = coordinator_guid;
   Status st = dds::CreateDomain(options, &e->d_);
   if (!st.ok()) return st;
   struct W {
@@ -110,12 +112,14 @@ Status WorkerEdge::Write(dds_entity_t writer, const void* sample, bool one_shot)
 
 void WorkerEdge::Stop() { stopping_.store(true); }
 
-Status WorkerEdge::PublishStatus(const WorkerAnnouncement& a) {
+Status WorkerEdge::PublishStatus(const WorkerInfo& a) {
   dpw_idl_WorkerStatus s{};
   if (!dds::CopyBounded(a.worker_id, s.worker_id, sizeof s.worker_id) ||
       !dds::CopyBounded(a.host.substr(0, sizeof s.host - 1), s.host, sizeof s.host) ||
       !dds::CopyBounded(a.version.substr(0, sizeof s.version - 1), s.version, sizeof s.version))
     return Status::InvalidArgument("worker id too long: " + a.worker_id);
+  if (!dds::CopyBounded(a.serves, s.serves, sizeof s.serves))
+    return Status::InvalidArgument("coordinator id too long for the protocol");
   s.pid = static_cast<int32_t>(a.pid);
   s.slots = static_cast<int32_t>(a.slots);
   s.busy = static_cast<int32_t>(a.busy);
@@ -151,23 +155,22 @@ Status WorkerEdge::PublishChunk(const AssignedJob& a, int64_t first, const Episo
   return Write(chunk_w_.get(), &c, true);
 }
 
-Status WorkerEdge::PublishEnd(const std::string& job_id, int64_t attempt,
-                              const std::string& coordinator_id, AttemptEnd end,
-                              int64_t episodes_done, double cpu_seconds, uint64_t digest,
-                              const std::string& error) {
+Status WorkerEdge::PublishEnd(const std::string& coordinator_id, const AttemptReport& r) {
   dpw_idl_JobStatus s{};
-  dds::CopyBounded(job_id, s.job_id, sizeof s.job_id);
+  dds::CopyBounded(r.job_id, s.job_id, sizeof s.job_id);
   dds::CopyBounded(worker_id_, s.worker_id, sizeof s.worker_id);
   dds::CopyBounded(coordinator_id, s.coordinator_id, sizeof s.coordinator_id);
-  dds::CopyBounded(error.substr(0, sizeof s.error - 1), s.error, sizeof s.error);
-  s.attempt = static_cast<uint32_t>(attempt);
-  s.state = end == AttemptEnd::kDone        ? dpw_idl_JOB_DONE
-            : end == AttemptEnd::kFailed    ? dpw_idl_JOB_FAILED
-            : end == AttemptEnd::kAccepted  ? dpw_idl_JOB_RUNNING
-                                            : dpw_idl_JOB_INTERRUPTED;
-  s.episodes_done = episodes_done;
-  s.cpu_seconds = cpu_seconds;
-  s.curve_digest = digest;
+  dds::CopyBounded(r.error.substr(0, sizeof s.error - 1), s.error, sizeof s.error);
+  s.attempt = static_cast<uint32_t>(r.attempt);
+  switch (r.kind) {
+    case AttemptKind::kDone: s.state = dpw_idl_JOB_DONE; break;
+    case AttemptKind::kFailed: s.state = dpw_idl_JOB_FAILED; break;
+    case AttemptKind::kInterrupted: s.state = dpw_idl_JOB_INTERRUPTED; break;
+    case AttemptKind::kAccepted: s.state = dpw_idl_JOB_RUNNING; break;
+  }
+  s.episodes_done = r.episodes;
+  s.cpu_seconds = r.cpu_seconds;
+  s.curve_digest = r.digest;
   return Write(end_w_.get(), &s, true);
 }
 
@@ -179,9 +182,13 @@ Status WorkerEdge::Wait(double timeout_s, std::vector<AssignedJob>* jobs,
   Status st = dds::TakeAll<dpw_idl_JobAssignment>(
       assign_r_.get(), "assignments", [&](const dpw_idl_JobAssignment& a, const dds_sample_info_t& info) {
         if (!info.valid_data || worker_id_ != a.worker_id) return;  // someone else's
+        std::string origin = origins_.Of(assign_r_.get(), info.publication_handle);
+        if (origin.empty() || (!coordinator_guid_.empty() && origin != coordinator_guid_))
+          return;  // not from the coordinator this worker serves: not even answered
         auto job = DecodeJob(a);
         if (job.ok()) {
-          jobs->push_back({a.job_id, a.coordinator_id, a.attempt, std::move(job).value()});
+          jobs->push_back({a.job_id, a.coordinator_id, std::move(origin), a.attempt,
+                           std::move(job).value()});
         } else {
           rejected->push_back({a.job_id, a.coordinator_id, a.attempt,
                                "malformed assignment: " + job.status().message()});
@@ -190,10 +197,18 @@ Status WorkerEdge::Wait(double timeout_s, std::vector<AssignedJob>* jobs,
   if (!st.ok()) return st;
   return dds::TakeAll<dpw_idl_Control>(
       control_r_.get(), "control messages", [&](const dpw_idl_Control& c, const dds_sample_info_t& info) {
-        if (!info.valid_data || (c.worker_id[0] != '\0' && worker_id_ != c.worker_id)) return;
-        controls->push_back({c.command == dpw_idl_CONTROL_SHUTDOWN ? ControlMessage::Kind::kShutdown
-                                                                   : ControlMessage::Kind::kCancelJob,
-                             c.job_id});
+        if (!info.valid_data) return;
+        const bool shutdown = c.command == dpw_idl_CONTROL_SHUTDOWN;
+        // A cancel names this worker; a shutdown this worker or none (every worker of the
+        // coordinator that sends it), and only a bound worker takes one, from its coordinator.
+        if (shutdown ? (c.worker_id[0] != '\0' && worker_id_ != c.worker_id) || coordinator_guid_.empty()
+                     : worker_id_ != c.worker_id)
+          return;
+        std::string origin = origins_.Of(control_r_.get(), info.publication_handle);
+        if (origin.empty() || (!coordinator_guid_.empty() && origin != coordinator_guid_)) return;
+        controls->push_back({shutdown ? ControlMessage::Kind::kShutdown
+                                      : ControlMessage::Kind::kCancelJob,
+                             c.job_id, std::move(origin)});
       });
 }
 

@@ -9,24 +9,20 @@
 #include <string>
 #include <vector>
 
+#include "common/attempt_report.h"
 #include "common/curve.h"
 #include "common/job.h"
 #include "common/status.h"
+#include "common/worker_info.h"
 #include "idl/protocol.h"
 
 namespace dpw {
-
-// What a worker announces. Value type.
-struct WorkerAnnouncement {
-  std::string worker_id, host, version;
-  int64_t pid = 0, slots = 0, busy = 0, queued = 0;
-  uint64_t jobs_done = 0;
-};
 
 // A validated assignment. Value type.
 struct AssignedJob {
   std::string job_id;
   std::string coordinator_id;
+  std::string origin;  // GUID of the participant that wrote it
   int64_t attempt = 0;
   Job job;
 };
@@ -38,30 +34,30 @@ struct RejectedJob {
   std::string error;
 };
 
-// A control message addressed to this worker (or to all).
+// A control message addressed to this worker. Value type.
 struct ControlMessage {
   enum class Kind { kCancelJob, kShutdown };
   Kind kind;
   std::string job_id;
+  std::string origin;  // GUID of the participant that wrote it
 };
-
-// How a job attempt ended, as the worker reports it; kAccepted acknowledges that the
-// worker holds the attempt (queued or running).
-enum class AttemptEnd { kDone, kFailed, kInterrupted, kAccepted };
 
 // The worker's participant, readers and writers. Publish* are thread-safe (DDS writers
 // are); Wait is for the worker's main thread. Not copyable.
 class WorkerEdge {
  public:
-  // Joins the domain of `options` as worker `worker_id`.
+  // Joins the domain of `options` as worker `worker_id`. With `coordinator_guid` (hex),
+  // Wait passes on only the assignments and control messages that participant wrote;
+  // without, assignments from anyone in the partition and no shutdown.
   static StatusOr<std::unique_ptr<WorkerEdge>> Create(const dds::Options& options,
-                                                     const std::string& worker_id);
+                                                     const std::string& worker_id,
+                                                     const std::string& coordinator_guid = "");
   ~WorkerEdge();
   WorkerEdge(const WorkerEdge&) = delete;
   WorkerEdge& operator=(const WorkerEdge&) = delete;
 
   // Publishes the worker's status (keep-last 1, transient-local).
-  Status PublishStatus(const WorkerAnnouncement& a);
+  Status PublishStatus(const WorkerInfo& a);
   // What ends a successful attempt, sent with its last chunk.
   struct Final {
     uint64_t digest = 0;
@@ -72,13 +68,12 @@ class WorkerEdge {
   // coordinator's reader is full.
   Status PublishChunk(const AssignedJob& a, int64_t first, const EpisodeStats* rows, size_t n,
                       const Final* final = nullptr);
-  // Publishes the end (or the acknowledgement) of attempt `attempt` of `job_id`, assigned
+  // Publishes `report` (an attempt's end, or its acknowledgement) of an attempt assigned
   // by `coordinator_id`.
-  Status PublishEnd(const std::string& job_id, int64_t attempt, const std::string& coordinator_id,
-                    AttemptEnd end, int64_t episodes_done, double cpu_seconds, uint64_t digest,
-                    const std::string& error);
+  Status PublishEnd(const std::string& coordinator_id, const AttemptReport& report);
   // Waits up to `timeout_s` for assignments or control messages for this worker, then
-  // takes everything available.
+  // takes everything available: assignments to this worker, cancels addressed to it and
+  // shutdowns addressed to it or to all, from the participants Create allows.
   Status Wait(double timeout_s, std::vector<AssignedJob>* jobs, std::vector<RejectedJob>* rejected,
               std::vector<ControlMessage>* controls);
   // Makes publishing give up instead of waiting for an unresponsive or departed reader
@@ -92,6 +87,8 @@ class WorkerEdge {
   bool WaitMatched(dds_entity_t writer, double timeout_s);
 
   std::string worker_id_;
+  std::string coordinator_guid_;  // empty: any coordinator
+  dds::WriterOrigins origins_;    // used by Wait only
   std::atomic<bool> stopping_{false};
   dds::Domain d_;
   dds::Entity assign_sub_;  // the subscriber of this worker's own partition

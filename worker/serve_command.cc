@@ -73,6 +73,21 @@ void AddServeOptions(CLI::App& app) {
   app.add_option("--heartbeat", a.opt.heartbeat,
                  "touch this file about once a second while serving (for health checks)")
       ->envname("DPW_HEARTBEAT");
+  app.add_option("--coordinator", a.opt.coordinator_id,
+                 "serve this coordinator alone (its id; set by dpw-coordinator for the workers "
+                 "it starts, with --coordinator-guid)");
+  app.add_option("--coordinator-guid", a.opt.coordinator_guid,
+                 "the DDS participant GUID (32 hex digits) of that coordinator: assignments, "
+                 "cancels and shutdowns from any other participant are ignored")
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            return v.size() == 32 && v.find_first_not_of("0123456789abcdef") == std::string::npos
+                       ? std::string()
+                       : "must be 32 lowercase hex digits";
+          },
+          "GUID"));
+  app.get_option("--coordinator")->needs(app.get_option("--coordinator-guid"));
+  app.get_option("--coordinator-guid")->needs(app.get_option("--coordinator"));
   app.add_flag("--quiet,-q", a.quiet, "log warnings and errors only");
   app.add_flag("--verbose,-v", a.verbose, "log debug messages");
 }

@@ -16,12 +16,16 @@ struct WorkerOptions {
   std::string name;          // worker id prefix; default the host name
   int64_t slots = 1;         // slot threads
   dds::Options dds;
-  double chunk_interval_s = 0.5;  // a running job publishes its rows at least this often
+  std::string coordinator_id;     // non-empty: serve this coordinator alone …
+  std::string coordinator_guid;   // … whose participant has this GUID (hex)
+  double chunk_interval_s = protocol::kChunkIntervalS;  // a running job publishes its rows
+                                                        // at least this often
   int64_t chunk_rows = 2000;      // … or every this many rows
   std::string heartbeat;          // a file touched about once a second while serving
 };
 
-// Serves jobs until `stop` becomes true or a shutdown control message arrives. On stop,
+// Serves jobs until `stop` becomes true or a shutdown control message arrives (from the
+// coordinator it serves alone; a worker that serves any coordinator ignores them). On stop,
 // each running job ends after its current episode, its rows so far are published and it
 // is reported interrupted; queued jobs are reported interrupted too. Returns the status
 // of the DDS side (ok on a clean stop).

@@ -18,18 +18,33 @@ std::vector<EpisodeStats> Rows(int64_t first, int64_t n) {
 
 uint64_t DigestOfRange(int64_t n) { return DigestOf(Rows(0, n)); }
 
+AttemptReport Report(const std::string& id, int64_t attempt, AttemptKind kind,
+                     int64_t episodes = 0, uint64_t digest = 0, const std::string& error = "") {
+  AttemptReport r;
+  r.job_id = id;
+  r.attempt = attempt;
+  r.kind = kind;
+  r.episodes = episodes;
+  r.digest = digest;
+  r.cpu_seconds = 0.5;
+  r.error = error;
+  return r;
+}
+
 Scheduler WithJobs(int n, SchedulerOptions opt = {}) {
   Scheduler s(opt);
   for (int i = 0; i < n; ++i) s.AddJob("j" + std::to_string(i), 4, JobPhase::kPending, 0, 0);
   return s;
 }
 
-// Runs attempt `attempt` of `id` to a clean finish.
-SchedulerEvent Complete(Scheduler& s, const std::string& id, int64_t attempt, double now = 1) {
+// Runs attempt `attempt` of `id` on `worker` to a clean finish.
+SchedulerEvent Complete(Scheduler& s, const std::string& id, int64_t attempt,
+                        const std::string& worker, double now = 1) {
   const auto rows = Rows(0, 4);
-  EXPECT_EQ(s.OnChunk(id, attempt, 0, rows.data(), 4, now), ReportVerdict::kAccepted);
+  EXPECT_EQ(s.OnChunk(id, attempt, worker, 0, rows.data(), 4, now), ReportVerdict::kAccepted);
   SchedulerEvent ev;
-  EXPECT_EQ(s.OnFinished(id, attempt, true, false, 4, DigestOfRange(4), 0.5, "", now, &ev),
+  EXPECT_EQ(s.OnFinished(Report(id, attempt, AttemptKind::kDone, 4, DigestOfRange(4)), worker,
+                         now, &ev),
             ReportVerdict::kAccepted);
   return ev;
 }
@@ -45,7 +60,7 @@ TEST(Scheduler, AssignsOnlyToFreeCreditsOfLiveWorkers) {
     EXPECT_EQ(x.attempt, 1);
   }
   EXPECT_TRUE(s.Assign(0).empty());  // full
-  EXPECT_EQ(Complete(s, a[0].job_id, 1).kind, SchedulerEvent::Kind::kDone);
+  EXPECT_EQ(Complete(s, a[0].job_id, 1, "w1").kind, SchedulerEvent::Kind::kDone);
   auto b = s.Assign(0);
   ASSERT_EQ(b.size(), 1u);  // exactly the freed credit
   EXPECT_EQ(b[0].job_id, "j4");
@@ -65,7 +80,7 @@ std::vector<Assignment> RefillAfter(int64_t refill_batch, int done) {
   const auto first = s.Assign(0);
   EXPECT_EQ(first.size(), 4u);
   for (int i = 0; i < done && i < static_cast<int>(first.size()); ++i)
-    Complete(s, first[i].job_id, 1);
+    Complete(s, first[i].job_id, 1, "w");
   return s.Assign(0);
 }
 
@@ -101,7 +116,7 @@ TEST(Scheduler, EachJobToExactlyOneWorker) {
   for (int round = 0; round < 20 && !s.finished(); ++round) {
     for (const auto& x : s.Assign(round)) {
       EXPECT_TRUE(seen.insert(x.job_id).second) << x.job_id << " assigned twice";
-      Complete(s, x.job_id, x.attempt, round);
+      Complete(s, x.job_id, x.attempt, x.worker_id, round);
     }
   }
   EXPECT_TRUE(s.finished());
@@ -116,8 +131,8 @@ TEST(Scheduler, ReassignsOnWorkerLossCountingOnlyStartedJobs) {
   const auto a = s.Assign(0);
   ASSERT_EQ(a.size(), 2u);
   const auto first = Rows(0, 1);
-  EXPECT_EQ(s.OnChunk(a[0].job_id, 1, 0, first.data(), 1, 0.1), ReportVerdict::kAccepted);
-  EXPECT_EQ(s.OnAccepted(a[1].job_id, 1, 0.1), ReportVerdict::kAccepted);  // held, not started
+  EXPECT_EQ(s.OnChunk(a[0].job_id, 1, "w1", 0, first.data(), 1, 0.1), ReportVerdict::kAccepted);
+  EXPECT_EQ(s.OnAccepted(a[1].job_id, 1, "w1", 0.1), ReportVerdict::kAccepted);  // held, not started
   const auto events = s.WorkerLost("w1", 1);
   ASSERT_EQ(events.size(), 2u);
   int retries = 0, requeues = 0;
@@ -152,7 +167,7 @@ TEST(Scheduler, AttemptNumbersIncreaseOnEveryAssignment) {
   ASSERT_EQ(a.size(), 1u);
   EXPECT_EQ(a[0].attempt, 6);
   SchedulerEvent ev;
-  s.OnFinished("j", 6, false, /*interrupted=*/true, 0, 0, 0, "", 1, &ev);
+  s.OnFinished(Report("j", 6, AttemptKind::kInterrupted), "w", 1, &ev);
   EXPECT_EQ(ev.kind, SchedulerEvent::Kind::kRequeued);
   EXPECT_EQ(ev.failures, 1);  // interruption is not a failure
   a = s.Assign(1);
@@ -168,15 +183,15 @@ TEST(Scheduler, StaleResultsAreIgnored) {
   const auto a = s.Assign(1);
   ASSERT_EQ(a[0].attempt, 2);
   const auto rows = Rows(0, 4);
-  EXPECT_EQ(s.OnChunk("j0", 1, 0, rows.data(), 4, 2), ReportVerdict::kStale);
+  EXPECT_EQ(s.OnChunk("j0", 1, "w1", 0, rows.data(), 4, 2), ReportVerdict::kStale);
   SchedulerEvent ev;
-  EXPECT_EQ(s.OnFinished("j0", 1, true, false, 4, DigestOfRange(4), 1, "", 2, &ev),
+  EXPECT_EQ(s.OnFinished(Report("j0", 1, AttemptKind::kDone, 4, DigestOfRange(4)), "w1", 2, &ev),
             ReportVerdict::kStale);
   EXPECT_EQ(s.phase("j0"), JobPhase::kQueued);
-  EXPECT_EQ(Complete(s, "j0", 2).kind, SchedulerEvent::Kind::kDone);
+  EXPECT_EQ(Complete(s, "j0", 2, "w2").kind, SchedulerEvent::Kind::kDone);
   // Anything after done is stale too.
-  EXPECT_EQ(s.OnChunk("j0", 2, 0, rows.data(), 4, 3), ReportVerdict::kStale);
-  EXPECT_EQ(s.OnChunk("nope", 1, 0, rows.data(), 4, 3), ReportVerdict::kUnknownJob);
+  EXPECT_EQ(s.OnChunk("j0", 2, "w2", 0, rows.data(), 4, 3), ReportVerdict::kStale);
+  EXPECT_EQ(s.OnChunk("nope", 1, "w2", 0, rows.data(), 4, 3), ReportVerdict::kUnknownJob);
 }
 
 TEST(Scheduler, ChunksMustBeContiguousAndWithinTheJob) {
@@ -184,14 +199,14 @@ TEST(Scheduler, ChunksMustBeContiguousAndWithinTheJob) {
   s.WorkerUp("w", 1);
   s.Assign(0);
   const auto r01 = Rows(0, 2), r23 = Rows(2, 2), r24 = Rows(2, 3);
-  EXPECT_EQ(s.OnChunk("j0", 1, 2, r23.data(), 2, 1), ReportVerdict::kRejected);  // gap
-  EXPECT_EQ(s.OnChunk("j0", 1, 0, r01.data(), 2, 1), ReportVerdict::kAccepted);
-  EXPECT_EQ(s.OnChunk("j0", 1, 0, r01.data(), 2, 1), ReportVerdict::kRejected);  // duplicate
-  EXPECT_EQ(s.OnChunk("j0", 1, 2, r24.data(), 3, 1), ReportVerdict::kRejected);  // too many
+  EXPECT_EQ(s.OnChunk("j0", 1, "w", 2, r23.data(), 2, 1), ReportVerdict::kRejected);  // gap
+  EXPECT_EQ(s.OnChunk("j0", 1, "w", 0, r01.data(), 2, 1), ReportVerdict::kAccepted);
+  EXPECT_EQ(s.OnChunk("j0", 1, "w", 0, r01.data(), 2, 1), ReportVerdict::kRejected);  // duplicate
+  EXPECT_EQ(s.OnChunk("j0", 1, "w", 2, r24.data(), 3, 1), ReportVerdict::kRejected);  // too many
   auto bad = Rows(2, 2);
   bad[1].episode = 7;
-  EXPECT_EQ(s.OnChunk("j0", 1, 2, bad.data(), 2, 1), ReportVerdict::kRejected);  // mislabelled
-  EXPECT_EQ(s.OnChunk("j0", 1, 2, r23.data(), 2, 1), ReportVerdict::kAccepted);
+  EXPECT_EQ(s.OnChunk("j0", 1, "w", 2, bad.data(), 2, 1), ReportVerdict::kRejected);  // mislabelled
+  EXPECT_EQ(s.OnChunk("j0", 1, "w", 2, r23.data(), 2, 1), ReportVerdict::kAccepted);
 }
 
 TEST(Scheduler, DoneRequiresEveryEpisodeAndTheDigest) {
@@ -199,14 +214,14 @@ TEST(Scheduler, DoneRequiresEveryEpisodeAndTheDigest) {
   s.WorkerUp("w", 2);
   s.Assign(0);
   const auto r = Rows(0, 3);
-  s.OnChunk("j0", 1, 0, r.data(), 3, 1);
+  s.OnChunk("j0", 1, "w", 0, r.data(), 3, 1);
   SchedulerEvent ev;
-  s.OnFinished("j0", 1, true, false, 4, DigestOfRange(4), 1, "", 1, &ev);
+  s.OnFinished(Report("j0", 1, AttemptKind::kDone, 4, DigestOfRange(4)), "w", 1, &ev);
   EXPECT_EQ(ev.kind, SchedulerEvent::Kind::kRetry);
   EXPECT_NE(ev.error.find("incomplete curve"), std::string::npos);
   const auto all = Rows(0, 4);
-  s.OnChunk("j1", 1, 0, all.data(), 4, 1);
-  s.OnFinished("j1", 1, true, false, 4, DigestOfRange(4) ^ 1, 1, "", 1, &ev);
+  s.OnChunk("j1", 1, "w", 0, all.data(), 4, 1);
+  s.OnFinished(Report("j1", 1, AttemptKind::kDone, 4, DigestOfRange(4) ^ 1), "w", 1, &ev);
   EXPECT_EQ(ev.kind, SchedulerEvent::Kind::kRetry);
   EXPECT_EQ(ev.error, "curve digest mismatch");
 }
@@ -220,7 +235,7 @@ TEST(Scheduler, FailedAfterMaxAttempts) {
   for (int i = 1; i <= 3; ++i) {
     const auto a = s.Assign(i);
     ASSERT_EQ(a.size(), 1u) << i;
-    s.OnFinished("j0", a[0].attempt, false, false, 0, 0, 0, "boom", i, &ev);
+    s.OnFinished(Report("j0", a[0].attempt, AttemptKind::kFailed, 0, 0, "boom"), "w", i, &ev);
     EXPECT_EQ(ev.failures, i);
   }
   EXPECT_EQ(ev.kind, SchedulerEvent::Kind::kFailed);
@@ -237,10 +252,10 @@ TEST(Scheduler, TimeoutsFailSilentStartedJobsAndStalledQueues) {
   Scheduler s = WithJobs(3, opt);
   s.WorkerUp("w", 1);  // 2 credits
   const auto a = s.Assign(0);
-  s.OnAccepted(a[0].job_id, 1, 1);
-  s.OnAccepted(a[1].job_id, 1, 1);
+  s.OnAccepted(a[0].job_id, 1, "w", 1);
+  s.OnAccepted(a[1].job_id, 1, "w", 1);
   const auto r = Rows(0, 1);
-  s.OnChunk(a[0].job_id, 1, 0, r.data(), 1, 8);  // progress at t = 8 refreshes both
+  s.OnChunk(a[0].job_id, 1, "w", 0, r.data(), 1, 8);  // progress at t = 8 refreshes both
   EXPECT_TRUE(s.CheckTimeouts(15).empty());
   const auto late = s.CheckTimeouts(18.5);
   ASSERT_EQ(late.size(), 2u);
@@ -260,7 +275,7 @@ TEST(Scheduler, UnacknowledgedAssignmentsAreResentThenRequeued) {
   s.WorkerUp("w", 2);
   const auto a = s.Assign(0);
   ASSERT_EQ(a.size(), 2u);
-  s.OnAccepted(a[0].job_id, 1, 0.5);  // one acknowledged, one lost in discovery
+  s.OnAccepted(a[0].job_id, 1, "w", 0.5);  // one acknowledged, one lost in discovery
   std::vector<SchedulerEvent> ev;
   EXPECT_TRUE(s.DueResends(0.9, &ev).empty());  // not yet due
   auto again = s.DueResends(1.5, &ev);
@@ -280,6 +295,128 @@ TEST(Scheduler, UnacknowledgedAssignmentsAreResentThenRequeued) {
   const auto late = s.CheckTimeouts(61);
   ASSERT_EQ(late.size(), 1u);
   EXPECT_EQ(late[0].job_id, a[0].job_id);
+}
+
+TEST(Scheduler, ReportsCountOnlyFromTheWorkerGivenTheAttempt) {
+  Scheduler s = WithJobs(1);
+  s.WorkerUp("w", 1);
+  s.WorkerUp("x", 1);
+  const auto a = s.Assign(0);
+  ASSERT_EQ(a.size(), 1u);
+  const std::string other = a[0].worker_id == "w" ? "x" : "w";
+  const auto rows = Rows(0, 4);
+  EXPECT_EQ(s.OnAccepted("j0", 1, other, 0.1), ReportVerdict::kNotAssignee);
+  EXPECT_EQ(s.OnChunk("j0", 1, other, 0, rows.data(), 4, 0.1), ReportVerdict::kNotAssignee);
+  SchedulerEvent ev;
+  // A forged failure, interruption or completion from anyone else changes nothing.
+  for (AttemptKind k : {AttemptKind::kFailed, AttemptKind::kInterrupted, AttemptKind::kDone})
+    EXPECT_EQ(s.OnFinished(Report("j0", 1, k, 4, DigestOfRange(4), "forged"), other, 0.2, &ev),
+              ReportVerdict::kNotAssignee);
+  EXPECT_EQ(s.phase("j0"), JobPhase::kQueued);
+  EXPECT_EQ(s.failures("j0"), 0);
+  EXPECT_EQ(Complete(s, "j0", 1, a[0].worker_id).kind, SchedulerEvent::Kind::kDone);
+}
+
+TEST(Scheduler, AFailedJobAvoidsItsWorkerWhileAnotherCanTakeIt) {
+  SchedulerOptions opt;
+  opt.queue_per_slot = 0;
+  Scheduler s = WithJobs(1, opt);
+  s.WorkerUp("a", 1);
+  auto first = s.Assign(0);
+  ASSERT_EQ(first.size(), 1u);
+  SchedulerEvent ev;
+  s.OnFinished(Report("j0", 1, AttemptKind::kFailed, 0, 0, "boom"), "a", 1, &ev);
+  EXPECT_EQ(ev.kind, SchedulerEvent::Kind::kRetry);
+  s.WorkerUp("b", 1);
+  auto second = s.Assign(2);
+  ASSERT_EQ(second.size(), 1u);
+  EXPECT_EQ(second[0].worker_id, "b");  // "a" is free too, but the job failed there
+  s.OnFinished(Report("j0", 2, AttemptKind::kFailed, 0, 0, "boom"), "b", 3, &ev);
+  // Every live worker failed it: it may go back to one of them rather than wait.
+  auto third = s.Assign(4);
+  ASSERT_EQ(third.size(), 1u);
+  EXPECT_EQ(third[0].attempt, 3);
+}
+
+TEST(Scheduler, ASilentWorkerIsSetAsideAndTheSweepEnds) {
+  SchedulerOptions opt;
+  opt.queue_per_slot = 3;
+  opt.ack_timeout_s = 0.3;
+  opt.max_sends = 30;
+  Scheduler s = WithJobs(40, opt);
+  s.WorkerUp("silent", 8);  // announces 8 slots, never answers
+  s.WorkerUp("honest", 1);
+  double now = 0;
+  int64_t given_to_silent_after_set_aside = 0;
+  for (; now < 120 && !s.finished(); now += 0.05) {
+    std::vector<SchedulerEvent> ev;
+    s.DueResends(now, &ev);
+    s.CheckTimeouts(now);
+    for (const auto& x : s.Assign(now)) {
+      if (x.worker_id == "honest") {
+        Complete(s, x.job_id, x.attempt, "honest", now);
+      } else if (s.set_aside("silent")) {
+        ++given_to_silent_after_set_aside;
+      }
+    }
+  }
+  EXPECT_TRUE(s.finished()) << "stalled at t = " << now;
+  EXPECT_LT(now, 20.0);  // about one resend cycle (9 s) lost, not a minute per job
+  EXPECT_EQ(s.counts().done, 40);
+  EXPECT_TRUE(s.set_aside("silent"));
+  EXPECT_EQ(given_to_silent_after_set_aside, 0);
+  const auto news = s.TakeSetAside();
+  ASSERT_EQ(news.size(), 1u);
+  EXPECT_EQ(news[0].first, "silent");
+  EXPECT_TRUE(s.TakeSetAside().empty());
+  EXPECT_EQ(s.set_aside_workers(), 1);
+  EXPECT_EQ(s.live_slots(), 1);
+}
+
+TEST(Scheduler, AWorkerThatAcknowledgesThenGoesSilentLosesItsJobsToOthers) {
+  SchedulerOptions opt;
+  opt.job_timeout_s = 10;
+  opt.queue_per_slot = 0;
+  Scheduler s = WithJobs(6, opt);
+  s.WorkerUp("mute", 3);
+  auto a = s.Assign(0);
+  ASSERT_EQ(a.size(), 3u);
+  for (const auto& x : a) EXPECT_EQ(s.OnAccepted(x.job_id, 1, "mute", 0.1), ReportVerdict::kAccepted);
+  s.WorkerUp("honest", 1);
+  const auto late = s.CheckTimeouts(11);
+  EXPECT_EQ(late.size(), 3u);
+  EXPECT_TRUE(s.set_aside("mute"));  // three timeouts in a row
+  double now = 11;
+  for (; now < 30 && !s.finished(); now += 0.1) {
+    for (const auto& x : s.Assign(now)) {
+      EXPECT_EQ(x.worker_id, "honest") << x.job_id;
+      Complete(s, x.job_id, x.attempt, "honest", now);
+    }
+  }
+  EXPECT_TRUE(s.finished());
+  for (const auto& x : a) EXPECT_EQ(s.failures(x.job_id), 1) << x.job_id;  // once, not twice
+}
+
+TEST(Scheduler, StrikesAreForgivenByAGoodCurve) {
+  SchedulerOptions opt;
+  opt.job_timeout_s = 10;
+  opt.queue_per_slot = 0;
+  Scheduler s = WithJobs(10, opt);
+  s.WorkerUp("w", 1);
+  double now = 0;
+  // Two timeouts, a success, two timeouts: never three in a row.
+  for (int round = 0; round < 5; ++round) {
+    auto a = s.Assign(now);
+    ASSERT_EQ(a.size(), 1u) << round;
+    if (round == 2) {
+      Complete(s, a[0].job_id, a[0].attempt, "w", now);
+    } else {
+      s.OnAccepted(a[0].job_id, a[0].attempt, "w", now);
+      now += 11;
+      EXPECT_EQ(s.CheckTimeouts(now).size(), 1u);
+    }
+  }
+  EXPECT_FALSE(s.set_aside("w"));
 }
 
 TEST(Scheduler, FinalJobsFromTheStoreAreNotRun) {

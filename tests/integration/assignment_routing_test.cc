@@ -66,7 +66,7 @@ class AssignmentRoutingTest : public ::testing::Test {
     auto w = WorkerEdge::Create(opt_, id);
     EXPECT_TRUE(w.ok()) << w.status().message();
     if (!w.ok()) return nullptr;
-    WorkerAnnouncement ann;
+    WorkerInfo ann;
     ann.worker_id = id;
     ann.host = "test-host";
     ann.version = kDpwVersion;
@@ -181,7 +181,12 @@ TEST_F(AssignmentRoutingTest, StopReleasesAPublishWaitingForItsReader) {
   auto w = StartWorker("routing-lonely:3:cccc");
   ASSERT_TRUE(w);
   auto publish = std::async(std::launch::async, [&] {
-    return w->PublishEnd("job", 1, "coordinator:1:gone", AttemptEnd::kInterrupted, 0, 0, 0, "x");
+    AttemptReport r;
+    r.job_id = "job";
+    r.attempt = 1;
+    r.kind = AttemptKind::kInterrupted;
+    r.error = "x";
+    return w->PublishEnd("coordinator:1:gone", r);
   });
   EXPECT_EQ(publish.wait_for(std::chrono::milliseconds(300)), std::future_status::timeout);
   w->Stop();

@@ -56,7 +56,7 @@ struct FakeWorker {
     if (!edge.ok()) return nullptr;
     auto w = std::make_unique<FakeWorker>();
     w->edge = std::move(edge).value();
-    WorkerAnnouncement ann;
+    WorkerInfo ann;
     ann.worker_id = kFakeWorker;
     ann.host = "fake-host";
     ann.version = kDpwVersion;
@@ -80,8 +80,10 @@ struct FakeWorker {
       if (!st.ok()) break;
       for (const auto& r : rejected) ADD_FAILURE() << "undecodable assignment: " << r.error;
       for (auto& j : jobs) {
-        st = edge->PublishEnd(j.job_id, j.attempt, j.coordinator_id, AttemptEnd::kAccepted, 0, 0, 0,
-                              "");
+        AttemptReport ack;
+        ack.job_id = j.job_id;
+        ack.attempt = j.attempt;
+        st = edge->PublishEnd(j.coordinator_id, ack);
         EXPECT_TRUE(st.ok()) << st.message();
         got.push_back(std::move(j));
       }
@@ -158,9 +160,13 @@ TEST_F(BadSamplesTest, MalformedSamplesAreLoggedAndNeverReachTheDb) {
     ASSERT_TRUE(wait_log("ignored a curve chunk from " + fake + " for job " + bad_id +
                          ", which is not in sweep bad-samples"))
         << log();
-    ASSERT_TRUE(edge.PublishEnd(bad_id, a.attempt, a.coordinator_id, AttemptEnd::kFailed, 3, 0, 0,
-                                "no such job")
-                    .ok());
+    AttemptReport no_such;
+    no_such.job_id = bad_id;
+    no_such.attempt = a.attempt;
+    no_such.kind = AttemptKind::kFailed;
+    no_such.episodes = 3;
+    no_such.error = "no such job";
+    ASSERT_TRUE(edge.PublishEnd(a.coordinator_id, no_such).ok());
     ASSERT_TRUE(wait_log("ignored a job status from " + fake + " for job " + bad_id)) << log();
 
     // 2b. Chunks of the real attempt that do not fit its curve: more rows than the job has
