@@ -4,6 +4,7 @@
 // are passed in (seconds); no DDS. Not thread-safe.
 #pragma once
 
+#include <cstddef>
 #include <deque>
 #include <limits>
 #include <utility>

@@ -24,3 +24,9 @@ add_dependencies(netns_test dpw-coordinator dpw-worker)
 
 # The three DDS edges in one process: per-worker assignment partitions.
 dpw_test(assignment_routing_test assignment_routing_test.cc LIBS dpw_coordinator dpw_worker_service dpw_envs)
+
+# A hostile participant (tests/support/hostile_peer) against real sweeps.
+add_library(dpw_hostile_peer STATIC ../support/hostile_peer.cc)
+target_link_libraries(dpw_hostile_peer PUBLIC dpw_idl dpw_envs dpw_common)
+dpw_test(hostile_peer_test hostile_peer_test.cc LIBS dpw_sweep_fixture dpw_hostile_peer)
+add_dependencies(hostile_peer_test dpw-coordinator dpw-worker)
