@@ -8,13 +8,18 @@ add_library(dpw_worker
   run_one_command.cc
 )
 
+# Decoding of assignment samples (part of the DDS edge), apart so that the fuzz target
+# links it without the learner or OSMesa.
+add_library(dpw_worker_decode assignment_decode.cc)
+target_link_libraries(dpw_worker_decode PUBLIC dpw_idl dpw_envs dpw_common)
+
 # The serving side: DDS edge, slot threads, the serve command.
 add_library(dpw_worker_service
   dds_edge.cc
   serve_command.cc
   worker_service.cc
 )
-target_link_libraries(dpw_worker_service PUBLIC dpw_worker dpw_idl Threads::Threads)
+target_link_libraries(dpw_worker_service PUBLIC dpw_worker dpw_worker_decode dpw_idl Threads::Threads)
 target_include_directories(dpw_worker PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dpw_worker PUBLIC dpw_learner dpw_envs dpw_room3d dpw_common CLI11::CLI11
                                  PRIVATE nlohmann_json::nlohmann_json)
