@@ -5,6 +5,11 @@ add_library(dpw_scheduler scheduler.cc)
 target_include_directories(dpw_scheduler PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dpw_scheduler PUBLIC dpw_common)
 
+# The intake of samples (part of the DDS edge): pure conversions, apart so that the fuzz
+# target links them alone.
+add_library(dpw_coordinator_intake dds_intake.cc)
+target_link_libraries(dpw_coordinator_intake PUBLIC dpw_idl dpw_common)
+
 # The coordinator proper: DDS edge, local workers, progress, the event loop, reports,
 # the commands. (envs only for validating task names and parameters.)
 add_library(dpw_coordinator
@@ -20,7 +25,7 @@ add_library(dpw_coordinator
   sweep_runner.cc
   text_format.cc
 )
-target_link_libraries(dpw_coordinator PUBLIC dpw_scheduler dpw_store dpw_idl dpw_envs dpw_common
+target_link_libraries(dpw_coordinator PUBLIC dpw_scheduler dpw_coordinator_intake dpw_store dpw_idl dpw_envs dpw_common
                                       CLI11::CLI11 PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(dpw-coordinator main.cc)

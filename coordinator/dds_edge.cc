@@ -6,6 +6,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include "coordinator/dds_intake.h"
+
 namespace dpw {
 
 CoordinatorEdge::~CoordinatorEdge() = default;
@@ -172,15 +174,7 @@ Status CoordinatorEdge::Wait(double timeout_s, EdgeEvents* ev) {
             spdlog::warn("ignoring worker {}: {}", s.worker_id, to.status().message());
           return;
         }
-        WorkerUpdate u;
-        u.worker_id = s.worker_id;
-        u.host = s.host;
-        u.version = s.version;
-        u.pid = s.pid;
-        u.slots = s.slots;
-        u.busy = s.busy;
-        u.queued = s.queued;
-        u.jobs_done = s.jobs_done;
+        WorkerUpdate u = WorkerFromSample(s);
         if ((*to)->matched)
           ev->workers_up.push_back(std::move(u));
         else
@@ -191,46 +185,13 @@ Status CoordinatorEdge::Wait(double timeout_s, EdgeEvents* ev) {
   st = dds::TakeAll<dpw_idl_CurveChunk>(
       chunk_r_.get(), "curve chunks", [&](const dpw_idl_CurveChunk& c, const dds_sample_info_t& info) {
         if (!info.valid_data || id_ != c.coordinator_id) return;  // another coordinator's
-        ChunkIn in;
-        in.job_id = c.job_id;
-        in.worker_id = c.worker_id;
-        in.attempt = c.attempt;
-        in.first = c.first_episode;
-        in.last = c.last;
-        in.digest = c.curve_digest;
-        in.cpu_seconds = c.cpu_seconds;
-        in.rows.resize(c.rows._length);
-        for (uint32_t i = 0; i < c.rows._length; ++i) {
-          const dpw_idl_EpisodeRow& r = c.rows._buffer[i];
-          EpisodeStats& e = in.rows[i];
-          e.episode = c.first_episode + i;
-          e.train_return = r.train_return;
-          e.test_return = r.test_return;
-          e.steps = r.steps;
-          e.n_states = r.n_states;
-          e.n_actions = r.n_actions;
-        }
-        ev->chunks.push_back(std::move(in));
+        ev->chunks.push_back(ChunkFromSample(c));
       });
   if (!st.ok()) return st;
   return dds::TakeAll<dpw_idl_JobStatus>(
       end_r_.get(), "job status", [&](const dpw_idl_JobStatus& s, const dds_sample_info_t& info) {
         if (!info.valid_data || id_ != s.coordinator_id) return;  // another coordinator's
-        EndIn e;
-        e.job_id = s.job_id;
-        e.worker_id = s.worker_id;
-        e.error = s.error;
-        e.attempt = s.attempt;
-        e.episodes_done = s.episodes_done;
-        e.cpu_seconds = s.cpu_seconds;
-        e.digest = s.curve_digest;
-        switch (s.state) {
-          case dpw_idl_JOB_DONE: e.kind = EndIn::Kind::kDone; break;
-          case dpw_idl_JOB_FAILED: e.kind = EndIn::Kind::kFailed; break;
-          case dpw_idl_JOB_INTERRUPTED: e.kind = EndIn::Kind::kInterrupted; break;
-          default: e.kind = EndIn::Kind::kAccepted; break;  // JOB_RUNNING: the worker holds it
-        }
-        ev->ends.push_back(std::move(e));
+        ev->ends.push_back(EndFromSample(s));
       });
 }
 

@@ -1,0 +1,59 @@
+#include "coordinator/dds_intake.h"
+
+namespace dpw {
+
+ChunkIn ChunkFromSample(const dpw_idl_CurveChunk& c) {
+  ChunkIn in;
+  in.job_id = c.job_id;
+  in.worker_id = c.worker_id;
+  in.attempt = c.attempt;
+  in.first = c.first_episode;
+  in.last = c.last;
+  in.digest = c.curve_digest;
+  in.cpu_seconds = c.cpu_seconds;
+  in.rows.resize(c.rows._length);
+  for (uint32_t i = 0; i < c.rows._length; ++i) {
+    const dpw_idl_EpisodeRow& r = c.rows._buffer[i];
+    EpisodeStats& e = in.rows[i];
+    e.episode = c.first_episode + i;
+    e.train_return = r.train_return;
+    e.test_return = r.test_return;
+    e.steps = r.steps;
+    e.n_states = r.n_states;
+    e.n_actions = r.n_actions;
+  }
+  return in;
+}
+
+EndIn EndFromSample(const dpw_idl_JobStatus& s) {
+  EndIn e;
+  e.job_id = s.job_id;
+  e.worker_id = s.worker_id;
+  e.error = s.error;
+  e.attempt = s.attempt;
+  e.episodes_done = s.episodes_done;
+  e.cpu_seconds = s.cpu_seconds;
+  e.digest = s.curve_digest;
+  switch (s.state) {
+    case dpw_idl_JOB_DONE: e.kind = EndIn::Kind::kDone; break;
+    case dpw_idl_JOB_FAILED: e.kind = EndIn::Kind::kFailed; break;
+    case dpw_idl_JOB_INTERRUPTED: e.kind = EndIn::Kind::kInterrupted; break;
+    default: e.kind = EndIn::Kind::kAccepted; break;  // JOB_RUNNING: the worker holds it
+  }
+  return e;
+}
+
+WorkerUpdate WorkerFromSample(const dpw_idl_WorkerStatus& s) {
+  WorkerUpdate u;
+  u.worker_id = s.worker_id;
+  u.host = s.host;
+  u.version = s.version;
+  u.pid = s.pid;
+  u.slots = s.slots;
+  u.busy = s.busy;
+  u.queued = s.queued;
+  u.jobs_done = s.jobs_done;
+  return u;
+}
+
+}  // namespace dpw

@@ -1,0 +1,21 @@
+// The coordinator's intake of samples: pure conversions from the generated DDS types of
+// worker status, curve chunks and job status to common value types. Part of the DDS edge
+// (coordinator/dds_edge.cc calls them), kept apart so that they can be tested and fuzzed.
+#pragma once
+
+#include "coordinator/dds_edge.h"
+#include "idl/protocol.h"
+
+namespace dpw {
+
+// Returns the chunk `c` carries; episode numbers are filled in from its first episode.
+// Reads `c.rows._length` rows; thread-safe.
+ChunkIn ChunkFromSample(const dpw_idl_CurveChunk& c);
+
+// Returns the end of an attempt `s` reports (an unknown state reads as kAccepted).
+EndIn EndFromSample(const dpw_idl_JobStatus& s);
+
+// Returns the announcement `s` carries.
+WorkerUpdate WorkerFromSample(const dpw_idl_WorkerStatus& s);
+
+}  // namespace dpw
