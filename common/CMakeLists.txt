@@ -8,9 +8,11 @@ add_library(dpw_common
   learner_params.cc
   logging.cc
   param.cc
+  quote.cc
   rng.cc
   self_path.cc
   sweep_spec.cc
+  toml_limits.cc
 )
 target_include_directories(dpw_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(dpw_common PUBLIC cxx_std_17)

@@ -4,7 +4,9 @@ namespace dpw {
 
 std::vector<ParamDef> LearnerParamDefs() {
   std::vector<ParamDef> d;
-  d.push_back(RealParam("C", 1.0, 0, true, 1e308, false, "widening constant C"));
+  // C <= 100: a step adds at most ceil(C) + 1 actions, so no step's widening is unbounded
+  // (the paper uses C = 1).
+  d.push_back(RealParam("C", 1.0, 0, true, 100, false, "widening constant C"));
   d.push_back(RealParam("lambda", 0.0, 0, false, 1, true,
                         "state widening exponent λ; 0 = fixed discretisation (plain Q-learning)"));
   ParamDef la = RealParam("lambda_action", 0.0, 0, false, 1, true,
@@ -13,7 +15,8 @@ std::vector<ParamDef> LearnerParamDefs() {
   d.push_back(la);
   d.push_back(RealParam("alpha", 0.15, 0, true, 1, false, "learning rate α"));
   d.push_back(RealParam("gamma", 0.85, 0, false, 1, true, "discount factor γ"));
-  d.push_back(IntParam("init", 1, 1, 1000000, "number of pre-simulated states and actions"));
+  // init <= 1000: the start copies the init actions into each of the init states (init²).
+  d.push_back(IntParam("init", 1, 1, 1000, "number of pre-simulated states and actions"));
   d.push_back(RealParam("q_init", 0.0, -1e308, false, 1e308, false, "initial Q of every new (s, a)"));
   d.push_back(ChoiceParam("state_rule", "global", {"global", "per_pair"},
                           "state widening bound: |S| (global, Algorithm 2) or states added from "

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "common/quote.h"
+
 namespace dpw {
 namespace {
 
@@ -61,10 +63,10 @@ StatusOr<ParamValue> ParamDef::Check(const ParamValue& v) const {
   };
   if (kind == ParamKind::kChoice) {
     const auto* s = std::get_if<std::string>(&v);
-    if (!s) return bad("expected a string, got " + ParamValueToString(v));
+    if (!s) return bad("expected a string, got " + ParamValueToDisplayString(v));
     for (const auto& c : choices)
       if (c == *s) return ParamValue(*s);
-    return bad("unknown value '" + *s + "'");
+    return bad("unknown value " + Quote(*s));
   }
   double x;
   if (const auto* i = std::get_if<int64_t>(&v)) {
@@ -76,7 +78,7 @@ StatusOr<ParamValue> ParamDef::Check(const ParamValue& v) const {
     }
     x = *d;
   } else {
-    return bad("expected a number, got '" + std::get<std::string>(v) + "'");
+    return bad("expected a number, got " + Quote(std::get<std::string>(v)));
   }
   if (!std::isfinite(x)) return bad("not a finite number");
   const bool below = lo_open ? !(x > lo) : !(x >= lo);
@@ -127,7 +129,7 @@ StatusOr<ParamSet> ParamSet::Build(const std::vector<ParamDef>& defs,
   std::map<std::string, const ParamDef*> by_name;
   for (const auto& d : defs) by_name[d.name] = &d;
   for (const auto& [name, value] : given) {
-    if (!by_name.count(name)) return Status::InvalidArgument(name + ": unknown parameter");
+    if (!by_name.count(name)) return Status::InvalidArgument(KeyText(name) + ": unknown parameter");
   }
   ParamSet set;
   // Plain defaults and given values first, derived defaults after.

@@ -12,13 +12,18 @@
 #include <sstream>
 
 #include "common/job_id.h"
+#include "common/quote.h"
+#include "common/toml_limits.h"
 
 namespace dpw {
 namespace {
 
 constexpr int64_t kMaxAttempts = 100;
-constexpr size_t kMaxNameLength = 100;
-constexpr char kNameRule[] = "a string of 1..100 characters from [A-Za-z0-9._-]";
+constexpr size_t kMaxNameLength = 64;
+constexpr char kNameRule[] =
+    "a string of 1..64 characters from [A-Za-z0-9._-] that starts with a letter or digit";
+constexpr double kMinJobTimeout = 1.0;       // s
+constexpr double kMaxJobTimeout = 604800.0;  // s: 7 days
 constexpr char kSeedsRule[] = "a positive count or a non-empty list of distinct integers >= 0";
 const char* const kTopLevelKeys[] = {"name",        "task",        "seeds",
                                      "episodes",    "description", "max_attempts",
@@ -41,14 +46,6 @@ struct SeedList {
 // Returns an InvalidArgument error "<path>: <why>".
 Status Invalid(const std::string& path, const std::string& why) {
   return Status::InvalidArgument(path + ": " + why);
-}
-
-// Returns `s` in single quotes, control bytes shown as '?', cut to 60 bytes.
-std::string Quote(const std::string& s) {
-  std::string q = s.size() > 60 ? s.substr(0, 57) + "..." : s;
-  for (char& ch : q)
-    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) ch = '?';
-  return "'" + q + "'";
 }
 
 // Returns a short description of a TOML value for error messages: the value of a number
@@ -94,11 +91,11 @@ std::string Join(const Range& items) {
 
 // Returns the document parsed from `text`, or an error with the line and column.
 StatusOr<toml::table> ParseToml(const std::string& text) {
+  if (Status limits = CheckTomlLimits(text); !limits.ok()) return limits;
   try {
     return toml::parse(std::string_view(text));
   } catch (const toml::parse_error& e) {
-    std::string why(e.description());
-    std::replace(why.begin(), why.end(), '\n', ' ');
+    const std::string why = Escape(e.description(), 2 * kQuoteMaxChars);
     return Status::InvalidArgument("TOML syntax error at line " +
                                    std::to_string(e.source().begin.line) + ", column " +
                                    std::to_string(e.source().begin.column) + ": " + why);
@@ -125,13 +122,7 @@ StatusOr<const toml::node*> Required(const toml::table& root, const std::string&
 }
 
 // Returns true iff `name` satisfies kNameRule.
-bool IsValidName(const std::string& name) {
-  if (name.empty() || name.size() > kMaxNameLength) return false;
-  return std::all_of(name.begin(), name.end(), [](char ch) {
-    return (ch >= 'A' && ch <= 'Z') || (ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') ||
-           ch == '.' || ch == '_' || ch == '-';
-  });
-}
+bool IsValidName(const std::string& name) { return IsValidSweepName(name); }
 
 // Sets spec->name from the required key `name`.
 Status ParseName(const toml::table& root, SweepSpec* spec) {
@@ -229,8 +220,9 @@ Status ParseOptionals(const toml::table& root, SweepSpec* spec) {
     const std::optional<double> t = n->value_exact<double>();
     const std::optional<int64_t> ti = n->value_exact<int64_t>();
     const double v = t ? *t : ti ? static_cast<double>(*ti) : 0.0;
-    if ((!t && !ti) || !std::isfinite(v) || v <= 0)
-      return Invalid("job_timeout", "must be a number of seconds > 0, got " + Describe(*n));
+    if ((!t && !ti) || !(v >= kMinJobTimeout && v <= kMaxJobTimeout))
+      return Invalid("job_timeout", "must be a number of seconds in [1, 604800] (7 days), got " +
+                                        Describe(*n));
     spec->job_timeout_s = v;
   }
   return Status::Ok();
@@ -287,7 +279,7 @@ Status ParseParams(const toml::table& root, const DefsByName& defs, SweepSpec* s
   if (!table.ok()) return table.status();
   if (!*table) return Status::Ok();
   for (const auto& [name, node] : InFileOrder(**table)) {
-    const std::string path = "params." + name;
+    const std::string path = "params." + KeyText(name);
     auto def = FindDef(defs, name, path, spec->task);
     if (!def.ok()) return def.status();
     auto value = ParseParamValue(*node, **def, path);
@@ -322,7 +314,7 @@ Status ParseGrid(const toml::table& root, const DefsByName& defs, SweepSpec* spe
   if (!table.ok()) return table.status();
   if (!*table) return Status::Ok();
   for (const auto& [name, node] : InFileOrder(**table)) {
-    const std::string path = "grid." + name;
+    const std::string path = "grid." + KeyText(name);
     auto def = FindDef(defs, name, path, spec->task);
     if (!def.ok()) return def.status();
     if (spec->params.count(name))
@@ -427,6 +419,21 @@ Status ParseInto(const toml::table& root, const TaskLookup& find_task,
 }
 
 }  // namespace
+
+bool IsValidSweepName(const std::string& name) {
+  if (name.empty() || name.size() > kMaxNameLength) return false;
+  const auto alnum = [](char ch) {
+    return (ch >= 'A' && ch <= 'Z') || (ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9');
+  };
+  return alnum(name[0]) && std::all_of(name.begin(), name.end(), [&](char ch) {
+           return alnum(ch) || ch == '.' || ch == '_' || ch == '-';
+         });
+}
+
+std::string SweepNameProblem(const std::string& name) {
+  if (IsValidSweepName(name)) return "";
+  return std::string("must be ") + kNameRule + ", got " + Quote(name);
+}
 
 uint64_t SweepSpec::JobCount() const { return CountJobs(grid, seeds.size()); }
 

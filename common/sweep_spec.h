@@ -2,19 +2,22 @@
 // swept parameters; parsed and validated completely, then expanded into jobs.
 //
 // Format:
-//   name     = "fig1-treasure-hunt"  # required; [A-Za-z0-9._-]+, 1..100 characters
+//   name     = "fig1-treasure-hunt"  # required; [A-Za-z0-9][A-Za-z0-9._-]{0,63}
 //   task     = "treasure_hunt"       # required; a known task
 //   seeds    = 500                   # required; a count N (seeds 0..N-1, N >= 1) or a
 //                                    #   non-empty list of distinct integers >= 0
 //   episodes = 300                   # required; an integer in [1, kMaxEpisodes]
 //   description = "..."              # optional string
 //   max_attempts = 3                 # optional integer in [1, 100], default 3
-//   job_timeout = 60.0               # optional seconds > 0, default 60
+//   job_timeout = 60.0               # optional seconds in [1, 604800], default 60
 //   [params]                         # optional: fixed values; others take their defaults
 //   C = 1.0
 //   [grid]                           # optional: cartesian product of every list here
 //   lambda = [0.0, 0.25, 0.5]
 //   variant = ["plain", "hole"]
+// The text is at most kMaxSpecBytes (1 MiB) and nests at most kMaxSpecNesting (32) levels
+// (common/toml_limits.h), both checked before it is parsed; a sweep has at most
+// kMaxSweepJobs jobs, counted before anything is expanded.
 // A parameter may be in [params] or [grid], not both. Reals take TOML integers or floats;
 // integers take TOML integers (or floats without a fractional part); choices take strings.
 #pragma once
@@ -36,7 +39,13 @@ namespace dpw {
 using TaskLookup = std::function<const TaskSchema*(const std::string&)>;
 
 // Largest number of jobs one sweep may have.
-inline constexpr uint64_t kMaxSweepJobs = 10000000;
+inline constexpr uint64_t kMaxSweepJobs = 1000000;
+
+// Returns true iff `name` is a valid sweep name: 1..64 characters from [A-Za-z0-9._-]
+// starting with a letter or digit (so never "." or ".."; safe as a file name).
+bool IsValidSweepName(const std::string& name);
+// Returns "" when `name` is a valid sweep name, else why not ("must be …, got '…'").
+std::string SweepNameProblem(const std::string& name);
 
 // A parsed, fully validated sweep spec. Value type.
 struct SweepSpec {

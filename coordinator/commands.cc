@@ -84,6 +84,7 @@ void AddDbOption(CLI::App* c, SweepOption sweep) {
         c->add_option("--sweep", A().sweep,
                       required ? "sweep name" : "sweep name (default: the newest sweep in the DB)");
     if (required) o->required();
+    o->check(CLI::Validator([](std::string& v) { return SweepNameProblem(v); }, "NAME"));
   }
   c->add_flag("--quiet,-q", A().quiet, "only warnings and errors");
   c->add_flag("--verbose,-v", A().verbose, "debug messages");

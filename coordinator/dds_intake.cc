@@ -35,10 +35,18 @@ EndIn EndFromSample(const dpw_idl_JobStatus& s) {
   e.cpu_seconds = s.cpu_seconds;
   e.digest = s.curve_digest;
   switch (s.state) {
-    case dpw_idl_JOB_DONE: e.kind = EndIn::Kind::kDone; break;
-    case dpw_idl_JOB_FAILED: e.kind = EndIn::Kind::kFailed; break;
-    case dpw_idl_JOB_INTERRUPTED: e.kind = EndIn::Kind::kInterrupted; break;
-    default: e.kind = EndIn::Kind::kAccepted; break;  // JOB_RUNNING: the worker holds it
+    case dpw_idl_JOB_DONE:
+      e.kind = EndIn::Kind::kDone;
+      break;
+    case dpw_idl_JOB_FAILED:
+      e.kind = EndIn::Kind::kFailed;
+      break;
+    case dpw_idl_JOB_INTERRUPTED:
+      e.kind = EndIn::Kind::kInterrupted;
+      break;
+    default:
+      e.kind = EndIn::Kind::kAccepted;
+      break;  // JOB_RUNNING: the worker holds it
   }
   return e;
 }

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "common/learner_params.h"
+#include "common/quote.h"
 #include "envs/task_registry.h"
 
 namespace dpw {
@@ -52,7 +53,7 @@ StatusOr<ParamValue> ParseValue(const ParamDef& def, const std::string& text) {
     auto [ptr, ec] = std::from_chars(text.data(), end, v);
     if (ec == std::errc() && ptr == end) return ParamValue(v);
   }
-  return Status::InvalidArgument(def.name + ": '" + text + "' is not " +
+  return Status::InvalidArgument(def.name + ": " + Quote(text) + " is not " +
                                  (def.kind == ParamKind::kInt ? "an integer" : "a number"));
 }
 
@@ -61,7 +62,7 @@ StatusOr<int64_t> ParseInt(const std::string& name, const std::string& text) {
   const char* end = text.data() + text.size();
   auto [ptr, ec] = std::from_chars(text.data(), end, v);
   if (ec != std::errc() || ptr != end)
-    return Status::InvalidArgument(name + ": '" + text + "' is not an integer");
+    return Status::InvalidArgument(name + ": " + Quote(text) + " is not an integer");
   return v;
 }
 
@@ -103,7 +104,7 @@ StatusOr<Job> JobOptions::Build() const {
   if (task == nullptr) {
     std::string known;
     for (const auto& n : TaskNames()) known += (known.empty() ? "" : ", ") + n;
-    return Status::InvalidArgument("--task: unknown task '" + task_ + "' (known: " + known + ")");
+    return Status::InvalidArgument("--task: unknown task " + Quote(task_) + " (known: " + known + ")");
   }
   const std::vector<ParamDef> defs = JobParamDefs(*task);
   std::map<std::string, const ParamDef*> by_name;

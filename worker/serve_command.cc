@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "common/logging.h"
+#include "common/quote.h"
 #include "worker/worker_service.h"
 
 namespace dpw {
@@ -45,7 +46,7 @@ void AddServeOptions(CLI::App& app) {
           [](std::string& v) -> std::string {
             return v.find_first_of("*?\\") == std::string::npos
                        ? std::string()
-                       : "'" + v + "' holds * ? or a backslash (DDS partition wildcards)";
+                       : Quote(v) + " holds * ? or a backslash (DDS partition wildcards)";
           },
           "NAME"));
   app.add_option("--service", a.service, "service instance to join (the DDS partition)")

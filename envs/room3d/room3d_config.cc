@@ -38,8 +38,11 @@ TaskSchema BuildSchema() {
   p.push_back(IntParam("height", d.height, 1, kRoom3dMaxHeight, "image height, pixels"));
   p.push_back(RealParam("max_turn", d.max_turn, 0, true, 180, false,
                         "an action turns by [-max_turn, max_turn] degrees ..."));
-  positive("max_forward", d.max_forward, "... then moves forward by [0, max_forward] m");
-  positive("substep", d.substep, "forward motion is checked for contact every <= substep m");
+  // Bounded so that an action takes at most max_forward / substep <= 1e5 sub-steps.
+  p.push_back(RealParam("max_forward", d.max_forward, 0, true, 100, false,
+                        "... then moves forward by [0, max_forward] m"));
+  p.push_back(RealParam("substep", d.substep, 0.001, false, kInf, false,
+                        "forward motion is checked for contact every <= substep m"));
   any("wall_reward", d.wall_reward, "reward of a move stopped by a wall");
   any("flag_reward", d.flag_reward, "reward on touching the flag (terminal)");
   p.push_back(ChoiceParam("shaping", "on", {"on", "off"},

@@ -50,8 +50,13 @@ TEST(ParamSet, RejectsOutOfRangeNamingTheKey) {
   EXPECT_EQ(ErrorOf({{"lambda", 1.0}}),
             "lambda: value 1 is out of range (must be a number in [0, 1))");
   EXPECT_NE(ErrorOf({{"lambda", -0.1}}).find("lambda:"), std::string::npos);
-  EXPECT_NE(ErrorOf({{"C", 0.0}}).find("C: value 0 is out of range (must be a number > 0)"),
-            std::string::npos);
+  EXPECT_EQ(ErrorOf({{"C", 0.0}}), "C: value 0 is out of range (must be a number in (0, 100])");
+  EXPECT_EQ(ErrorOf({{"C", 100.5}}),
+            "C: value 100.5 is out of range (must be a number in (0, 100])");
+  EXPECT_EQ(ErrorOf({{"C", 1e-300}}), "ok");
+  EXPECT_EQ(ErrorOf({{"C", 100.0}}), "ok");
+  EXPECT_EQ(ErrorOf({{"init", int64_t{1001}}}),
+            "init: value 1001 is out of range (must be an integer in [1, 1000])");
   EXPECT_NE(ErrorOf({{"alpha", 0.0}}).find("alpha:"), std::string::npos);
   EXPECT_EQ(ErrorOf({{"alpha", 1.0}}), "ok");
   EXPECT_NE(ErrorOf({{"gamma", 1.0}}).find("gamma:"), std::string::npos);
@@ -65,6 +70,16 @@ TEST(ParamSet, RejectsOutOfRangeNamingTheKey) {
   EXPECT_NE(ErrorOf({{"q_init", std::nan("")}}).find("q_init: not a finite number"),
             std::string::npos);
   EXPECT_EQ(ErrorOf({{"nope", 1.0}}), "nope: unknown parameter");
+}
+
+// Values and names from the input are quoted short, one line, control characters escaped.
+TEST(ParamSet, MessagesQuoteInputShortAndOnOneLine) {
+  const std::string msg = ErrorOf({{"state_rule", std::string(1 << 20, 'x') + "\n"}});
+  EXPECT_LT(msg.size(), 300u) << msg;
+  EXPECT_NE(msg.find("(1048577 bytes)"), std::string::npos) << msg;
+  EXPECT_EQ(ErrorOf({{"a\nb", 1.0}}), "'a\\nb': unknown parameter");
+  EXPECT_NE(ErrorOf({{"lambda", std::string("\x1b[31m")}}).find("'\\x1b[31m'"),
+            std::string::npos);
 }
 
 TEST(MakeJob, RejectsSeedAndEpisodes) {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "common/job_id.h"
+#include "common/toml_limits.h"
 #include "envs/task_registry.h"
 
 namespace dpw {
@@ -163,13 +164,20 @@ TEST(ParseSweepSpecTest, InlineGridTableKeepsFileOrder) {
 
 TEST(ParseSweepSpecTest, NameRules) {
   EXPECT_TRUE(Parse(Spec({{"name", "name = \"A-z_0.9\""}})).ok());
-  EXPECT_TRUE(Parse(Spec({{"name", "name = \"" + std::string(100, 'n') + "\""}})).ok());
-  const std::string rule = "name: must be a string of 1..100 characters from [A-Za-z0-9._-]";
+  EXPECT_TRUE(Parse(Spec({{"name", "name = \"" + std::string(64, 'n') + "\""}})).ok());
+  EXPECT_TRUE(Parse(Spec({{"name", "name = \"0.a\""}})).ok());
+  const std::string rule =
+      "name: must be a string of 1..64 characters from [A-Za-z0-9._-] that starts with a "
+      "letter or digit, got ";
+  EXPECT_THAT(ErrorOf(Spec({{"name", "name = \".\""}})), StartsWith(rule));
+  EXPECT_THAT(ErrorOf(Spec({{"name", "name = \"..\""}})), StartsWith(rule));
+  EXPECT_THAT(ErrorOf(Spec({{"name", "name = \"-x\""}})), StartsWith(rule));
+  EXPECT_THAT(ErrorOf(Spec({{"name", "name = \"_x\""}})), StartsWith(rule));
+  EXPECT_THAT(ErrorOf(Spec({{"name", "name = \"" + std::string(65, 'n') + "\""}})),
+              StartsWith(rule));
   EXPECT_THAT(ErrorOf(Spec({{"name", "name = \"a b\""}})), StartsWith(rule));
   EXPECT_THAT(ErrorOf(Spec({{"name", "name = \"x/y\""}})), StartsWith(rule));
   EXPECT_THAT(ErrorOf(Spec({{"name", "name = \"\""}})), StartsWith(rule));
-  EXPECT_THAT(ErrorOf(Spec({{"name", "name = \"" + std::string(101, 'n') + "\""}})),
-              StartsWith(rule));
   EXPECT_THAT(ErrorOf(Spec({{"name", "name = 5"}})), StartsWith(rule));
 }
 
@@ -293,10 +301,13 @@ TEST(ParseSweepSpecErrorTest, DuplicateGridValues) {
 }
 
 TEST(ParseSweepSpecErrorTest, JobLimit) {
-  EXPECT_EQ(ErrorOf(Spec({{"seeds", "seeds = 10000000"}}, "[grid]\nlambda = [0.0, 0.5]\n")),
-            "grid: 20000000 jobs exceed the limit of 10000000");
-  EXPECT_EQ(ErrorOf(Spec({{"seeds", "seeds = 10000001"}})),
-            "seeds: 10000001 jobs exceed the limit of 10000000");
+  EXPECT_EQ(ErrorOf(Spec({{"seeds", "seeds = 1000000"}}, "[grid]\nlambda = [0.0, 0.5]\n")),
+            "grid: 2000000 jobs exceed the limit of 1000000");
+  EXPECT_EQ(ErrorOf(Spec({{"seeds", "seeds = 1000001"}})),
+            "seeds: 1000001 jobs exceed the limit of 1000000");
+  // The tester's 435-byte spec of 10^7 jobs: refused before anything is allocated.
+  EXPECT_EQ(ErrorOf(Spec({{"seeds", "seeds = 10000000"}})),
+            "seeds: 10000000 jobs exceed the limit of 1000000");
   // Overflowing products are caught too.
   std::string grid = "[grid]\n";
   const char* keys[] = {"C",       "lambda",  "lambda_action", "alpha",
@@ -311,7 +322,7 @@ TEST(ParseSweepSpecErrorTest, JobLimit) {
 }
 
 TEST(ParseSweepSpecErrorTest, JobLimitBoundaryIsAccepted) {
-  auto spec = Parse(Spec({{"seeds", "seeds = 5000000"}}, "[grid]\nlambda = [0.0, 0.5]\n"));
+  auto spec = Parse(Spec({{"seeds", "seeds = 500000"}}, "[grid]\nlambda = [0.0, 0.5]\n"));
   ASSERT_TRUE(spec.ok()) << spec.status().message();
   EXPECT_EQ(spec->JobCount(), kMaxSweepJobs);
 }
@@ -321,12 +332,65 @@ TEST(ParseSweepSpecErrorTest, OptionalKeys) {
   EXPECT_THAT(ErrorOf(Spec("max_attempts = 0\n")), StartsWith(attempts));
   EXPECT_THAT(ErrorOf(Spec("max_attempts = 101\n")), StartsWith(attempts));
   EXPECT_TRUE(Parse(Spec("max_attempts = 100\n")).ok());
-  const std::string timeout = "job_timeout: must be a number of seconds > 0";
+  const std::string timeout = "job_timeout: must be a number of seconds in [1, 604800] (7 days)";
   EXPECT_THAT(ErrorOf(Spec("job_timeout = 0\n")), StartsWith(timeout));
+  EXPECT_THAT(ErrorOf(Spec("job_timeout = 1e-9\n")), StartsWith(timeout));
+  EXPECT_THAT(ErrorOf(Spec("job_timeout = 0.999\n")), StartsWith(timeout));
+  EXPECT_THAT(ErrorOf(Spec("job_timeout = 1e308\n")), StartsWith(timeout));
+  EXPECT_THAT(ErrorOf(Spec("job_timeout = 604801\n")), StartsWith(timeout));
+  EXPECT_TRUE(Parse(Spec("job_timeout = 1\n")).ok());
+  EXPECT_TRUE(Parse(Spec("job_timeout = 604800\n")).ok());
   EXPECT_THAT(ErrorOf(Spec("job_timeout = -1.5\n")), StartsWith(timeout));
   EXPECT_THAT(ErrorOf(Spec("job_timeout = inf\n")), StartsWith(timeout));
   EXPECT_THAT(ErrorOf(Spec("job_timeout = \"1m\"\n")), StartsWith(timeout));
   EXPECT_THAT(ErrorOf(Spec("description = 3\n")), StartsWith("description: must be a string"));
+}
+
+TEST(ParseSweepSpecErrorTest, SpecSizeIsCheckedBeforeParsing) {
+  const std::string big = Spec("description = \"" + std::string(kMaxSpecBytes, 'd') + "\"\n");
+  EXPECT_EQ(ErrorOf(big), "spec: " + std::to_string(big.size()) +
+                              " bytes exceed the limit of 1048576");
+  EXPECT_TRUE(Parse(Spec("description = \"" + std::string(1000000, 'd') + "\"\n")).ok());
+}
+
+TEST(ParseSweepSpecErrorTest, NestingIsCheckedBeforeParsing) {
+  // The tester's crash: a dotted table header 50 000 levels deep.
+  std::string header = "[a";
+  for (int i = 0; i < 50000; ++i) header += ".a";
+  EXPECT_THAT(ErrorOf(Spec(header + "]\n")), StartsWith("spec: line 5 nests deeper than 32 levels"));
+  EXPECT_THAT(ErrorOf(Spec("x = " + std::string(100000, '[') + "\n")),
+              StartsWith("spec: line 5 nests deeper than 32 levels"));
+  EXPECT_THAT(ErrorOf(Spec("x = " + std::string(40, '{') + "\n")),
+              StartsWith("spec: line 5 nests deeper than 32 levels"));
+  std::string dotted = "a";
+  for (int i = 0; i < 33; ++i) dotted += ".a";
+  EXPECT_THAT(ErrorOf(Spec(dotted + " = 1\n")), StartsWith("spec: line 5 nests deeper"));
+  // 32 levels pass the pre-scan (and fail later, as an unknown key); brackets and dots in
+  // strings and comments do not count.
+  std::string ok = "a";
+  for (int i = 0; i < 31; ++i) ok += ".a";
+  EXPECT_THAT(ErrorOf(Spec(ok + " = 1\n")), StartsWith("unknown key 'a'"));
+  EXPECT_TRUE(Parse(Spec("description = \"" + std::string(100, '[') + std::string(100, '.') +
+                         "\" # " + std::string(100, '{') + "\n"))
+                  .ok());
+  EXPECT_TRUE(Parse(Spec("description = '''\n" + std::string(100, '[') + "'''\n")).ok());
+}
+
+TEST(ParseSweepSpecErrorTest, MessagesQuoteShortAndOnOneLine) {
+  // A long value is not echoed whole, and no message carries a raw newline or control
+  // character from the spec.
+  const std::string huge(1000000, 'v');
+  for (const std::string& msg :
+       {ErrorOf(Spec({{"task", "task = \"" + huge + "\""}})),
+        ErrorOf(Spec("[params]\nstate_rule = \"" + huge + "\"\n")),
+        ErrorOf(Spec("[params]\n\"a\\nb\\u001b\" = 1\n")), ErrorOf(Spec("\"a\\nb\" = 1\n")),
+        ErrorOf(Spec("[grid]\n\"x\\ty\" = [1]\n")), ErrorOf(Spec({{"name", "name = \"a\\nb\""}})),
+        ErrorOf("name = \"\x01\"\x02\n")}) {
+    EXPECT_LT(msg.size(), 400u) << msg;
+    for (char ch : msg) EXPECT_FALSE(static_cast<unsigned char>(ch) < 0x20) << msg;
+  }
+  EXPECT_EQ(ErrorOf(Spec("[params]\n\"a\\nb\" = 1\n")),
+            "params.'a\\nb': unknown parameter for task treasure_hunt");
 }
 
 TEST(ParseSweepSpecErrorTest, MalformedToml) {
