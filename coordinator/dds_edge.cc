@@ -6,6 +6,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include "coordinator/dds_intake.h"
+
 namespace dpw {
 
 CoordinatorEdge::~CoordinatorEdge() = default;
@@ -205,16 +207,7 @@ Status CoordinatorEdge::Wait(double timeout_s, EdgeEvents* ev) {
           return;
         }
         (*to)->participant = origin;
-        WorkerInfo u;
-        u.worker_id = s.worker_id;
-        u.host = s.host;
-        u.version = s.version;
-        u.serves = s.serves;
-        u.pid = s.pid;
-        u.slots = s.slots;
-        u.busy = s.busy;
-        u.queued = s.queued;
-        u.jobs_done = s.jobs_done;
+        WorkerInfo u = WorkerFromSample(s);
         if ((*to)->matched)
           ev->workers_up.push_back(std::move(u));
         else
@@ -226,48 +219,14 @@ Status CoordinatorEdge::Wait(double timeout_s, EdgeEvents* ev) {
       chunk_r_.get(), "curve chunks", [&](const dpw_idl_CurveChunk& c, const dds_sample_info_t& info) {
         if (!info.valid_data || id_ != c.coordinator_id) return;  // another coordinator's
         if (!FromItsWorker(chunk_r_.get(), info, c.worker_id, "curve chunk")) return;
-        ChunkIn in;
-        in.job_id = c.job_id;
-        in.worker_id = c.worker_id;
-        in.attempt = c.attempt;
-        in.first = c.first_episode;
-        in.last = c.last;
-        in.digest = c.curve_digest;
-        in.cpu_seconds = c.cpu_seconds;
-        in.rows.resize(c.rows._length);
-        for (uint32_t i = 0; i < c.rows._length; ++i) {
-          const dpw_idl_EpisodeRow& r = c.rows._buffer[i];
-          EpisodeStats& e = in.rows[i];
-          e.episode = c.first_episode + i;
-          e.train_return = r.train_return;
-          e.test_return = r.test_return;
-          e.steps = r.steps;
-          e.n_states = r.n_states;
-          e.n_actions = r.n_actions;
-        }
-        ev->chunks.push_back(std::move(in));
+        ev->chunks.push_back(ChunkFromSample(c));
       });
   if (!st.ok()) return st;
   return dds::TakeAll<dpw_idl_JobStatus>(
       end_r_.get(), "job status", [&](const dpw_idl_JobStatus& s, const dds_sample_info_t& info) {
         if (!info.valid_data || id_ != s.coordinator_id) return;  // another coordinator's
         if (!FromItsWorker(end_r_.get(), info, s.worker_id, "job status")) return;
-        EndIn e;
-        e.worker_id = s.worker_id;
-        AttemptReport& r = e.report;
-        r.job_id = s.job_id;
-        r.error = s.error;
-        r.attempt = s.attempt;
-        r.episodes = s.episodes_done;
-        r.cpu_seconds = s.cpu_seconds;
-        r.digest = s.curve_digest;
-        switch (s.state) {
-          case dpw_idl_JOB_DONE: r.kind = AttemptKind::kDone; break;
-          case dpw_idl_JOB_FAILED: r.kind = AttemptKind::kFailed; break;
-          case dpw_idl_JOB_INTERRUPTED: r.kind = AttemptKind::kInterrupted; break;
-          default: r.kind = AttemptKind::kAccepted; break;  // JOB_RUNNING: the worker holds it
-        }
-        ev->ends.push_back(std::move(e));
+        ev->ends.push_back(EndFromSample(s));
       });
 }
 
