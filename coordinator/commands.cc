@@ -258,6 +258,7 @@ int SweepCmd() {
   rec.spec = spec->source;
   rec.n_jobs = static_cast<int64_t>(jobs->size());
   if (Status s = (*store)->PutSweep(rec); !s.ok()) return Fail(s.message());
+  if (Status s = (*store)->ClaimSweep(spec->name); !s.ok()) return Fail(s.message());
   SweepRunner runner(**store, spec->name, *run_options);
   // Unless everything is done already, the workers start and discover each other while
   // the jobs are recorded.
@@ -287,7 +288,7 @@ int SweepCmd() {
 int ResumeCmd() {
   Args& a = A();
   SetUpLogging("dpw-coordinator", a.quiet, a.verbose);
-  auto store = OpenForSweep(ResultsStore::Mode::kReadWrite, &a.sweep);
+  auto store = OpenForSweep(ResultsStore::Mode::kReadWriteExisting, &a.sweep);
   if (!store.ok()) return Fail(store.status().message());
   auto rec = (*store)->GetSweep(a.sweep);
   if (!rec.ok() || !*rec) return Fail("cannot read sweep " + a.sweep);
@@ -295,6 +296,7 @@ int ResumeCmd() {
   if (!spec.ok()) return Fail("stored spec of sweep " + a.sweep + ": " + spec.status().message());
   auto run_options = RunOptions(*spec);
   if (!run_options.ok()) return Fail(run_options.status().message());
+  if (Status s = (*store)->ClaimSweep(a.sweep); !s.ok()) return Fail(s.message());
   SweepRunner runner(**store, a.sweep, *run_options);
   return RunAndReport(runner, **store, a.sweep, *run_options, nullptr);
 }

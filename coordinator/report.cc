@@ -1,11 +1,15 @@
 #include "coordinator/report.h"
 
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "coordinator/progress.h"
 #include "coordinator/text_format.h"
@@ -86,6 +90,43 @@ Status WriteResults(ResultsStore& store, const std::string& sweep, ReportFormat 
   return WriteAll(out, text);
 }
 
+std::string AgeText(double seconds) {
+  const double s = std::max(0.0, seconds);
+  char buf[32];
+  if (s < 120)
+    std::snprintf(buf, sizeof buf, "%.0f s", s);
+  else if (s < 120 * 60)
+    std::snprintf(buf, sizeof buf, "%.0f min", s / 60);
+  else if (s < 48 * 3600)
+    std::snprintf(buf, sizeof buf, "%.0f h", s / 3600);
+  else
+    std::snprintf(buf, sizeof buf, "%.0f days", s / 86400);
+  return buf;
+}
+
+std::string CoordinatorGoneState(const SweepRecord& sweep, const std::string& this_host,
+                                 bool (*pid_alive)(int64_t pid)) {
+  if (sweep.state != "running" || std::isnan(sweep.heartbeat_age_s)) return "";
+  const bool stale = sweep.heartbeat_age_s > kCoordinatorGoneAfterS;
+  const bool dead = !sweep.coordinator_host.empty() && sweep.coordinator_host == this_host &&
+                    sweep.coordinator_pid > 0 && !pid_alive(sweep.coordinator_pid);
+  if (!stale && !dead) return "";
+  return "not running (coordinator last seen " + AgeText(sweep.heartbeat_age_s) + " ago)";
+}
+
+namespace {
+
+// True unless no process `pid` exists on this host.
+bool PidAlive(int64_t pid) { return !(kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH); }
+
+std::string ThisHost() {
+  char host[256] = {};
+  if (gethostname(host, sizeof host - 1) != 0) return "";
+  return host;
+}
+
+}  // namespace
+
 Status WriteStatus(ResultsStore& store, const SweepRecord& sweep, std::FILE* out) {
   auto p = store.Progress(sweep.name);
   if (!p.ok()) return p.status();
@@ -95,22 +136,32 @@ Status WriteStatus(ResultsStore& store, const SweepRecord& sweep, std::FILE* out
   const int64_t total = p->pending + p->running + p->done + p->failed;
   const int64_t left = p->pending + p->running;
   const double rate = static_cast<double>(a->done_recently) / a->rate_window_s;
-  std::string eta = left == 0  ? "done"
-                    : rate > 0 ? ProgressReporter::FormatDuration(static_cast<double>(left) / rate)
-                                                  : "unknown (no job finished in the last minute)";
+  const std::string gone = CoordinatorGoneState(sweep, ThisHost(), PidAlive);
+  std::string activity;
   char buf[1024];
-  std::snprintf(buf, sizeof buf,
-                "sweep %s (%s): %s\n  jobs: %lld total, %lld done, %lld running, %lld pending, "
-                "%lld failed\n  live workers: %lld; throughput: %.1f jobs/s over the last minute; "
-                "ETA: %s\n  curve rows stored: %lld; CPU time of done jobs: %.1f s\n"
-                "  created %s%s%s\n",
-                sweep.name.c_str(), sweep.task.c_str(), sweep.state.c_str(),
-                static_cast<long long>(total), static_cast<long long>(p->done),
-                static_cast<long long>(p->running), static_cast<long long>(p->pending),
-                static_cast<long long>(p->failed), static_cast<long long>(a->live_workers), rate,
-                eta.c_str(), static_cast<long long>(p->episodes_stored), p->cpu_seconds,
-                sweep.created_at.c_str(), sweep.finished_at.empty() ? "" : ", finished ",
-                sweep.finished_at.c_str());
+  if (gone.empty()) {
+    const std::string eta = left == 0 ? "done"
+                            : rate > 0
+                                ? ProgressReporter::FormatDuration(static_cast<double>(left) / rate)
+                                : "unknown (no job finished in the last minute)";
+    std::snprintf(buf, sizeof buf, "; throughput: %.1f jobs/s over the last minute; ETA: %s", rate,
+                  eta.c_str());
+    activity = buf;
+  }
+  std::snprintf(
+      buf, sizeof buf,
+      "sweep %s (%s): %s\n  jobs: %lld total, %lld done, %lld running, %lld pending, "
+      "%lld failed\n  live workers: %lld%s\n  curve rows stored: %lld; CPU time of "
+      "done jobs: %.1f s\n  created %s%s%s\n%s",
+      sweep.name.c_str(), sweep.task.c_str(), gone.empty() ? sweep.state.c_str() : gone.c_str(),
+      static_cast<long long>(total), static_cast<long long>(p->done),
+      static_cast<long long>(p->running), static_cast<long long>(p->pending),
+      static_cast<long long>(p->failed), static_cast<long long>(a->live_workers), activity.c_str(),
+      static_cast<long long>(p->episodes_stored), p->cpu_seconds, sweep.created_at.c_str(),
+      sweep.finished_at.empty() ? "" : ", finished ", sweep.finished_at.c_str(),
+      store.snapshot() ? "  (read as an immutable snapshot: the DB's directory is not "
+                         "writable; changes made meanwhile are not seen)\n"
+                       : "");
   return WriteAll(out, buf);
 }
 

@@ -1,6 +1,7 @@
 #include "coordinator/store/results_store.h"
 
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -180,10 +181,71 @@ Status CheckFacts(const std::string& path, const FileFacts& f) {
   return Status::Ok();
 }
 
-Status NotADb(const std::string& path, const Status& cause) {
-  if (cause.code() == Status::Code::kCorruption)
-    return Status::Corruption(path + ": not a dpwsweep results DB");
-  return cause;
+// Returns `path` as an SQLite URI "file:PATH?immutable=1" (%, ? and # escaped).
+std::string ImmutableUri(const std::string& path) {
+  std::string uri = "file:";
+  for (const char c : path) {
+    if (c == '%' || c == '?' || c == '#') {
+      char hex[4];
+      std::snprintf(hex, sizeof hex, "%%%02X", static_cast<unsigned char>(c));
+      uri += hex;
+    } else {
+      uri += c;
+    }
+  }
+  return uri + "?immutable=1";
+}
+
+// Opens `path` read-only (as an immutable snapshot with `immutable`), with a busy timeout.
+StatusOr<Db> OpenReadOnly(const std::string& path, bool immutable) {
+  auto opened = immutable ? Db::Open(ImmutableUri(path),
+                                     SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX | SQLITE_OPEN_URI)
+                          : Db::Open(path, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX);
+  if (!opened.ok()) return opened.status();
+  Db db = std::move(opened).value();
+  if (const int rc = sqlite3_busy_timeout(db.get(), kBusyTimeoutMs); rc != SQLITE_OK)
+    return db.Error(rc, "busy_timeout");
+  return db;
+}
+
+// Returns the size of `file`, -1 when it does not exist.
+int64_t FileSize(const std::string& file) {
+  struct stat sb;
+  return stat(file.c_str(), &sb) == 0 ? static_cast<int64_t>(sb.st_size) : -1;
+}
+
+// Returns the directory part of `path` ("." when none).
+std::string DirOf(const std::string& path) {
+  const size_t slash = path.rfind('/');
+  if (slash == std::string::npos) return ".";
+  return slash == 0 ? "/" : path.substr(0, slash);
+}
+
+// True when the first read of `path` failed with `cause` because its WAL index (-shm)
+// can be neither opened nor created: the directory is not writable (a read-only file
+// system) and there is no -shm.
+bool CannotMakeShm(const std::string& path, const Status& cause) {
+  return cause.code() == Status::Code::kIoError && FileSize(path + "-shm") < 0 &&
+         access(DirOf(path).c_str(), W_OK) != 0;
+}
+
+// True when a read-only open should retry as an immutable snapshot: the -shm cannot be
+// made and no WAL content would be missed.
+bool NeedsImmutable(const std::string& path, const Status& cause) {
+  return CannotMakeShm(path, cause) && FileSize(path + "-wal") <= 0;
+}
+
+// Returns the error of a DB whose first read failed with `cause`.
+Status Unreadable(const std::string& path, const Status& cause) {
+  if (!CannotMakeShm(path, cause)) return cause;
+  if (FileSize(path + "-wal") > 0)
+    return Status::IoError(path +
+                           ": cannot read it in a directory this process cannot write: "
+                           "its write-ahead log " +
+                           path + "-wal has no " + path +
+                           "-shm; copy the DB and its -wal to a writable directory");
+  return Status::IoError(path + ": its directory is not writable (" + std::strerror(errno) +
+                         "): writing the DB needs its -wal and -shm beside it");
 }
 
 }  // namespace
@@ -206,6 +268,13 @@ struct ResultsStore::Impl {
   Db db;  // first: destroyed after every statement below
   Mode mode = Mode::kReadOnly;
   std::string path;
+  bool snapshot = false;  // opened immutable
+  int version = 0;        // the file's schema version
+
+  // The sweep this process claimed (ClaimSweep), and when its heartbeat was last written.
+  std::string claimed;
+  std::chrono::steady_clock::time_point last_beat;
+  Stmt beat;
 
   // The open hot-path transaction.
   bool in_txn = false;
@@ -237,6 +306,9 @@ struct ResultsStore::Impl {
   // Runs a single-row UPDATE of job `id` inside the hot-path transaction.
   Status UpdateJob(Stmt& s, const std::string& id);
   Status DeleteCurve(const std::string& id);
+  // Refreshes the claimed sweep's heartbeat in the open transaction (one of its own when
+  // none is open).
+  Status Beat();
   // Returns NotFound unless sweep `name` exists.
   Status RequireSweep(const std::string& name);
 };
@@ -274,6 +346,7 @@ Status ResultsStore::Impl::PrepareHotPath() {
       {&job_failed,
        "UPDATE jobs SET state = 'failed', failures = ?2, error = ?3, "
        "finished_at = " STORE_SQL_NOW " WHERE id = ?1"},
+      {&beat, "UPDATE sweeps SET heartbeat_at = " STORE_SQL_NOW " WHERE name = ?1"},
       {&worker_seen,
        "INSERT INTO workers(id, host, pid, slots, version, jobs_done, first_seen, last_seen) "
        "VALUES (?1, ?2, ?3, ?4, ?5, ?6, " STORE_SQL_NOW ", " STORE_SQL_NOW
@@ -357,6 +430,17 @@ Status ResultsStore::Impl::RequireSweep(const std::string& name) {
   return Status::Ok();
 }
 
+Status ResultsStore::Impl::Beat() {
+  last_beat = std::chrono::steady_clock::now();
+  const bool own = !in_txn;
+  STORE_RETURN_IF_ERROR(Begin());
+  STORE_RETURN_IF_ERROR(beat.BindText(1, claimed));
+  Status st = beat.Run();
+  Counted();
+  if (!st.ok()) return st;
+  return own ? Commit() : Status::Ok();
+}
+
 // --- open ---
 
 ResultsStore::ResultsStore(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -366,13 +450,18 @@ ResultsStore::~ResultsStore() {
 }
 
 StatusOr<std::unique_ptr<ResultsStore>> ResultsStore::Open(const std::string& path, Mode mode) {
+  const bool must_exist = mode == Mode::kReadWriteExisting;
+  if (must_exist) mode = Mode::kReadWrite;
   const bool rw = mode == Mode::kReadWrite;
   struct stat sb;
   const bool exists = stat(path.c_str(), &sb) == 0;
-  if (!exists && (errno != ENOENT || !rw)) {
-    if (errno == ENOENT) return Status::NotFound(path + ": no such file");
+  if (!exists && (errno != ENOENT || !rw || must_exist)) {
+    if (errno == ENOENT)
+      return Status::NotFound(must_exist ? "no such DB: " + path : path + ": no such file");
     return Status::IoError(path + ": " + std::strerror(errno));
   }
+  if (must_exist && sb.st_size == 0)
+    return Status::Corruption(path + " is empty: not a dpwsweep results DB");
   // Look before writing anything, through a read-only connection (which neither rolls
   // back a hot journal nor checkpoints a WAL on close): a foreign or newer file stays
   // untouched.
@@ -380,28 +469,37 @@ StatusOr<std::unique_ptr<ResultsStore>> ResultsStore::Open(const std::string& pa
   impl->mode = mode;
   impl->path = path;
   if (exists) {
-    auto opened = Db::Open(path, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX);
-    if (!opened.ok()) return NotADb(path, opened.status());
-    Db ro = std::move(opened).value();
-    if (const int rc = sqlite3_busy_timeout(ro.get(), kBusyTimeoutMs); rc != SQLITE_OK)
-      return ro.Error(rc, "busy_timeout");
-    auto facts = ReadFacts(ro);
-    if (!facts.ok()) return NotADb(path, facts.status());
+    auto ro = OpenReadOnly(path, /*immutable=*/false);
+    if (!ro.ok()) return ro.status();
+    auto facts = ReadFacts(*ro);
+    if (!facts.ok() && !rw && NeedsImmutable(path, facts.status())) {
+      // A WAL DB on a read-only file system without its -shm (and with no WAL content to
+      // miss): read the file as an immutable snapshot.
+      ro = OpenReadOnly(path, /*immutable=*/true);
+      if (!ro.ok()) return ro.status();
+      impl->snapshot = true;
+      facts = ReadFacts(*ro);
+    }
+    if (!facts.ok()) return Unreadable(path, facts.status());
     STORE_RETURN_IF_ERROR(CheckFacts(path, *facts));
+    if (must_exist && facts->objects == 0)
+      return Status::Corruption(path + " is empty: not a dpwsweep results DB");
+    impl->version = static_cast<int>(facts->user_version);
     if (!rw) {
       if (facts->objects == 0) return Status::Corruption(path + ": not a dpwsweep results DB");
-      if (facts->user_version < kStoreSchemaVersion)
+      if (facts->user_version < kStoreSchemaOldestReadable)
         return Status::Corruption(path + ": schema version " + std::to_string(facts->user_version) +
                                   " is older than this build's (" +
                                   std::to_string(kStoreSchemaVersion) +
                                   "); open it read-write once to upgrade it");
-      impl->db = std::move(ro);
+      impl->db = std::move(ro).value();
       return std::unique_ptr<ResultsStore>(new ResultsStore(std::move(impl)));
     }
   }
+  impl->version = kStoreSchemaVersion;
 
   auto opened = Db::Open(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX);
-  if (!opened.ok()) return NotADb(path, opened.status());
+  if (!opened.ok()) return opened.status();
   impl->db = std::move(opened).value();
   const Db& db = impl->db;
   if (const int rc = sqlite3_busy_timeout(db.get(), kBusyTimeoutMs); rc != SQLITE_OK)
@@ -418,7 +516,7 @@ StatusOr<std::unique_ptr<ResultsStore>> ResultsStore::Open(const std::string& pa
   // Create or migrate under the write lock; another writer may have done it meanwhile.
   Status st = impl->InTransaction([&]() -> Status {
     auto now = ReadFacts(db);
-    if (!now.ok()) return NotADb(path, now.status());
+    if (!now.ok()) return now.status();
     STORE_RETURN_IF_ERROR(CheckFacts(path, *now));
     const int from = now->objects == 0 ? 0 : static_cast<int>(now->user_version);
     if (from == kStoreSchemaVersion) return Status::Ok();
@@ -465,8 +563,13 @@ Status ResultsStore::PutSweep(const SweepRecord& sweep) {
 
 namespace {
 
-constexpr char kSweepColumns[] =
-    "name, task, spec, n_jobs, state, created_at, COALESCE(finished_at, '')";
+// The columns ReadSweep reads, for a file of schema `version`.
+std::string SweepColumns(int version) {
+  return std::string("name, task, spec, n_jobs, state, created_at, COALESCE(finished_at, ''), ") +
+         (version >= 2 ? "COALESCE(coordinator_host, ''), COALESCE(coordinator_pid, 0), "
+                         "(julianday('now') - julianday(heartbeat_at)) * 86400.0"
+                       : "'', 0, NULL");
+}
 
 SweepRecord ReadSweep(const Stmt& s) {
   SweepRecord r;
@@ -477,13 +580,16 @@ SweepRecord ReadSweep(const Stmt& s) {
   r.state = s.Text(4);
   r.created_at = s.Text(5);
   r.finished_at = s.Text(6);
+  r.coordinator_host = s.Text(7);
+  r.coordinator_pid = s.Int(8);
+  r.heartbeat_age_s = s.DoubleOrNan(9);
   return r;
 }
 
 }  // namespace
 
 StatusOr<std::optional<SweepRecord>> ResultsStore::GetSweep(const std::string& name) {
-  STORE_ASSIGN_OR_RETURN(s, impl_->db.Prepare(std::string("SELECT ") + kSweepColumns +
+  STORE_ASSIGN_OR_RETURN(s, impl_->db.Prepare("SELECT " + SweepColumns(impl_->version) +
                                               " FROM sweeps WHERE name = ?1"));
   STORE_RETURN_IF_ERROR(s.BindText(1, name));
   STORE_ASSIGN_OR_RETURN(row, s.Step());
@@ -492,7 +598,7 @@ StatusOr<std::optional<SweepRecord>> ResultsStore::GetSweep(const std::string& n
 }
 
 StatusOr<std::vector<SweepRecord>> ResultsStore::ListSweeps() {
-  STORE_ASSIGN_OR_RETURN(s, impl_->db.Prepare(std::string("SELECT ") + kSweepColumns +
+  STORE_ASSIGN_OR_RETURN(s, impl_->db.Prepare("SELECT " + SweepColumns(impl_->version) +
                                               " FROM sweeps ORDER BY created_at, rowid"));
   std::vector<SweepRecord> out;
   for (;;) {
@@ -517,8 +623,32 @@ Status ResultsStore::SetSweepState(const std::string& name, const std::string& s
     STORE_RETURN_IF_ERROR(u.Run());
     if (sqlite3_changes(m.db.get()) != 1)
       return Status::NotFound(m.path + ": no sweep named '" + name + "'");
+    if (state != "running" && m.claimed == name) m.claimed.clear();
     return Status::Ok();
   });
+}
+
+Status ResultsStore::ClaimSweep(const std::string& name) {
+  Impl& m = *impl_;
+  char host[256] = {};
+  if (gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
+  Status st = m.InTransaction([&]() -> Status {
+    STORE_ASSIGN_OR_RETURN(
+        u, m.db.Prepare("UPDATE sweeps SET state = 'running', finished_at = NULL, "
+                        "coordinator_host = ?2, coordinator_pid = ?3, heartbeat_at = " STORE_SQL_NOW
+                        " WHERE name = ?1"));
+    STORE_RETURN_IF_ERROR(u.BindText(1, name));
+    STORE_RETURN_IF_ERROR(u.BindText(2, host));
+    STORE_RETURN_IF_ERROR(u.BindInt(3, static_cast<int64_t>(getpid())));
+    STORE_RETURN_IF_ERROR(u.Run());
+    if (sqlite3_changes(m.db.get()) != 1)
+      return Status::NotFound(m.path + ": no sweep named '" + name + "'");
+    return Status::Ok();
+  });
+  if (!st.ok()) return st;
+  m.claimed = name;
+  m.last_beat = std::chrono::steady_clock::now();
+  return Status::Ok();
 }
 
 Status ResultsStore::AddSweepJobs(const std::string& sweep, const std::vector<NewJob>& jobs) {
@@ -733,12 +863,19 @@ Status ResultsStore::Flush() {
 
 Status ResultsStore::MaybeFlush() {
   Impl& m = *impl_;
+  if (!m.claimed.empty()) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - m.last_beat >= std::chrono::duration<double>(kCoordinatorHeartbeatS))
+      STORE_RETURN_IF_ERROR(m.Beat());
+  }
   if (!m.in_txn) return Status::Ok();
   if (m.txn_statements > kMaxTransactionStatements ||
       std::chrono::steady_clock::now() - m.txn_start >= kMaxTransactionAge)
     return m.Commit();
   return Status::Ok();
 }
+
+bool ResultsStore::snapshot() const { return impl_->snapshot; }
 
 // --- queries ---
 

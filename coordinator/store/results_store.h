@@ -19,7 +19,12 @@
 namespace dpw {
 
 // The schema version this build writes; an older file is migrated, a newer one refused.
-inline constexpr int kStoreSchemaVersion = 1;
+// Version 2 added the running coordinator's host, pid and heartbeat to `sweeps`.
+inline constexpr int kStoreSchemaVersion = 2;
+// A read-only open reads files of this version or newer (up to kStoreSchemaVersion).
+inline constexpr int kStoreSchemaOldestReadable = 1;
+// While it runs a sweep, a coordinator refreshes the sweep's heartbeat at least this often.
+inline constexpr double kCoordinatorHeartbeatS = 2.0;
 // PRAGMA application_id of a dpwsweep DB ("DPWS"): anything else is a foreign file.
 inline constexpr int32_t kStoreApplicationId = 0x44505753;
 
@@ -37,6 +42,11 @@ struct SweepRecord {
   std::string state;        // "running", "done", "failed", "interrupted"
   std::string created_at;   // ISO-8601 UTC, set by the store on insert
   std::string finished_at;  // empty while unfinished
+  // The coordinator that last ran it (ClaimSweep), empty/0 when none was recorded.
+  std::string coordinator_host;
+  int64_t coordinator_pid = 0;
+  // Seconds since that coordinator's last heartbeat, by this host's clock; NaN when none.
+  double heartbeat_age_s = 0.0;
 };
 
 // A job to record as a member of a sweep. Value type.
@@ -140,11 +150,18 @@ struct JobValue {
 // writes (and never blocks the writer). Not thread-safe; copying disabled.
 class ResultsStore {
  public:
-  enum class Mode { kReadWrite, kReadOnly };
+  // kReadWriteExisting: kReadWrite for a file that must be a results DB already (resume).
+  enum class Mode { kReadWrite, kReadOnly, kReadWriteExisting };
 
-  // Opens `path`. Errors (the file untouched): Corruption for a file that is not SQLite or
-  // not a dpwsweep DB (application_id), or whose schema is newer than this build;
-  // NotFound for a missing file in kReadOnly; IoError otherwise; each naming the path.
+  // Opens `path`. Errors (the file untouched): Corruption with SQLite's words for a
+  // damaged file ("database disk image is malformed", "file is not a database"), "not a
+  // dpwsweep results DB" for another application's SQLite file (application_id), or a
+  // schema newer than this build; NotFound for a missing file in kReadOnly ("no such DB:
+  // PATH" in kReadWriteExisting), Corruption "PATH is empty: …" for an empty file in
+  // kReadWriteExisting; IoError otherwise; each naming the path. kReadOnly opens the
+  // file read-only (SQLITE_OPEN_READONLY); where the WAL index (-shm) can be neither
+  // opened nor created (a read-only file system) and no WAL content exists, it reads the
+  // file as an immutable snapshot (see snapshot()).
   static StatusOr<std::unique_ptr<ResultsStore>> Open(const std::string& path, Mode mode);
   ~ResultsStore();
   ResultsStore(const ResultsStore&) = delete;
@@ -160,8 +177,13 @@ class ResultsStore {
   StatusOr<std::optional<SweepRecord>> GetSweep(const std::string& name);
   // Returns every sweep, oldest first.
   StatusOr<std::vector<SweepRecord>> ListSweeps();
-  // Sets a sweep's state; a final state ("done", "failed", "interrupted") sets finished_at.
+  // Sets a sweep's state; a final state ("done", "failed", "interrupted") sets finished_at
+  // and ends a claim of the sweep.
   Status SetSweepState(const std::string& name, const std::string& state);
+  // Marks sweep `name` running by this process: records this host, pid and a heartbeat,
+  // which MaybeFlush() then refreshes every kCoordinatorHeartbeatS (inside the open
+  // transaction, or in one of its own when none is open) until a final SetSweepState.
+  Status ClaimSweep(const std::string& name);
   // Adds `jobs` to sweep `sweep`: a job already stored (same id, from any sweep) keeps its
   // state and rows; only the membership is added. Idempotent.
   Status AddSweepJobs(const std::string& sweep, const std::vector<NewJob>& jobs);
@@ -194,8 +216,13 @@ class ResultsStore {
   Status WorkerSeen(const WorkerRecord& w);
   // Commits the open transaction, if any.
   Status Flush();
-  // Commits if the open transaction is older than 100 ms or has over 5 000 statements.
+  // Commits if the open transaction is older than 100 ms or has over 5 000 statements;
+  // refreshes a claimed sweep's heartbeat when due.
   Status MaybeFlush();
+
+  // True when the file is read as an immutable snapshot (kReadOnly on a read-only file
+  // system): what a writer adds later is not seen.
+  bool snapshot() const;
 
   // --- queries (read-only; usable in either mode) ---
 

@@ -172,6 +172,14 @@ Status CreateSchemaV1(const Db& db) {
   return db.Exec("CREATE VIEW cell_final AS " + CellFinalSelect("20", "") + ";");
 }
 
+// Schema v2: the coordinator running a sweep, for `status` (ResultsStore::ClaimSweep).
+Status AddCoordinatorColumns(const Db& db) {
+  return db.Exec(
+      "ALTER TABLE sweeps ADD COLUMN coordinator_host TEXT; "
+      "ALTER TABLE sweeps ADD COLUMN coordinator_pid INTEGER; "
+      "ALTER TABLE sweeps ADD COLUMN heartbeat_at TEXT;");
+}
+
 }  // namespace
 
 const std::vector<std::string>& ParamColumns() {
@@ -216,9 +224,10 @@ std::string CellFinalSelect(const std::string& window, const std::string& sweep)
 
 const std::vector<MigrationStep>& SchemaMigrations() {
   static const std::vector<MigrationStep> steps = {
-      CreateSchemaV1,  // 0 → 1: a new DB
+      CreateSchemaV1,         // 0 → 1: a new DB
+      AddCoordinatorColumns,  // 1 → 2
   };
-  static_assert(kStoreSchemaVersion == 1, "add the migration step of the new version");
+  static_assert(kStoreSchemaVersion == 2, "add the migration step of the new version");
   return steps;
 }
 

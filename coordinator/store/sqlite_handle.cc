@@ -6,11 +6,17 @@ namespace dpw::store {
 
 Status SqliteError(int rc, const std::string& path, const std::string& what,
                    const std::string& detail) {
-  std::string msg = path + ": " + what + ": " + detail;
   switch (rc & 0xff) {
     case SQLITE_NOTADB:
     case SQLITE_CORRUPT:
-      return Status::Corruption(std::move(msg));
+      // SQLite's own words, whatever the operation: "database disk image is malformed"
+      // (damaged or truncated) or "file is not a database".
+      return Status::Corruption(path + ": " + sqlite3_errstr(rc & 0xff));
+    default:
+      break;
+  }
+  std::string msg = path + ": " + what + ": " + detail;
+  switch (rc & 0xff) {
     case SQLITE_CONSTRAINT:
     case SQLITE_MISMATCH:
     case SQLITE_RANGE:

@@ -14,9 +14,10 @@
 namespace dpw::store {
 
 // Returns the Status for SQLite result code `rc` (not SQLITE_OK/ROW/DONE): Corruption for
-// NOTADB/CORRUPT, InvalidArgument for CONSTRAINT and bad bindings, IoError for I/O,
-// open, locking, full-disk and read-only errors, Internal otherwise. The message is
-// "<path>: <what>: <detail>".
+// NOTADB/CORRUPT, with the message "<path>: <SQLite's words>" ("database disk image is
+// malformed", "file is not a database"); InvalidArgument for CONSTRAINT and bad bindings,
+// IoError for I/O, open, locking, full-disk and read-only errors, Internal otherwise,
+// with the message "<path>: <what>: <detail>".
 Status SqliteError(int rc, const std::string& path, const std::string& what,
                    const std::string& detail);
 

@@ -59,7 +59,8 @@ TEST(StoreSchema, NewFileGetsTablesViewsAndPragmas) {
             (std::vector<std::string>{"cell_final", "curve", "curve_stats", "job_final"}));
   EXPECT_EQ(Columns(db, "sweeps"),
             (std::vector<std::string>{"name", "task", "spec", "n_jobs", "state", "created_at",
-                                      "finished_at"}));
+                                      "finished_at", "coordinator_host", "coordinator_pid",
+                                      "heartbeat_at"}));
   EXPECT_EQ(
       Columns(db, "jobs"),
       (std::vector<std::string>{
@@ -954,10 +955,10 @@ TEST(StoreForeignFiles, TextFileIsRefusedUntouched) {
   std::string text;
   for (int i = 0; i < 100; ++i) text += "line " + std::to_string(i) + ": not a database\n";
   WriteBytes(path, text);
-  ExpectRefused(path, path + ": not a dpwsweep results DB");
+  ExpectRefused(path, path + ": file is not a database");
   const std::string tiny = dir.File("tiny.txt");
   WriteBytes(tiny, "hello\n");
-  ExpectRefused(tiny, tiny + ": not a dpwsweep results DB");
+  ExpectRefused(tiny, tiny + ": file is not a database");
 }
 
 TEST(StoreForeignFiles, RandomBytesAreRefusedUntouched) {
@@ -967,7 +968,7 @@ TEST(StoreForeignFiles, RandomBytesAreRefusedUntouched) {
   std::string bytes(64 * 1024, '\0');
   for (char& c : bytes) c = static_cast<char>(rng() & 0xff);
   WriteBytes(path, bytes);
-  ExpectRefused(path, path + ": not a dpwsweep results DB");
+  ExpectRefused(path, path + ": file is not a database");
 }
 
 TEST(StoreForeignFiles, SomeoneElsesSqliteDbIsRefusedUntouched) {
@@ -1011,8 +1012,8 @@ TEST(StoreForeignFiles, NewerSchemaIsRefusedUntouched) {
     raw.Exec("PRAGMA application_id = " + std::to_string(kOurAppId) +
              "; PRAGMA user_version = 99; CREATE TABLE sweeps(name TEXT PRIMARY KEY);");
   }
-  ExpectRefused(path,
-                path + ": schema version 99 is newer than this build's (1); upgrade dpwsweep");
+  ExpectRefused(path, path + ": schema version 99 is newer than this build's (" +
+                          std::to_string(kStoreSchemaVersion) + "); upgrade dpwsweep");
 }
 
 TEST(StoreForeignFiles, ReadOnlyNeedsAnExistingResultsDb) {
