@@ -24,3 +24,7 @@ add_dependencies(netns_test dpw-coordinator dpw-worker)
 
 # The three DDS edges in one process: per-worker assignment partitions.
 dpw_test(assignment_routing_test assignment_routing_test.cc LIBS dpw_coordinator dpw_worker_service dpw_envs)
+
+# The results DB's edges through the commands (read-only file systems need root).
+dpw_test(db_edges_test db_edges_test.cc LIBS dpw_sweep_fixture SQLite::SQLite3)
+add_dependencies(db_edges_test dpw-coordinator dpw-worker)
