@@ -28,3 +28,7 @@ dpw_test(assignment_routing_test assignment_routing_test.cc LIBS dpw_coordinator
 # The results DB's edges through the commands (read-only file systems need root).
 dpw_test(db_edges_test db_edges_test.cc LIBS dpw_sweep_fixture SQLite::SQLite3)
 add_dependencies(db_edges_test dpw-coordinator dpw-worker)
+
+# A sweep over links that drop 20 % and 50 % of every participant's packets.
+dpw_test(lossy_links_test lossy_links_test.cc LIBS dpw_sweep_fixture SQLite::SQLite3)
+add_dependencies(lossy_links_test dpw-coordinator dpw-worker)
