@@ -30,3 +30,11 @@ add_library(dpw_hostile_peer STATIC ../support/hostile_peer.cc)
 target_link_libraries(dpw_hostile_peer PUBLIC dpw_idl dpw_envs dpw_common)
 dpw_test(hostile_peer_test hostile_peer_test.cc LIBS dpw_sweep_fixture dpw_hostile_peer)
 add_dependencies(hostile_peer_test dpw-coordinator dpw-worker)
+
+# The results DB's edges through the commands (read-only file systems need root).
+dpw_test(db_edges_test db_edges_test.cc LIBS dpw_sweep_fixture SQLite::SQLite3)
+add_dependencies(db_edges_test dpw-coordinator dpw-worker)
+
+# A sweep over links that drop 20 % and 50 % of every participant's packets.
+dpw_test(lossy_links_test lossy_links_test.cc LIBS dpw_sweep_fixture SQLite::SQLite3)
+add_dependencies(lossy_links_test dpw-coordinator dpw-worker)
