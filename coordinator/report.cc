@@ -139,6 +139,8 @@ Status WriteStatus(ResultsStore& store, const SweepRecord& sweep, std::FILE* out
   const std::string gone = CoordinatorGoneState(sweep, ThisHost(), PidAlive);
   std::string activity;
   char buf[1024];
+  const std::string aside =
+      a->set_aside > 0 ? " (" + std::to_string(a->set_aside) + " set aside: they get no work)" : "";
   if (gone.empty()) {
     const std::string eta = left == 0 ? "done"
                             : rate > 0
@@ -151,12 +153,12 @@ Status WriteStatus(ResultsStore& store, const SweepRecord& sweep, std::FILE* out
   std::snprintf(
       buf, sizeof buf,
       "sweep %s (%s): %s\n  jobs: %lld total, %lld done, %lld running, %lld pending, "
-      "%lld failed\n  live workers: %lld%s\n  curve rows stored: %lld; CPU time of "
+      "%lld failed\n  live workers: %lld%s%s\n  curve rows stored: %lld; CPU time of "
       "done jobs: %.1f s\n  created %s%s%s\n%s",
       sweep.name.c_str(), sweep.task.c_str(), gone.empty() ? sweep.state.c_str() : gone.c_str(),
       static_cast<long long>(total), static_cast<long long>(p->done),
       static_cast<long long>(p->running), static_cast<long long>(p->pending),
-      static_cast<long long>(p->failed), static_cast<long long>(a->live_workers), activity.c_str(),
+      static_cast<long long>(p->failed), static_cast<long long>(a->live_workers), aside.c_str(), activity.c_str(),
       static_cast<long long>(p->episodes_stored), p->cpu_seconds, sweep.created_at.c_str(),
       sweep.finished_at.empty() ? "" : ", finished ", sweep.finished_at.c_str(),
       store.snapshot() ? "  (read as an immutable snapshot: the DB's directory is not "

@@ -119,9 +119,11 @@ class SweepRunner::Loop {
           spdlog::warn("job {}: {}; reassigning", e.job_id, e.error);
           if (Status s = Record(e); !s.ok()) return s;
         }
-        for (const auto& [worker, why] : scheduler_.TakeSetAside())
+        for (const auto& [worker, why] : scheduler_.TakeSetAside()) {
           spdlog::warn("worker {} set aside: {}; it gets no more jobs from this coordinator",
                        worker, why);
+          if (Status s = store_.WorkerSetAside(worker, why); !s.ok()) return s;
+        }
         if (opt_.local_workers > 0 && local_.Reap() == 0 &&
             scheduler_.live_workers() == scheduler_.set_aside_workers())
           return Status::Internal("every local worker exited; see their errors above");

@@ -284,7 +284,7 @@ struct ResultsStore::Impl {
   // Cached statements (read-write mode).
   Stmt begin, commit, rollback;
   Stmt job_assigned, delete_curve, job_key, curve_one, curve_batch, job_done, job_retry,
-      job_failed, worker_seen;
+      job_failed, worker_seen, worker_set_aside;
   // Integer keys of the jobs whose curves were appended lately (id → jobs.key).
   std::unordered_map<std::string, int64_t> keys;
 
@@ -353,6 +353,7 @@ Status ResultsStore::Impl::PrepareHotPath() {
        ") ON CONFLICT(id) DO UPDATE SET host = excluded.host, pid = excluded.pid, "
        "slots = excluded.slots, version = excluded.version, jobs_done = excluded.jobs_done, "
        "last_seen = excluded.last_seen"},
+      {&worker_set_aside, "UPDATE workers SET set_aside = ?2 WHERE id = ?1"},
   };
   for (const auto& it : items) {
     auto s = db.Prepare(it.sql, /*persistent=*/true);
@@ -856,6 +857,17 @@ Status ResultsStore::WorkerSeen(const WorkerRecord& w) {
   return st;
 }
 
+Status ResultsStore::WorkerSetAside(const std::string& id, const std::string& why) {
+  Impl& m = *impl_;
+  STORE_RETURN_IF_ERROR(m.Begin());
+  Stmt& s = m.worker_set_aside;
+  STORE_RETURN_IF_ERROR(s.BindText(1, id));
+  STORE_RETURN_IF_ERROR(s.BindText(2, why));
+  Status st = s.Run();
+  m.Counted();
+  return st;
+}
+
 Status ResultsStore::Flush() {
   if (impl_->mode != Mode::kReadWrite) return Status::Ok();
   return impl_->Commit();
@@ -911,7 +923,9 @@ StatusOr<SweepActivity> ResultsStore::Activity(const std::string& sweep, double 
                       "strftime('%Y-%m-%dT%H:%M:%fZ', 'now', ?2)), "
                       "(SELECT count(*) FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id "
                       "WHERE sj.sweep = ?1 AND j.state = 'done' AND j.finished_at >= "
-                      "strftime('%Y-%m-%dT%H:%M:%fZ', 'now', ?3))"));
+                      "strftime('%Y-%m-%dT%H:%M:%fZ', 'now', ?3)), "
+                      "(SELECT count(*) FROM workers WHERE last_seen >= "
+                      "strftime('%Y-%m-%dT%H:%M:%fZ', 'now', ?2) AND set_aside IS NOT NULL)"));
   char live[32], rate[32];
   std::snprintf(live, sizeof live, "-%.3f seconds", live_window_s);
   std::snprintf(rate, sizeof rate, "-%.3f seconds", rate_window_s);
@@ -923,6 +937,7 @@ StatusOr<SweepActivity> ResultsStore::Activity(const std::string& sweep, double 
   SweepActivity a;
   a.live_workers = s.Int(0);
   a.done_recently = s.Int(1);
+  a.set_aside = s.Int(2);
   a.rate_window_s = rate_window_s;
   return a;
 }

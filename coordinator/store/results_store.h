@@ -86,6 +86,7 @@ struct SweepProgress {
 // Recent activity of one sweep, for `status`. Value type.
 struct SweepActivity {
   int64_t live_workers = 0;     // workers recorded within the last `live_window_s`
+  int64_t set_aside = 0;        // … of which set aside (they get no work)
   int64_t done_recently = 0;    // the sweep's jobs finished within the last `rate_window_s`
   double rate_window_s = 0;
 };
@@ -214,6 +215,8 @@ class ResultsStore {
   Status JobFailed(const std::string& id, int64_t failures, const std::string& error);
   // Records (inserts or updates) a worker.
   Status WorkerSeen(const WorkerRecord& w);
+  // Records that worker `id` (seen before) was set aside, and `why`.
+  Status WorkerSetAside(const std::string& id, const std::string& why);
   // Commits the open transaction, if any.
   Status Flush();
   // Commits if the open transaction is older than 100 ms or has over 5 000 statements;

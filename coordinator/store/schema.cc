@@ -172,12 +172,14 @@ Status CreateSchemaV1(const Db& db) {
   return db.Exec("CREATE VIEW cell_final AS " + CellFinalSelect("20", "") + ";");
 }
 
-// Schema v2: the coordinator running a sweep, for `status` (ResultsStore::ClaimSweep).
+// Schema v2: the coordinator running a sweep, for `status` (ResultsStore::ClaimSweep);
+// why a worker was set aside (ResultsStore::WorkerSetAside).
 Status AddCoordinatorColumns(const Db& db) {
   return db.Exec(
       "ALTER TABLE sweeps ADD COLUMN coordinator_host TEXT; "
       "ALTER TABLE sweeps ADD COLUMN coordinator_pid INTEGER; "
-      "ALTER TABLE sweeps ADD COLUMN heartbeat_at TEXT;");
+      "ALTER TABLE sweeps ADD COLUMN heartbeat_at TEXT; "
+      "ALTER TABLE workers ADD COLUMN set_aside TEXT;");
 }
 
 }  // namespace

@@ -77,7 +77,7 @@ TEST(StoreSchema, NewFileGetsTablesViewsAndPragmas) {
                                       "n_states", "n_actions"}));
   EXPECT_EQ(Columns(db, "workers"),
             (std::vector<std::string>{"id", "host", "pid", "slots", "version", "jobs_done",
-                                      "first_seen", "last_seen"}));
+                                      "first_seen", "last_seen", "set_aside"}));
   EXPECT_EQ(Columns(db, "curve_stats"),
             (std::vector<std::string>{
                 "sweep", "cell",   "episode", "lambda",     "lambda_action", "C",         "alpha",
@@ -547,6 +547,14 @@ TEST_F(StoreHotPath, ActivityCountsLiveWorkersAndRecentJobs) {
   ASSERT_TRUE(a.ok());
   EXPECT_EQ(a->live_workers, 2);
   EXPECT_EQ(a->done_recently, 1);
+  EXPECT_EQ(a->set_aside, 0);
+  ASSERT_TRUE(store_->WorkerSetAside("w2", "3 attempts in a row timed out").ok());
+  ASSERT_TRUE(store_->WorkerSeen({"w2", "h", 2, 1, "0.1.0", 0}).ok());  // seen again: still aside
+  ASSERT_TRUE(store_->Flush().ok());
+  a = store_->Activity("s", 15, 60);
+  ASSERT_TRUE(a.ok());
+  EXPECT_EQ(a->live_workers, 2);
+  EXPECT_EQ(a->set_aside, 1);
   {  // Age the records: nothing is recent any more.
     RawDb db(path_, /*read_only=*/false);
     db.Exec("UPDATE workers SET last_seen = '2000-01-01T00:00:00.000Z'");
@@ -556,6 +564,7 @@ TEST_F(StoreHotPath, ActivityCountsLiveWorkersAndRecentJobs) {
   ASSERT_TRUE(a.ok());
   EXPECT_EQ(a->live_workers, 0);
   EXPECT_EQ(a->done_recently, 0);
+  EXPECT_EQ(a->set_aside, 0);  // only live workers count
   EXPECT_EQ(store_->Activity("nope", 15, 60).status().code(), Status::Code::kNotFound);
 }
 

@@ -46,6 +46,8 @@ TEST_F(HostilePeerTest, AnInsecureSweepIgnoresForgeriesAndIsNotStalled) {
   EXPECT_EQ(n.evil_chunks_seen, 0);
   EXPECT_NE(r.err.find("worker silent:1:0000aaaa set aside"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("worker mute:1:0000bbbb set aside"), std::string::npos) << r.err;
+  const ProcessResult status = RunCoordinator({"status", "--sweep", "hostile"});
+  EXPECT_NE(status.out.find("(2 set aside: they get no work)"), std::string::npos) << status.out;
   ExpectCompleteAndIdentical(spec);
 }
 
