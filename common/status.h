@@ -10,7 +10,7 @@ namespace dpw {
 
 // The outcome of an operation: ok, or an error code with a one-line message.
 // Value type; thread-compatible.
-class Status {
+class [[nodiscard]] Status {
  public:
   enum class Code { kOk = 0, kInvalidArgument, kNotFound, kIoError, kCorruption, kInternal };
 
@@ -44,7 +44,7 @@ class Status {
 
 // Either a value of type T or a non-ok Status. Value type; thread-compatible.
 template <typename T>
-class StatusOr {
+class [[nodiscard]] StatusOr {
  public:
   // Holds `value`.
   StatusOr(T value) : v_(std::move(value)) {}  // NOLINT(runtime/explicit)

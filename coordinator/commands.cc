@@ -210,7 +210,8 @@ int Report(ResultsStore& store, const std::string& sweep, const StatusOr<SweepOu
         sweep.c_str(), static_cast<long long>(o.done), static_cast<long long>(o.total),
         static_cast<long long>(o.done_this_run), o.wall_seconds, o.job_cpu_seconds, busy.c_str(),
         a.db.c_str());
-    WriteResults(store, sweep, ReportFormat::kTable, 20, stdout);
+    if (Status st = WriteResults(store, sweep, ReportFormat::kTable, 20, stdout); !st.ok())
+      spdlog::warn("writing the results table: {}", st.message());
     std::fprintf(stdout, "more: dpw-coordinator results --db %s --sweep %s; curves: dpw-coordinator "
                          "export --db %s --sweep %s\n",
                  a.db.c_str(), sweep.c_str(), a.db.c_str(), sweep.c_str());

@@ -136,7 +136,7 @@ Status CoordinatorEdge::Assign(const std::string& job_id, int64_t attempt,
 }
 
 void CoordinatorEdge::FlushAssignments() {
-  for (dds_entity_t w : unflushed_) dds_write_flush(w);
+  for (dds_entity_t w : unflushed_) dds_write_flush(w);  // returns nothing in Cyclone 0.10
   unflushed_.clear();
 }
 

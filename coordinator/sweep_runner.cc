@@ -109,7 +109,10 @@ class SweepRunner::Loop {
         last_tick = Clock::now();
         for (const auto& e : scheduler_.CheckTimeouts(now)) {
           if (Status s = Record(e); !s.ok()) return s;
-          edge_->Cancel(e.worker_id, e.job_id);
+          // Best effort: a worker that cannot be told keeps a stale attempt, whose
+          // results are ignored.
+          if (Status s = edge_->Cancel(e.worker_id, e.job_id); !s.ok())
+            spdlog::debug("cancelling job {} on {}: {}", e.job_id, e.worker_id, s.message());
         }
         std::vector<SchedulerEvent> given_up;
         for (const auto& a : scheduler_.DueResends(now, &given_up))
@@ -272,7 +275,11 @@ class SweepRunner::Loop {
     // workers exit on the shutdown message (SIGTERM after a grace period) while the
     // sweep's state is written.
     const bool told = edge_ && opt_.local_workers > 0;
-    if (told) edge_->Shutdown("");
+    if (told) {
+      // Workers that miss it are stopped by SIGTERM after the grace period (Close).
+      if (Status s = edge_->Shutdown(""); !s.ok())
+        spdlog::warn("telling the local workers to shut down: {}", s.message());
+    }
     const SchedulerCounts c = scheduler_.counts();
     out.done = c.done;
     out.failed = c.failed;

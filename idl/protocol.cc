@@ -194,7 +194,7 @@ Status Write(dds_entity_t writer, const void* sample, bool one_shot, dds_duratio
                     "publishing");
   if (st.ok() && one_shot)
     st = retry([&] { return dds_unregister_instance(writer, sample); }, "unregistering");
-  if (flush) dds_write_flush(writer);  // batching is on (CreateDomain)
+  if (flush) dds_write_flush(writer);  // batching is on (CreateDomain); returns nothing
   return st;
 }
 
