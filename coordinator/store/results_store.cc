@@ -244,7 +244,8 @@ Status Unreadable(const std::string& path, const Status& cause) {
                            "its write-ahead log " +
                            path + "-wal has no " + path +
                            "-shm; copy the DB and its -wal to a writable directory");
-  return Status::IoError(path + ": its directory is not writable (" + std::strerror(errno) +
+  const int err = access(DirOf(path).c_str(), W_OK) == 0 ? 0 : errno;
+  return Status::IoError(path + ": its directory is not writable (" + std::strerror(err) +
                          "): writing the DB needs its -wal and -shm beside it");
 }
 

@@ -189,7 +189,8 @@ TEST_F(DbEdgesTest, ReadOnlyCommandsWorkOnAReadOnlyFileSystem) {
   // Writing commands fail with the reason, and nothing is written.
   auto w = RunCoordinator({"resume", "--local-workers", "1"});
   EXPECT_NE(w.exit_code, 0);
-  EXPECT_TRUE(Contains(w.err, db_ + ": its directory is not writable")) << w.err;
+  EXPECT_TRUE(Contains(w.err, db_ + ": its directory is not writable (Read-only file system)"))
+      << w.err;
 
   // A WAL with content but no -shm cannot be read without losing that content: refused.
   ASSERT_TRUE(fs->Remount(/*ro=*/false));
