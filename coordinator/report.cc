@@ -7,9 +7,10 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <nlohmann/json.hpp>
 #include <set>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "coordinator/progress.h"
 #include "coordinator/text_format.h"
