@@ -222,7 +222,7 @@ TEST_F(DbEdgesTest, ReadOnlyCommandsWorkOnAReadOnlyFileSystem) {
 }
 
 TEST_F(DbEdgesTest, KilledCoordinatorIsShownNotRunningWithoutAnEta) {
-  const std::string spec = WriteSpec(Spec("killed", 20, 3000));
+  const std::string spec = WriteSpec(Spec("killed", 16, 3000));
   auto c = Coordinator({"sweep", spec, "--local-workers", "2"});
   ASSERT_TRUE(c->WaitForStderr("jobs done: 3", seconds(60))) << "sweep did not progress";
   auto live = RunCoordinator({"status"});
@@ -248,12 +248,12 @@ TEST_F(DbEdgesTest, KilledCoordinatorIsShownNotRunningWithoutAnEta) {
 }
 
 TEST_F(DbEdgesTest, FullDiskExitIsShownNotRunningAndResumeFinishesElsewhere) {
-  auto fs = MountDbDir("1m");
+  auto fs = MountDbDir("512k");
   if (!fs) GTEST_SKIP() << "needs root to mount a tmpfs";
-  // 160 000 curve rows: several MiB.
-  const std::string spec = WriteSpec(Spec("full", 40, 2000));
+  // 48 000 curve rows: over 1 MiB.
+  const std::string spec = WriteSpec(Spec("full", 24, 1000));
   auto r = RunCoordinator({"sweep", spec, "--local-workers", "2"});
-  ASSERT_NE(r.exit_code, 0) << "the sweep fit into 1 MiB";
+  ASSERT_NE(r.exit_code, 0) << "the sweep fit into 512 KiB";
   EXPECT_TRUE(Contains(r.err, "database or disk is full")) << r.err;
   auto st = RunCoordinator({"status"});
   EXPECT_EQ(st.exit_code, 0) << st.err;
