@@ -67,11 +67,18 @@ class Tmpfs {
 
 class DbEdgesTest : public SweepFixture {
  protected:
-  // Mounts a tmpfs of `size` at dir_/mnt and moves db_ there; skips unless root.
-  std::unique_ptr<Tmpfs> MountDbDir(const std::string& size) {
-    if (geteuid() != 0) return nullptr;
+  // Mounts a tmpfs of `size` at dir_/mnt and moves db_ there; nullptr (and why in
+  // `why`) when this process may not mount (not root, no CAP_SYS_ADMIN).
+  std::unique_ptr<Tmpfs> MountDbDir(const std::string& size, std::string* why) {
+    if (geteuid() != 0) {
+      *why = "needs root to mount a tmpfs";
+      return nullptr;
+    }
     auto fs = std::make_unique<Tmpfs>(dir_ + "/mnt", size);
-    if (!fs->mounted()) return nullptr;
+    if (!fs->mounted()) {
+      *why = "mounting a tmpfs failed: " + fs->error();
+      return nullptr;
+    }
     db_ = dir_ + "/mnt/results.db";
     return fs;
   }
@@ -166,8 +173,9 @@ TEST_F(DbEdgesTest, ReadOnlyFileInAWritableFolderIsReadUnchanged) {
 }
 
 TEST_F(DbEdgesTest, ReadOnlyCommandsWorkOnAReadOnlyFileSystem) {
-  auto fs = MountDbDir("16m");
-  if (!fs) GTEST_SKIP() << "needs root to mount a tmpfs";
+  std::string why;
+  auto fs = MountDbDir("16m", &why);
+  if (!fs) GTEST_SKIP() << why;
   const std::string spec = WriteSpec(Spec("rofs", 4, 60));
   auto r = RunCoordinator({"sweep", spec, "--local-workers", "2"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -248,8 +256,9 @@ TEST_F(DbEdgesTest, KilledCoordinatorIsShownNotRunningWithoutAnEta) {
 }
 
 TEST_F(DbEdgesTest, FullDiskExitIsShownNotRunningAndResumeFinishesElsewhere) {
-  auto fs = MountDbDir("512k");
-  if (!fs) GTEST_SKIP() << "needs root to mount a tmpfs";
+  std::string why;
+  auto fs = MountDbDir("512k", &why);
+  if (!fs) GTEST_SKIP() << why;
   // 48 000 curve rows: over 1 MiB.
   const std::string spec = WriteSpec(Spec("full", 24, 1000));
   auto r = RunCoordinator({"sweep", spec, "--local-workers", "2"});
