@@ -67,11 +67,18 @@ class Tmpfs {
 
 class DbEdgesTest : public SweepFixture {
  protected:
-  // Mounts a tmpfs of `size` at dir_/mnt and moves db_ there; skips unless root.
-  std::unique_ptr<Tmpfs> MountDbDir(const std::string& size) {
-    if (geteuid() != 0) return nullptr;
+  // Mounts a tmpfs of `size` at dir_/mnt and moves db_ there; nullptr (and why in
+  // `why`) when this process may not mount (not root, no CAP_SYS_ADMIN).
+  std::unique_ptr<Tmpfs> MountDbDir(const std::string& size, std::string* why) {
+    if (geteuid() != 0) {
+      *why = "needs root to mount a tmpfs";
+      return nullptr;
+    }
     auto fs = std::make_unique<Tmpfs>(dir_ + "/mnt", size);
-    if (!fs->mounted()) return nullptr;
+    if (!fs->mounted()) {
+      *why = "mounting a tmpfs failed: " + fs->error();
+      return nullptr;
+    }
     db_ = dir_ + "/mnt/results.db";
     return fs;
   }
@@ -166,8 +173,9 @@ TEST_F(DbEdgesTest, ReadOnlyFileInAWritableFolderIsReadUnchanged) {
 }
 
 TEST_F(DbEdgesTest, ReadOnlyCommandsWorkOnAReadOnlyFileSystem) {
-  auto fs = MountDbDir("16m");
-  if (!fs) GTEST_SKIP() << "needs root to mount a tmpfs";
+  std::string why;
+  auto fs = MountDbDir("16m", &why);
+  if (!fs) GTEST_SKIP() << why;
   const std::string spec = WriteSpec(Spec("rofs", 4, 60));
   auto r = RunCoordinator({"sweep", spec, "--local-workers", "2"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -189,7 +197,8 @@ TEST_F(DbEdgesTest, ReadOnlyCommandsWorkOnAReadOnlyFileSystem) {
   // Writing commands fail with the reason, and nothing is written.
   auto w = RunCoordinator({"resume", "--local-workers", "1"});
   EXPECT_NE(w.exit_code, 0);
-  EXPECT_TRUE(Contains(w.err, db_ + ": its directory is not writable")) << w.err;
+  EXPECT_TRUE(Contains(w.err, db_ + ": its directory is not writable (Read-only file system)"))
+      << w.err;
 
   // A WAL with content but no -shm cannot be read without losing that content: refused.
   ASSERT_TRUE(fs->Remount(/*ro=*/false));
@@ -221,7 +230,7 @@ TEST_F(DbEdgesTest, ReadOnlyCommandsWorkOnAReadOnlyFileSystem) {
 }
 
 TEST_F(DbEdgesTest, KilledCoordinatorIsShownNotRunningWithoutAnEta) {
-  const std::string spec = WriteSpec(Spec("killed", 20, 3000));
+  const std::string spec = WriteSpec(Spec("killed", 16, 3000));
   auto c = Coordinator({"sweep", spec, "--local-workers", "2"});
   ASSERT_TRUE(c->WaitForStderr("jobs done: 3", seconds(60))) << "sweep did not progress";
   auto live = RunCoordinator({"status"});
@@ -247,12 +256,13 @@ TEST_F(DbEdgesTest, KilledCoordinatorIsShownNotRunningWithoutAnEta) {
 }
 
 TEST_F(DbEdgesTest, FullDiskExitIsShownNotRunningAndResumeFinishesElsewhere) {
-  auto fs = MountDbDir("1m");
-  if (!fs) GTEST_SKIP() << "needs root to mount a tmpfs";
-  // 160 000 curve rows: several MiB.
-  const std::string spec = WriteSpec(Spec("full", 40, 2000));
+  std::string why;
+  auto fs = MountDbDir("512k", &why);
+  if (!fs) GTEST_SKIP() << why;
+  // 48 000 curve rows: over 1 MiB.
+  const std::string spec = WriteSpec(Spec("full", 24, 1000));
   auto r = RunCoordinator({"sweep", spec, "--local-workers", "2"});
-  ASSERT_NE(r.exit_code, 0) << "the sweep fit into 1 MiB";
+  ASSERT_NE(r.exit_code, 0) << "the sweep fit into 512 KiB";
   EXPECT_TRUE(Contains(r.err, "database or disk is full")) << r.err;
   auto st = RunCoordinator({"status"});
   EXPECT_EQ(st.exit_code, 0) << st.err;
