@@ -25,6 +25,15 @@ struct EpisodeStats {
 // n_states, n_actions, each as 8 little-endian bytes. Value type; thread-compatible.
 class CurveDigest {
  public:
+  // Returns the empty digest.
+  CurveDigest() = default;
+  // Returns the digest whose value() is `state` (a value() saved earlier): adding the
+  // remaining episodes then gives the whole curve's digest.
+  static CurveDigest FromState(uint64_t state) {
+    CurveDigest d;
+    d.h_ = state;
+    return d;
+  }
   // Folds `e` into the digest.
   void Add(const EpisodeStats& e);
   // Returns the digest of everything added so far.

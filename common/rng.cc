@@ -1,5 +1,14 @@
 #include "common/rng.h"
 
+#include <sstream>
+#include <string>
+
+// RngState is libstdc++'s view of std::mt19937_64 (the words, then the index); another
+// standard library writes another text and needs its own conversion.
+#if !defined(__GLIBCXX__)
+#error "common/rng.cc: RngState assumes libstdc++'s std::mt19937_64 stream format"
+#endif
+
 namespace dpw {
 
 uint64_t SplitMix64(uint64_t x) {
@@ -23,6 +32,31 @@ uint64_t Rng::UniformIndex(uint64_t n) {
     x = engine_();
   } while (x >= limit);
   return x % n;
+}
+
+// The state goes through the engine's stream operators, the only portable access to it:
+// libstdc++ writes the 312 words and then the index, in decimal, separated by spaces.
+RngState Rng::state() const {
+  std::ostringstream out;
+  out << engine_;
+  std::istringstream in(out.str());
+  RngState st;
+  for (auto& w : st.words) in >> w;
+  in >> st.index;
+  return st;
+}
+
+StatusOr<Rng> Rng::FromState(const RngState& st) {
+  if (st.index > RngState::kWords)
+    return Status::Corruption("rng state: index " + std::to_string(st.index) + " > 312");
+  std::ostringstream out;
+  for (uint64_t w : st.words) out << w << ' ';
+  out << st.index;
+  std::istringstream in(out.str());
+  Rng rng(0);
+  in >> rng.engine_;
+  if (in.fail()) return Status::Internal("rng state: the engine rejected the state");
+  return rng;
 }
 
 }  // namespace dpw

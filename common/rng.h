@@ -1,8 +1,11 @@
 // Random number streams with a specified sequence on every platform (DESIGN §6).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <random>
+
+#include "common/status.h"
 
 namespace dpw {
 
@@ -20,6 +23,15 @@ uint64_t SplitMix64(uint64_t x);
 // Returns the 64-bit seed of `stream` for job seed `job_seed`:
 // SplitMix64(SplitMix64(job_seed) ^ SplitMix64(0x9E3779B97F4A7C15 * stream)).
 uint64_t DeriveSeed(uint64_t job_seed, RngStream stream);
+
+// The exact state of an Rng's engine: std::mt19937_64's 312 state words and the position
+// of the next word to temper, as libstdc++ keeps them (index 312: the block is used up and
+// the next draw twists). Value type.
+struct RngState {
+  static constexpr size_t kWords = 312;
+  std::array<uint64_t, kWords> words{};
+  uint32_t index = 0;  // <= kWords
+};
 
 // A random source whose output is fully specified: std::mt19937_64 seeded with one
 // 64-bit value, and our own conversions (never std::uniform_*_distribution).
@@ -41,6 +53,12 @@ class Rng {
   double Uniform(double lo, double hi) { return lo + (hi - lo) * Uniform01(); }
   // Returns an integer uniform on [0, n), n >= 1, by rejection (no modulo bias).
   uint64_t UniformIndex(uint64_t n);
+
+  // Returns the engine's exact state (for checkpoints); the stream continues unchanged.
+  RngState state() const;
+  // Returns the Rng whose next draws continue from `state` exactly, or an error for an
+  // index beyond RngState::kWords.
+  static StatusOr<Rng> FromState(const RngState& state);
 
  private:
   std::mt19937_64 engine_;

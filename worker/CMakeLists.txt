@@ -2,6 +2,8 @@
 add_subdirectory(learner)
 
 add_library(dpw_worker
+  checkpoint.cc
+  checkpoint_file.cc
   job_options.cc
   job_runner.cc
   render_command.cc

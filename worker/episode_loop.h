@@ -9,7 +9,9 @@
 #include "common/curve.h"
 #include "common/learner_params.h"
 #include "common/rng.h"
+#include "common/status.h"
 #include "envs/env.h"
+#include "worker/episode_loop_state.h"
 #include "worker/learner/dpw_learner.h"
 
 namespace dpw {
@@ -92,6 +94,33 @@ class EpisodeRunner {
     return total;
   }
 
+  // Writes everything this runner and its env carry into the next episode into *out.
+  // Only between episodes; never on the step path.
+  void SaveState(EpisodeLoopState* out) const {
+    learner_.SaveTo(&out->learner);
+    out->dynamics = dynamics_.state();
+    out->placement = placement_.state();
+    out->evaluation = evaluation_.state();
+    out->env.clear();
+    env_.SaveBoundaryState(&out->env);
+  }
+
+  // Continues from `st` (saved by SaveState of a runner of the same job). Requires a
+  // runner just constructed for that job (see DpwLearner::RestoreFrom). Returns ok, or an
+  // error naming what does not fit; after an error the runner must not be used.
+  Status RestoreState(const EpisodeLoopState& st) {
+    if (Status s = learner_.RestoreFrom(st.learner); !s.ok()) return s;
+    if (Status s = env_.LoadBoundaryState(st.env); !s.ok()) return s;
+    for (auto [rng, saved] : {std::pair<Rng*, const RngState*>{&dynamics_, &st.dynamics},
+                              {&placement_, &st.placement},
+                              {&evaluation_, &st.evaluation}}) {
+      auto r = Rng::FromState(*saved);
+      if (!r.ok()) return r.status();
+      *rng = std::move(r).value();
+    }
+    return Status::Ok();
+  }
+
   // Returns the learner (for inspection).
   const Learner& learner() const { return learner_; }
   // Returns the learner (for set-up such as pre-filling S).
@@ -108,6 +137,27 @@ class EpisodeRunner {
   typename Env::Obs obs_{};
 };
 
+// Runs learning episodes first, first + 1, …, episodes − 1 on `runner` (which holds the
+// state reached after episode first − 1), evaluating per `eval`; calls
+// sink(const EpisodeStats&) after each episode and then, unless it was the last,
+// at_boundary(next episode index) (where the runner may be saved). Stops early, after a
+// whole episode, when `stop` becomes true. Returns the index of the next episode to run
+// (== episodes unless stopped).
+template <class Env, class Sink, class Boundary>
+int64_t RunEpisodesOn(EpisodeRunner<Env>& runner, const EvalSchedule& eval, int64_t first,
+                      int64_t episodes, Sink&& sink, Boundary&& at_boundary,
+                      const std::atomic<bool>* stop = nullptr) {
+  int64_t e = first;
+  for (; e < episodes; ++e) {
+    if (stop != nullptr && stop->load(std::memory_order_relaxed)) break;
+    EpisodeStats stats = runner.LearningEpisode(e);
+    if (eval.every > 0 && (e + 1) % eval.every == 0) stats.test_return = runner.Evaluate(eval.episodes);
+    sink(static_cast<const EpisodeStats&>(stats));
+    if (e + 1 < episodes) at_boundary(e + 1);
+  }
+  return e;
+}
+
 // Runs `episodes` learning episodes of a DPW learner on `env` with job seed `seed`,
 // evaluating per `eval`, and calls sink(const EpisodeStats&) after each. Stops early,
 // after a whole episode, when `stop` becomes true. Returns the number of episodes run.
@@ -117,14 +167,7 @@ int64_t RunEpisodes(Env& env, const LearnerParams& params, const EvalSchedule& e
                     uint64_t seed, int64_t episodes, Sink&& sink,
                     const std::atomic<bool>* stop = nullptr) {
   EpisodeRunner<Env> runner(env, params, seed);
-  int64_t e = 0;
-  for (; e < episodes; ++e) {
-    if (stop != nullptr && stop->load(std::memory_order_relaxed)) break;
-    EpisodeStats stats = runner.LearningEpisode(e);
-    if (eval.every > 0 && (e + 1) % eval.every == 0) stats.test_return = runner.Evaluate(eval.episodes);
-    sink(static_cast<const EpisodeStats&>(stats));
-  }
-  return e;
+  return RunEpisodesOn(runner, eval, 0, episodes, sink, [](int64_t) {}, stop);
 }
 
 }  // namespace dpw

@@ -1,6 +1,8 @@
 #include "worker/run_one_command.h"
 
+#include <atomic>
 #include <charconv>
+#include <csignal>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -8,6 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include "common/job.h"
+#include "worker/checkpoint.h"
+#include "worker/checkpoint_file.h"
 #include "worker/job_options.h"
 #include "worker/job_runner.h"
 
@@ -19,7 +23,19 @@ struct RunOneArgs {
   JobOptions job;
   std::string format = "csv";
   bool quiet = false;
+  std::string checkpoint;   // --checkpoint FILE ("" = none)
+  std::string resume_from;  // --resume-from FILE ("" = from episode 0)
+  CheckpointPolicy policy;
 };
+
+// The signal that asked run-one to stop (0 = none); set by the handler.
+std::atomic<int> g_signal{0};
+std::atomic<bool> g_stop{false};
+
+extern "C" void OnStopSignal(int sig) {
+  g_signal.store(sig);
+  g_stop.store(true);
+}
 
 RunOneArgs& Args() {
   static RunOneArgs args;
@@ -61,6 +77,27 @@ CLI::App* AddRunOneCommand(CLI::App& app) {
       ->check(CLI::IsMember({"csv", "json"}))
       ->capture_default_str();
   cmd->add_flag("--quiet,-q", a.quiet, "no summary line on stderr");
+  CLI::Option* checkpoint = cmd->add_option("--checkpoint", a.checkpoint,
+                  "keep the job's latest checkpoint in FILE (replaced atomically at episode "
+                  "boundaries per the two options below; SIGINT/SIGTERM then stop the job at "
+                  "the next boundary, write a final checkpoint and exit 130/143)")
+      ->type_name("FILE");
+  cmd->add_option("--checkpoint-every-episodes", a.policy.every_episodes,
+                  "with --checkpoint: also checkpoint every N episodes (0 = off)")
+      ->check(CLI::NonNegativeNumber)
+      ->needs(checkpoint)
+      ->capture_default_str();
+  cmd->add_option("--checkpoint-every-seconds", a.policy.every_seconds,
+                  "with --checkpoint: checkpoint every T seconds of run time (0 = off)")
+      ->check(CLI::NonNegativeNumber)
+      ->needs(checkpoint)
+      ->capture_default_str();
+  cmd->add_option("--resume-from", a.resume_from,
+                  "continue the job from the checkpoint in FILE (written by --checkpoint for "
+                  "the same job options): the curve starts at its episode and the digest is "
+                  "the whole curve's")
+      ->type_name("FILE")
+      ->check(CLI::ExistingFile);
   return cmd;
 }
 
@@ -86,10 +123,43 @@ int RunOneMain() {
                     {"n_states", e.n_states},
                     {"n_actions", e.n_actions}});
   };
-  auto summary = RunJob(*job, sink);
+  RunJobOptions options;
+  Checkpoint resume;
+  if (!a.resume_from.empty()) {
+    auto bytes = ReadFileBytes(a.resume_from);
+    auto decoded = bytes.ok() ? DecodeCheckpoint(*bytes, *job) : StatusOr<Checkpoint>(bytes.status());
+    if (!decoded.ok()) {
+      std::fprintf(stderr, "error: --resume-from %s: %s\n", a.resume_from.c_str(),
+                   decoded.status().message().c_str());
+      return 2;
+    }
+    resume = std::move(decoded).value();
+    options.resume = &resume;
+  }
+  Status write_error;
+  if (!a.checkpoint.empty()) {
+    options.policy = a.policy;
+    options.stop = &g_stop;
+    options.on_checkpoint = [&](std::vector<uint8_t> record, int64_t) {
+      std::fflush(stdout);  // every row before the checkpoint's episode is out first
+      Status st = WriteFileAtomically(a.checkpoint, record);
+      if (!st.ok() && write_error.ok()) {
+        write_error = st;
+        g_stop.store(true);
+      }
+    };
+    std::signal(SIGINT, OnStopSignal);
+    std::signal(SIGTERM, OnStopSignal);
+  }
+  auto summary = RunJob(*job, sink, options);
   if (!summary.ok()) {
     std::fprintf(stderr, "error: %s\n", summary.status().message().c_str());
     return 2;
+  }
+  if (!write_error.ok()) {
+    std::fflush(stdout);
+    std::fprintf(stderr, "error: --checkpoint: %s\n", write_error.message().c_str());
+    return 1;
   }
   const JobSummary& s = *summary;
   char digest[17];
@@ -104,6 +174,7 @@ int RunOneMain() {
                             {"n_states", s.n_states},
                             {"n_actions", s.n_actions},
                             {"total_steps", s.total_steps},
+                            {"first_episode", s.first_episode},
                             {"wall_seconds", s.wall_seconds},
                             {"cpu_seconds", s.cpu_seconds},
                             {"digest", digest}}},
@@ -112,15 +183,26 @@ int RunOneMain() {
     std::fwrite(text.data(), 1, text.size(), stdout);
   }
   std::fflush(stdout);
+  const std::string resumed =
+      s.first_episode > 0 ? " (resumed at " + std::to_string(s.first_episode) + ")" : "";
   if (!a.quiet) {
     std::fprintf(stderr,
-                 "run-one: %s seed %llu: %lld episodes, final mean return %.2f (last %d), "
+                 "run-one: %s seed %llu: %lld episodes%s, final mean return %.2f (last %d), "
                  "|S| %lld, sum|A| %lld, %lld steps, %.3f ms, digest %s\n",
                  job->task.c_str(), static_cast<unsigned long long>(job->seed),
-                 static_cast<long long>(s.episodes), s.final_mean,
+                 static_cast<long long>(s.episodes), resumed.c_str(), s.final_mean,
                  static_cast<int>(std::min<int64_t>(20, s.episodes)),
                  static_cast<long long>(s.n_states), static_cast<long long>(s.n_actions),
                  static_cast<long long>(s.total_steps), s.wall_seconds * 1e3, digest);
+  }
+  if (s.episodes < job->episodes) {
+    const int sig = g_signal.load();
+    std::fprintf(stderr,
+                 "run-one: interrupted by signal %d before episode %lld; checkpoint in %s "
+                 "(continue with --resume-from %s)\n",
+                 sig, static_cast<long long>(s.episodes), a.checkpoint.c_str(),
+                 a.checkpoint.c_str());
+    return 128 + (sig > 0 ? sig : SIGINT);
   }
   return 0;
 }

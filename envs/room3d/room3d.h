@@ -5,6 +5,8 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "common/box.h"
 #include "common/rng.h"
@@ -62,6 +64,17 @@ class Room3d {
   // Moves (Move), renders the new view, and returns the reward (see the class comment).
   // The dynamics stream is unused (the room is deterministic).
   StepResult Step(const Action& a, Rng& dynamics, Obs* next);
+
+  // Appends to *out what this env carries from one episode into the next (checkpoints at
+  // episode boundaries): nothing: Reset sets the whole episode state (the
+  // placement and dynamics streams belong to the episode loop; the renderer holds no job state).
+  void SaveBoundaryState(std::vector<uint8_t>* /*out*/) const {}
+  // Restores what SaveBoundaryState wrote at an episode boundary; an error for any byte.
+  Status LoadBoundaryState(const std::vector<uint8_t>& bytes) {
+    if (bytes.empty()) return Status::Ok();
+    return Status::Corruption("room3d state: " + std::to_string(bytes.size()) +
+                              " unexpected bytes");
+  }
 
   // Returns the robot's pose.
   const Pose& pose() const { return placement_.robot; }

@@ -4,10 +4,12 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "common/job.h"
 #include "common/param.h"
 #include "common/rng.h"
+#include "common/status.h"
 #include "envs/env.h"
 
 namespace dpw {
@@ -60,6 +62,16 @@ class TreasureHunt {
   // clips to the room, and returns the reward: treasure_reward (terminal) inside the
   // treasure disk, else hole_reward (terminal) inside the hole, else step_reward.
   StepResult Step(const Action& a, Rng& dynamics, Obs* next);
+
+  // Appends to *out what this env carries from one episode into the next (checkpoints at
+  // episode boundaries): nothing, since Reset sets the whole episode state.
+  void SaveBoundaryState(std::vector<uint8_t>* /*out*/) const {}
+  // Restores what SaveBoundaryState wrote at an episode boundary; an error for any byte.
+  Status LoadBoundaryState(const std::vector<uint8_t>& bytes) {
+    if (bytes.empty()) return Status::Ok();
+    return Status::Corruption("treasure_hunt state: " + std::to_string(bytes.size()) +
+                              " unexpected bytes");
+  }
 
   // Returns the current position.
   const Obs& position() const { return pos_; }

@@ -2,12 +2,17 @@
 // Pure: knows no environment and no DDS; observations and actions are points of boxes.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <string>
 #include <vector>
 
 #include "common/learner_params.h"
 #include "common/rng.h"
 #include "common/box.h"
+#include "common/status.h"
+#include "worker/learner/learner_state.h"
 #include "worker/learner/nearest_index.h"
 #include "worker/learner/widening_schedule.h"
 
@@ -112,6 +117,17 @@ class DpwLearner {
   size_t total_actions() const { return total_actions_; }
   // Returns the parameters.
   const LearnerParams& params() const { return p_; }
+
+  // Writes the learner's complete state into *out (checkpoints; not on the step path).
+  void SaveTo(LearnerState* out) const;
+  // Replaces this learner's state by `st`. Requires a learner just constructed for the
+  // same job: its init states and A0 (drawn from the job's seed) must equal the record's,
+  // every other action must lie in the action box and the arrays must fit together;
+  // otherwise returns a Corruption error and leaves the learner unusable. The spatial
+  // index is rebuilt by adding the points in their original order, which reproduces the
+  // original index exactly (so every nearest-neighbour answer, ties included); the
+  // per-state max-Q caches start stale (a rescan gives what the cache held).
+  Status RestoreFrom(const LearnerState& st);
 
  private:
   // Everything of one (s, a), contiguous with the state's other actions.
@@ -219,5 +235,94 @@ class DpwLearner {
   WideningSchedule action_schedule_;
   size_t total_actions_ = 0;
 };
+
+template <int ObsDim, int ActDim>
+void DpwLearner<ObsDim, ActDim>::SaveTo(LearnerState* out) const {
+  LearnerState& st = *out;
+  st = LearnerState{};
+  st.obs_dim = ObsDim;
+  st.act_dim = ActDim;
+  st.rng = rng_.state();
+  for (const Action& a : a0_) st.a0.insert(st.a0.end(), a.begin(), a.end());
+  const size_t n = nodes_.size();
+  st.points.reserve(n * ObsDim);
+  st.state_visits.reserve(n);
+  st.num_actions.reserve(n);
+  st.slots.reserve(total_actions_);
+  st.widened.reserve((total_actions_ - n * a0_.size()) * ActDim);
+  for (size_t s = 0; s < n; ++s) {
+    const Obs& p = states_index_.point(s);
+    st.points.insert(st.points.end(), p.begin(), p.end());
+    const Node& node = nodes_[s];
+    st.state_visits.push_back(node.visits);
+    st.num_actions.push_back(static_cast<uint32_t>(node.slots.size()));
+    for (size_t a = 0; a < node.slots.size(); ++a) {
+      const Slot& slot = node.slots[a];
+      st.slots.push_back({slot.q, slot.visits, slot.children});
+      if (a >= a0_.size()) st.widened.insert(st.widened.end(), slot.action.begin(), slot.action.end());
+    }
+  }
+}
+
+template <int ObsDim, int ActDim>
+Status DpwLearner<ObsDim, ActDim>::RestoreFrom(const LearnerState& st) {
+  auto bad = [](const std::string& what) { return Status::Corruption("learner state: " + what); };
+  const size_t k0 = a0_.size();
+  const size_t n = st.num_states();
+  if (st.obs_dim != ObsDim || st.act_dim != ActDim) return bad("dimensions do not match the task");
+  if (st.a0.size() != k0 * ActDim) return bad("|A0| does not match init");
+  if (std::memcmp(st.a0.data(), a0_.data(), st.a0.size() * sizeof(double)) != 0)
+    return bad("A0 differs from this job's (another seed or parameters)");
+  if (n < nodes_.size() || st.points.size() != n * ObsDim || st.num_actions.size() != n)
+    return bad("the state arrays do not fit together");
+  for (size_t s = 0; s < nodes_.size(); ++s) {
+    if (std::memcmp(&st.points[s * ObsDim], states_index_.point(s).data(), sizeof(Obs)) != 0)
+      return bad("the init states differ from this job's (another seed or parameters)");
+  }
+  size_t total = 0, widened = 0;
+  for (uint32_t k : st.num_actions) {
+    if (k < k0) return bad("a state has fewer actions than A0");
+    total += k;
+    widened += k - k0;
+  }
+  if (st.slots.size() != total || st.widened.size() != widened * ActDim)
+    return bad("the action arrays do not fit together");
+  for (size_t i = 0; i < st.widened.size(); ++i) {
+    const int d = static_cast<int>(i % ActDim);
+    const double v = st.widened[i];
+    if (!(v >= act_box_.lo[d] && v <= act_box_.hi[d])) return bad("an action lies outside the action box");
+  }
+  auto restored = Rng::FromState(st.rng);
+  if (!restored.ok()) return restored.status();
+  rng_ = std::move(restored).value();
+  // The init states are already in the index (the constructor added them in this order).
+  for (size_t s = states_index_.size(); s < n; ++s) {
+    Obs p;
+    std::memcpy(p.data(), &st.points[s * ObsDim], sizeof(Obs));
+    states_index_.Add(p);
+  }
+  nodes_.resize(n);
+  total_actions_ = total;
+  size_t slot_i = 0, wide_i = 0;
+  for (size_t s = 0; s < n; ++s) {
+    Node& node = nodes_[s];
+    node.visits = st.state_visits[s];
+    node.scan = MaxScan{};
+    node.slots.clear();
+    node.slots.reserve(st.num_actions[s]);
+    for (uint32_t a = 0; a < st.num_actions[s]; ++a, ++slot_i) {
+      const LearnerState::Slot& in = st.slots[slot_i];
+      Action value;
+      if (a < k0) {
+        value = a0_[a];
+      } else {
+        std::memcpy(value.data(), &st.widened[wide_i], sizeof(Action));
+        wide_i += ActDim;
+      }
+      node.slots.push_back(Slot{in.q, in.visits, in.children, value});
+    }
+  }
+  return Status::Ok();
+}
 
 }  // namespace dpw
