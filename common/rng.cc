@@ -1,5 +1,6 @@
 #include "common/rng.h"
 
+#include <charconv>
 #include <sstream>
 #include <string>
 
@@ -36,23 +37,36 @@ uint64_t Rng::UniformIndex(uint64_t n) {
 
 // The state goes through the engine's stream operators, the only portable access to it:
 // libstdc++ writes the 312 words and then the index, in decimal, separated by spaces.
+// Our side of the text uses to_chars/from_chars (the streams' number parsing is slow).
 RngState Rng::state() const {
   std::ostringstream out;
   out << engine_;
-  std::istringstream in(out.str());
+  const std::string text = out.str();
+  const char* p = text.data();
+  const char* end = p + text.size();
   RngState st;
-  for (auto& w : st.words) in >> w;
-  in >> st.index;
+  auto next = [&](auto* v) {
+    while (p < end && *p == ' ') ++p;
+    p = std::from_chars(p, end, *v).ptr;
+  };
+  for (auto& w : st.words) next(&w);
+  next(&st.index);
   return st;
 }
 
 StatusOr<Rng> Rng::FromState(const RngState& st) {
   if (st.index > RngState::kWords)
     return Status::Corruption("rng state: index " + std::to_string(st.index) + " > 312");
-  std::ostringstream out;
-  for (uint64_t w : st.words) out << w << ' ';
-  out << st.index;
-  std::istringstream in(out.str());
+  std::string text(21 * (RngState::kWords + 1), ' ');
+  char* p = text.data();
+  char* end = p + text.size();
+  for (uint64_t w : st.words) {
+    p = std::to_chars(p, end, w).ptr;
+    *p++ = ' ';
+  }
+  p = std::to_chars(p, end, st.index).ptr;
+  text.resize(static_cast<size_t>(p - text.data()));
+  std::istringstream in(text);
   Rng rng(0);
   in >> rng.engine_;
   if (in.fail()) return Status::Internal("rng state: the engine rejected the state");

@@ -77,10 +77,11 @@ void ReadFinite(ByteReader& r, size_t n, const char* what, std::vector<double>* 
 // Checks the envelope (size, magic, version, checksum) and reads the header fields.
 // Returns the reader positioned after next_episode, or an error.
 Status ReadHeader(const uint8_t* data, size_t size, ByteReader* r, CheckpointHeader* h) {
-  if (data == nullptr || size < sizeof kCheckpointMagic + 4)
-    return Bad("truncated record (" + std::to_string(size) + " bytes)");
-  if (std::memcmp(data, kCheckpointMagic, sizeof kCheckpointMagic) != 0)
+  const size_t head = std::min(size, sizeof kCheckpointMagic);
+  if (head > 0 && std::memcmp(data, kCheckpointMagic, head) != 0)
     return Bad("not a checkpoint record (bad magic)");
+  if (size < sizeof kCheckpointMagic + 4)
+    return Bad("truncated record (" + std::to_string(size) + " bytes)");
   char magic[sizeof kCheckpointMagic];
   r->Bytes(magic, sizeof magic, "magic");
   h->version = static_cast<uint32_t>(r->Fixed(4, "version"));
