@@ -41,9 +41,12 @@ std::vector<uint8_t> LastRecord(const Job& job) {
   RunJobOptions opt;
   opt.stop = &stop;
   opt.on_checkpoint = [&](std::vector<uint8_t> r, int64_t) { rec = std::move(r); };
-  auto s = RunJob(job, [&](const EpisodeStats& e) {
-    if (e.episode + 2 == job.episodes) stop.store(true);
-  }, opt);
+  auto s = RunJob(
+      job,
+      [&](const EpisodeStats& e) {
+        if (e.episode + 2 == job.episodes) stop.store(true);
+      },
+      opt);
   if (!s.ok()) std::exit(1);
   return rec;
 }
@@ -80,7 +83,8 @@ double RunSeconds(const Job& job, double every_seconds, int* checkpoints) {
   }
   int64_t rows = 0;
   const auto t0 = Clock::now();
-  auto s = RunJob(job, [&](const EpisodeStats&) { ++rows; }, opt);
+  auto s = RunJob(
+      job, [&](const EpisodeStats&) { ++rows; }, opt);
   const double t = Since(t0);
   if (!s.ok() || rows != job.episodes) std::exit(1);
   return t;
@@ -94,8 +98,9 @@ int main(int argc, char** argv) {
   const int64_t long_episodes = argc > 1 ? std::atoll(argv[1]) : 10000;
   const int64_t overhead_episodes = argc > 2 ? std::atoll(argv[2]) : 1000000;
   const int reps = argc > 3 ? std::atoi(argv[3]) : 3;
-  std::printf("checkpoint record of Treasure Hunt plain, lambda 0.5, init 5 (fig1's largest "
-              "cell), taken before the last episode; medians of 21 encodes/decodes\n");
+  std::printf(
+      "checkpoint record of Treasure Hunt plain, lambda 0.5, init 5 (fig1's largest "
+      "cell), taken before the last episode; medians of 21 encodes/decodes\n");
   SizeAndSpeed("fig1-sized job (300 episodes)", FigOneJob(300, 1), 21);
   SizeAndSpeed(("long job (" + std::to_string(long_episodes) + " episodes)").c_str(),
                FigOneJob(long_episodes, 1), 21);

@@ -131,8 +131,8 @@ uint64_t CheckpointChecksum(const uint8_t* data, size_t size) {
 std::vector<uint8_t> EncodeCheckpoint(const Checkpoint& c) {
   const LearnerState& l = c.loop.learner;
   std::vector<uint8_t> out;
-  out.reserve(4 * (RngState::kWords * 8 + 2) + 128 + l.points.size() * 8 +
-              l.slots.size() * 12 + l.widened.size() * 8 + c.loop.env.size());
+  out.reserve(4 * (RngState::kWords * 8 + 2) + 128 + l.points.size() * 8 + l.slots.size() * 12 +
+              l.widened.size() * 8 + c.loop.env.size());
   ByteWriter w(&out);
   w.Bytes(kCheckpointMagic, sizeof kCheckpointMagic);
   w.Fixed(kCheckpointVersion, 4);
@@ -193,9 +193,8 @@ StatusOr<Checkpoint> DecodeCheckpoint(const uint8_t* data, size_t size, const Jo
   if (Status st = ReadHeader(data, size, &r, &h); !st.ok()) return st;
   const std::string want_id = JobId(job);
   if (h.task != job.task || h.job_id != want_id || h.episodes != job.episodes)
-    return Status::InvalidArgument("checkpoint: the record is of job " + h.job_id + " (" +
-                                   h.task + "), not of this job " + want_id + " (" + job.task +
-                                   ")");
+    return Status::InvalidArgument("checkpoint: the record is of job " + h.job_id + " (" + h.task +
+                                   "), not of this job " + want_id + " (" + job.task + ")");
   int obs_dim = 0, act_dim = 0;
   if (!TaskDims(job.task, &obs_dim, &act_dim))
     return Status::InvalidArgument("checkpoint: unknown task '" + job.task + "'");

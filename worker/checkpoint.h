@@ -24,14 +24,14 @@ inline constexpr int64_t kSummaryWindow = 20;
 // One job's state after its episodes [0, next_episode). Value type.
 struct Checkpoint {
   std::string task;
-  std::string job_id;        // JobId(job): 32 lowercase hex digits
-  int64_t episodes = 0;      // the job's episodes
-  int64_t next_episode = 0;  // the first episode a resume runs, in [0, episodes]
-  uint64_t digest_state = 0; // CurveDigest::value() over the episodes before next_episode
-  int64_t total_steps = 0;   // Σ steps of those episodes
+  std::string job_id;         // JobId(job): 32 lowercase hex digits
+  int64_t episodes = 0;       // the job's episodes
+  int64_t next_episode = 0;   // the first episode a resume runs, in [0, episodes]
+  uint64_t digest_state = 0;  // CurveDigest::value() over the episodes before next_episode
+  int64_t total_steps = 0;    // Σ steps of those episodes
   // train_return of the last min(kSummaryWindow, next_episode) episodes, oldest first.
   std::vector<double> recent_returns;
-  EpisodeLoopState loop;     // learner, env and random streams
+  EpisodeLoopState loop;  // learner, env and random streams
 };
 
 // Returns the version-1 record of `c` (little-endian, ends in its FNV-1a 64 checksum).

@@ -151,7 +151,8 @@ int64_t RunEpisodesOn(EpisodeRunner<Env>& runner, const EvalSchedule& eval, int6
   for (; e < episodes; ++e) {
     if (stop != nullptr && stop->load(std::memory_order_relaxed)) break;
     EpisodeStats stats = runner.LearningEpisode(e);
-    if (eval.every > 0 && (e + 1) % eval.every == 0) stats.test_return = runner.Evaluate(eval.episodes);
+    if (eval.every > 0 && (e + 1) % eval.every == 0)
+      stats.test_return = runner.Evaluate(eval.episodes);
     sink(static_cast<const EpisodeStats&>(stats));
     if (e + 1 < episodes) at_boundary(e + 1);
   }
@@ -167,7 +168,8 @@ int64_t RunEpisodes(Env& env, const LearnerParams& params, const EvalSchedule& e
                     uint64_t seed, int64_t episodes, Sink&& sink,
                     const std::atomic<bool>* stop = nullptr) {
   EpisodeRunner<Env> runner(env, params, seed);
-  return RunEpisodesOn(runner, eval, 0, episodes, sink, [](int64_t) {}, stop);
+  auto no_boundary = [](int64_t) {};
+  return RunEpisodesOn(runner, eval, 0, episodes, sink, no_boundary, stop);
 }
 
 }  // namespace dpw

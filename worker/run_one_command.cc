@@ -77,11 +77,12 @@ CLI::App* AddRunOneCommand(CLI::App& app) {
       ->check(CLI::IsMember({"csv", "json"}))
       ->capture_default_str();
   cmd->add_flag("--quiet,-q", a.quiet, "no summary line on stderr");
-  CLI::Option* checkpoint = cmd->add_option("--checkpoint", a.checkpoint,
-                  "keep the job's latest checkpoint in FILE (replaced atomically at episode "
-                  "boundaries per the two options below; SIGINT/SIGTERM then stop the job at "
-                  "the next boundary, write a final checkpoint and exit 130/143)")
-      ->type_name("FILE");
+  CLI::Option* checkpoint =
+      cmd->add_option("--checkpoint", a.checkpoint,
+                      "keep the job's latest checkpoint in FILE (replaced atomically at episode "
+                      "boundaries per the two options below; SIGINT/SIGTERM then stop the job at "
+                      "the next boundary, write a final checkpoint and exit 130/143)")
+          ->type_name("FILE");
   cmd->add_option("--checkpoint-every-episodes", a.policy.every_episodes,
                   "with --checkpoint: also checkpoint every N episodes (0 = off)")
       ->check(CLI::NonNegativeNumber)
@@ -127,7 +128,8 @@ int RunOneMain() {
   Checkpoint resume;
   if (!a.resume_from.empty()) {
     auto bytes = ReadFileBytes(a.resume_from);
-    auto decoded = bytes.ok() ? DecodeCheckpoint(*bytes, *job) : StatusOr<Checkpoint>(bytes.status());
+    auto decoded =
+        bytes.ok() ? DecodeCheckpoint(*bytes, *job) : StatusOr<Checkpoint>(bytes.status());
     if (!decoded.ok()) {
       std::fprintf(stderr, "error: --resume-from %s: %s\n", a.resume_from.c_str(),
                    decoded.status().message().c_str());

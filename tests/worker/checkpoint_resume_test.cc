@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "envs/treasure_hunt/treasure_hunt.h"
 #include "tests/worker/checkpoint_util.h"
 #include "worker/episode_loop.h"
-#include "envs/treasure_hunt/treasure_hunt.h"
 
 namespace dpw {
 namespace {
@@ -66,8 +66,11 @@ TEST(CheckpointResume, TreasureHuntEveryVariantLambdaAndInit) {
 TEST(CheckpointResume, PerPairRuleLambdaActionAndGridSizedStateSet) {
   // Many states (the grid index, not the linear scan) and action widening apart from λ.
   auto job = MakeJob(TreasureHuntSchema(),
-                     {{"lambda", 0.7}, {"lambda_action", 0.3}, {"init", int64_t{5}},
-                      {"variant", std::string("noise")}, {"state_rule", std::string("per_pair")},
+                     {{"lambda", 0.7},
+                      {"lambda_action", 0.3},
+                      {"init", int64_t{5}},
+                      {"variant", std::string("noise")},
+                      {"state_rule", std::string("per_pair")},
                       {"eval_every", int64_t{25}}},
                      4, 150);
   ASSERT_TRUE(job.ok()) << job.status().message();
@@ -114,7 +117,8 @@ TEST(CheckpointResume, PeriodicCheckpointsEachResumeBitIdentical) {
     const RunResult rest = Resume(job, run.records[r]);
     const size_t k = static_cast<size_t>(run.record_episodes[r]);
     ASSERT_EQ(rest.rows.size(), 30 - k);
-    for (size_t i = 0; i < rest.rows.size(); ++i) EXPECT_TRUE(SameRow(rest.rows[i], full.rows[k + i]));
+    for (size_t i = 0; i < rest.rows.size(); ++i)
+      EXPECT_TRUE(SameRow(rest.rows[i], full.rows[k + i]));
     EXPECT_EQ(rest.summary.digest, full.summary.digest);
   }
 }
@@ -152,7 +156,8 @@ TEST(CheckpointResume, RestoredLearnerAnswersNearestLikeTheOriginal) {
   for (int t = 0; t < 20000; ++t) {
     Vec<2> o;
     if (t % 2 == 0) {  // lattice midpoints: 2 or 4 equidistant states
-      o = {0.25 * static_cast<double>(q.UniformIndex(60)), 0.25 * static_cast<double>(q.UniformIndex(60))};
+      o = {0.25 * static_cast<double>(q.UniformIndex(60)),
+           0.25 * static_cast<double>(q.UniformIndex(60))};
     } else {
       o = {q.Uniform(-1, 16), q.Uniform(-1, 16)};
     }
@@ -164,8 +169,10 @@ TEST(CheckpointResume, RestoredLearnerAnswersNearestLikeTheOriginal) {
     int equal = 0;
     for (uint32_t s = 0; s < original.num_states(); ++s) {
       const double d = SquaredDistance<2>(original.state(s), o);
-      if (d < best) best = d, lowest = s, equal = 1;
-      else if (d == best) ++equal;
+      if (d < best)
+        best = d, lowest = s, equal = 1;
+      else if (d == best)
+        ++equal;
     }
     ASSERT_EQ(a, lowest);
     ties += equal > 1;

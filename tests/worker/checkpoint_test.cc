@@ -57,7 +57,8 @@ TEST(Checkpoint, EveryTruncationIsAnError) {
   const Job job = TreasureJob("noise", 0.5, 5, 2, 20, 5);
   const std::vector<uint8_t> rec = RecordOf(job, 12);
   for (size_t len = 0; len < rec.size(); ++len) {
-    std::vector<uint8_t> cut(rec.begin(), rec.begin() + len);  // its own allocation: ASan sees overreads
+    std::vector<uint8_t> cut(rec.begin(),
+                             rec.begin() + len);  // its own allocation: ASan sees overreads
     auto c = DecodeCheckpoint(cut.data(), cut.size(), job);
     ASSERT_FALSE(c.ok()) << len;
     ASSERT_EQ(c.status().code(), Status::Code::kCorruption) << len << " " << c.status().message();
@@ -83,8 +84,11 @@ TEST(Checkpoint, EveryFlippedByteIsAnError) {
 TEST(Checkpoint, FlipsBehindAValidChecksumAreRefusedOrRunCleanly) {
   // Short episodes (max_steps 20): the ~20 000 runnable mutants run fast.
   auto made = MakeJob(TreasureHuntSchema(),
-                      {{"lambda", 0.5}, {"init", int64_t{5}}, {"variant", std::string("noise")},
-                       {"max_steps", int64_t{20}}, {"eval_every", int64_t{10}},
+                      {{"lambda", 0.5},
+                       {"init", int64_t{5}},
+                       {"variant", std::string("noise")},
+                       {"max_steps", int64_t{20}},
+                       {"eval_every", int64_t{10}},
                        {"eval_episodes", int64_t{1}}},
                       6, 10);
   ASSERT_TRUE(made.ok()) << made.status().message();
@@ -109,7 +113,8 @@ TEST(Checkpoint, FlipsBehindAValidChecksumAreRefusedOrRunCleanly) {
       RunJobOptions opt;
       opt.resume = &*c;
       int64_t rows = 0;
-      auto s = RunJob(job, [&](const EpisodeStats&) { ++rows; }, opt);
+      auto s = RunJob(
+          job, [&](const EpisodeStats&) { ++rows; }, opt);
       if (!s.ok()) {
         ++restore_refused;
         EXPECT_EQ(rows, 0);  // refused before any row
@@ -135,7 +140,8 @@ TEST(Checkpoint, OtherVersionIsRefusedNamingIt) {
   auto c = DecodeCheckpoint(rec, job);
   ASSERT_FALSE(c.ok());
   EXPECT_EQ(c.status().code(), Status::Code::kInvalidArgument);
-  EXPECT_NE(c.status().message().find("format version 2"), std::string::npos) << c.status().message();
+  EXPECT_NE(c.status().message().find("format version 2"), std::string::npos)
+      << c.status().message();
   rec[8] = 2;  // with a stale checksum the version is still what the error names
   EXPECT_NE(DecodeCheckpoint(rec, job).status().message().find("version 2"), std::string::npos);
 }
@@ -143,9 +149,9 @@ TEST(Checkpoint, OtherVersionIsRefusedNamingIt) {
 TEST(Checkpoint, OtherJobIsRefusedNamingBothIds) {
   const Job job = TreasureJob("plain", 0.5, 1, 1, 10);
   const std::vector<uint8_t> rec = RecordOf(job, 5);
-  for (const Job& other : {TreasureJob("plain", 0.5, 1, 2, 10),   // another seed
-                           TreasureJob("plain", 0.25, 1, 1, 10),  // another λ
-                           TreasureJob("plain", 0.5, 1, 1, 11),   // other episodes
+  for (const Job& other : {TreasureJob("plain", 0.5, 1, 2, 10),    // another seed
+                           TreasureJob("plain", 0.25, 1, 1, 10),   // another λ
+                           TreasureJob("plain", 0.5, 1, 1, 11),    // other episodes
                            testing::RoomJob(0.5, 1, 1, 10, 0)}) {  // another task
     auto c = DecodeCheckpoint(rec, other);
     ASSERT_FALSE(c.ok());
@@ -158,7 +164,9 @@ TEST(Checkpoint, OtherJobIsRefusedNamingBothIds) {
   ASSERT_TRUE(c.ok());
   RunJobOptions opt;
   opt.resume = &*c;
-  EXPECT_FALSE(RunJob(TreasureJob("plain", 0.5, 1, 2, 10), [](const EpisodeStats&) {}, opt).ok());
+  EXPECT_FALSE(RunJob(
+                   TreasureJob("plain", 0.5, 1, 2, 10), [](const EpisodeStats&) {}, opt)
+                   .ok());
 }
 
 TEST(Checkpoint, ForeignBytesAreRefused) {

@@ -21,8 +21,11 @@ namespace dpw::testing {
 inline Job TreasureJob(const std::string& variant, double lambda, int64_t init, int64_t seed,
                        int64_t episodes, int64_t eval_every = 0) {
   auto job = MakeJob(TreasureHuntSchema(),
-                     {{"lambda", lambda}, {"init", init}, {"variant", variant},
-                      {"eval_every", eval_every}, {"eval_episodes", int64_t{3}}},
+                     {{"lambda", lambda},
+                      {"init", init},
+                      {"variant", variant},
+                      {"eval_every", eval_every},
+                      {"eval_episodes", int64_t{3}}},
                      seed, episodes);
   EXPECT_TRUE(job.ok()) << job.status().message();
   return *job;
@@ -32,9 +35,13 @@ inline Job TreasureJob(const std::string& variant, double lambda, int64_t init, 
 inline Job RoomJob(double lambda, int64_t init, int64_t seed, int64_t episodes,
                    int64_t eval_every) {
   auto job = MakeJob(Room3dSchema(),
-                     {{"lambda", lambda}, {"init", init}, {"width", int64_t{32}},
-                      {"height", int64_t{24}}, {"max_steps", int64_t{40}},
-                      {"eval_every", eval_every}, {"eval_episodes", int64_t{2}}},
+                     {{"lambda", lambda},
+                      {"init", init},
+                      {"width", int64_t{32}},
+                      {"height", int64_t{24}},
+                      {"max_steps", int64_t{40}},
+                      {"eval_every", eval_every},
+                      {"eval_episodes", int64_t{2}}},
                      seed, episodes);
   EXPECT_TRUE(job.ok()) << job.status().message();
   return *job;
@@ -95,7 +102,8 @@ inline RunResult Resume(const Job& job, const std::vector<uint8_t>& record) {
   if (!c.ok()) return run;
   RunJobOptions opt;
   opt.resume = &*c;
-  auto s = RunJob(job, [&](const EpisodeStats& e) { run.rows.push_back(e); }, opt);
+  auto s = RunJob(
+      job, [&](const EpisodeStats& e) { run.rows.push_back(e); }, opt);
   EXPECT_TRUE(s.ok()) << s.status().message();
   if (s.ok()) run.summary = *s;
   return run;

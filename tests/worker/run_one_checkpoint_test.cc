@@ -47,7 +47,8 @@ bool Exists(const std::string& path) { return access(path.c_str(), F_OK) == 0; }
 
 // Waits until `dir`/`name` exists (it appears by rename), with a deadline: inotify events,
 // no sleeping. Returns whether it exists.
-bool WaitForFile(const std::string& dir, const std::string& name, std::chrono::milliseconds timeout) {
+bool WaitForFile(const std::string& dir, const std::string& name,
+                 std::chrono::milliseconds timeout) {
   const int fd = inotify_init1(IN_CLOEXEC | IN_NONBLOCK);
   if (fd < 0) return false;
   inotify_add_watch(fd, dir.c_str(), IN_MOVED_TO | IN_CREATE | IN_CLOSE_WRITE);
@@ -70,9 +71,9 @@ bool WaitForFile(const std::string& dir, const std::string& name, std::chrono::m
 }
 
 const std::vector<std::string> kJob = {
-    DPW_WORKER_BIN, "run-one",   "--task",   "treasure_hunt", "--variant", "hole_noise",
-    "--lambda",     "0.5",       "--init",   "5",             "--seed",    "4",
-    "--episodes",   "100000",    "--eval-every", "997", "-q"};
+    DPW_WORKER_BIN, "run-one", "--task", "treasure_hunt", "--variant", "hole_noise", "--lambda",
+    "0.5",          "--init",  "5",      "--seed",        "4",         "--episodes", "100000",
+    "--eval-every", "997",     "-q"};
 
 std::vector<std::string> With(std::vector<std::string> extra) {
   std::vector<std::string> a = kJob;
@@ -140,14 +141,16 @@ TEST(RunOneCheckpoint, ResumeDigestEqualsTheUninterruptedRun) {
   TempDir dir;
   const std::string ck = dir.path() + "/c";
   const std::vector<std::string> job = {DPW_WORKER_BIN, "run-one", "--task", "treasure_hunt",
-                                        "--lambda", "0.5", "--seed", "3", "--episodes", "400"};
+                                        "--lambda",     "0.5",     "--seed", "3",
+                                        "--episodes",   "400"};
   auto with = [&](std::vector<std::string> extra) {
     std::vector<std::string> a = job;
     a.insert(a.end(), extra.begin(), extra.end());
     return a;
   };
   // A whole run with a checkpoint every 150 episodes leaves the one at 300.
-  const ProcessResult r1 = RunProcess(with({"--checkpoint", ck, "--checkpoint-every-episodes", "150"}));
+  const ProcessResult r1 =
+      RunProcess(with({"--checkpoint", ck, "--checkpoint-every-episodes", "150"}));
   ASSERT_EQ(r1.exit_code, 0) << r1.err;
   const ProcessResult r2 = RunProcess(with({"--resume-from", ck, "--format", "json"}));
   ASSERT_EQ(r2.exit_code, 0) << r2.err;
@@ -161,13 +164,15 @@ TEST(RunOneCheckpoint, BadCheckpointOptionsGiveOneLineErrors) {
   TempDir dir;
   const std::string ck = dir.path() + "/c";
   const std::vector<std::string> job = {DPW_WORKER_BIN, "run-one", "--task", "treasure_hunt",
-                                        "--lambda", "0.5", "--seed", "3", "--episodes", "50"};
+                                        "--lambda",     "0.5",     "--seed", "3",
+                                        "--episodes",   "50"};
   auto with = [&](std::vector<std::string> extra) {
     std::vector<std::string> a = job;
     a.insert(a.end(), extra.begin(), extra.end());
     return a;
   };
-  ASSERT_EQ(RunProcess(with({"--checkpoint", ck, "--checkpoint-every-episodes", "20"})).exit_code, 0);
+  ASSERT_EQ(RunProcess(with({"--checkpoint", ck, "--checkpoint-every-episodes", "20"})).exit_code,
+            0);
   struct Case {
     std::vector<std::string> args;
     std::string names;

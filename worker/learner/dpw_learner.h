@@ -259,7 +259,8 @@ void DpwLearner<ObsDim, ActDim>::SaveTo(LearnerState* out) const {
     for (size_t a = 0; a < node.slots.size(); ++a) {
       const Slot& slot = node.slots[a];
       st.slots.push_back({slot.q, slot.visits, slot.children});
-      if (a >= a0_.size()) st.widened.insert(st.widened.end(), slot.action.begin(), slot.action.end());
+      if (a >= a0_.size())
+        st.widened.insert(st.widened.end(), slot.action.begin(), slot.action.end());
     }
   }
 }
@@ -290,7 +291,8 @@ Status DpwLearner<ObsDim, ActDim>::RestoreFrom(const LearnerState& st) {
   for (size_t i = 0; i < st.widened.size(); ++i) {
     const int d = static_cast<int>(i % ActDim);
     const double v = st.widened[i];
-    if (!(v >= act_box_.lo[d] && v <= act_box_.hi[d])) return bad("an action lies outside the action box");
+    if (!(v >= act_box_.lo[d] && v <= act_box_.hi[d]))
+      return bad("an action lies outside the action box");
   }
   auto restored = Rng::FromState(st.rng);
   if (!restored.ok()) return restored.status();
