@@ -95,6 +95,7 @@ double RunSeconds(const Job& job, double every_seconds, int* checkpoints) {
 
 int main(int argc, char** argv) {
   using namespace dpw;
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // each figure as it is measured
   const int64_t long_episodes = argc > 1 ? std::atoll(argv[1]) : 10000;
   const int64_t overhead_episodes = argc > 2 ? std::atoll(argv[2]) : 1000000;
   const int reps = argc > 3 ? std::atoi(argv[3]) : 3;

@@ -132,6 +132,24 @@ TEST(CheckpointResume, Room3dSmallImage) {
   ExpectResumesBitIdentical(RoomJob(0.0, 5, 8, e, 3), {5});
 }
 
+TEST(CheckpointResume, PolicyTriggers) {
+  const Job job = TreasureJob("plain", 0.5, 1, 5, 12);
+  RunJobOptions by_time;  // a period far below an episode: a checkpoint at every boundary
+  by_time.policy = {0, 1e-12};
+  RunResult r = RunWith(job, by_time);
+  EXPECT_EQ(r.record_episodes, (std::vector<int64_t>{1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11}));
+  RunJobOptions off;  // no trigger: none while running, one at a stop
+  off.policy = {0, 0.0};
+  EXPECT_TRUE(RunWith(job, off).records.empty());
+  r = RunWith(job, off, 4);
+  EXPECT_EQ(r.record_episodes, std::vector<int64_t>{4});
+  off.checkpoint_on_stop = false;
+  EXPECT_TRUE(RunWith(job, off, 4).records.empty());
+  RunJobOptions both;  // the episode trigger with a long period: every 5
+  both.policy = {5, 3600.0};
+  EXPECT_EQ(RunWith(job, both).record_episodes, (std::vector<int64_t>{5, 10}));
+}
+
 // The learner restored from a checkpoint answers every nearest-neighbour query as the
 // original does, ties (equidistant states) to the lowest index included.
 TEST(CheckpointResume, RestoredLearnerAnswersNearestLikeTheOriginal) {
