@@ -2,7 +2,7 @@
 // job and long jobs, and the runner's overhead with periodic checkpoints.
 // Usage: dpw-bench-checkpoint [long episodes (10000)] [overhead episodes (1000000)] [reps (3)]
 #include <atomic>
-#include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -16,10 +16,12 @@
 namespace dpw {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double Since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
+// This thread's CPU seconds: on a shared, loaded machine wall time mostly measures the
+// other processes.
+double CpuNow() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 Job FigOneJob(int64_t episodes, int64_t seed) {
@@ -60,16 +62,16 @@ void SizeAndSpeed(const char* name, const Job& job, int reps) {
   }
   std::vector<double> enc, dec;
   for (int r = 0; r < reps; ++r) {
-    auto t0 = Clock::now();
+    double t0 = CpuNow();
     auto again = EncodeCheckpoint(*c);
-    enc.push_back(Since(t0));
-    t0 = Clock::now();
+    enc.push_back(CpuNow() - t0);
+    t0 = CpuNow();
     auto back = DecodeCheckpoint(again, job);
-    dec.push_back(Since(t0));
+    dec.push_back(CpuNow() - t0);
     if (!back.ok()) std::exit(1);
   }
   const auto& l = c->loop.learner;
-  std::printf("%-34s |S| %7zu  sum|A| %9zu  record %9zu B  encode %8.3f ms  decode %8.3f ms\n",
+  std::printf("%-34s |S| %7zu  sum|A| %9zu  record %9zu B  encode %8.3f ms  decode %8.3f ms (CPU)\n",
               name, l.num_states(), l.slots.size(), rec.size(), 1e3 * bench::Median(enc),
               1e3 * bench::Median(dec));
 }
@@ -82,12 +84,10 @@ double RunSeconds(const Job& job, double every_seconds, int* checkpoints) {
     opt.on_checkpoint = [&](std::vector<uint8_t>, int64_t) { ++*checkpoints; };
   }
   int64_t rows = 0;
-  const auto t0 = Clock::now();
-  auto s = RunJob(
-      job, [&](const EpisodeStats&) { ++rows; }, opt);
-  const double t = Since(t0);
+  auto count = [&](const EpisodeStats&) { ++rows; };
+  auto s = RunJob(job, count, opt);
   if (!s.ok() || rows != job.episodes) std::exit(1);
-  return t;
+  return s->cpu_seconds;
 }
 
 }  // namespace
@@ -107,7 +107,7 @@ int main(int argc, char** argv) {
                FigOneJob(long_episodes, 1), 21);
   SizeAndSpeed(("long job (" + std::to_string(10 * long_episodes) + " episodes)").c_str(),
                FigOneJob(10 * long_episodes, 1), 21);
-  std::printf("runner wall time, %lld-episode job, medians of %d alternating runs\n",
+  std::printf("runner CPU time, %lld-episode job, medians of %d alternating runs\n",
               static_cast<long long>(overhead_episodes), reps);
   const Job job = FigOneJob(overhead_episodes, 2);
   std::vector<double> none, every30, every1;
