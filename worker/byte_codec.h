@@ -112,7 +112,7 @@ class ByteReader {
   }
   // Copies `n` raw bytes to `out`.
   void Bytes(void* out, size_t n, const char* what) {
-    if (!ok()) return;
+    if (!ok() || n == 0) return;
     if (remaining() < n) {
       Fail(std::string("truncated: ") + what);
       return;
