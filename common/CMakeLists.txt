@@ -15,3 +15,4 @@ add_library(dpw_common
 target_include_directories(dpw_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(dpw_common PUBLIC cxx_std_17)
 target_link_libraries(dpw_common PUBLIC tomlplusplus::tomlplusplus spdlog::spdlog fmt::fmt)
+add_subdirectory(security)

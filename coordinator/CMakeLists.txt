@@ -16,11 +16,12 @@ add_library(dpw_coordinator
   plot.cc
   progress.cc
   report.cc
+  security_command.cc
   stats.cc
   sweep_runner.cc
   text_format.cc
 )
-target_link_libraries(dpw_coordinator PUBLIC dpw_scheduler dpw_store dpw_idl dpw_envs dpw_common
+target_link_libraries(dpw_coordinator PUBLIC dpw_scheduler dpw_store dpw_idl dpw_envs dpw_security dpw_common
                                       CLI11::CLI11 PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(dpw-coordinator main.cc)

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -16,10 +17,13 @@
 
 #include "common/job_id.h"
 #include "common/logging.h"
+#include "common/security/bundle.h"
+#include "common/security/ephemeral.h"
 #include "common/sweep_spec.h"
 #include "coordinator/compare.h"
 #include "coordinator/plot.h"
 #include "coordinator/report.h"
+#include "coordinator/security_command.h"
 #include "coordinator/store/results_store.h"
 #include "coordinator/sweep_runner.h"
 #include "envs/task_registry.h"
@@ -52,6 +56,8 @@ struct Args {
   std::vector<std::string> peers;
   int64_t prefetch = 3;
   std::string heartbeat;
+  std::string security;  // the coordinator's bundle
+  bool insecure = false;
   // results / export
   std::string format;
   int64_t window = 20;
@@ -68,6 +74,9 @@ Args& A() {
   static Args a;
   return a;
 }
+
+// The throw-away security material of a local sweep; deleted when the run ends.
+std::unique_ptr<security::EphemeralSecurity> g_ephemeral;
 
 int Fail(const std::string& msg, int code = kExitBadInput) {
   std::fprintf(stderr, "error: %s\n", msg.c_str());
@@ -117,6 +126,16 @@ void AddRunOptions(CLI::App* c) {
   c->add_option("--heartbeat", A().heartbeat,
                 "touch this file about once a second while the sweep runs (for health checks)")
       ->envname("DPW_HEARTBEAT");
+  auto* sec = c->add_option("--security", A().security,
+                            "DDS Security: the coordinator bundle made by 'dpw-coordinator "
+                            "security create' (its service is the default --service); local "
+                            "workers use the bundle worker-local beside it (docs/security.md)")
+                  ->envname("DPW_SECURITY");
+  c->add_flag("--insecure", A().insecure,
+              "no DDS Security, also for a local sweep (which otherwise makes throw-away "
+              "credentials for itself and its workers): anyone on the DDS domain can read and "
+              "forge assignments and results")
+      ->excludes(sec);
   c->add_option("--prefetch", A().prefetch,
                 "jobs queued per worker slot beyond the running one (credit flow control)")
       ->capture_default_str()->check(CLI::Range(0, 64));
@@ -137,6 +156,55 @@ StatusOr<std::unique_ptr<ResultsStore>> OpenForSweep(ResultsStore::Mode mode, st
     if (!*s) return Status::NotFound(A().db + ": no sweep named '" + *sweep + "'");
   }
   return store;
+}
+
+// Sets the DDS Security of `opt` from --security (the coordinator's bundle; local workers
+// take worker-local beside it), or, for a local sweep on the loopback config, from fresh
+// throw-away material unless --insecure; else warns once that the sweep is open.
+Status SetUpSecurity(const Args& a, bool user_uri, SweepRunOptions* opt) {
+  std::string worker_bundle;
+  if (!a.security.empty()) {
+    auto b = security::ReadBundle(a.security);
+    if (!b.ok()) return Status::InvalidArgument("--security: " + b.status().message());
+    if (b->role != security::Role::kCoordinator)
+      return Status::InvalidArgument("--security: " + a.security +
+                                     " is a worker's bundle; give the coordinator's");
+    if (!a.service.empty() && a.service != b->service)
+      return Status::InvalidArgument("--service " + a.service + " conflicts with --security " +
+                                     a.security + ", which is for service " + b->service);
+    opt->service = b->service;
+    opt->dds.partition = dds::PartitionOf(opt->service);
+    opt->local_only = false;
+    opt->dds.security_xml = security::CycloneSecurityXml(*b);
+    if (opt->local_workers > 0) {
+      const std::string local = b->dir.substr(0, b->dir.rfind('/')) + "/worker-local";
+      auto w = security::ReadBundle(local);
+      if (!w.ok() || w->role != security::Role::kWorker || w->service != b->service)
+        return Status::InvalidArgument(
+            "--security: the " + std::to_string(opt->local_workers) +
+            " local worker(s) need the worker bundle " + local + " (dpw-coordinator security "
+            "add-worker " + b->dir.substr(0, b->dir.rfind('/')) + " local), or give --local-workers 0");
+      worker_bundle = w->dir;
+    }
+  } else if (!a.insecure && opt->local_only && !user_uri && a.dds_config.empty()) {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto e = security::EphemeralSecurity::Create(opt->service);
+    if (!e.ok()) return e.status();
+    g_ephemeral = std::move(e).value();
+    auto b = security::ReadBundle(g_ephemeral->coordinator_bundle());
+    if (!b.ok()) return b.status();
+    opt->dds.security_xml = security::CycloneSecurityXml(*b);
+    worker_bundle = g_ephemeral->worker_bundle();
+    spdlog::debug("DDS Security: throw-away CA and identities in {} ({:.1f} ms)", g_ephemeral->dir(),
+                  std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  } else if (!a.insecure) {
+    spdlog::warn("DDS Security is off (no --security): anyone who can reach DDS domain {} can read "
+                 "this sweep's assignments and results and send workers forged work; see "
+                 "docs/security.md (--insecure silences this)",
+                 opt->dds.domain);
+  }
+  opt->worker_security = worker_bundle;
+  return Status::Ok();
 }
 
 // Returns how to run a sweep with `spec` from the command line's options.
@@ -169,6 +237,7 @@ StatusOr<SweepRunOptions> RunOptions(const SweepSpec& spec) {
   opt.db_path = a.db;
   opt.heartbeat = a.heartbeat;
   opt.local_only = a.service.empty() && !open;  // the service is "local-PID"
+  if (Status s = SetUpSecurity(a, user_uri, &opt); !s.ok()) return s;
   std::signal(SIGINT, OnStopSignal);
   std::signal(SIGTERM, OnStopSignal);
   return opt;
@@ -231,7 +300,10 @@ int Report(ResultsStore& store, const std::string& sweep, const StatusOr<SweepOu
 int RunAndReport(SweepRunner& runner, ResultsStore& store, const std::string& sweep,
                  const SweepRunOptions& options, std::unordered_map<std::string, Job>* jobs) {
   const StatusOr<SweepOutcome> out = runner.Run(g_stop, jobs);
-  std::thread closer([&runner] { runner.Close(); });
+  std::thread closer([&runner] {
+    runner.Close();
+    g_ephemeral.reset();  // the workers have exited: their credentials can go
+  });
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int rc =
       Report(store, sweep, out, options.local_only ? std::min(options.local_workers, cores) : 0);
@@ -431,6 +503,9 @@ std::function<int()> AddCoordinatorCommands(CLI::App& app) {
   AddDbOption(resume, SweepOption::kOptional);
   AddRunOptions(resume);
 
+  std::function<int()> security_run;
+  auto* security = AddSecurityCommand(app, &security_run);
+
   auto* status = app.add_subcommand("status", "Jobs of a sweep by state");
   AddDbOption(status, SweepOption::kOptional);
 
@@ -495,6 +570,7 @@ std::function<int()> AddCoordinatorCommands(CLI::App& app) {
     if (exp->parsed()) return ExportCmd();
     if (plot->parsed()) return PlotCmd();
     if (compare->parsed()) return CompareCmd();
+    if (security->parsed()) return security_run();
     return kExitBadInput;
   };
 }

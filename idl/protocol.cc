@@ -1,5 +1,6 @@
 #include "idl/protocol.h"
 
+#include <cstdlib>
 #include <cstring>
 
 namespace dpw::dds {
@@ -111,8 +112,16 @@ void SetTopicQos(dds_entity_t topic, const Domain& d, dds_qos_t* q) {
 }  // namespace
 
 Status CreateDomain(const Options& options, Domain* d) {
-  if (!options.config.empty()) {
-    const dds_entity_t dom = dds_create_domain(options.domain, options.config.c_str());
+  std::string config = options.config;
+  if (!options.security_xml.empty()) {
+    // Cyclone reads a comma-separated list of XML fragments and file URIs, later ones
+    // adding to earlier ones.
+    const char* uri = std::getenv("CYCLONEDDS_URI");
+    if (config.empty() && uri) config = uri;
+    config = config.empty() ? options.security_xml : config + "," + options.security_xml;
+  }
+  if (!config.empty()) {
+    const dds_entity_t dom = dds_create_domain(options.domain, config.c_str());
     if (dom < 0) return DdsError("creating DDS domain " + std::to_string(options.domain), dom);
     d->domain = Entity(dom);
   }

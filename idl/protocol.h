@@ -69,6 +69,8 @@ struct Options {
   std::string partition;        // the service instance's partition
   std::string config;           // a Cyclone XML config (inline or file://…); empty: the
                                 // environment's CYCLONEDDS_URI or Cyclone's defaults
+  std::string security_xml;     // a <CycloneDDS> fragment with a <Security> section, appended
+                                // to the config (or CYCLONEDDS_URI); empty: no DDS Security
 };
 
 // Returns a Cyclone config that keeps all traffic on the loopback interface: unicast
@@ -105,7 +107,9 @@ struct Domain {
   Entity publisher, subscriber;  // in the service's partition
 };
 
-// Creates the participant, topics, publisher and subscriber of `options` in `out`, and
+// Creates the participant, topics, publisher and subscriber of `options` in `out` (with
+// `security_xml`: the config, else $CYCLONEDDS_URI, then the fragment, comma-separated as
+// Cyclone merges them), and
 // turns on write batching: every write must be followed, after its burst, by
 // dds_write_flush on its writer.
 Status CreateDomain(const Options& options, Domain* out);

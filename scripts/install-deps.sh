@@ -10,6 +10,7 @@ packages=(
   libsqlite3-dev sqlite3
   libspdlog-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libnanoflann-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libssl-dev openssl
   gnuplot-nox iproute2 procps
 )
 

@@ -14,7 +14,7 @@ add_library(dpw_worker_service
   serve_command.cc
   worker_service.cc
 )
-target_link_libraries(dpw_worker_service PUBLIC dpw_worker dpw_idl Threads::Threads)
+target_link_libraries(dpw_worker_service PUBLIC dpw_worker dpw_idl dpw_security Threads::Threads)
 target_include_directories(dpw_worker PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dpw_worker PUBLIC dpw_learner dpw_envs dpw_room3d dpw_common CLI11::CLI11
                                  PRIVATE nlohmann_json::nlohmann_json)

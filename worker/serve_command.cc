@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "common/logging.h"
+#include "common/security/bundle.h"
 #include "worker/worker_service.h"
 
 namespace dpw {
@@ -21,6 +22,8 @@ struct ServeArgs {
   bool loopback = false;
   int max_participants = 64;
   bool quiet = false, verbose = false;
+  std::string security;  // the worker's bundle
+  CLI::Option *name_opt = nullptr, *service_opt = nullptr;
 };
 
 ServeArgs& Args() {
@@ -32,6 +35,27 @@ std::atomic<bool> g_stop{false};
 
 extern "C" void OnSignal(int) { g_stop.store(true); }
 
+// With --security: reads the bundle, takes its name and service (a different --name or
+// --service is an error) and sets the DDS Security configuration.
+Status UseBundle(ServeArgs& a) {
+  if (a.security.empty()) return Status::Ok();
+  auto b = security::ReadBundle(a.security);
+  if (!b.ok()) return Status::InvalidArgument("--security: " + b.status().message());
+  if (b->role != security::Role::kWorker)
+    return Status::InvalidArgument("--security: " + a.security +
+                                   " is the coordinator's bundle; give a worker's");
+  if (a.name_opt->count() > 0 && a.opt.name != b->name)
+    return Status::InvalidArgument("--name " + a.opt.name + " conflicts with --security " +
+                                   a.security + ", which is worker " + b->name + "'s");
+  if (a.service_opt->count() > 0 && a.service != b->service)
+    return Status::InvalidArgument("--service " + a.service + " conflicts with --security " +
+                                   a.security + ", which is for service " + b->service);
+  a.opt.name = b->name;
+  a.service = b->service;
+  a.opt.dds.security_xml = security::CycloneSecurityXml(*b);
+  return Status::Ok();
+}
+
 }  // namespace
 
 void AddServeOptions(CLI::App& app) {
@@ -39,7 +63,7 @@ void AddServeOptions(CLI::App& app) {
   a.opt.slots = std::max(1u, std::thread::hardware_concurrency());
   app.add_option("--slots", a.opt.slots, "job slots (threads); default: the number of cores")
       ->check(CLI::Range(1, 1024));
-  app.add_option("--name", a.opt.name,
+  a.name_opt = app.add_option("--name", a.opt.name,
                  "worker name (its id is NAME:PID:RANDOM); default: host name")
       ->check(CLI::Validator(
           [](std::string& v) -> std::string {
@@ -48,8 +72,14 @@ void AddServeOptions(CLI::App& app) {
                        : "'" + v + "' holds * ? or a backslash (DDS partition wildcards)";
           },
           "NAME"));
-  app.add_option("--service", a.service, "service instance to join (the DDS partition)")
-      ->capture_default_str();
+  a.service_opt = app.add_option("--service", a.service,
+                                 "service instance to join (the DDS partition); with --security: "
+                                 "the bundle's")
+                      ->capture_default_str();
+  app.add_option("--security", a.security,
+                 "DDS Security: this worker's bundle (a directory made by 'dpw-coordinator "
+                 "security create'); its name and service are the default --name and --service")
+      ->envname("DPW_SECURITY");
   app.add_option("--domain", a.opt.dds.domain, "DDS domain id")->capture_default_str()->check(CLI::Range(0, 232));
   app.add_option("--dds-config", a.dds_config,
                  "Cyclone DDS configuration (XML text or file://PATH); default: $CYCLONEDDS_URI");
@@ -80,6 +110,10 @@ void AddServeOptions(CLI::App& app) {
 int ServeMain() {
   ServeArgs& a = Args();
   SetUpLogging("dpw-worker", a.quiet, a.verbose);
+  if (Status s = UseBundle(a); !s.ok()) {
+    std::fprintf(stderr, "error: %s\n", s.message().c_str());
+    return 2;
+  }
   a.opt.dds.partition = dds::PartitionOf(a.service);
   if (!a.dds_config.empty() && a.loopback) {
     std::fprintf(stderr, "error: --dds-config and --loopback are mutually exclusive\n");
