@@ -213,7 +213,8 @@ StatusOr<SweepRunOptions> RunOptions(const SweepSpec& spec) {
   SweepRunOptions opt;
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   opt.local_workers = a.local_workers < 0 ? cores : a.local_workers;
-  const bool user_uri = std::getenv("CYCLONEDDS_URI") != nullptr;
+  const char* uri_env = std::getenv("CYCLONEDDS_URI");
+  const bool user_uri = uri_env != nullptr && *uri_env != '\0';  // empty: unset
   const bool open = a.network || !a.interface.empty() || opt.local_workers == 0;
   opt.service = !a.service.empty() ? a.service : open ? "default" : "local-" + std::to_string(getpid());
   opt.dds.partition = dds::PartitionOf(opt.service);

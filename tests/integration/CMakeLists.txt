@@ -24,3 +24,11 @@ add_dependencies(netns_test dpw-coordinator dpw-worker)
 
 # The three DDS edges in one process: per-worker assignment partitions.
 dpw_test(assignment_routing_test assignment_routing_test.cc LIBS dpw_coordinator dpw_worker_service dpw_envs)
+
+# DDS Security with Cyclone's plugins: bundles, a secure local sweep, outsiders.
+add_executable(security_probe security_probe.cc)
+target_link_libraries(security_probe PRIVATE dpw_idl dpw_security)
+dpw_test(security_test security_test.cc LIBS dpw_sweep_fixture)
+target_compile_definitions(security_test PRIVATE
+  DPW_SECURITY_PROBE_BIN="$<TARGET_FILE:security_probe>")
+add_dependencies(security_test dpw-coordinator dpw-worker security_probe)
