@@ -132,10 +132,12 @@ class NetnsTest : public SweepFixture {
   }
 
   // Starts the coordinator of `spec` in host 1.
-  ChildProcess* StartCoordinator(const std::string& spec, bool unicast) {
+  ChildProcess* StartCoordinator(const std::string& spec, bool unicast,
+                                 const std::vector<std::string>& extra = {}) {
     std::vector<std::string> args = {"sweep",           spec, "--db",     db_,
                                      "--local-workers", "0",  "--verbose"};
     for (const auto& a : NetArgs(unicast)) args.push_back(a);
+    args.insert(args.end(), extra.begin(), extra.end());
     return InHost(1, DPW_COORDINATOR_BIN, args);
   }
 
@@ -215,6 +217,48 @@ TEST_F(NetnsTest, CuttingAWorkerHostsLinkMidSweepReassignsItsJobs) {
   ExpectCompleteAndIdentical(spec);
   // Host 2 had one slot: at most the job it was running counts a failure (of 3 allowed).
   EXPECT_LE(TotalFailures("netns-cut"), 1);
+}
+
+TEST_F(NetnsTest, SecureSweepAcrossHostsWithCopiedBundlesShutsOutAnUnsecuredWorker) {
+  // The operator's recipe (docs/security.md): one `security create` on the coordinator's
+  // host, each worker's bundle copied (one directory) to its host.
+  const std::string pki = dir_ + "/pki";
+  const ProcessResult made =
+      RunProcess({DPW_COORDINATOR_BIN, "security", "create", pki, "--service", service_,
+                  "--worker", "host2", "--worker", "host3"});
+  ASSERT_EQ(made.exit_code, 0) << made.err;
+  std::vector<std::string> bundles;
+  for (int i = 2; i <= 3; ++i) {
+    const std::string to = dir_ + "/host" + std::to_string(i) + "-bundle";
+    std::filesystem::copy(pki + "/worker-host" + std::to_string(i), to,
+                          std::filesystem::copy_options::recursive);
+    bundles.push_back(to);
+  }
+  const std::string spec = WriteSpec(Spec("netns-sec"));
+  for (int i = 2; i <= 3; ++i) {
+    std::vector<std::string> args = {"--slots", "1", "--security", bundles[i - 2]};
+    for (const auto& a : NetArgs(true)) args.push_back(a);
+    InHost(i, DPW_WORKER_BIN, args);
+  }
+  // An unsecured worker of the same service and domain on host 3 must get no job.
+  std::vector<std::string> intruder = {"--slots", "1", "--name", "intruder"};
+  for (const auto& a : NetArgs(true)) intruder.push_back(a);
+  ChildProcess* bad = InHost(3, DPW_WORKER_BIN, intruder);
+  ChildProcess* c = StartCoordinator(spec, true, {"--security", pki + "/coordinator"});
+  const ProcessResult r = c->Wait(seconds(90));
+  ASSERT_FALSE(r.timed_out) << "the sweep did not finish: " << r.err;
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("16 of 16 jobs done"), std::string::npos) << r.out;
+  EXPECT_EQ(r.err.find("intruder"), std::string::npos) << "the coordinator saw the intruder: " << r.err;
+  ExpectCompleteAndIdentical(spec);
+  bool saw2 = false, saw3 = false;
+  for (const auto& w : WorkersThatDidJobs("netns-sec")) {
+    EXPECT_EQ(w.rfind("intruder", 0), std::string::npos) << w;
+    saw2 |= w.rfind("host2:", 0) == 0;
+    saw3 |= w.rfind("host3:", 0) == 0;
+  }
+  EXPECT_TRUE(saw2 && saw3) << "both secure hosts should have done jobs";
+  EXPECT_EQ(kill(bad->pid(), 0), 0) << "the intruder should still be waiting for work";
 }
 
 }  // namespace
