@@ -3,6 +3,7 @@
 #include <stdlib.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 
@@ -24,6 +25,10 @@ StatusOr<std::unique_ptr<EphemeralSecurity>> EphemeralSecurity::Create(const std
   o.workers = {worker};
   o.days = 1;
   if (Status s = CreateSecurityDir(e->dir_, o); !s.ok()) return s;
+  // Nothing is signed after this: the CA's key goes at once, so that a coordinator
+  // killed before it cleans up leaves no key that could sign another identity.
+  if (std::remove((e->dir_ + "/ca/ca.key").c_str()) != 0)
+    return Status::IoError("cannot remove " + e->dir_ + "/ca/ca.key: " + std::strerror(errno));
   return e;
 }
 

@@ -1,6 +1,6 @@
 // Throw-away security material for a local sweep: a fresh CA, a coordinator bundle and
 // one bundle shared by the local workers, in a new 0700 directory under $TMPDIR that
-// is deleted with the object.
+// is deleted with the object. The CA's key is deleted as soon as the bundles are signed.
 #pragma once
 
 #include <memory>
