@@ -1,5 +1,6 @@
 #include "coordinator/commands.h"
 
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -12,8 +13,6 @@
 #include <thread>
 #include <unordered_map>
 #include <vector>
-
-#include <spdlog/spdlog.h>
 
 #include "common/job_id.h"
 #include "common/logging.h"
@@ -180,10 +179,12 @@ Status SetUpSecurity(const Args& a, bool user_uri, SweepRunOptions* opt) {
       const std::string local = b->dir.substr(0, b->dir.rfind('/')) + "/worker-local";
       auto w = security::ReadBundle(local);
       if (!w.ok() || w->role != security::Role::kWorker || w->service != b->service)
-        return Status::InvalidArgument(
-            "--security: the " + std::to_string(opt->local_workers) +
-            " local worker(s) need the worker bundle " + local + " (dpw-coordinator security "
-            "add-worker " + b->dir.substr(0, b->dir.rfind('/')) + " local), or give --local-workers 0");
+        return Status::InvalidArgument("--security: the " + std::to_string(opt->local_workers) +
+                                       " local worker(s) need the worker bundle " + local +
+                                       " (dpw-coordinator security "
+                                       "add-worker " +
+                                       b->dir.substr(0, b->dir.rfind('/')) +
+                                       " local), or give --local-workers 0");
       worker_bundle = w->dir;
     }
   } else if (!a.insecure && opt->local_only && !user_uri && a.dds_config.empty()) {
@@ -195,13 +196,15 @@ Status SetUpSecurity(const Args& a, bool user_uri, SweepRunOptions* opt) {
     if (!b.ok()) return b.status();
     opt->dds.security_xml = security::CycloneSecurityXml(*b);
     worker_bundle = g_ephemeral->worker_bundle();
-    spdlog::debug("DDS Security: throw-away CA and identities in {} ({:.1f} ms)", g_ephemeral->dir(),
-                  std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    spdlog::debug(
+        "DDS Security: throw-away CA and identities in {} ({:.1f} ms)", g_ephemeral->dir(),
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   } else if (!a.insecure) {
-    spdlog::warn("DDS Security is off (no --security): anyone who can reach DDS domain {} can read "
-                 "this sweep's assignments and results and send workers forged work; see "
-                 "docs/security.md (--insecure silences this)",
-                 opt->dds.domain);
+    spdlog::warn(
+        "DDS Security is off (no --security): anyone who can reach DDS domain {} can read "
+        "this sweep's assignments and results and send workers forged work; see "
+        "docs/security.md (--insecure silences this)",
+        opt->dds.domain);
   }
   opt->worker_security = worker_bundle;
   return Status::Ok();

@@ -22,7 +22,8 @@ SecurityArgs& S() {
 int Done(const Status& s, const std::string& what) {
   if (!s.ok()) {
     std::fprintf(stderr, "error: %s\n", s.message().c_str());
-    return s.code() == Status::Code::kInvalidArgument || s.code() == Status::Code::kNotFound ? 2 : 1;
+    return s.code() == Status::Code::kInvalidArgument || s.code() == Status::Code::kNotFound ? 2
+                                                                                             : 1;
   }
   std::fprintf(stdout, "%s\n", what.c_str());
   return 0;
@@ -32,9 +33,9 @@ int CreateCmd() {
   const SecurityArgs& a = S();
   const Status s = security::CreateSecurityDir(a.dir, a.create);
   std::string msg = "security material for service '" + a.create.service + "' in " + a.dir +
-                    ":\n  " + a.dir + "/ca/  the CA (its key never leaves this machine)\n  " + a.dir +
-                    "/coordinator/  for dpw-coordinator sweep --service " + a.create.service +
-                    " --security " + a.dir + "/coordinator";
+                    ":\n  " + a.dir + "/ca/  the CA (its key never leaves this machine)\n  " +
+                    a.dir + "/coordinator/  for dpw-coordinator sweep --service " +
+                    a.create.service + " --security " + a.dir + "/coordinator";
   for (const auto& w : a.create.workers)
     msg += "\n  " + a.dir + "/worker-" + w + "/  copy to worker host '" + w +
            "', then: dpw-worker --security DIR";
@@ -43,29 +44,32 @@ int CreateCmd() {
 
 int AddWorkerCmd() {
   const SecurityArgs& a = S();
-  return Done(security::AddWorkerBundle(a.dir, a.name),
-              a.dir + "/worker-" + a.name + "/  copy to worker host '" + a.name +
-                  "', then: dpw-worker --security DIR");
+  return Done(security::AddWorkerBundle(a.dir, a.name), a.dir + "/worker-" + a.name +
+                                                            "/  copy to worker host '" + a.name +
+                                                            "', then: dpw-worker --security DIR");
 }
 
 }  // namespace
 
 CLI::App* AddSecurityCommand(CLI::App& app, std::function<int()>* run) {
   SecurityArgs& a = S();
-  auto* sec = app.add_subcommand(
-      "security", "Make DDS Security material (CA, identities, signed governance and "
-                  "permissions) for a secure multi-host sweep; see docs/security.md");
+  auto* sec =
+      app.add_subcommand("security",
+                         "Make DDS Security material (CA, identities, signed governance and "
+                         "permissions) for a secure multi-host sweep; see docs/security.md");
   sec->require_subcommand(1);
   auto* create = sec->add_subcommand(
       "create",
       "Make DIR/ca/ (the CA: keep it here), DIR/coordinator/ and a DIR/worker-NAME/ bundle per "
       "--worker; copy each worker bundle (one directory) to its host");
   create->add_option("DIR", a.dir, "directory to create (must not exist)")->required();
-  create->add_option("--service", a.create.service,
-                     "service instance (DDS partition) the permissions are for")
+  create
+      ->add_option("--service", a.create.service,
+                   "service instance (DDS partition) the permissions are for")
       ->capture_default_str();
-  create->add_option("--worker", a.create.workers,
-                     "make a bundle for worker NAME (dpw-worker's --name); repeat for each")
+  create
+      ->add_option("--worker", a.create.workers,
+                   "make a bundle for worker NAME (dpw-worker's --name); repeat for each")
       ->allow_extra_args(false);
   create->add_option("--days", a.create.days, "validity of the CA and the identities, in days")
       ->capture_default_str();

@@ -55,8 +55,9 @@ class SweepRunner::Loop {
       std::map<std::string, std::string> env;
       if (!opt_.worker_dds_config.empty()) env["CYCLONEDDS_URI"] = opt_.worker_dds_config;
       env["DPW_HEARTBEAT"] = "";  // the heartbeat is this process's, not its children's
-      env["DPW_SECURITY"] = "";  // the children's bundle is the one given here, if any
-      if (!opt_.worker_security.empty()) args.insert(args.end(), {"--security", opt_.worker_security});
+      env["DPW_SECURITY"] = "";   // the children's bundle is the one given here, if any
+      if (!opt_.worker_security.empty())
+        args.insert(args.end(), {"--security", opt_.worker_security});
       Status st = local_.Start(opt_.local_workers, *bin, args, env);
       if (!st.ok()) return st;
       spdlog::info("started {} local worker(s) ({})", opt_.local_workers, *bin);

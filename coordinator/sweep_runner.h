@@ -19,7 +19,7 @@ struct SweepRunOptions {
   int local_workers = 0;        // dpw-worker children to start (one slot each)
   dds::Options dds;             // domain, partition, config for this process
   std::string worker_dds_config;  // CYCLONEDDS_URI for the children (empty: inherit)
-  std::string worker_security;  // the children's DDS Security bundle (empty: none)
+  std::string worker_security;    // the children's DDS Security bundle (empty: none)
   std::string service;          // the service instance (children join it)
   SchedulerOptions scheduler;
   bool progress_bar = false;    // draw a live bar (stderr is a terminal)

@@ -63,15 +63,16 @@ void AddServeOptions(CLI::App& app) {
   a.opt.slots = std::max(1u, std::thread::hardware_concurrency());
   app.add_option("--slots", a.opt.slots, "job slots (threads); default: the number of cores")
       ->check(CLI::Range(1, 1024));
-  a.name_opt = app.add_option("--name", a.opt.name,
-                 "worker name (its id is NAME:PID:RANDOM); default: host name")
-      ->check(CLI::Validator(
-          [](std::string& v) -> std::string {
-            return v.find_first_of("*?\\") == std::string::npos
-                       ? std::string()
-                       : "'" + v + "' holds * ? or a backslash (DDS partition wildcards)";
-          },
-          "NAME"));
+  a.name_opt =
+      app.add_option("--name", a.opt.name,
+                     "worker name (its id is NAME:PID:RANDOM); default: host name")
+          ->check(CLI::Validator(
+              [](std::string& v) -> std::string {
+                return v.find_first_of("*?\\") == std::string::npos
+                           ? std::string()
+                           : "'" + v + "' holds * ? or a backslash (DDS partition wildcards)";
+              },
+              "NAME"));
   a.service_opt = app.add_option("--service", a.service,
                                  "service instance to join (the DDS partition); with --security: "
                                  "the bundle's")

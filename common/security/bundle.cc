@@ -22,7 +22,9 @@ namespace fs = std::filesystem;
 constexpr const char* kOrg = "dpwsweep";
 constexpr const char* kInfo = "bundle.txt";
 
-Status Errno(const std::string& what) { return Status::IoError(what + ": " + std::strerror(errno)); }
+Status Errno(const std::string& what) {
+  return Status::IoError(what + ": " + std::strerror(errno));
+}
 
 // Creates directory `path` with mode 0700 (whatever the umask).
 Status MakeDir(const std::string& path) {
@@ -80,8 +82,8 @@ std::map<std::string, std::string> ReadInfo(const std::string& path) {
 }
 
 // Writes the bundle of `role` (`name` for a worker) into the new directory `dir`.
-Status WriteBundle(const std::string& dir, const KeyPair& ca, const std::string& ca_pem,
-                   Role role, const std::string& name, const std::string& service, int days) {
+Status WriteBundle(const std::string& dir, const KeyPair& ca, const std::string& ca_pem, Role role,
+                   const std::string& name, const std::string& service, int days) {
   const bool coord = role == Role::kCoordinator;
   auto id = MakeIdentity(ca, kOrg, service, coord ? "coordinator" : "worker-" + name, days);
   if (!id.ok()) return id.status();
@@ -89,9 +91,9 @@ Status WriteBundle(const std::string& dir, const KeyPair& ca, const std::string&
   if (subject.empty()) return Status::Internal("cannot print the subject of " + dir);
   auto governance = SignSmime(ca, GovernanceXml());
   if (!governance.ok()) return governance.status();
-  auto permissions =
-      SignSmime(ca, PermissionsXml(role, subject, service, name, IsoTime(X509_get0_notBefore(id->cert.get())),
-                                   IsoTime(X509_get0_notAfter(id->cert.get()))));
+  auto permissions = SignSmime(
+      ca, PermissionsXml(role, subject, service, name, IsoTime(X509_get0_notBefore(id->cert.get())),
+                         IsoTime(X509_get0_notAfter(id->cert.get()))));
   if (!permissions.ok()) return permissions.status();
   auto cert_pem = CertPem(id->cert.get());
   if (!cert_pem.ok()) return cert_pem.status();
@@ -99,8 +101,8 @@ Status WriteBundle(const std::string& dir, const KeyPair& ca, const std::string&
   if (!key_pem.ok()) return key_pem.status();
   if (Status s = MakeDir(dir); !s.ok()) return s;
   const std::string info = std::string("role = ") + (coord ? "coordinator" : "worker") +
-                           "\nname = " + name + "\nservice = " + service + "\nsubject = " + subject +
-                           "\n";
+                           "\nname = " + name + "\nservice = " + service +
+                           "\nsubject = " + subject + "\n";
   for (auto [file, text, mode] :
        {std::tuple<const char*, const std::string*, mode_t>{"identity.key", &*key_pem, 0600},
         {"identity.pem", &*cert_pem, 0644},
@@ -148,16 +150,18 @@ Status CreateSecurityDir(const std::string& dir, const CreateOptions& o) {
   if (Status s = MakeDir(dir + "/ca"); !s.ok()) return s;
   if (Status s = WriteNew(dir + "/ca/ca.key", *ca_key, 0600); !s.ok()) return s;
   if (Status s = WriteNew(dir + "/ca/ca.pem", *ca_pem, 0644); !s.ok()) return s;
-  if (Status s = WriteNew(dir + "/ca/" + kInfo,
-                          "role = ca\nservice = " + o.service + "\ndays = " + std::to_string(o.days) + "\n",
-                          0644);
+  if (Status s = WriteNew(
+          dir + "/ca/" + kInfo,
+          "role = ca\nservice = " + o.service + "\ndays = " + std::to_string(o.days) + "\n", 0644);
       !s.ok())
     return s;
-  if (Status s = WriteBundle(dir + "/coordinator", *ca, *ca_pem, Role::kCoordinator, "", o.service, o.days);
+  if (Status s = WriteBundle(dir + "/coordinator", *ca, *ca_pem, Role::kCoordinator, "", o.service,
+                             o.days);
       !s.ok())
     return s;
   for (const auto& w : o.workers)
-    if (Status s = WriteBundle(dir + "/worker-" + w, *ca, *ca_pem, Role::kWorker, w, o.service, o.days);
+    if (Status s =
+            WriteBundle(dir + "/worker-" + w, *ca, *ca_pem, Role::kWorker, w, o.service, o.days);
         !s.ok())
       return s;
   return Status::Ok();
@@ -168,7 +172,8 @@ Status AddWorkerBundle(const std::string& dir, const std::string& name) {
   const auto info = ReadInfo(dir + "/ca/" + kInfo);
   auto it = info.find("service");
   if (info.count("role") == 0 || info.at("role") != "ca" || it == info.end())
-    return Status::NotFound(dir + "/ca/" + kInfo + " is missing or not a CA's (made by 'security create'?)");
+    return Status::NotFound(dir + "/ca/" + kInfo +
+                            " is missing or not a CA's (made by 'security create'?)");
   const std::string service = it->second;
   std::error_code ec;
   const std::string bundle = dir + "/worker-" + name;
@@ -215,8 +220,10 @@ StatusOr<Bundle> ReadBundle(const std::string& dir) {
   b.private_key = b.dir + "/identity.key";
   b.governance = b.dir + "/governance.p7s";
   b.permissions = b.dir + "/permissions.p7s";
-  for (const std::string* f : {&b.ca_cert, &b.identity_cert, &b.private_key, &b.governance, &b.permissions})
-    if (!fs::exists(*f, ec)) return Status::NotFound("security bundle " + dir + ": " + *f + " is missing");
+  for (const std::string* f :
+       {&b.ca_cert, &b.identity_cert, &b.private_key, &b.governance, &b.permissions})
+    if (!fs::exists(*f, ec))
+      return Status::NotFound("security bundle " + dir + ": " + *f + " is missing");
   return b;
 }
 
@@ -227,11 +234,20 @@ std::string XmlEscape(const std::string& s) {
   std::string o;
   for (const char c : s) {
     switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
+      case '&':
+        o += "&amp;";
+        break;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      default:
+        o += c;
     }
   }
   return o;
@@ -248,11 +264,12 @@ std::string Library(const char* file, const char* fn) {
 
 std::string CycloneSecurityXml(const Bundle& b) {
   auto uri = [](const std::string& p) { return "file:" + XmlEscape(p); };
-  return "<CycloneDDS><Domain Id=\"any\"><Security><Authentication>" + Library("auth", "authentication") +
-         "<IdentityCA>" + uri(b.ca_cert) + "</IdentityCA><IdentityCertificate>" +
-         uri(b.identity_cert) + "</IdentityCertificate><PrivateKey>" + uri(b.private_key) +
-         "</PrivateKey></Authentication><AccessControl>" + Library("ac", "access_control") + "<PermissionsCA>" +
-         uri(b.ca_cert) + "</PermissionsCA><Governance>" + uri(b.governance) +
+  return "<CycloneDDS><Domain Id=\"any\"><Security><Authentication>" +
+         Library("auth", "authentication") + "<IdentityCA>" + uri(b.ca_cert) +
+         "</IdentityCA><IdentityCertificate>" + uri(b.identity_cert) +
+         "</IdentityCertificate><PrivateKey>" + uri(b.private_key) +
+         "</PrivateKey></Authentication><AccessControl>" + Library("ac", "access_control") +
+         "<PermissionsCA>" + uri(b.ca_cert) + "</PermissionsCA><Governance>" + uri(b.governance) +
          "</Governance><Permissions>" + uri(b.permissions) +
          "</Permissions></AccessControl><Cryptographic>" + Library("crypto", "crypto") +
          "</Cryptographic></Security></Domain></CycloneDDS>";

@@ -15,7 +15,7 @@ namespace dpw::security {
 
 // What `CreateSecurityDir` makes. Value type.
 struct CreateOptions {
-  std::string service = "default";  // the service instance the permissions are for
+  std::string service = "default";   // the service instance the permissions are for
   std::vector<std::string> workers;  // a worker bundle for each name
   int days = 365;                    // validity of the CA and the identities
 };

@@ -14,8 +14,8 @@ StatusOr<std::unique_ptr<EphemeralSecurity>> EphemeralSecurity::Create(const std
   const char* tmp = std::getenv("TMPDIR");
   std::string templ = std::string(tmp && *tmp ? tmp : "/tmp") + "/dpw-security-XXXXXX";
   if (!mkdtemp(templ.data()))  // mode 0700
-    return Status::IoError("cannot create a directory for the sweep's security material (" +
-                           templ + "): " + std::strerror(errno));
+    return Status::IoError("cannot create a directory for the sweep's security material (" + templ +
+                           "): " + std::strerror(errno));
   std::unique_ptr<EphemeralSecurity> e(new EphemeralSecurity());
   e->root_ = templ;
   e->dir_ = templ + "/pki";

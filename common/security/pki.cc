@@ -98,7 +98,8 @@ StatusOr<KeyPair> MakeIdentity(const KeyPair& ca, const std::string& org, const 
   KeyPair id{X509Ptr(X509_new()), std::move(key).value()};
   if (!id.cert) return Fail("X509_new");
   X509* x = id.cert.get();
-  if (Status s = Fill(x, id.key.get(), org, unit, common_name, days, X509_get0_notAfter(ca.cert.get()));
+  if (Status s =
+          Fill(x, id.key.get(), org, unit, common_name, days, X509_get0_notAfter(ca.cert.get()));
       !s.ok())
     return s;
   if (X509_set_issuer_name(x, X509_get_subject_name(ca.cert.get())) != 1)
@@ -107,7 +108,8 @@ StatusOr<KeyPair> MakeIdentity(const KeyPair& ca, const std::string& org, const 
                         std::pair{NID_key_usage, "critical,digitalSignature,keyAgreement"},
                         std::pair{NID_authority_key_identifier, "keyid"}})
     if (Status s = AddExt(x, ca.cert.get(), nid, v); !s.ok()) return s;
-  if (X509_sign(x, ca.key.get(), EVP_sha256()) <= 0) return Fail("signing the identity certificate");
+  if (X509_sign(x, ca.key.get(), EVP_sha256()) <= 0)
+    return Fail("signing the identity certificate");
   return id;
 }
 
@@ -202,7 +204,8 @@ StatusOr<std::string> VerifySmime(const std::string& ca_path, const std::string&
   BioPtr content(content_raw);
   if (!p7) return Status::Corruption(OpenSslError(p7s_path + " is not an S/MIME message"));
   BioPtr out(BIO_new(BIO_s_mem()));
-  if (!out || PKCS7_verify(p7.get(), nullptr, store->get(), content.get(), out.get(), PKCS7_TEXT) != 1)
+  if (!out ||
+      PKCS7_verify(p7.get(), nullptr, store->get(), content.get(), out.get(), PKCS7_TEXT) != 1)
     return Status::Corruption(OpenSslError(p7s_path + ": signature does not verify"));
   return BioText(out.get());
 }

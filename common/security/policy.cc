@@ -6,7 +6,8 @@ namespace dpw::security {
 namespace {
 
 constexpr const char* kHeader = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-constexpr const char* kDomains = "<domains><id_range><min>0</min><max>230</max></id_range></domains>";
+constexpr const char* kDomains =
+    "<domains><id_range><min>0</min><max>230</max></id_range></domains>";
 
 // Kept in step with idl/protocol.cc (the topic names) and dds::PartitionOf (the
 // partition of a service); the security test checks that the two agree.
@@ -17,8 +18,8 @@ std::string Rule(const char* kind, std::initializer_list<const char*> topics,
                  const std::string& partition) {
   std::string x = std::string("      <") + kind + ">\n        <topics>";
   for (const char* t : topics) x += std::string("<topic>") + t + "</topic>";
-  x += "</topics>\n        <partitions><partition>" + partition + "</partition></partitions>\n      </" +
-       kind + ">\n";
+  x += "</topics>\n        <partitions><partition>" + partition +
+       "</partition></partitions>\n      </" + kind + ">\n";
   return x;
 }
 
@@ -67,7 +68,8 @@ std::string PermissionsXml(Role role, const std::string& subject, const std::str
          "<dds xmlns:xsi=\"http://www.w3.org/2001/XMLSchema-instance\" "
          "xsi:noNamespaceSchemaLocation=\"http://www.omg.org/spec/DDS-SECURITY/20170901/"
          "omg_shared_ca_permissions.xsd\">\n"
-         "  <permissions>\n  <grant name=\"" + grant + "\">\n    <subject_name>" + subject +
+         "  <permissions>\n  <grant name=\"" +
+         grant + "\">\n    <subject_name>" + subject +
          "</subject_name>\n    <validity><not_before>" + not_before + "</not_before><not_after>" +
          not_after + "</not_after></validity>\n    <allow_rule>\n      " + kDomains + "\n" + rules +
          "    </allow_rule>\n    <default>DENY</default>\n  </grant>\n  </permissions>\n</dds>\n";

@@ -28,7 +28,8 @@ class SecurityBundleTest : public ::testing::Test {
 };
 
 TEST(SecurityNameTest, AcceptsPlainNamesOnly) {
-  for (const char* ok : {"a", "gpu-1", "host_2.lab", "A9"}) EXPECT_TRUE(CheckName("n", ok).ok()) << ok;
+  for (const char* ok : {"a", "gpu-1", "host_2.lab", "A9"})
+    EXPECT_TRUE(CheckName("n", ok).ok()) << ok;
   for (const char* bad : {"", "-a", ".a", "a*", "a?", "a:b", "a/b", "a b", "a,b", "a\\b"})
     EXPECT_EQ(CheckName("--worker", bad).code(), Status::Code::kInvalidArgument) << bad;
   EXPECT_NE(CheckName("--worker", "a:b").message().find("--worker 'a:b'"), std::string::npos);
@@ -49,18 +50,19 @@ TEST(SecurityPolicyTest, EachRoleGetsItsOwnTopicsAndPartitions) {
   EXPECT_EQ(w.find("<publish>\n        <topics><topic>dpw_JobAssignment"), std::string::npos);
   EXPECT_EQ(w.find("<publish>\n        <topics><topic>dpw_Control"), std::string::npos);
   EXPECT_NE(w.find("<default>DENY</default>"), std::string::npos);
-  const std::string c = PermissionsXml(Role::kCoordinator, "CN=coordinator,OU=s,O=dpwsweep", "s", "",
-                                       "2020-01-01T00:00:00", "2030-01-01T00:00:00");
+  const std::string c = PermissionsXml(Role::kCoordinator, "CN=coordinator,OU=s,O=dpwsweep", "s",
+                                       "", "2020-01-01T00:00:00", "2030-01-01T00:00:00");
   EXPECT_NE(c.find("<publish>\n        <topics><topic>dpw_JobAssignment</topic></topics>\n"
                    "        <partitions><partition>dpwsweep.s/worker/*</partition>"),
             std::string::npos)
       << c;
-  EXPECT_NE(c.find("<subscribe>\n        <topics><topic>dpw_WorkerStatus</topic>"), std::string::npos);
+  EXPECT_NE(c.find("<subscribe>\n        <topics><topic>dpw_WorkerStatus</topic>"),
+            std::string::npos);
   const std::string g = GovernanceXml();
-  for (const char* must : {"<allow_unauthenticated_participants>false",
-                           "<enable_join_access_control>true", "<rtps_protection_kind>ENCRYPT",
-                           "<discovery_protection_kind>ENCRYPT", "<data_protection_kind>ENCRYPT",
-                           "<metadata_protection_kind>ENCRYPT", "<max>230</max>"})
+  for (const char* must :
+       {"<allow_unauthenticated_participants>false", "<enable_join_access_control>true",
+        "<rtps_protection_kind>ENCRYPT", "<discovery_protection_kind>ENCRYPT",
+        "<data_protection_kind>ENCRYPT", "<metadata_protection_kind>ENCRYPT", "<max>230</max>"})
     EXPECT_NE(g.find(must), std::string::npos) << must;
 }
 
@@ -84,7 +86,8 @@ TEST_F(SecurityBundleTest, CreateReadVerifyAndTamper) {
   EXPECT_TRUE(VerifyCert(w->ca_cert, w->identity_cert).ok());
   auto text = VerifySmime(w->ca_cert, w->permissions);
   ASSERT_TRUE(text.ok()) << text.status().message();
-  EXPECT_NE(text->find("<subject_name>CN=worker-a,OU=s,O=dpwsweep</subject_name>"), std::string::npos);
+  EXPECT_NE(text->find("<subject_name>CN=worker-a,OU=s,O=dpwsweep</subject_name>"),
+            std::string::npos);
   // The Cyclone section names the plugins and the bundle's files.
   const std::string xml = CycloneSecurityXml(*w);
   EXPECT_NE(xml.find(std::string(kPluginDir) + "/libdds_security_ac.so"), std::string::npos);

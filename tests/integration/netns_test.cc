@@ -224,8 +224,8 @@ TEST_F(NetnsTest, SecureSweepAcrossHostsWithCopiedBundlesShutsOutAnUnsecuredWork
   // host, each worker's bundle copied (one directory) to its host.
   const std::string pki = dir_ + "/pki";
   const ProcessResult made =
-      RunProcess({DPW_COORDINATOR_BIN, "security", "create", pki, "--service", service_,
-                  "--worker", "host2", "--worker", "host3"});
+      RunProcess({DPW_COORDINATOR_BIN, "security", "create", pki, "--service", service_, "--worker",
+                  "host2", "--worker", "host3"});
   ASSERT_EQ(made.exit_code, 0) << made.err;
   std::vector<std::string> bundles;
   for (int i = 2; i <= 3; ++i) {
@@ -249,7 +249,8 @@ TEST_F(NetnsTest, SecureSweepAcrossHostsWithCopiedBundlesShutsOutAnUnsecuredWork
   ASSERT_FALSE(r.timed_out) << "the sweep did not finish: " << r.err;
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("16 of 16 jobs done"), std::string::npos) << r.out;
-  EXPECT_EQ(r.err.find("intruder"), std::string::npos) << "the coordinator saw the intruder: " << r.err;
+  EXPECT_EQ(r.err.find("intruder"), std::string::npos)
+      << "the coordinator saw the intruder: " << r.err;
   ExpectCompleteAndIdentical(spec);
   bool saw2 = false, saw3 = false;
   for (const auto& w : WorkersThatDidJobs("netns-sec")) {

@@ -34,7 +34,8 @@ struct Probe {
 
 // Returns whether the endpoint `handle` matched by `entity` (a reader: a publication; a
 // writer: a subscription) belongs to a participant other than `self`; false if unknown.
-bool Foreign(dds_entity_t entity, bool writer, dds_instance_handle_t handle, const dds_guid_t& self) {
+bool Foreign(dds_entity_t entity, bool writer, dds_instance_handle_t handle,
+             const dds_guid_t& self) {
   dds_builtintopic_endpoint_t* ep = writer ? dds_get_matched_subscription_data(entity, handle)
                                            : dds_get_matched_publication_data(entity, handle);
   if (!ep) return false;

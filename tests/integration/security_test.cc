@@ -60,7 +60,8 @@ struct ProbeReport {
   std::string text;
   long long matched = -1, samples = -1;
   // Returns "ok", "refused" or "" for the entity of `topic`, `kind`, `partition`.
-  std::string Entity(const std::string& topic, const std::string& kind, const std::string& partition) const {
+  std::string Entity(const std::string& topic, const std::string& kind,
+                     const std::string& partition) const {
     std::istringstream in(text);
     std::string line;
     const std::string head = "entity " + topic + " " + kind + " " + partition + " ";
@@ -94,12 +95,14 @@ TEST_F(SecurityTest, CreateMakesPrivateBundlesThatOpensslVerifies) {
   const std::string dir = dir_ + "/pki";
   ProcessResult r = Security({"create", dir, "--service", "s1", "--worker", "a", "--days", "30"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* d : {"", "/ca", "/coordinator", "/worker-a"}) EXPECT_EQ(ModeOf(dir + d), 0700u) << d;
+  for (const char* d : {"", "/ca", "/coordinator", "/worker-a"})
+    EXPECT_EQ(ModeOf(dir + d), 0700u) << d;
   EXPECT_EQ(ModeOf(dir + "/ca/ca.key"), 0600u);
   for (const char* b : {"/coordinator", "/worker-a"}) {
     const std::string bd = dir + b;
     EXPECT_EQ(ModeOf(bd + "/identity.key"), 0600u) << b;
-    for (const char* f : {"identity.pem", "ca.pem", "governance.p7s", "permissions.p7s", "bundle.txt"})
+    for (const char* f :
+         {"identity.pem", "ca.pem", "governance.p7s", "permissions.p7s", "bundle.txt"})
       EXPECT_TRUE(fs::exists(bd + "/" + f)) << bd << "/" << f;
     EXPECT_FALSE(fs::exists(bd + "/ca.key")) << "the CA key must never be in a bundle";
     // The bundle alone verifies: its own ca.pem is the trust anchor.
@@ -110,14 +113,16 @@ TEST_F(SecurityTest, CreateMakesPrivateBundlesThatOpensslVerifies) {
     EXPECT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.out.find("<enable_join_access_control>true</enable_join_access_control>"),
               std::string::npos);
-    EXPECT_NE(r.out.find("<rtps_protection_kind>ENCRYPT</rtps_protection_kind>"), std::string::npos);
+    EXPECT_NE(r.out.find("<rtps_protection_kind>ENCRYPT</rtps_protection_kind>"),
+              std::string::npos);
   }
   // The permissions name the certificate's subject exactly as openssl prints it (RFC 2253),
   // and the service's partitions as the protocol spells them.
   r = RunProcess({kOpenssl, "x509", "-noout", "-subject", "-nameopt", "RFC2253", "-in",
                   dir + "/worker-a/identity.pem"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const std::string subject = r.out.substr(r.out.find('=') + 1, r.out.find('\n') - r.out.find('=') - 1);
+  const std::string subject =
+      r.out.substr(r.out.find('=') + 1, r.out.find('\n') - r.out.find('=') - 1);
   EXPECT_EQ(subject, "CN=worker-a,OU=s1,O=dpwsweep");
   r = RunProcess({kOpenssl, "smime", "-verify", "-text", "-CAfile", dir + "/ca/ca.pem", "-in",
                   dir + "/worker-a/permissions.p7s"});
@@ -137,7 +142,8 @@ TEST_F(SecurityTest, CreateMakesPrivateBundlesThatOpensslVerifies) {
   // add-worker: a bundle of the same CA and service; errors are clear.
   r = Security({"add-worker", dir, "b"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  r = RunProcess({kOpenssl, "verify", "-CAfile", dir + "/ca/ca.pem", dir + "/worker-b/identity.pem"});
+  r = RunProcess(
+      {kOpenssl, "verify", "-CAfile", dir + "/ca/ca.pem", dir + "/worker-b/identity.pem"});
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(Slurp(dir + "/worker-b/bundle.txt").find("service = s1"), std::string::npos);
   r = Security({"add-worker", dir, "b"});
@@ -163,8 +169,8 @@ TEST_F(SecurityTest, BundlesAreCheckedAgainstRoleNameAndService) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--name b conflicts with --security"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("worker local"), std::string::npos) << r.err;
-  r = RunProcess({DPW_WORKER_BIN, "--service", "elsewhere"}, {{"DPW_SECURITY", dir + "/worker-local"}},
-                 seconds(30));
+  r = RunProcess({DPW_WORKER_BIN, "--service", "elsewhere"},
+                 {{"DPW_SECURITY", dir + "/worker-local"}}, seconds(30));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--service elsewhere conflicts"), std::string::npos) << r.err;
   r = RunProcess({DPW_WORKER_BIN, "--security", dir + "/coordinator"}, Env(), seconds(30));
@@ -186,9 +192,16 @@ TEST_F(SecurityTest, LocalSweepIsSecureByDefaultAndMatchesInsecure) {
   // No CYCLONEDDS_URI: the coordinator's own loopback config, hence a local sweep.
   const std::map<std::string, std::string> env = {{"CYCLONEDDS_URI", ""}, {"TMPDIR", tmp}};
   auto run = [&](const std::string& db, std::vector<std::string> extra) {
-    std::vector<std::string> args = {DPW_COORDINATOR_BIN, "sweep", spec,         "--db", db,
-                                     "--domain",          std::to_string(domain_), "--verbose",
-                                     "--local-workers",   "2"};
+    std::vector<std::string> args = {DPW_COORDINATOR_BIN,
+                                     "sweep",
+                                     spec,
+                                     "--db",
+                                     db,
+                                     "--domain",
+                                     std::to_string(domain_),
+                                     "--verbose",
+                                     "--local-workers",
+                                     "2"};
     args.insert(args.end(), extra.begin(), extra.end());
     return RunProcess(args, env, seconds(180));
   };
