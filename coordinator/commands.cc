@@ -206,6 +206,10 @@ Status SetUpSecurity(const Args& a, bool user_uri, SweepRunOptions* opt) {
         "docs/security.md (--insecure silences this)",
         opt->dds.domain);
   }
+  if (!opt->dds.security_xml.empty() && opt->dds.domain > 230)
+    return Status::InvalidArgument("--domain " + std::to_string(opt->dds.domain) +
+                                   ": DDS Security works on domains 0 to 230 only (or give "
+                                   "--insecure)");
   opt->worker_security = worker_bundle;
   return Status::Ok();
 }

@@ -50,6 +50,9 @@ Status UseBundle(ServeArgs& a) {
   if (a.service_opt->count() > 0 && a.service != b->service)
     return Status::InvalidArgument("--service " + a.service + " conflicts with --security " +
                                    a.security + ", which is for service " + b->service);
+  if (a.opt.dds.domain > 230)
+    return Status::InvalidArgument("--domain " + std::to_string(a.opt.dds.domain) +
+                                   ": DDS Security works on domains 0 to 230 only");
   a.opt.name = b->name;
   a.service = b->service;
   a.opt.dds.security_xml = security::CycloneSecurityXml(*b);

@@ -180,6 +180,15 @@ TEST_F(SecurityTest, BundlesAreCheckedAgainstRoleNameAndService) {
   r = RunCoordinator({"sweep", spec, "--security", dir + "/worker-local"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("worker's bundle"), std::string::npos) << r.err;
+  r = RunProcess({DPW_WORKER_BIN, "--security", dir + "/worker-local", "--domain", "231"}, Env(),
+                 seconds(30));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("domains 0 to 230"), std::string::npos) << r.err;
+  r = RunProcess({DPW_COORDINATOR_BIN, "sweep", spec, "--db", db_, "--domain", "231", "--security",
+                  dir + "/coordinator", "--local-workers", "0"},
+                 Env(), seconds(30));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("domains 0 to 230"), std::string::npos) << r.err;
   r = RunCoordinator({"sweep", spec, "--security", dir + "/ca"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("give a bundle, not the CA"), std::string::npos) << r.err;
