@@ -158,9 +158,13 @@ StatusOr<std::unique_ptr<ResultsStore>> OpenForSweep(ResultsStore::Mode mode, st
 }
 
 // Sets the DDS Security of `opt` from --security (the coordinator's bundle; local workers
-// take worker-local beside it), or, for a local sweep on the loopback config, from fresh
-// throw-away material unless --insecure; else warns once that the sweep is open.
+// take worker-local beside it), or, for a local sweep (loopback config, local workers),
+// from fresh throw-away material unless --insecure; else warns once that it is open.
 Status SetUpSecurity(const Args& a, bool user_uri, SweepRunOptions* opt) {
+  // Only this machine's processes take part: the coordinator's loopback config, its own
+  // workers.
+  const bool local = !a.network && a.interface.empty() && a.dds_config.empty() && !user_uri &&
+                     opt->local_workers > 0;
   std::string worker_bundle;
   if (!a.security.empty()) {
     auto b = security::ReadBundle(a.security);
@@ -187,7 +191,7 @@ Status SetUpSecurity(const Args& a, bool user_uri, SweepRunOptions* opt) {
                                        " local), or give --local-workers 0");
       worker_bundle = w->dir;
     }
-  } else if (!a.insecure && opt->local_only && !user_uri && a.dds_config.empty()) {
+  } else if (!a.insecure && local) {
     const auto t0 = std::chrono::steady_clock::now();
     auto e = security::EphemeralSecurity::Create(opt->service);
     if (!e.ok()) return e.status();
