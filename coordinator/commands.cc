@@ -178,7 +178,7 @@ Status SetUpSecurity(const Args& a, bool user_uri, SweepRunOptions* opt) {
     opt->service = b->service;
     opt->dds.partition = dds::PartitionOf(opt->service);
     opt->local_only = false;
-    opt->dds.security_xml = security::CycloneSecurityXml(*b);
+    opt->dds.config = dds::ConfigWith(opt->dds.config, security::CycloneSecurityXml(*b));
     if (opt->local_workers > 0) {
       const std::string local = b->dir.substr(0, b->dir.rfind('/')) + "/worker-local";
       auto w = security::ReadBundle(local);
@@ -198,7 +198,7 @@ Status SetUpSecurity(const Args& a, bool user_uri, SweepRunOptions* opt) {
     g_ephemeral = std::move(e).value();
     auto b = security::ReadBundle(g_ephemeral->coordinator_bundle());
     if (!b.ok()) return b.status();
-    opt->dds.security_xml = security::CycloneSecurityXml(*b);
+    opt->dds.config = dds::ConfigWith(opt->dds.config, security::CycloneSecurityXml(*b));
     worker_bundle = g_ephemeral->worker_bundle();
     spdlog::debug(
         "DDS Security: throw-away CA and identities in {} ({:.1f} ms)", g_ephemeral->dir(),
@@ -210,7 +210,7 @@ Status SetUpSecurity(const Args& a, bool user_uri, SweepRunOptions* opt) {
         "docs/security.md (--insecure silences this)",
         opt->dds.domain);
   }
-  if (!opt->dds.security_xml.empty() && opt->dds.domain > 230)
+  if ((!a.security.empty() || g_ephemeral) && opt->dds.domain > 230)
     return Status::InvalidArgument("--domain " + std::to_string(opt->dds.domain) +
                                    ": DDS Security works on domains 0 to 230 only (or give "
                                    "--insecure)");

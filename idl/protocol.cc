@@ -73,6 +73,13 @@ StatusOr<std::string> InterfaceConfig(const std::string& iface, int max_particip
   return xml;
 }
 
+std::string ConfigWith(const std::string& config, const std::string& fragment) {
+  std::string base = config;
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  if (base.empty() && uri) base = uri;
+  return base.empty() ? fragment : base + "," + fragment;
+}
+
 std::string PartitionOf(const std::string& service) { return "dpwsweep." + service; }
 
 StatusOr<std::string> WorkerPartitionOf(const std::string& partition,
@@ -112,16 +119,8 @@ void SetTopicQos(dds_entity_t topic, const Domain& d, dds_qos_t* q) {
 }  // namespace
 
 Status CreateDomain(const Options& options, Domain* d) {
-  std::string config = options.config;
-  if (!options.security_xml.empty()) {
-    // Cyclone reads a comma-separated list of XML fragments and file URIs, later ones
-    // adding to earlier ones.
-    const char* uri = std::getenv("CYCLONEDDS_URI");
-    if (config.empty() && uri) config = uri;
-    config = config.empty() ? options.security_xml : config + "," + options.security_xml;
-  }
-  if (!config.empty()) {
-    const dds_entity_t dom = dds_create_domain(options.domain, config.c_str());
+  if (!options.config.empty()) {
+    const dds_entity_t dom = dds_create_domain(options.domain, options.config.c_str());
     if (dom < 0) return DdsError("creating DDS domain " + std::to_string(options.domain), dom);
     d->domain = Entity(dom);
   }

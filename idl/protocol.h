@@ -69,8 +69,6 @@ struct Options {
   std::string partition;        // the service instance's partition
   std::string config;           // a Cyclone XML config (inline or file://…); empty: the
                                 // environment's CYCLONEDDS_URI or Cyclone's defaults
-  std::string security_xml;     // a <CycloneDDS> fragment with a <Security> section, appended
-                                // to the config (or CYCLONEDDS_URI); empty: no DDS Security
 };
 
 // Returns a Cyclone config that keeps all traffic on the loopback interface: unicast
@@ -90,6 +88,11 @@ std::string LoopbackConfig(int max_participants);
 StatusOr<std::string> InterfaceConfig(const std::string& iface, int max_participants,
                                       const std::vector<std::string>& peers = {});
 
+// Returns `config` (when empty: $CYCLONEDDS_URI, if set) followed by `fragment` (a
+// <CycloneDDS> document, e.g. a <Security> section), comma-separated: Cyclone reads such
+// a list of XML fragments and file URIs in order, later ones adding to earlier ones.
+std::string ConfigWith(const std::string& config, const std::string& fragment);
+
 // The partition name of service instance `service`.
 std::string PartitionOf(const std::string& service);
 
@@ -107,9 +110,7 @@ struct Domain {
   Entity publisher, subscriber;  // in the service's partition
 };
 
-// Creates the participant, topics, publisher and subscriber of `options` in `out` (with
-// `security_xml`: the config, else $CYCLONEDDS_URI, then the fragment, comma-separated as
-// Cyclone merges them), and
+// Creates the participant, topics, publisher and subscriber of `options` in `out`, and
 // turns on write batching: every write must be followed, after its burst, by
 // dds_write_flush on its writer.
 Status CreateDomain(const Options& options, Domain* out);

@@ -22,7 +22,8 @@ struct ServeArgs {
   bool loopback = false;
   int max_participants = 64;
   bool quiet = false, verbose = false;
-  std::string security;  // the worker's bundle
+  std::string security;      // the worker's bundle
+  std::string security_xml;  // its Cyclone <Security> section
   CLI::Option *name_opt = nullptr, *service_opt = nullptr;
 };
 
@@ -55,7 +56,7 @@ Status UseBundle(ServeArgs& a) {
                                    ": DDS Security works on domains 0 to 230 only");
   a.opt.name = b->name;
   a.service = b->service;
-  a.opt.dds.security_xml = security::CycloneSecurityXml(*b);
+  a.security_xml = security::CycloneSecurityXml(*b);
   return Status::Ok();
 }
 
@@ -133,6 +134,7 @@ int ServeMain() {
   } else {
     a.opt.dds.config = a.loopback ? dds::LoopbackConfig(a.max_participants) : a.dds_config;
   }
+  if (!a.security_xml.empty()) a.opt.dds.config = dds::ConfigWith(a.opt.dds.config, a.security_xml);
   std::signal(SIGTERM, OnSignal);
   std::signal(SIGINT, OnSignal);
   const Status st = ServeWorker(a.opt, g_stop);

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -84,6 +85,24 @@ TEST(LoopbackConfigTest, KeepsTrafficOnLoopback) {
   EXPECT_TRUE(Has(c, "<Peer address=\"127.0.0.1\"/>"));
   EXPECT_TRUE(Has(c, "<MaxAutoParticipantIndex>20</MaxAutoParticipantIndex>"));
   EXPECT_GT(TryDomain(214, c), 0);
+}
+
+TEST(ConfigWithTest, AppendsTheFragmentToTheConfigOrTheEnvironmentsAndCycloneMergesThem) {
+  const char* saved = std::getenv("CYCLONEDDS_URI");
+  const std::string keep = saved ? saved : "";
+  const std::string frag = "<CycloneDDS><Domain Id=\"any\"><Tracing><Verbosity>warning"
+                           "</Verbosity></Tracing></Domain></CycloneDDS>";
+  unsetenv("CYCLONEDDS_URI");
+  EXPECT_EQ(ConfigWith("", frag), frag);
+  EXPECT_EQ(ConfigWith("<a/>", frag), "<a/>," + frag);
+  setenv("CYCLONEDDS_URI", "file:///x.xml", 1);
+  EXPECT_EQ(ConfigWith("", frag), "file:///x.xml," + frag);
+  EXPECT_EQ(ConfigWith("<a/>", frag), "<a/>," + frag);  // an explicit config wins
+  if (saved) setenv("CYCLONEDDS_URI", keep.c_str(), 1); else unsetenv("CYCLONEDDS_URI");
+  // Cyclone takes the combined list: the loopback config, then the fragment.
+  const dds_entity_t dom = dds_create_domain(215, ConfigWith(LoopbackConfig(8), frag).c_str());
+  EXPECT_GT(dom, 0) << dds_strretcode(dom);
+  if (dom > 0) dds_delete(dom);
 }
 
 }  // namespace

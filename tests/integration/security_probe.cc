@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "error: %s\n", b.status().message().c_str());
       return 2;
     }
-    o.security_xml = dpw::security::CycloneSecurityXml(*b);
+    o.config = dpw::dds::ConfigWith(o.config, dpw::security::CycloneSecurityXml(*b));
   }
   dpw::dds::Domain d;
   if (auto s = dpw::dds::CreateDomain(o, &d); !s.ok()) {
