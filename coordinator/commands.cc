@@ -1,6 +1,5 @@
 #include "coordinator/commands.h"
 
-#include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -13,6 +12,8 @@
 #include <thread>
 #include <unordered_map>
 #include <vector>
+
+#include <spdlog/spdlog.h>
 
 #include "common/job_id.h"
 #include "common/logging.h"
@@ -180,15 +181,15 @@ Status SetUpSecurity(const Args& a, bool user_uri, SweepRunOptions* opt) {
     opt->local_only = false;
     opt->dds.config = dds::ConfigWith(opt->dds.config, security::CycloneSecurityXml(*b));
     if (opt->local_workers > 0) {
-      const std::string local = b->dir.substr(0, b->dir.rfind('/')) + "/worker-local";
+      const std::string parent = b->dir.substr(0, b->dir.rfind('/'));
+      const std::string local = parent + "/worker-local";
       auto w = security::ReadBundle(local);
       if (!w.ok() || w->role != security::Role::kWorker || w->service != b->service)
-        return Status::InvalidArgument("--security: the " + std::to_string(opt->local_workers) +
-                                       " local worker(s) need the worker bundle " + local +
-                                       " (dpw-coordinator security "
-                                       "add-worker " +
-                                       b->dir.substr(0, b->dir.rfind('/')) +
-                                       " local), or give --local-workers 0");
+        return Status::InvalidArgument(
+            "--security: the " + std::to_string(opt->local_workers) +
+            " local worker(s) need the worker bundle " + local +
+            " (dpw-coordinator security add-worker " + parent +
+            " local), or give --local-workers 0");
       worker_bundle = w->dir;
     }
   } else if (!a.insecure && local) {

@@ -2,8 +2,9 @@
 // multi-host sweep (docs/security.md).
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <functional>
+
+#include <CLI/CLI.hpp>
 
 namespace dpw {
 
