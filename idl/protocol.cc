@@ -1,5 +1,6 @@
 #include "idl/protocol.h"
 
+#include <cstdlib>
 #include <cstring>
 
 namespace dpw::dds {
@@ -70,6 +71,13 @@ StatusOr<std::string> InterfaceConfig(const std::string& iface, int max_particip
       "</Discovery><Internal><Watermarks><WhcHigh>64 MB</WhcHigh></Watermarks></Internal>"
       "</Domain></CycloneDDS>";
   return xml;
+}
+
+std::string ConfigWith(const std::string& config, const std::string& fragment) {
+  std::string base = config;
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  if (base.empty() && uri) base = uri;
+  return base.empty() ? fragment : base + "," + fragment;
 }
 
 std::string PartitionOf(const std::string& service) { return "dpwsweep." + service; }

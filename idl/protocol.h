@@ -90,6 +90,11 @@ std::string LoopbackConfig(int max_participants);
 StatusOr<std::string> InterfaceConfig(const std::string& iface, int max_participants,
                                       const std::vector<std::string>& peers = {});
 
+// Returns `config` (when empty: $CYCLONEDDS_URI, if set) followed by `fragment` (a
+// <CycloneDDS> document, e.g. a <Security> section), comma-separated: Cyclone reads such
+// a list of XML fragments and file URIs in order, later ones adding to earlier ones.
+std::string ConfigWith(const std::string& config, const std::string& fragment);
+
 // The partition name of service instance `service`.
 std::string PartitionOf(const std::string& service);
 

@@ -38,3 +38,11 @@ add_dependencies(db_edges_test dpw-coordinator dpw-worker)
 # A sweep over links that drop 20 % and 50 % of every participant's packets.
 dpw_test(lossy_links_test lossy_links_test.cc LIBS dpw_sweep_fixture SQLite::SQLite3)
 add_dependencies(lossy_links_test dpw-coordinator dpw-worker)
+
+# DDS Security with Cyclone's plugins: bundles, a secure local sweep, outsiders.
+add_executable(security_probe security_probe.cc)
+target_link_libraries(security_probe PRIVATE dpw_idl dpw_security)
+dpw_test(security_test security_test.cc LIBS dpw_sweep_fixture)
+target_compile_definitions(security_test PRIVATE
+  DPW_SECURITY_PROBE_BIN="$<TARGET_FILE:security_probe>")
+add_dependencies(security_test dpw-coordinator dpw-worker security_probe)
