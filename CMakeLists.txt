@@ -15,6 +15,7 @@ option(DPW_WERROR "Treat compiler warnings as errors (CI)" OFF)
 option(DPW_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DPW_BUILD_TESTS "Build the gtest suite" ON)
 option(DPW_BUILD_BENCH "Build the benchmark programs" ON)
+option(DPW_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; scripts/fuzz.sh)" OFF)
 
 # Warnings for our own targets only (generated DDS code is compiled with the same flags
 # and is warning-clean). No -ffast-math anywhere: curves must be bit-identical (DESIGN §6).
@@ -28,6 +29,16 @@ if(DPW_SANITIZE)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     add_compile_options(-Wno-maybe-uninitialized)
   endif()
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(DPW_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "DPW_FUZZ=ON needs clang (CC=clang CXX=clang++)")
+  endif()
+  # Coverage instrumentation and sanitizers everywhere; the fuzz targets add libFuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all -g)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -55,6 +66,10 @@ add_subdirectory(coordinator)
 if(DPW_BUILD_BENCH)
   find_package(benchmark QUIET)
   add_subdirectory(bench)
+endif()
+
+if(DPW_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(DPW_BUILD_TESTS)

@@ -1,6 +1,22 @@
 #include "coordinator/dds_intake.h"
 
+#include <cstdint>
+#include <cstring>
+
 namespace dpw {
+namespace {
+
+// Returns the value of enum field `e` as sent: a hostile sample may hold a value outside
+// the enum, which must not be loaded as the enum type.
+template <typename E>
+uint32_t RawEnum(const E& e) {
+  static_assert(sizeof(E) == sizeof(uint32_t), "IDL enums are 32-bit");
+  uint32_t v;
+  std::memcpy(&v, &e, sizeof v);
+  return v;
+}
+
+}  // namespace
 
 ChunkIn ChunkFromSample(const dpw_idl_CurveChunk& c) {
   ChunkIn in;
@@ -15,7 +31,8 @@ ChunkIn ChunkFromSample(const dpw_idl_CurveChunk& c) {
   for (uint32_t i = 0; i < c.rows._length; ++i) {
     const dpw_idl_EpisodeRow& r = c.rows._buffer[i];
     EpisodeStats& e = in.rows[i];
-    e.episode = c.first_episode + i;
+    // Modular, not signed overflow, for a hostile first_episode (the scheduler rejects it).
+    e.episode = static_cast<int64_t>(static_cast<uint64_t>(c.first_episode) + i);
     e.train_return = r.train_return;
     e.test_return = r.test_return;
     e.steps = r.steps;
@@ -34,7 +51,7 @@ EndIn EndFromSample(const dpw_idl_JobStatus& s) {
   e.episodes_done = s.episodes_done;
   e.cpu_seconds = s.cpu_seconds;
   e.digest = s.curve_digest;
-  switch (s.state) {
+  switch (RawEnum(s.state)) {
     case dpw_idl_JOB_DONE:
       e.kind = EndIn::Kind::kDone;
       break;
