@@ -11,6 +11,7 @@ packages=(
   libspdlog-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libnanoflann-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox iproute2 procps
+  clang libclang-rt-14-dev
 )
 
 missing=()

@@ -1,14 +1,17 @@
 #!/usr/bin/env bash
 # The test command: installs what is missing, builds with warnings as errors, runs the
-# whole ctest suite; then the same under AddressSanitizer + UndefinedBehaviorSanitizer.
-# Usage: scripts/test.sh [--no-sanitize]
+# whole ctest suite; then runs each libFuzzer target 30 s (scripts/fuzz.sh); then the
+# suite again under AddressSanitizer + UndefinedBehaviorSanitizer.
+# Usage: scripts/test.sh [--no-sanitize] [--no-fuzz]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 sanitize=1
+fuzz=1
 for a in "$@"; do
   case "$a" in
     --no-sanitize) sanitize=0 ;;
-    -h|--help) sed -n '2,4p' "$0"; exit 0 ;;
+    --no-fuzz) fuzz=0 ;;
+    -h|--help) sed -n '2,5p' "$0"; exit 0 ;;
     *) echo "error: unknown option $a" >&2; exit 2 ;;
   esac
 done
@@ -16,6 +19,9 @@ start=$(date +%s)
 bash scripts/install-deps.sh
 bash scripts/build.sh build-ci -DDPW_WERROR=ON
 ctest --test-dir build-ci -j "$(nproc)" --output-on-failure
+if [ "$fuzz" = 1 ]; then
+  bash scripts/fuzz.sh 30
+fi
 if [ "$sanitize" = 1 ]; then
   bash scripts/build.sh build-asan -DDPW_WERROR=ON -DDPW_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \

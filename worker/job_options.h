@@ -29,6 +29,15 @@ class JobOptions {
   // and returned with episodes = 0.
   StatusOr<Job> Build() const;
 
+  // Forgets every value parsed so far (for another parse by the same CLI::App, after its
+  // clear(); the fuzz target of tests/fuzz does that).
+  void Reset() {
+    task_.clear();
+    seed_.clear();
+    episodes_.clear();
+    params_.clear();
+  }
+
  private:
   std::string task_, seed_, episodes_;
   int64_t episodes_min_ = 1;

@@ -73,9 +73,13 @@ void FuzzOptions(FuzzedDataProvider& p) {
     args.push_back(opt);
     args.push_back(ValueText(p));
   }
-  CLI::App app;
-  dpw::JobOptions options;
-  options.AddTo(&app, 1, "episodes");
+  // One app for every input (building one costs more than a parse): cleared between.
+  static CLI::App& app = *new CLI::App;
+  static dpw::JobOptions& options = *new dpw::JobOptions;
+  static const bool added = (options.AddTo(&app, 1, "episodes"), true);
+  (void)added;
+  app.clear();
+  options.Reset();
   std::reverse(args.begin(), args.end());  // CLI11 takes them last first
   try {
     app.parse(args);
