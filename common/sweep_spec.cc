@@ -221,8 +221,8 @@ Status ParseOptionals(const toml::table& root, SweepSpec* spec) {
     const std::optional<int64_t> ti = n->value_exact<int64_t>();
     const double v = t ? *t : ti ? static_cast<double>(*ti) : 0.0;
     if ((!t && !ti) || !(v >= kMinJobTimeout && v <= kMaxJobTimeout))
-      return Invalid("job_timeout", "must be a number of seconds in [1, 604800] (7 days), got " +
-                                        Describe(*n));
+      return Invalid("job_timeout",
+                     "must be a number of seconds in [1, 604800] (7 days), got " + Describe(*n));
     spec->job_timeout_s = v;
   }
   return Status::Ok();

@@ -104,7 +104,8 @@ StatusOr<Job> JobOptions::Build() const {
   if (task == nullptr) {
     std::string known;
     for (const auto& n : TaskNames()) known += (known.empty() ? "" : ", ") + n;
-    return Status::InvalidArgument("--task: unknown task " + Quote(task_) + " (known: " + known + ")");
+    return Status::InvalidArgument("--task: unknown task " + Quote(task_) + " (known: " + known +
+                                   ")");
   }
   const std::vector<ParamDef> defs = JobParamDefs(*task);
   std::map<std::string, const ParamDef*> by_name;

@@ -78,8 +78,7 @@ TEST(ParamSet, MessagesQuoteInputShortAndOnOneLine) {
   EXPECT_LT(msg.size(), 300u) << msg;
   EXPECT_NE(msg.find("(1048577 bytes)"), std::string::npos) << msg;
   EXPECT_EQ(ErrorOf({{"a\nb", 1.0}}), "'a\\nb': unknown parameter");
-  EXPECT_NE(ErrorOf({{"lambda", std::string("\x1b[31m")}}).find("'\\x1b[31m'"),
-            std::string::npos);
+  EXPECT_NE(ErrorOf({{"lambda", std::string("\x1b[31m")}}).find("'\\x1b[31m'"), std::string::npos);
 }
 
 TEST(MakeJob, RejectsSeedAndEpisodes) {

@@ -348,8 +348,8 @@ TEST(ParseSweepSpecErrorTest, OptionalKeys) {
 
 TEST(ParseSweepSpecErrorTest, SpecSizeIsCheckedBeforeParsing) {
   const std::string big = Spec("description = \"" + std::string(kMaxSpecBytes, 'd') + "\"\n");
-  EXPECT_EQ(ErrorOf(big), "spec: " + std::to_string(big.size()) +
-                              " bytes exceed the limit of 1048576");
+  EXPECT_EQ(ErrorOf(big),
+            "spec: " + std::to_string(big.size()) + " bytes exceed the limit of 1048576");
   EXPECT_TRUE(Parse(Spec("description = \"" + std::string(1000000, 'd') + "\"\n")).ok());
 }
 
@@ -357,7 +357,8 @@ TEST(ParseSweepSpecErrorTest, NestingIsCheckedBeforeParsing) {
   // The tester's crash: a dotted table header 50 000 levels deep.
   std::string header = "[a";
   for (int i = 0; i < 50000; ++i) header += ".a";
-  EXPECT_THAT(ErrorOf(Spec(header + "]\n")), StartsWith("spec: line 5 nests deeper than 32 levels"));
+  EXPECT_THAT(ErrorOf(Spec(header + "]\n")),
+              StartsWith("spec: line 5 nests deeper than 32 levels"));
   EXPECT_THAT(ErrorOf(Spec("x = " + std::string(100000, '[') + "\n")),
               StartsWith("spec: line 5 nests deeper than 32 levels"));
   EXPECT_THAT(ErrorOf(Spec("x = " + std::string(40, '{') + "\n")),

@@ -52,8 +52,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   dpw::fuzz::FillString(p, a.worker_id);
   dpw::fuzz::FillString(p, a.coordinator_id);
   a.attempt = p.ConsumeIntegral<uint32_t>();
-  a.seed = p.ConsumeBool() ? p.ConsumeIntegralInRange<uint64_t>(0, 1000) : p.ConsumeIntegral<uint64_t>();
-  a.episodes = p.ConsumeBool() ? p.ConsumeIntegralInRange<int64_t>(1, 100) : p.ConsumeIntegral<int64_t>();
+  a.seed =
+      p.ConsumeBool() ? p.ConsumeIntegralInRange<uint64_t>(0, 1000) : p.ConsumeIntegral<uint64_t>();
+  a.episodes =
+      p.ConsumeBool() ? p.ConsumeIntegralInRange<int64_t>(1, 100) : p.ConsumeIntegral<int64_t>();
   std::vector<dpw_idl_Param> params(p.ConsumeIntegralInRange<size_t>(0, 48));
   for (auto& q : params) {
     const auto& def = defs[p.ConsumeIntegralInRange<size_t>(0, defs.size() - 1)];

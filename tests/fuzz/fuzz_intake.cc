@@ -26,9 +26,9 @@ using dpw::fuzz::Check;
 // What the target knows of one job, beside the scheduler.
 struct Shadow {
   int64_t episodes = 0;
-  int64_t attempt = 0;                   // last seen current attempt
-  std::vector<dpw::EpisodeStats> rows;   // accepted for that attempt
-  bool final = false;                    // done or failed seen
+  int64_t attempt = 0;                  // last seen current attempt
+  std::vector<dpw::EpisodeStats> rows;  // accepted for that attempt
+  bool final = false;                   // done or failed seen
   dpw::JobPhase final_phase = dpw::JobPhase::kPending;
 };
 
@@ -55,13 +55,27 @@ class Driver {
     while (p_.remaining_bytes() > 0 && steps_++ < 400) {
       now_ += p_.ConsumeIntegralInRange(0, 3) * 0.25;
       switch (p_.ConsumeIntegralInRange(0, 7)) {
-        case 0: WorkerUp(); break;
-        case 1: Lost(); break;
-        case 2: Assign(); break;
-        case 3: End(/*accepted_only=*/true); break;
-        case 4: Chunk(); break;
-        case 5: End(false); break;
-        case 6: Events(sched_->CheckTimeouts(now_)); break;
+        case 0:
+          WorkerUp();
+          break;
+        case 1:
+          Lost();
+          break;
+        case 2:
+          Assign();
+          break;
+        case 3:
+          End(/*accepted_only=*/true);
+          break;
+        case 4:
+          Chunk();
+          break;
+        case 5:
+          End(false);
+          break;
+        case 6:
+          Events(sched_->CheckTimeouts(now_));
+          break;
         default: {
           std::vector<dpw::SchedulerEvent> ev;
           const auto resend = sched_->DueResends(now_, &ev);
@@ -90,7 +104,8 @@ class Driver {
     dpw::fuzz::FillString(p_, s.host);
     dpw::fuzz::FillString(p_, s.version);
     s.pid = p_.ConsumeIntegral<int32_t>();
-    s.slots = p_.ConsumeBool() ? p_.ConsumeIntegralInRange<int32_t>(1, 3) : p_.ConsumeIntegral<int32_t>();
+    s.slots =
+        p_.ConsumeBool() ? p_.ConsumeIntegralInRange<int32_t>(1, 3) : p_.ConsumeIntegral<int32_t>();
     s.busy = p_.ConsumeIntegral<int32_t>();
     s.queued = p_.ConsumeIntegral<int32_t>();
     s.jobs_done = p_.ConsumeIntegral<uint64_t>();
@@ -98,7 +113,7 @@ class Driver {
     Check(u.worker_id == s.worker_id && u.slots == s.slots && u.jobs_done == s.jobs_done,
           "worker update copies the sample");
     sched_->WorkerUp(u.worker_id, u.slots);  // as the sweep runner does, whatever the value
-    int64_t& most = slots_[u.worker_id];      // credits may shrink below what it holds
+    int64_t& most = slots_[u.worker_id];     // credits may shrink below what it holds
     most = std::max(most, u.slots);
   }
 
@@ -108,7 +123,9 @@ class Driver {
     Events(sched_->WorkerLost(w, now_));
   }
 
-  void Assign() { for (const auto& a : sched_->Assign(now_)) CheckAssignment(a, true); }
+  void Assign() {
+    for (const auto& a : sched_->Assign(now_)) CheckAssignment(a, true);
+  }
 
   void CheckAssignment(const dpw::Assignment& a, bool fresh) {
     Check(slots_.count(a.worker_id) > 0, "assigned to a live worker", a.worker_id);
@@ -152,8 +169,8 @@ class Driver {
       Check(in.rows[i].episode == static_cast<int64_t>(static_cast<uint64_t>(c.first_episode) + i),
             "episodes numbered from the first");
     // As the sweep runner does: the chunk, then for a last chunk the end of the attempt.
-    const auto v = sched_->OnChunk(in.job_id, in.attempt, in.first, in.rows.data(),
-                                   in.rows.size(), now_);
+    const auto v =
+        sched_->OnChunk(in.job_id, in.attempt, in.first, in.rows.data(), in.rows.size(), now_);
     if (v != dpw::ReportVerdict::kAccepted) return;
     auto& sh = shadow_.at(in.job_id);
     Check(in.attempt == sh.attempt && in.first == static_cast<int64_t>(sh.rows.size()),
@@ -161,11 +178,12 @@ class Driver {
     sh.rows.insert(sh.rows.end(), in.rows.begin(), in.rows.end());
     Check(static_cast<int64_t>(sh.rows.size()) <= sh.episodes, "no more episodes than the job's");
     if (!in.last) return;
-    const uint64_t digest = p_.ConsumeBool() ? dpw::DigestOf(sh.rows) : p_.ConsumeIntegral<uint64_t>();
+    const uint64_t digest =
+        p_.ConsumeBool() ? dpw::DigestOf(sh.rows) : p_.ConsumeIntegral<uint64_t>();
     dpw::SchedulerEvent out;
     if (sched_->OnFinished(in.job_id, in.attempt, true, false,
-                           in.first + static_cast<int64_t>(in.rows.size()), digest,
-                           in.cpu_seconds, "", now_, &out) == dpw::ReportVerdict::kAccepted)
+                           in.first + static_cast<int64_t>(in.rows.size()), digest, in.cpu_seconds,
+                           "", now_, &out) == dpw::ReportVerdict::kAccepted)
       Events({out});
   }
 
@@ -177,15 +195,15 @@ class Driver {
     dpw::fuzz::FillString(p_, s.error);
     s.attempt = static_cast<uint32_t>(Attempt(s.job_id));
     const uint32_t state = p_.ConsumeIntegralInRange<uint32_t>(0, 4);
-    dpw::fuzz::SetRawEnum(&s.state, accepted_only  ? uint32_t{dpw_idl_JOB_RUNNING}
-                                    : state == 4 ? p_.ConsumeIntegral<uint32_t>()
-                                                 : state);
+    dpw::fuzz::SetRawEnum(&s.state, accepted_only ? uint32_t{dpw_idl_JOB_RUNNING}
+                                    : state == 4  ? p_.ConsumeIntegral<uint32_t>()
+                                                  : state);
     auto it = shadow_.find(s.job_id);
     s.episodes_done = p_.ConsumeBool() && it != shadow_.end()
                           ? static_cast<int64_t>(it->second.rows.size())
                           : p_.ConsumeIntegral<int64_t>();
     s.curve_digest = p_.ConsumeBool() && it != shadow_.end() ? dpw::DigestOf(it->second.rows)
-                                                              : p_.ConsumeIntegral<uint64_t>();
+                                                             : p_.ConsumeIntegral<uint64_t>();
     s.cpu_seconds = p_.ConsumeFloatingPoint<double>();
     const dpw::EndIn e = dpw::EndFromSample(s);
     Check(e.job_id == s.job_id && e.error == s.error && e.attempt == s.attempt,
@@ -228,11 +246,21 @@ class Driver {
     for (const auto& [id, sh] : shadow_) {
       const dpw::JobPhase ph = sched_->phase(id);
       switch (ph) {
-        case dpw::JobPhase::kPending: ++by_phase.pending; break;
-        case dpw::JobPhase::kQueued: ++by_phase.queued; break;
-        case dpw::JobPhase::kRunning: ++by_phase.running; break;
-        case dpw::JobPhase::kDone: ++by_phase.done; break;
-        case dpw::JobPhase::kFailed: ++by_phase.failed; break;
+        case dpw::JobPhase::kPending:
+          ++by_phase.pending;
+          break;
+        case dpw::JobPhase::kQueued:
+          ++by_phase.queued;
+          break;
+        case dpw::JobPhase::kRunning:
+          ++by_phase.running;
+          break;
+        case dpw::JobPhase::kDone:
+          ++by_phase.done;
+          break;
+        case dpw::JobPhase::kFailed:
+          ++by_phase.failed;
+          break;
       }
       if (sh.final) Check(ph == sh.final_phase, "done and failed are final", id);
       if (ph == dpw::JobPhase::kDone || ph == dpw::JobPhase::kFailed)
@@ -248,11 +276,13 @@ class Driver {
     for (const auto& [w, slots] : slots_) {
       const auto jobs = sched_->JobsOn(w);
       on_workers += jobs.size();
-      Check(static_cast<int64_t>(jobs.size()) <= std::max<int64_t>(slots, 0) * (1 + opt_.queue_per_slot),
+      Check(static_cast<int64_t>(jobs.size()) <=
+                std::max<int64_t>(slots, 0) * (1 + opt_.queue_per_slot),
             "outstanding within a worker's credits", w);
     }
     Check(on_workers == sched_->Outstanding().size(), "every outstanding job is on a live worker");
-    Check(static_cast<int64_t>(on_workers) == c.queued + c.running, "outstanding = queued + running");
+    Check(static_cast<int64_t>(on_workers) == c.queued + c.running,
+          "outstanding = queued + running");
   }
 
   FuzzedDataProvider& p_;

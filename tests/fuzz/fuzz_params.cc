@@ -2,6 +2,7 @@
 // worker/job_options.cc, then MakeJob) and typed values through ParamDef::Check.
 #include <fuzzer/FuzzedDataProvider.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdint>
 #include <cstdlib>
@@ -9,8 +10,6 @@
 #include <map>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 #include "common/job.h"
 #include "common/job_id.h"
@@ -40,9 +39,12 @@ std::string ValueText(FuzzedDataProvider& p) {
                                        "nan",   "inf",    "0x10",   "1e-20",  "100",   "0.999",
                                        "1e400", "-1e400", "0.0005", "1000",   "plain", "on"};
   switch (p.ConsumeIntegralInRange(0, 3)) {
-    case 0: return kEdges[p.ConsumeIntegralInRange<size_t>(0, std::size(kEdges) - 1)];
-    case 1: return std::to_string(p.ConsumeFloatingPoint<double>());
-    default: return p.ConsumeRandomLengthString(64);
+    case 0:
+      return kEdges[p.ConsumeIntegralInRange<size_t>(0, std::size(kEdges) - 1)];
+    case 1:
+      return std::to_string(p.ConsumeFloatingPoint<double>());
+    default:
+      return p.ConsumeRandomLengthString(64);
   }
 }
 
@@ -59,12 +61,14 @@ void CheckRoundTrip(const dpw::Job& job) {
 
 void FuzzOptions(FuzzedDataProvider& p) {
   const auto tasks = dpw::TaskNames();
-  std::vector<std::string> args = {"--task",
-                                   p.ConsumeBool() ? tasks[p.ConsumeIntegralInRange<size_t>(
-                                                         0, tasks.size() - 1)]
-                                                   : p.ConsumeRandomLengthString(16),
-                                   "--seed", ValueText(p), "--episodes",
-                                   p.ConsumeBool() ? "1" : ValueText(p)};
+  std::vector<std::string> args = {
+      "--task",
+      p.ConsumeBool() ? tasks[p.ConsumeIntegralInRange<size_t>(0, tasks.size() - 1)]
+                      : p.ConsumeRandomLengthString(16),
+      "--seed",
+      ValueText(p),
+      "--episodes",
+      p.ConsumeBool() ? "1" : ValueText(p)};
   const int n = p.ConsumeIntegralInRange(0, 12);
   for (int i = 0; i < n; ++i) {
     const auto& def = AllDefs()[p.ConsumeIntegralInRange<size_t>(0, AllDefs().size() - 1)];
@@ -100,9 +104,15 @@ void FuzzValues(FuzzedDataProvider& p) {
   const auto& def = AllDefs()[p.ConsumeIntegralInRange<size_t>(0, AllDefs().size() - 1)];
   dpw::ParamValue v;
   switch (p.ConsumeIntegralInRange(0, 2)) {
-    case 0: v = p.ConsumeIntegral<int64_t>(); break;
-    case 1: v = p.ConsumeFloatingPoint<double>(); break;
-    default: v = p.ConsumeRandomLengthString(256); break;
+    case 0:
+      v = p.ConsumeIntegral<int64_t>();
+      break;
+    case 1:
+      v = p.ConsumeFloatingPoint<double>();
+      break;
+    default:
+      v = p.ConsumeRandomLengthString(256);
+      break;
   }
   auto checked = def.Check(v);
   if (!checked.ok()) {

@@ -99,15 +99,20 @@ TEST(ExtremeParams, TesterCasesTerminate) {
   ExpectEndsWithinCap("treasure_hunt", {{"lambda", 1e-20}});
   ExpectEndsWithinCap("treasure_hunt", {{"lambda_action", 1e-320}});
   ExpectEndsWithinCap("treasure_hunt", {{"lambda", 1e-320}, {"init", int64_t{5}}});
-  ExpectEndsWithinCap("treasure_hunt",
-                      {{"lambda", kNearOne}, {"lambda_action", kNearOne}, {"C", 100.0},
-                       {"init", int64_t{1000}}, {"state_rule", std::string("per_pair")}});
+  ExpectEndsWithinCap("treasure_hunt", {{"lambda", kNearOne},
+                                        {"lambda_action", kNearOne},
+                                        {"C", 100.0},
+                                        {"init", int64_t{1000}},
+                                        {"state_rule", std::string("per_pair")}});
 }
 
 TEST(ExtremeParams, Room3dMotionAtItsBoundsTerminates) {
   ExpectEndsWithinCap("room3d", {{"substep", 0.001}, {"max_forward", 100.0}});
-  ExpectEndsWithinCap("room3d", {{"substep", 0.001}, {"max_forward", 100.0}, {"lambda", 1e-20},
-                                 {"C", 100.0}, {"lambda_action", kNearOne}});
+  ExpectEndsWithinCap("room3d", {{"substep", 0.001},
+                                 {"max_forward", 100.0},
+                                 {"lambda", 1e-20},
+                                 {"C", 100.0},
+                                 {"lambda_action", kNearOne}});
   ExpectEndsWithinCap("room3d", {{"substep", 1e300}, {"max_forward", 1e-300}});
 }
 
@@ -120,8 +125,10 @@ TEST(ExtremeParams, OutOfRangeValuesAreRefusedNamingTheKey) {
   };
   const std::vector<Case> cases = {
       {"treasure_hunt", "C", 0.0, "C: value 0 is out of range (must be a number in (0, 100])"},
-      {"treasure_hunt", "C", 1e308, "C: value 1e+308 is out of range (must be a number in (0, 100])"},
-      {"treasure_hunt", "lambda", 1.0, "lambda: value 1 is out of range (must be a number in [0, 1))"},
+      {"treasure_hunt", "C", 1e308,
+       "C: value 1e+308 is out of range (must be a number in (0, 100])"},
+      {"treasure_hunt", "lambda", 1.0,
+       "lambda: value 1 is out of range (must be a number in [0, 1))"},
       {"treasure_hunt", "init", int64_t{1000000},
        "init: value 1000000 is out of range (must be an integer in [1, 1000])"},
       {"room3d", "substep", 1e-320,

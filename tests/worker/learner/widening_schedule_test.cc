@@ -39,9 +39,19 @@ const std::vector<double>& Constants() {
   return v;
 }
 const std::vector<double>& Exponents() {
-  static const std::vector<double> v = {
-      1e-300, 1e-20, 1e-17, 1e-15, 1e-9, 1e-3, 0.1, 0.25, 1.0 / 3.0, 0.5, 0.75, 0.99,
-      std::nextafter(1.0, 0.0)};
+  static const std::vector<double> v = {1e-300,
+                                        1e-20,
+                                        1e-17,
+                                        1e-15,
+                                        1e-9,
+                                        1e-3,
+                                        0.1,
+                                        0.25,
+                                        1.0 / 3.0,
+                                        0.5,
+                                        0.75,
+                                        0.99,
+                                        std::nextafter(1.0, 0.0)};
   return v;
 }
 const std::vector<uint64_t>& Bounds() {
