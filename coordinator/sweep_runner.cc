@@ -244,7 +244,7 @@ class SweepRunner::Loop {
         spdlog::warn("rejected a curve chunk of job {} attempt {} from {}: episodes {}..{} do not "
                      "continue the curve or exceed the job's episodes",
                      c.job_id, c.attempt, c.worker_id, c.first,
-                     c.first + static_cast<int64_t>(c.rows.size()) - 1);
+                     static_cast<int64_t>(static_cast<uint64_t>(c.first) + c.rows.size() - 1));
       } else {
         Ignored(v, "curve chunk", c.job_id, c.attempt, c.worker_id);
       }

@@ -12,6 +12,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libssl-dev openssl
   gnuplot-nox iproute2 procps
+  clang libclang-rt-14-dev
 )
 
 missing=()
