@@ -28,7 +28,7 @@ TEST_F(HostilePeerTest, AnInsecureSweepIgnoresForgeriesAndIsNotStalled) {
   HostilePeer evil(domain_, dds::LoopbackConfig(64));
   ASSERT_TRUE(evil.ok());
   const std::string spec = WriteSpec(Spec("hostile", 40, 1500));
-  auto c = Coordinator({"sweep", spec, "--local-workers", "2"});
+  auto c = Coordinator({"sweep", spec, "--local-workers", "2", "--insecure"});
   const ProcessResult r = c->Wait(seconds(240));
   const HostileCounts n = evil.counts();
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -51,16 +51,42 @@ TEST_F(HostilePeerTest, AnInsecureSweepIgnoresForgeriesAndIsNotStalled) {
   ExpectCompleteAndIdentical(spec);
 }
 
+TEST_F(HostilePeerTest, ASecureSweepIsOutOfTheOutsidersReach) {
+  // The default: a local sweep with throw-away credentials of its own.
+  HostilePeer evil(domain_, dds::LoopbackConfig(64));
+  ASSERT_TRUE(evil.ok());
+  const std::string spec = WriteSpec(Spec("secure", 20, 1500));
+  // No CYCLONEDDS_URI: the coordinator's own loopback config, hence a local sweep.
+  const ProcessResult r = RunProcess({DPW_COORDINATOR_BIN, "sweep", spec, "--db", db_, "--domain",
+                                      std::to_string(domain_), "--verbose", "--local-workers", "2"},
+                                     {{"CYCLONEDDS_URI", ""}}, seconds(240));
+  const HostileCounts n = evil.counts();
+  EXPECT_NE(r.err.find("DDS Security: throw-away CA"), std::string::npos) << r.err;
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("80 of 80 jobs done"), std::string::npos) << r.out;
+  // It matched no endpoint of the sweep: it saw nothing, and nothing it wrote arrived.
+  EXPECT_EQ(n.matched, 0);
+  EXPECT_EQ(n.workers_seen, 0);
+  EXPECT_EQ(n.assignments_seen, 0);
+  EXPECT_EQ(n.silent_assignments, 0);
+  EXPECT_EQ(r.err.find("set aside"), std::string::npos) << r.err;  // its workers were not seen
+  EXPECT_EQ(TotalFailures("secure"), 0);
+  ExpectCompleteAndIdentical(spec);
+}
+
 TEST_F(HostilePeerTest, TwoSweepsSharingAServiceBothFinishWithTheirWholeResults) {
   const std::string shared = "shared-" + service_;
   const std::string a = WriteSpec(Spec("first", 10, 200), "a.toml");
   const std::string b = WriteSpec(Spec("second", 60, 1500), "b.toml");
   const std::string db_a = dir_ + "/a.db", db_b = dir_ + "/b.db";
   db_ = db_b;
-  auto second = Coordinator({"sweep", b, "--local-workers", "1", "--service", shared});
+  // Insecure, so that each sees the other's workers (secure, each would have a CA of its own).
+  auto second =
+      Coordinator({"sweep", b, "--local-workers", "1", "--service", shared, "--insecure"});
   ASSERT_TRUE(second->WaitForStderr("joined with 1 slot(s)", seconds(30)));
   db_ = db_a;
-  auto first = Coordinator({"sweep", a, "--local-workers", "1", "--service", shared});
+  auto first =
+      Coordinator({"sweep", a, "--local-workers", "1", "--service", shared, "--insecure"});
   const ProcessResult ra = first->Wait(seconds(120));
   ASSERT_EQ(ra.exit_code, 0) << ra.err;
   // The first sweep's end (its shutdown of its own worker) must not stop the second's.
