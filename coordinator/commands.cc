@@ -159,6 +159,20 @@ StatusOr<std::unique_ptr<ResultsStore>> OpenForSweep(ResultsStore::Mode mode, st
   return store;
 }
 
+// Set by SetUpSecurity for an open sweep without --security or --insecure.
+bool g_warn_insecure = false;
+
+// Warns, once the sweep is about to join the domain, that it runs without DDS Security.
+void WarnIfInsecure(int domain) {
+  if (!g_warn_insecure) return;
+  g_warn_insecure = false;
+  spdlog::warn(
+      "DDS Security is off (no --security): anyone who can reach DDS domain {} can read this "
+      "sweep's assignments and results and join it as a worker of its own; see "
+      "docs/security.md (--insecure silences this)",
+      domain);
+}
+
 // Sets the DDS Security of `opt` from --security (the coordinator's bundle; local workers
 // take worker-local beside it), or, for a local sweep (loopback config, local workers),
 // from fresh throw-away material unless --insecure; else warns once that it is open.
@@ -206,11 +220,7 @@ Status SetUpSecurity(const Args& a, bool user_uri, SweepRunOptions* opt) {
         "DDS Security: throw-away CA and identities in {} ({:.1f} ms)", g_ephemeral->dir(),
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   } else if (!a.insecure) {
-    spdlog::warn(
-        "DDS Security is off (no --security): anyone who can reach DDS domain {} can read "
-        "this sweep's assignments and results and send workers forged work; see "
-        "docs/security.md (--insecure silences this)",
-        opt->dds.domain);
+    g_warn_insecure = true;  // once the DB is known to be sound (WarnIfInsecure)
   }
   if ((!a.security.empty() || g_ephemeral) && opt->dds.domain > 230)
     return Status::InvalidArgument("--domain " + std::to_string(opt->dds.domain) +
@@ -346,6 +356,7 @@ int SweepCmd() {
   rec.n_jobs = static_cast<int64_t>(jobs->size());
   if (Status s = (*store)->PutSweep(rec); !s.ok()) return Fail(s.message());
   if (Status s = (*store)->ClaimSweep(spec->name); !s.ok()) return Fail(s.message());
+  WarnIfInsecure(run_options->dds.domain);
   SweepRunner runner(**store, spec->name, *run_options);
   // Unless everything is done already, the workers start and discover each other while
   // the jobs are recorded.
@@ -384,6 +395,7 @@ int ResumeCmd() {
   auto run_options = RunOptions(*spec);
   if (!run_options.ok()) return Fail(run_options.status().message());
   if (Status s = (*store)->ClaimSweep(a.sweep); !s.ok()) return Fail(s.message());
+  WarnIfInsecure(run_options->dds.domain);
   SweepRunner runner(**store, a.sweep, *run_options);
   return RunAndReport(runner, **store, a.sweep, *run_options, nullptr);
 }

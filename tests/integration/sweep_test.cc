@@ -37,6 +37,8 @@ TEST_F(SweepTest, TwoLocalWorkersCompleteIdenticalToRunOneAndRerunDoesNothing) {
   auto r = RunCoordinator({"sweep", spec, "--local-workers", "2"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("24 of 24 jobs done (24 this run)"), std::string::npos) << r.out;
+  // The fixture's CYCLONEDDS_URI opens the sweep: it runs without DDS Security, and says so.
+  EXPECT_NE(r.err.find("DDS Security is off"), std::string::npos) << r.err;
   EXPECT_NE(r.out.find("results in " + db_), std::string::npos);
   // The summary's job CPU is the jobs' recorded CPU time (printed to 0.1 s).
   const size_t cpu_at = r.out.find(" s of job CPU");
