@@ -24,7 +24,9 @@ if [ "$fuzz" = 1 ]; then
 fi
 if [ "$sanitize" = 1 ]; then
   bash scripts/build.sh build-asan -DDPW_WERROR=ON -DDPW_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
+  # Heavy tests run once, in the -Werror build above: the lossy-links sweeps (minutes of
+  # resends under the sanitizers) are not run again here.
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-    ctest --test-dir build-asan -j "$(nproc)" --output-on-failure
+    ctest --test-dir build-asan -j "$(nproc)" --output-on-failure -E '^lossy_links_test\.'
 fi
 echo "test.sh: all tests passed in $(( $(date +%s) - start )) s"
