@@ -4,20 +4,6 @@
 #include <cstring>
 
 namespace dpw {
-namespace {
-
-// Returns the value of enum field `e` as sent: a hostile sample may hold a value outside
-// the enum, which must not be loaded as the enum type.
-template <typename E>
-uint32_t RawEnum(const E& e) {
-  static_assert(sizeof(E) == sizeof(uint32_t), "IDL enums are 32-bit");
-  uint32_t v;
-  std::memcpy(&v, &e, sizeof v);
-  return v;
-}
-
-}  // namespace
-
 ChunkIn ChunkFromSample(const dpw_idl_CurveChunk& c) {
   ChunkIn in;
   in.job_id = c.job_id;
@@ -52,7 +38,7 @@ EndIn EndFromSample(const dpw_idl_JobStatus& s) {
   r.episodes = s.episodes_done;
   r.cpu_seconds = s.cpu_seconds;
   r.digest = s.curve_digest;
-  switch (RawEnum(s.state)) {
+  switch (dds::RawEnum(s.state)) {
     case dpw_idl_JOB_DONE: r.kind = AttemptKind::kDone; break;
     case dpw_idl_JOB_FAILED: r.kind = AttemptKind::kFailed; break;
     case dpw_idl_JOB_INTERRUPTED: r.kind = AttemptKind::kInterrupted; break;

@@ -6,6 +6,7 @@
 #include <dds/dds.h>
 
 #include <atomic>
+#include <cstring>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -174,6 +175,16 @@ class WriterOrigins {
  private:
   std::unordered_map<dds_instance_handle_t, std::string> cache_;
 };
+
+// Returns the value of IDL enum field `e` as sent: a hostile sample may hold a value
+// outside the enum, which must not be loaded as the enum type.
+template <typename E>
+uint32_t RawEnum(const E& e) {
+  static_assert(sizeof(E) == sizeof(uint32_t), "IDL enums are 32-bit");
+  uint32_t v;
+  std::memcpy(&v, &e, sizeof v);
+  return v;
+}
 
 // Copies `s` into the bounded IDL string `dst` of capacity `cap` (including the NUL);
 // returns false if it does not fit.

@@ -10,20 +10,6 @@
 #include "envs/task_registry.h"
 
 namespace dpw {
-namespace {
-
-// Returns the value of enum field `e` as sent: a hostile sample may hold a value outside
-// the enum, which must not be loaded as the enum type.
-template <typename E>
-uint32_t RawEnum(const E& e) {
-  static_assert(sizeof(E) == sizeof(uint32_t), "IDL enums are 32-bit");
-  uint32_t v;
-  std::memcpy(&v, &e, sizeof v);
-  return v;
-}
-
-}  // namespace
-
 StatusOr<Job> DecodeJob(const dpw_idl_JobAssignment& a) {
   const std::string task(a.task);
   const TaskSchema* schema = FindTask(task);
@@ -31,7 +17,7 @@ StatusOr<Job> DecodeJob(const dpw_idl_JobAssignment& a) {
   std::map<std::string, ParamValue> given;
   for (uint32_t i = 0; i < a.params._length; ++i) {
     const dpw_idl_Param& p = a.params._buffer[i];
-    switch (RawEnum(p.kind)) {
+    switch (dds::RawEnum(p.kind)) {
       case dpw_idl_PARAM_INT:
         given[p.name] = static_cast<int64_t>(p.int_value);
         break;
