@@ -51,6 +51,7 @@ struct Args {
   std::string interface;
   std::vector<std::string> peers;
   int64_t prefetch = 3;
+  double checkpoint_every = 30.0;
   std::string heartbeat;
   // results / export
   std::string format;
@@ -121,6 +122,10 @@ void AddRunOptions(CLI::App* c) {
   c->add_option("--prefetch", A().prefetch,
                 "jobs queued per worker slot beyond the running one (credit flow control)")
       ->capture_default_str()->check(CLI::Range(0, 64));
+  c->add_option("--checkpoint-every", A().checkpoint_every,
+                "seconds between checkpoints of a running job, kept in the DB so that an "
+                "interrupted job resumes from its last one (0: no checkpoints)")
+      ->capture_default_str()->check(CLI::Range(0.0, 1e6));
 }
 
 // Opens the store and resolves the sweep name (the only or newest when not given).
@@ -164,6 +169,7 @@ StatusOr<SweepRunOptions> RunOptions(const SweepSpec& spec) {
   opt.scheduler.max_attempts = spec.max_attempts;
   opt.scheduler.job_timeout_s = spec.job_timeout_s;
   opt.scheduler.queue_per_slot = a.prefetch;
+  opt.checkpoint_every_s = a.checkpoint_every;
   opt.scheduler.refill_batch = 2;  // two assignments per packet, the queue never empty
   opt.progress_bar = isatty(STDERR_FILENO) && !a.quiet;
   opt.quiet = a.quiet;

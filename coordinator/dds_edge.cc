@@ -93,7 +93,8 @@ void CoordinatorEdge::ReleaseMatched(EdgeEvents* ev) {
 }
 
 Status CoordinatorEdge::Assign(const std::string& job_id, int64_t attempt,
-                               const std::string& worker_id, const Job& job) {
+                               const std::string& worker_id, const Job& job,
+                               const std::vector<uint8_t>* checkpoint) {
   std::vector<dpw_idl_Param> params;
   params.reserve(job.params.values().size());
   for (const auto& [name, v] : job.params.values()) {
@@ -125,6 +126,12 @@ Status CoordinatorEdge::Assign(const std::string& job_id, int64_t attempt,
   a.params._release = false;
   a.seed = job.seed;
   a.episodes = job.episodes;
+  a.checkpoint_every_s = checkpoint_every_s_;
+  if (checkpoint && !checkpoint->empty()) {
+    a.checkpoint._length = a.checkpoint._maximum = static_cast<uint32_t>(checkpoint->size());
+    a.checkpoint._buffer = const_cast<uint8_t*>(checkpoint->data());
+    a.checkpoint._release = false;
+  }
   auto to = AssigneeOf(worker_id);
   if (!to.ok()) return to.status();
   // A worker that died and has not expired yet may hold the writer up for a while.

@@ -28,7 +28,15 @@ struct ChunkIn {
   bool last = false;               // ends a successful attempt, with:
   uint64_t digest = 0;
   double cpu_seconds = 0;
+  // The job's checkpoint record at episode first + rows.size() (opaque here); empty in
+  // most chunks. A record over kMaxCheckpointBytes is not copied: `checkpoint` stays
+  // empty and `refused_checkpoint_bytes` tells its size.
+  std::vector<uint8_t> checkpoint;
+  uint64_t refused_checkpoint_bytes = 0;
 };
+
+// The largest checkpoint record the coordinator takes (and stores).
+inline constexpr uint64_t kMaxCheckpointBytes = 64ull << 20;
 
 // One report of an attempt (its end, or an acknowledgement) from worker `worker_id`,
 // whose participant wrote it. Value type.
@@ -59,10 +67,13 @@ class CoordinatorEdge {
   CoordinatorEdge(const CoordinatorEdge&) = delete;
   CoordinatorEdge& operator=(const CoordinatorEdge&) = delete;
 
-  // Writes attempt `attempt` of `job` (id `job_id`) for `worker_id`; it leaves at the next
+  // Writes attempt `attempt` of `job` (id `job_id`) for `worker_id`, continuing from
+  // `checkpoint` (a record; nullptr or empty: from episode 0); it leaves at the next
   // FlushAssignments.
   Status Assign(const std::string& job_id, int64_t attempt, const std::string& worker_id,
-                const Job& job);
+                const Job& job, const std::vector<uint8_t>* checkpoint = nullptr);
+  // Sets the checkpoint policy every assignment carries: every `seconds` (0: none).
+  void set_checkpoint_every(double seconds) { checkpoint_every_s_ = seconds; }
   // Sends the assignments written since the last call (one packet per worker, mostly).
   void FlushAssignments();
   // Asks `worker_id` to stop job `job_id`.
@@ -101,6 +112,7 @@ class CoordinatorEdge {
                      const std::string& worker_id, const char* what);
 
   std::string id_;
+  double checkpoint_every_s_ = 0;
   std::string guid_;       // this participant's
   std::string partition_;  // the service's
   dds::WriterOrigins origins_;

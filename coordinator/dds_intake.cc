@@ -11,6 +11,10 @@ ChunkIn ChunkFromSample(const dpw_idl_CurveChunk& c) {
   in.last = c.last;
   in.digest = c.curve_digest;
   in.cpu_seconds = c.cpu_seconds;
+  if (c.checkpoint._length > kMaxCheckpointBytes)
+    in.refused_checkpoint_bytes = c.checkpoint._length;
+  else if (c.checkpoint._length > 0)
+    in.checkpoint.assign(c.checkpoint._buffer, c.checkpoint._buffer + c.checkpoint._length);
   in.rows.resize(c.rows._length);
   for (uint32_t i = 0; i < c.rows._length; ++i) {
     const dpw_idl_EpisodeRow& r = c.rows._buffer[i];

@@ -30,10 +30,14 @@ void Scheduler::SetPhase(JobEntry* job, JobPhase phase) {
 }
 
 void Scheduler::AddJob(const std::string& id, int64_t episodes, JobPhase phase, int64_t attempts,
-                       int64_t failures) {
+                       int64_t failures, int64_t resume_at, uint64_t resume_digest) {
   if (jobs_.count(id)) return;
   JobEntry& job = jobs_[id];
   job.episodes = episodes;
+  if (resume_at > 0 && resume_at < episodes) {
+    job.resume_at = resume_at;
+    job.resume_digest = resume_digest;
+  }
   job.attempt = attempts;
   job.failures = failures;
   job.phase = (phase == JobPhase::kDone || phase == JobPhase::kFailed) ? phase : JobPhase::kPending;
@@ -50,19 +54,27 @@ void Scheduler::Detach(const std::string& id, JobEntry* job) {
   if (it != workers_.end()) it->second.jobs.erase(id);
 }
 
-SchedulerEvent Scheduler::Fail(const std::string& id, JobEntry* job, const std::string& error) {
+SchedulerEvent Scheduler::Fail(const std::string& id, JobEntry* job, const std::string& error,
+                               bool drop_resume) {
   Detach(id, job);
+  if (drop_resume) {
+    job->resume_at = 0;
+    job->resume_digest = 0;
+  }
   SchedulerEvent ev;
   ev.job_id = id;
   ev.worker_id = job->worker;
   ev.attempt = job->attempt;
   ev.failures = ++job->failures;
   ev.error = error;
+  ev.keep_below = job->resume_at;
   job->worker.clear();
   job->received = 0;
   job->digest = CurveDigest();
   if (job->failures >= opt_.max_attempts) {
     ev.kind = SchedulerEvent::Kind::kFailed;
+    ev.keep_below = job->resume_at = 0;  // final: nothing resumes it
+    job->resume_digest = 0;
     SetPhase(job, JobPhase::kFailed);
   } else {
     ev.kind = SchedulerEvent::Kind::kRetry;
@@ -81,6 +93,7 @@ SchedulerEvent Scheduler::Requeue(const std::string& id, JobEntry* job, const st
   ev.attempt = job->attempt;
   ev.failures = job->failures;
   ev.error = why;
+  ev.keep_below = job->resume_at;
   job->worker.clear();
   job->received = 0;
   job->digest = CurveDigest();
@@ -168,15 +181,15 @@ std::vector<Assignment> Scheduler::Assign(double now) {
       JobEntry& job = jobs_.at(id);
       job.worker = name;
       job.attempt += 1;
-      job.received = 0;
-      job.digest = CurveDigest();
+      job.received = job.resume_at;
+      job.digest = job.resume_at > 0 ? CurveDigest::FromState(job.resume_digest) : CurveDigest();
       job.deadline = now + opt_.job_timeout_s;
       job.acked = false;
       job.sends = 1;
       job.sent_at = now;
       SetPhase(&job, JobPhase::kQueued);
       w.jobs.insert(id);
-      out.push_back({id, name, job.attempt});
+      out.push_back({id, name, job.attempt, job.resume_at});
       progress = true;
     }
   }
@@ -242,7 +255,7 @@ std::vector<Assignment> Scheduler::DueResends(double now, std::vector<SchedulerE
     }
     ++job.sends;
     job.sent_at = now;
-    out.push_back({id, job.worker, job.attempt});
+    out.push_back({id, job.worker, job.attempt, job.resume_at});
   }
   return out;
 }
@@ -282,16 +295,17 @@ ReportVerdict Scheduler::OnFinished(const AttemptReport& r, const std::string& w
     *event = Requeue(id, &job, r.error.empty() ? "interrupted" : r.error);
   } else if (r.kind == AttemptKind::kFailed) {
     Blame(&job, /*strike=*/false);
-    *event = Fail(id, &job, r.error.empty() ? "failed" : r.error);
+    *event = Fail(id, &job, r.error.empty() ? "failed" : r.error, /*drop_resume=*/true);
   } else if (r.episodes != job.episodes || job.received != job.episodes) {
     Blame(&job, /*strike=*/true);
     *event = Fail(id, &job,
                   "incomplete curve: " + std::to_string(job.received) + " of " +
                       std::to_string(job.episodes) + " episodes received, worker reported " +
-                      std::to_string(r.episodes));
+                      std::to_string(r.episodes),
+                  /*drop_resume=*/true);
   } else if (r.digest != job.digest.value()) {
     Blame(&job, /*strike=*/true);
-    *event = Fail(id, &job, "curve digest mismatch");
+    *event = Fail(id, &job, "curve digest mismatch", /*drop_resume=*/true);
   } else {
     Detach(id, &job);
     SetPhase(&job, JobPhase::kDone);
@@ -340,6 +354,30 @@ std::vector<SchedulerEvent> Scheduler::CheckTimeouts(double now) {
                               fmt::format("{:g}", opt_.job_timeout_s) + " s (job timeout)"));
   }
   return events;
+}
+
+ReportVerdict Scheduler::OnCheckpoint(const std::string& id, int64_t attempt,
+                                      const std::string& worker, int64_t next_episode) {
+  ReportVerdict verdict;
+  JobEntry* current = Current(id, attempt, &verdict);
+  if (!current) return verdict;
+  JobEntry& job = *current;
+  if (job.worker != worker) return ReportVerdict::kNotAssignee;
+  if (next_episode != job.received || next_episode <= 0 || next_episode >= job.episodes)
+    return ReportVerdict::kRejected;
+  job.resume_at = next_episode;
+  job.resume_digest = job.digest.value();
+  return ReportVerdict::kAccepted;
+}
+
+int64_t Scheduler::resume_at(const std::string& id) const {
+  auto it = jobs_.find(id);
+  return it == jobs_.end() ? 0 : it->second.resume_at;
+}
+
+uint64_t Scheduler::resume_digest(const std::string& id) const {
+  auto it = jobs_.find(id);
+  return it == jobs_.end() ? 0 : it->second.resume_digest;
 }
 
 JobPhase Scheduler::phase(const std::string& id) const {

@@ -39,6 +39,7 @@ struct Assignment {
   std::string job_id;
   std::string worker_id;
   int64_t attempt = 0;
+  int64_t first_episode = 0;  // > 0: the attempt continues from the job's checkpoint there
 };
 
 // Something the driver must record (and, for kRetry/kFailed of a live worker's job,
@@ -58,6 +59,8 @@ struct SchedulerEvent {
   std::string error;      // why (kRetry, kFailed, kRequeued)
   uint64_t digest = 0;    // kDone
   double cpu_seconds = 0; // kDone
+  int64_t keep_below = 0; // kRetry, kFailed, kRequeued: the store keeps the rows (and the
+                          // checkpoint) of episodes < keep_below; 0: deletes them all
 };
 
 // How a report was taken.
@@ -86,9 +89,11 @@ class Scheduler {
   explicit Scheduler(const SchedulerOptions& options);
 
   // Registers job `id` with `episodes` episodes. `done`/`failed` jobs are final; anything
-  // else starts pending. `attempts` and `failures` continue from the store.
+  // else starts pending. `attempts` and `failures` continue from the store; a
+  // `resume_at` > 0 (with the digest state of the rows before it) is the job's resume
+  // point: a stored checkpoint, its rows before it stored.
   void AddJob(const std::string& id, int64_t episodes, JobPhase phase, int64_t attempts,
-              int64_t failures);
+              int64_t failures, int64_t resume_at = 0, uint64_t resume_digest = 0);
 
   // A worker is alive with `slots` slots (first announcement or an update). Being alive is
   // not progress: it extends no job's deadline.
@@ -115,6 +120,18 @@ class Scheduler {
   // they must follow the ones already accepted. Folds them into the job's digest.
   ReportVerdict OnChunk(const std::string& id, int64_t attempt, const std::string& worker,
                         int64_t first, const EpisodeStats* rows, size_t n, double now);
+  // The chunk of attempt `attempt` of job `id` from `worker` that was just accepted carried
+  // a checkpoint at `next_episode`. Taken (kAccepted) only for the current attempt, from
+  // its worker, with next_episode == the episodes received so far (0 < it < episodes):
+  // the job's resume point becomes (next_episode, the digest of the rows received), the
+  // point later attempts start at. kRejected when the episode does not fit.
+  ReportVerdict OnCheckpoint(const std::string& id, int64_t attempt, const std::string& worker,
+                             int64_t next_episode);
+  // Returns job `id`'s resume point: the first episode a new attempt runs (0: none), and
+  // the digest state of the rows before it.
+  int64_t resume_at(const std::string& id) const;
+  uint64_t resume_digest(const std::string& id) const;
+
   // `worker` reported the end of an attempt: kDone with every episode received and a
   // matching digest → kDone; kDone otherwise or kFailed → a failure; kInterrupted →
   // kRequeued; kAccepted is OnAccepted. `event` receives what happened when the verdict
@@ -165,6 +182,8 @@ class Scheduler {
     int64_t sends = 0;     // times the current attempt was sent
     double sent_at = 0;    // last send
     std::vector<std::string> avoid;  // workers it failed, timed out or went unheard on
+    int64_t resume_at = 0;       // the resume point: attempts start here (0: none)
+    uint64_t resume_digest = 0;  // the digest state of the rows [0, resume_at)
   };
   struct WorkerEntry {
     int64_t slots = 0;
@@ -177,8 +196,11 @@ class Scheduler {
   // Returns job `id` if `attempt` is its current, unfinished attempt; else nullptr with
   // the verdict (kUnknownJob or kStale) in `*verdict`.
   JobEntry* Current(const std::string& id, int64_t attempt, ReportVerdict* verdict);
-  // Ends the current attempt of `id` as a failure; returns kRetry or kFailed.
-  SchedulerEvent Fail(const std::string& id, JobEntry* job, const std::string& error);
+  // Ends the current attempt of `id` as a failure; returns kRetry or kFailed. With
+  // `drop_resume` (a reported failure, a wrong curve) the resume point goes back to 0, so
+  // that a bad checkpoint cannot fail every attempt; else it is kept.
+  SchedulerEvent Fail(const std::string& id, JobEntry* job, const std::string& error,
+                      bool drop_resume = false);
   // Ends the current attempt of `id` without a failure; returns kRequeued.
   SchedulerEvent Requeue(const std::string& id, JobEntry* job, const std::string& why);
   // The current attempt of `job` went wrong on its worker: the job avoids that worker

@@ -47,6 +47,7 @@ class SweepRunner::Loop {
     auto edge = CoordinatorEdge::Create(opt_.dds, id);
     if (!edge.ok()) return edge.status();
     edge_ = std::move(edge).value();
+    edge_->set_checkpoint_every(opt_.checkpoint_every_s);
 
     if (opt_.local_workers > 0) {
       auto bin = FindWorkerBinary();
@@ -75,14 +76,16 @@ class SweepRunner::Loop {
       for (auto& j : *states) {
         auto it = given->find(j.id);
         if (it == given->end()) return Status::Internal("job " + j.id + " of the store is not in the spec");
-        scheduler_.AddJob(j.id, it->second.episodes, PhaseOf(j.state), j.attempts, j.failures);
+        scheduler_.AddJob(j.id, it->second.episodes, PhaseOf(j.state), j.attempts, j.failures,
+                          j.resume_at, j.resume_digest);
         if (j.state != JobState::kDone && j.state != JobState::kFailed) jobs_[j.id] = std::move(it->second);
       }
     } else {
       auto jobs = store_.LoadSweepJobs(sweep_, FindTask);
       if (!jobs.ok()) return jobs.status();
       for (auto& j : *jobs) {
-        scheduler_.AddJob(j.id, j.job.episodes, PhaseOf(j.state), j.attempts, j.failures);
+        scheduler_.AddJob(j.id, j.job.episodes, PhaseOf(j.state), j.attempts, j.failures,
+                          j.resume_at, j.resume_digest);
         if (j.state != JobState::kDone && j.state != JobState::kFailed) jobs_[j.id] = std::move(j.job);
       }
     }
@@ -116,8 +119,7 @@ class SweepRunner::Loop {
         }
         std::vector<SchedulerEvent> given_up;
         for (const auto& a : scheduler_.DueResends(now, &given_up))
-          if (Status s = edge_->Assign(a.job_id, a.attempt, a.worker_id, jobs_.at(a.job_id)); !s.ok())
-            return s;
+          if (Status s = Send(a); !s.ok()) return s;
         for (const auto& e : given_up) {
           spdlog::warn("job {}: {}; reassigning", e.job_id, e.error);
           if (Status s = Record(e); !s.ok()) return s;
@@ -134,18 +136,62 @@ class SweepRunner::Loop {
       // A coordinator that resumes after a crash may reuse attempt numbers it never
       // committed; results carry the assigning coordinator's id, so they cannot mix.
       for (const auto& a : scheduler_.Assign(now)) {
-        if (Status s = store_.JobAssigned(a.job_id, a.attempt, a.worker_id); !s.ok()) return s;
-        if (Status s = edge_->Assign(a.job_id, a.attempt, a.worker_id, jobs_.at(a.job_id)); !s.ok())
+        if (Status s = store_.JobAssigned(a.job_id, a.attempt, a.worker_id, a.first_episode);
+            !s.ok())
           return s;
+        if (a.first_episode > 0)
+          spdlog::info("job {} attempt {} starts at episode {} (checkpoint)", a.job_id, a.attempt,
+                       a.first_episode);
+        if (Status s = Send(a); !s.ok()) return s;
       }
       edge_->FlushAssignments();
       if (Status s = store_.MaybeFlush(); !s.ok()) return s;
       progress_.Update(Snapshot());
     }
+    if (stop.load()) {
+      if (Status s = Drain(); !s.ok()) return s;
+    }
     return Finish(out, t0_, stop.load());
   }
 
  private:
+  // Sends assignment `a`, with the job's stored checkpoint when it starts from one (read
+  // from the store only then: records are not held in memory).
+  Status Send(const Assignment& a) {
+    const Job& job = jobs_.at(a.job_id);
+    if (a.first_episode <= 0) return edge_->Assign(a.job_id, a.attempt, a.worker_id, job);
+    auto c = store_.LoadCheckpoint(a.job_id);
+    if (!c.ok()) return c.status();
+    if (!*c || (*c)->next_episode != a.first_episode)
+      return Status::Internal("job " + a.job_id + ": the checkpoint at episode " +
+                              std::to_string(a.first_episode) + " is not in the store");
+    return edge_->Assign(a.job_id, a.attempt, a.worker_id, job, &(*c)->record);
+  }
+
+  // Interrupted: asks every outstanding attempt to stop and takes events for up to
+  // kDrainS, until each has reported its end, so that running jobs' final checkpoints
+  // (and the rows before them) are stored.
+  Status Drain() {
+    constexpr double kDrainS = 3.0;
+    const auto outstanding = scheduler_.Outstanding();
+    if (outstanding.empty() || !edge_) return Status::Ok();
+    std::map<std::string, std::string> where;  // job → worker
+    for (const auto& w : seen_)
+      for (const auto& id : scheduler_.JobsOn(w.first)) where[id] = w.first;
+    for (const auto& [id, worker] : where)
+      if (Status s = edge_->Cancel(worker, id); !s.ok())
+        spdlog::debug("cancelling job {} on {}: {}", id, worker, s.message());
+    spdlog::info("interrupted: waiting up to {:g} s for {} running job(s) to stop with a "
+                 "checkpoint", kDrainS, where.size());
+    const auto until = Clock::now() + std::chrono::duration<double>(kDrainS);
+    while (!scheduler_.Outstanding().empty() && Clock::now() < until) {
+      EdgeEvents ev;
+      if (Status st = edge_->Wait(0.05, &ev); !st.ok()) return st;
+      if (Status st = Apply(ev, Now()); !st.ok()) return st;
+    }
+    return Status::Ok();
+  }
+
   double Now() const { return std::chrono::duration<double>(Clock::now() - epoch_).count(); }
 
   ProgressSnapshot Snapshot() const {
@@ -174,14 +220,14 @@ class SweepRunner::Loop {
       case SchedulerEvent::Kind::kRetry:
         spdlog::warn("job {} attempt {} failed ({} of {}): {}", e.job_id, e.attempt, e.failures,
                      opt_.scheduler.max_attempts, e.error);
-        return store_.JobRetry(e.job_id, e.failures, e.error);
+        return store_.JobRetry(e.job_id, e.failures, e.error, e.keep_below);
       case SchedulerEvent::Kind::kFailed:
         spdlog::error("job {} failed for good after {} attempts: {}", e.job_id, e.failures, e.error);
         jobs_.erase(e.job_id);
-        return store_.JobFailed(e.job_id, e.failures, e.error);
+        return store_.JobFailed(e.job_id, e.failures, e.error, e.keep_below);
       case SchedulerEvent::Kind::kRequeued:
         spdlog::debug("job {} attempt {} requeued: {}", e.job_id, e.attempt, e.error);
-        return store_.JobRetry(e.job_id, e.failures, e.error);
+        return store_.JobRetry(e.job_id, e.failures, e.error, e.keep_below);
     }
     return Status::Ok();
   }
@@ -224,6 +270,7 @@ class SweepRunner::Loop {
       if (v == ReportVerdict::kAccepted) {
         if (Status s = store_.AppendCurve(c.job_id, c.rows.data(), c.rows.size()); !s.ok()) return s;
         episodes_ += static_cast<int64_t>(c.rows.size());
+        if (Status s = TakeCheckpoint(c); !s.ok()) return s;
         if (c.last) {
           AttemptReport done;
           done.job_id = c.job_id;
@@ -264,11 +311,36 @@ class SweepRunner::Loop {
     return Status::Ok();
   }
 
+  // Stores the checkpoint chunk `c` (just accepted) carries, if the scheduler takes it:
+  // in the open transaction with the chunk's rows.
+  Status TakeCheckpoint(const ChunkIn& c) {
+    if (c.refused_checkpoint_bytes > 0) {
+      spdlog::warn("job {} attempt {}: ignored a checkpoint of {} bytes from {} (over the {} MiB "
+                   "limit)",
+                   c.job_id, c.attempt, c.refused_checkpoint_bytes, c.worker_id,
+                   kMaxCheckpointBytes >> 20);
+      return Status::Ok();
+    }
+    if (c.checkpoint.empty()) return Status::Ok();
+    const int64_t next = c.first + static_cast<int64_t>(c.rows.size());
+    const ReportVerdict v = scheduler_.OnCheckpoint(c.job_id, c.attempt, c.worker_id, next);
+    if (v != ReportVerdict::kAccepted) {
+      spdlog::debug("job {} attempt {}: checkpoint at episode {} not taken", c.job_id, c.attempt,
+                    next);
+      return Status::Ok();
+    }
+    spdlog::debug("job {} attempt {}: checkpoint at episode {} stored ({} bytes)", c.job_id,
+                  c.attempt, next, c.checkpoint.size());
+    return store_.SaveCheckpoint(c.job_id, next, scheduler_.resume_digest(c.job_id), c.checkpoint);
+  }
+
   StatusOr<SweepOutcome> Finish(SweepOutcome out, Clock::time_point t0, bool interrupted) {
     progress_.Finish();
     // Jobs still out were not finished by this run: the store must not call them running.
     for (const auto& id : scheduler_.Outstanding())
-      if (Status s = store_.JobRetry(id, scheduler_.failures(id), "coordinator stopped"); !s.ok())
+      if (Status s = store_.JobRetry(id, scheduler_.failures(id), "coordinator stopped",
+                                     scheduler_.resume_at(id));
+          !s.ok())
         return s;
     if (Status s = store_.Flush(); !s.ok()) return s;
     // The store is final: results that arrive while the workers stop are not needed. The

@@ -26,6 +26,7 @@ struct SweepRunOptions {
   std::string db_path;          // for messages
   std::string heartbeat;        // a file touched about once a second while running
   bool local_only = false;      // a private service: only the local workers serve it
+  double checkpoint_every_s = 30.0;  // running jobs checkpoint this often (0: never)
 };
 
 // The outcome of a run.

@@ -81,6 +81,15 @@ Status WorkerEdge::Write(dds_entity_t writer, const void* sample, bool one_shot)
 
 void WorkerEdge::Stop() { stopping_.store(true); }
 
+void WorkerEdge::WaitChunksAcked(double timeout_s) {
+  const dds_time_t deadline = dds_time() + static_cast<dds_duration_t>(timeout_s * 1e9);
+  // In slices, so that Stop() is seen.
+  while (!stopping_.load() && dds_time() < deadline) {
+    const dds_return_t rc = dds_wait_for_acks(chunk_w_.get(), DDS_MSECS(50));
+    if (rc != DDS_RETCODE_TIMEOUT) return;
+  }
+}
+
 Status WorkerEdge::PublishStatus(const WorkerInfo& a) {
   dpw_idl_WorkerStatus s{};
   if (!dds::CopyBounded(a.worker_id, s.worker_id, sizeof s.worker_id) ||
@@ -98,7 +107,8 @@ Status WorkerEdge::PublishStatus(const WorkerInfo& a) {
 }
 
 Status WorkerEdge::PublishChunk(const AssignedJob& a, int64_t first, const EpisodeStats* rows,
-                                size_t n, const Final* final) {
+                                size_t n, const Final* final,
+                                const std::vector<uint8_t>* checkpoint) {
   std::vector<dpw_idl_EpisodeRow> buf(n);
   for (size_t i = 0; i < n; ++i) {
     buf[i].train_return = rows[i].train_return;
@@ -116,6 +126,11 @@ Status WorkerEdge::PublishChunk(const AssignedJob& a, int64_t first, const Episo
   c.rows._length = c.rows._maximum = static_cast<uint32_t>(n);
   c.rows._buffer = buf.data();
   c.rows._release = false;
+  if (checkpoint && !checkpoint->empty()) {
+    c.checkpoint._length = c.checkpoint._maximum = static_cast<uint32_t>(checkpoint->size());
+    c.checkpoint._buffer = const_cast<uint8_t*>(checkpoint->data());
+    c.checkpoint._release = false;
+  }
   c.last = final != nullptr;
   if (final) {
     c.curve_digest = final->digest;
@@ -155,9 +170,20 @@ Status WorkerEdge::Wait(double timeout_s, std::vector<AssignedJob>* jobs,
         if (origin.empty() || (!coordinator_guid_.empty() && origin != coordinator_guid_))
           return;  // not from the coordinator this worker serves: not even answered
         auto job = DecodeJob(a);
-        if (job.ok()) {
-          jobs->push_back({a.job_id, a.coordinator_id, std::move(origin), a.attempt,
-                           std::move(job).value()});
+        if (job.ok() && !(a.checkpoint_every_s >= 0 && a.checkpoint_every_s <= 1e9)) {
+          rejected->push_back({a.job_id, a.coordinator_id, a.attempt,
+                               "malformed assignment: checkpoint_every_s " +
+                                   std::to_string(a.checkpoint_every_s)});
+        } else if (job.ok()) {
+          AssignedJob got;
+          got.job_id = a.job_id;
+          got.coordinator_id = a.coordinator_id;
+          got.origin = std::move(origin);
+          got.attempt = a.attempt;
+          got.job = std::move(job).value();
+          got.checkpoint.assign(a.checkpoint._buffer, a.checkpoint._buffer + a.checkpoint._length);
+          got.checkpoint_every_s = a.checkpoint_every_s;
+          jobs->push_back(std::move(got));
         } else {
           rejected->push_back({a.job_id, a.coordinator_id, a.attempt,
                                "malformed assignment: " + job.status().message()});

@@ -25,6 +25,8 @@ struct AssignedJob {
   std::string origin;  // GUID of the participant that wrote it
   int64_t attempt = 0;
   Job job;
+  std::vector<uint8_t> checkpoint;  // empty: start at episode 0; else the record to resume
+  double checkpoint_every_s = 0;    // checkpoint policy: every this many seconds (0: never)
 };
 
 // An assignment to this worker that could not be decoded; the worker reports it failed.
@@ -64,10 +66,16 @@ class WorkerEdge {
     double cpu_seconds = 0;
   };
   // Publishes episodes rows[0..n) of attempt `attempt` of `job_id`, rows[0] being
-  // episode `first`; with `final`, the attempt is complete. Retries while the
+  // episode `first`; with `final`, the attempt is complete; with `checkpoint`, the chunk
+  // carries the job's checkpoint record at episode first + n. Retries while the
   // coordinator's reader is full.
   Status PublishChunk(const AssignedJob& a, int64_t first, const EpisodeStats* rows, size_t n,
-                      const Final* final = nullptr);
+                      const Final* final = nullptr,
+                      const std::vector<uint8_t>* checkpoint = nullptr);
+  // Waits up to `timeout_s` until every chunk published so far is acknowledged by the
+  // coordinator's reader, so that a report sent next cannot overtake them (the
+  // coordinator takes the chunks it holds before the reports). Gives up when stopping.
+  void WaitChunksAcked(double timeout_s);
   // Publishes `report` (an attempt's end, or its acknowledgement) of an attempt assigned
   // by `coordinator_id`.
   Status PublishEnd(const std::string& coordinator_id, const AttemptReport& report);

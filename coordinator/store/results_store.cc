@@ -9,6 +9,7 @@
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -285,7 +286,7 @@ struct ResultsStore::Impl {
   // Cached statements (read-write mode).
   Stmt begin, commit, rollback;
   Stmt job_assigned, delete_curve, job_key, curve_one, curve_batch, job_done, job_retry,
-      job_failed, worker_seen, worker_set_aside;
+      job_failed, worker_seen, worker_set_aside, save_checkpoint, drop_checkpoint;
   // Integer keys of the jobs whose curves were appended lately (id → jobs.key).
   std::unordered_map<std::string, int64_t> keys;
 
@@ -306,7 +307,9 @@ struct ResultsStore::Impl {
   Status InTransaction(F&& body);
   // Runs a single-row UPDATE of job `id` inside the hot-path transaction.
   Status UpdateJob(Stmt& s, const std::string& id);
-  Status DeleteCurve(const std::string& id);
+  // Deletes job `id`'s rows of episodes ≥ `from`; with `from` 0 also its checkpoint.
+  Status DeleteCurve(const std::string& id, int64_t from = 0);
+  Status DeleteCheckpoint(const std::string& id);
   // Refreshes the claimed sweep's heartbeat in the open transaction (one of its own when
   // none is open).
   Status Beat();
@@ -334,7 +337,16 @@ Status ResultsStore::Impl::PrepareHotPath() {
       {&job_assigned,
        "UPDATE jobs SET state = 'running', attempts = ?2, worker = ?3, "
        "assigned_at = " STORE_SQL_NOW ", finished_at = NULL WHERE id = ?1"},
-      {&delete_curve, "DELETE FROM curve_rows WHERE job = (SELECT key FROM jobs WHERE id = ?1)"},
+      {&delete_curve,
+       "DELETE FROM curve_rows WHERE job = (SELECT key FROM jobs WHERE id = ?1) AND episode >= ?2"},
+      {&save_checkpoint,
+       "INSERT INTO checkpoints(job, next_episode, digest_state, record, created_at) "
+       "VALUES ((SELECT key FROM jobs WHERE id = ?1), ?2, ?3, ?4, " STORE_SQL_NOW
+       ") ON CONFLICT(job) DO UPDATE SET next_episode = excluded.next_episode, "
+       "digest_state = excluded.digest_state, record = excluded.record, "
+       "created_at = excluded.created_at"},
+      {&drop_checkpoint,
+       "DELETE FROM checkpoints WHERE job = (SELECT key FROM jobs WHERE id = ?1)"},
       {&job_key, "SELECT key FROM jobs WHERE id = ?1"},
       {&curve_one, CurveInsertSql(1)},
       {&curve_batch, CurveInsertSql(kCurveBatchRows)},
@@ -416,9 +428,18 @@ Status ResultsStore::Impl::UpdateJob(Stmt& s, const std::string& id) {
   return Status::Ok();
 }
 
-Status ResultsStore::Impl::DeleteCurve(const std::string& id) {
+Status ResultsStore::Impl::DeleteCurve(const std::string& id, int64_t from) {
   STORE_RETURN_IF_ERROR(delete_curve.BindText(1, id));
+  STORE_RETURN_IF_ERROR(delete_curve.BindInt(2, from));
   Status st = delete_curve.Run();
+  Counted();
+  if (!st.ok() || from > 0) return st;
+  return DeleteCheckpoint(id);
+}
+
+Status ResultsStore::Impl::DeleteCheckpoint(const std::string& id) {
+  STORE_RETURN_IF_ERROR(drop_checkpoint.BindText(1, id));
+  Status st = drop_checkpoint.Run();
   Counted();
   return st;
 }
@@ -726,9 +747,12 @@ StatusOr<std::vector<StoredJob>> ResultsStore::LoadMembers(
   Impl& m = *impl_;
   STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
   STORE_ASSIGN_OR_RETURN(
-      s, m.db.Prepare("SELECT j.id, j.state, j.attempts, j.failures, COALESCE(j.error, ''), "
-                      "j.task, j.seed, j.episodes, j.params FROM sweep_jobs AS sj JOIN jobs AS j "
-                      "ON j.id = sj.job_id WHERE sj.sweep = ?1 ORDER BY sj.position"));
+      s, m.db.Prepare(std::string("SELECT j.id, j.state, j.attempts, j.failures, "
+                                  "COALESCE(j.error, ''), j.task, j.seed, j.episodes, j.params, ") +
+                      (m.version >= 3 ? "c.next_episode, c.digest_state" : "NULL, NULL") +
+                      " FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id " +
+                      (m.version >= 3 ? "LEFT JOIN checkpoints AS c ON c.job = j.key " : "") +
+                      "WHERE sj.sweep = ?1 ORDER BY sj.position"));
   STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
   std::vector<StoredJob> out;
   for (;;) {
@@ -742,6 +766,10 @@ StatusOr<std::vector<StoredJob>> ResultsStore::LoadMembers(
     sj.attempts = s.Int(2);
     sj.failures = s.Int(3);
     sj.error = s.Text(4);
+    if (!s.IsNull(9)) {
+      sj.resume_at = s.Int(9);
+      sj.resume_digest = std::strtoull(s.Text(10).c_str(), nullptr, 16);
+    }
     if (schema_of) {  // rebuild the job, and check it is still the job of this id
       const std::string task = s.Text(5);
       const TaskSchema* schema = *schema_of ? (*schema_of)(task) : nullptr;
@@ -762,7 +790,7 @@ StatusOr<std::vector<StoredJob>> ResultsStore::LoadMembers(
 // --- the hot path ---
 
 Status ResultsStore::JobAssigned(const std::string& id, int64_t attempt,
-                                 const std::string& worker) {
+                                 const std::string& worker, int64_t keep_below) {
   Impl& m = *impl_;
   STORE_RETURN_IF_ERROR(m.Begin());
   STORE_RETURN_IF_ERROR(m.job_assigned.BindText(1, id));
@@ -771,7 +799,7 @@ Status ResultsStore::JobAssigned(const std::string& id, int64_t attempt,
   STORE_RETURN_IF_ERROR(m.UpdateJob(m.job_assigned, id));
   // Rows are only ever stored after their attempt's assignment was recorded (in the same
   // or an earlier transaction), so a first attempt has none to delete.
-  return attempt > 1 ? m.DeleteCurve(id) : Status::Ok();
+  return attempt > 1 ? m.DeleteCurve(id, keep_below) : Status::Ok();
 }
 
 Status ResultsStore::AppendCurve(const std::string& id, const EpisodeStats* rows, size_t n) {
@@ -820,27 +848,82 @@ Status ResultsStore::JobDone(const std::string& id, uint64_t digest, double cpu_
   STORE_RETURN_IF_ERROR(m.job_done.BindText(1, id));
   STORE_RETURN_IF_ERROR(m.job_done.BindText(2, hex));
   STORE_RETURN_IF_ERROR(m.job_done.BindDouble(3, cpu_seconds));
-  return m.UpdateJob(m.job_done, id);
+  STORE_RETURN_IF_ERROR(m.UpdateJob(m.job_done, id));
+  return m.DeleteCheckpoint(id);  // a done job resumes from nothing
 }
 
-Status ResultsStore::JobRetry(const std::string& id, int64_t failures, const std::string& error) {
+Status ResultsStore::JobRetry(const std::string& id, int64_t failures, const std::string& error,
+                              int64_t keep_below) {
   Impl& m = *impl_;
   STORE_RETURN_IF_ERROR(m.Begin());
   STORE_RETURN_IF_ERROR(m.job_retry.BindText(1, id));
   STORE_RETURN_IF_ERROR(m.job_retry.BindInt(2, failures));
   STORE_RETURN_IF_ERROR(m.job_retry.BindText(3, error));
   STORE_RETURN_IF_ERROR(m.UpdateJob(m.job_retry, id));
-  return m.DeleteCurve(id);
+  return m.DeleteCurve(id, keep_below);
 }
 
-Status ResultsStore::JobFailed(const std::string& id, int64_t failures, const std::string& error) {
+Status ResultsStore::JobFailed(const std::string& id, int64_t failures, const std::string& error,
+                               int64_t keep_below) {
   Impl& m = *impl_;
   STORE_RETURN_IF_ERROR(m.Begin());
   STORE_RETURN_IF_ERROR(m.job_failed.BindText(1, id));
   STORE_RETURN_IF_ERROR(m.job_failed.BindInt(2, failures));
   STORE_RETURN_IF_ERROR(m.job_failed.BindText(3, error));
   STORE_RETURN_IF_ERROR(m.UpdateJob(m.job_failed, id));
-  return m.DeleteCurve(id);  // the last attempt's rows were never verified
+  return m.DeleteCurve(id, keep_below);  // the last attempt's rows were never verified
+}
+
+Status ResultsStore::SaveCheckpoint(const std::string& id, int64_t next_episode,
+                                    uint64_t digest_state, const std::vector<uint8_t>& record) {
+  Impl& m = *impl_;
+  if (next_episode <= 0)
+    return Status::InvalidArgument("job " + id + ": a checkpoint at episode " +
+                                   std::to_string(next_episode));
+  STORE_RETURN_IF_ERROR(m.Begin());
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016" PRIx64, digest_state);
+  Stmt& s = m.save_checkpoint;
+  STORE_RETURN_IF_ERROR(s.BindText(1, id));
+  STORE_RETURN_IF_ERROR(s.BindInt(2, next_episode));
+  STORE_RETURN_IF_ERROR(s.BindText(3, hex));
+  STORE_RETURN_IF_ERROR(s.BindBlob(4, record.data(), record.size()));
+  Status st = s.Run();
+  m.Counted();
+  return st;
+}
+
+Status ResultsStore::DropCheckpoint(const std::string& id) {
+  Impl& m = *impl_;
+  STORE_RETURN_IF_ERROR(m.Begin());
+  return m.DeleteCheckpoint(id);
+}
+
+StatusOr<std::optional<StoredCheckpoint>> ResultsStore::LoadCheckpoint(const std::string& id) {
+  Impl& m = *impl_;
+  if (m.version < 3) return std::optional<StoredCheckpoint>();
+  STORE_ASSIGN_OR_RETURN(
+      s, m.db.Prepare("SELECT c.next_episode, c.digest_state, c.record FROM checkpoints AS c "
+                      "JOIN jobs AS j ON j.key = c.job WHERE j.id = ?1"));
+  STORE_RETURN_IF_ERROR(s.BindText(1, id));
+  STORE_ASSIGN_OR_RETURN(row, s.Step());
+  if (!row) return std::optional<StoredCheckpoint>();
+  StoredCheckpoint c;
+  c.next_episode = s.Int(0);
+  c.digest_state = std::strtoull(s.Text(1).c_str(), nullptr, 16);
+  c.record = s.Blob(2);
+  return std::optional<StoredCheckpoint>(std::move(c));
+}
+
+StatusOr<int64_t> ResultsStore::CheckpointCount(const std::string& sweep) {
+  Impl& m = *impl_;
+  if (m.version < 3) return int64_t{0};
+  STORE_ASSIGN_OR_RETURN(
+      s, m.db.Prepare("SELECT COUNT(*) FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id "
+                      "JOIN checkpoints AS c ON c.job = j.key WHERE sj.sweep = ?1"));
+  STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
+  STORE_ASSIGN_OR_RETURN(row, s.Step());
+  return row ? s.Int(0) : int64_t{0};
 }
 
 Status ResultsStore::WorkerSeen(const WorkerRecord& w) {

@@ -19,8 +19,9 @@
 namespace dpw {
 
 // The schema version this build writes; an older file is migrated, a newer one refused.
-// Version 2 added the running coordinator's host, pid and heartbeat to `sweeps`.
-inline constexpr int kStoreSchemaVersion = 2;
+// Version 2 added the running coordinator's host, pid and heartbeat to `sweeps`; version 3
+// the table `checkpoints`.
+inline constexpr int kStoreSchemaVersion = 3;
 // A read-only open reads files of this version or newer (up to kStoreSchemaVersion).
 inline constexpr int kStoreSchemaOldestReadable = 1;
 // While it runs a sweep, a coordinator refreshes the sweep's heartbeat at least this often.
@@ -64,6 +65,15 @@ struct StoredJob {
   int64_t attempts = 0;   // assignments so far
   int64_t failures = 0;   // failed attempts so far
   std::string error;      // last error
+  int64_t resume_at = 0;        // > 0: a checkpoint is stored, rows [0, resume_at) with it
+  uint64_t resume_digest = 0;   // … and the digest state of those rows
+};
+
+// A job's stored checkpoint. Value type.
+struct StoredCheckpoint {
+  int64_t next_episode = 0;
+  uint64_t digest_state = 0;
+  std::vector<uint8_t> record;  // the worker's record, opaque here
 };
 
 // A worker as last seen. Value type.
@@ -201,18 +211,34 @@ class ResultsStore {
   // MaybeFlush() finds it older than 100 ms or over 5 000 statements ---
 
   // Marks job `id` running on `worker` as attempt `attempt` (≥ 1, one more than any
-  // attempt recorded before) and deletes any curve rows an earlier attempt left.
-  Status JobAssigned(const std::string& id, int64_t attempt, const std::string& worker);
+  // attempt recorded before) and deletes any curve rows an earlier attempt left at or
+  // after `keep_below` (the attempt's first episode; 0 also drops the checkpoint).
+  Status JobAssigned(const std::string& id, int64_t attempt, const std::string& worker,
+                     int64_t keep_below = 0);
   // Appends curve rows of job `id` (episodes must not exist yet for the job).
   Status AppendCurve(const std::string& id, const EpisodeStats* rows, size_t n);
   // Marks job `id` done with its digest and CPU seconds.
   Status JobDone(const std::string& id, uint64_t digest, double cpu_seconds);
   // Marks job `id` pending again (to be retried) with `failures` and `error`; deletes
-  // its curve rows.
-  Status JobRetry(const std::string& id, int64_t failures, const std::string& error);
+  // its curve rows of episodes ≥ `keep_below` (with 0, all of them and its checkpoint).
+  Status JobRetry(const std::string& id, int64_t failures, const std::string& error,
+                  int64_t keep_below = 0);
   // Marks job `id` failed for good with `failures` and `error`; deletes its curve rows
-  // (an attempt's rows are verified only when it ends well).
-  Status JobFailed(const std::string& id, int64_t failures, const std::string& error);
+  // of episodes ≥ `keep_below` (an attempt's rows are verified only when it ends well;
+  // with 0, all of them and its checkpoint).
+  Status JobFailed(const std::string& id, int64_t failures, const std::string& error,
+                   int64_t keep_below = 0);
+  // Stores (replaces) job `id`'s checkpoint: `record` resumes it at `next_episode` (> 0),
+  // every row before which is stored (in this transaction or an earlier one), with
+  // `digest_state` the digest of those rows.
+  Status SaveCheckpoint(const std::string& id, int64_t next_episode, uint64_t digest_state,
+                        const std::vector<uint8_t>& record);
+  // Deletes job `id`'s checkpoint, if any.
+  Status DropCheckpoint(const std::string& id);
+  // Returns job `id`'s checkpoint, or nullopt when none is stored.
+  StatusOr<std::optional<StoredCheckpoint>> LoadCheckpoint(const std::string& id);
+  // Returns how many jobs of `sweep` hold a checkpoint (0 for a file before schema 3).
+  StatusOr<int64_t> CheckpointCount(const std::string& sweep);
   // Records (inserts or updates) a worker.
   Status WorkerSeen(const WorkerRecord& w);
   // Records that worker `id` (seen before) was set aside, and `why`.

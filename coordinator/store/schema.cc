@@ -182,6 +182,20 @@ Status AddCoordinatorColumns(const Db& db) {
       "ALTER TABLE workers ADD COLUMN set_aside TEXT;");
 }
 
+// Schema v3: each unfinished job's latest checkpoint (ResultsStore::SaveCheckpoint): the
+// worker's opaque record, the episode it resumes at (rows before it are stored) and the
+// digest state of those rows.
+Status AddCheckpoints(const Db& db) {
+  return db.Exec(
+      "CREATE TABLE checkpoints("
+      "  job INTEGER PRIMARY KEY REFERENCES jobs(key),"
+      "  next_episode INTEGER NOT NULL CHECK (next_episode > 0),"
+      "  digest_state TEXT NOT NULL,"
+      "  record BLOB NOT NULL,"
+      "  created_at TEXT NOT NULL"
+      ");");
+}
+
 }  // namespace
 
 const std::vector<std::string>& ParamColumns() {
@@ -228,8 +242,9 @@ const std::vector<MigrationStep>& SchemaMigrations() {
   static const std::vector<MigrationStep> steps = {
       CreateSchemaV1,         // 0 → 1: a new DB
       AddCoordinatorColumns,  // 1 → 2
+      AddCheckpoints,         // 2 → 3
   };
-  static_assert(kStoreSchemaVersion == 2, "add the migration step of the new version");
+  static_assert(kStoreSchemaVersion == 3, "add the migration step of the new version");
   return steps;
 }
 

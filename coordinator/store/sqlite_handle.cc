@@ -77,6 +77,12 @@ Status Stmt::BindText(int i, std::string_view v) {
                "bind");
 }
 
+Status Stmt::BindBlob(int i, const uint8_t* p, size_t n) {
+  return Check(sqlite3_bind_blob64(s_, i, n ? p : reinterpret_cast<const uint8_t*>(""), n,
+                                   SQLITE_TRANSIENT),
+               "bind");
+}
+
 Status Stmt::BindStaticText(int i, std::string_view v) {
   return Check(sqlite3_bind_text64(s_, i, v.data(), v.size(), SQLITE_STATIC, SQLITE_UTF8), "bind");
 }
@@ -116,6 +122,12 @@ std::string Stmt::Text(int c) const {
   const auto* p = sqlite3_column_text(s_, c);
   const int n = sqlite3_column_bytes(s_, c);
   return p ? std::string(reinterpret_cast<const char*>(p), static_cast<size_t>(n)) : std::string();
+}
+
+std::vector<uint8_t> Stmt::Blob(int c) const {
+  const auto* p = static_cast<const uint8_t*>(sqlite3_column_blob(s_, c));
+  const int n = sqlite3_column_bytes(s_, c);
+  return p ? std::vector<uint8_t>(p, p + n) : std::vector<uint8_t>();
 }
 
 // --- Db ---

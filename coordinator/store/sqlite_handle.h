@@ -8,6 +8,7 @@
 #include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 #include "common/status.h"
 
@@ -41,6 +42,8 @@ class Stmt {
   // Binds `v` without copying: `v` must stay valid until the statement is reset.
   Status BindStaticText(int i, std::string_view v);
   Status BindNull(int i);
+  // Binds a copy of the `n` bytes at `p` as a BLOB.
+  Status BindBlob(int i, const uint8_t* p, size_t n);
 
   // Steps once: true when a row is ready, false when done.
   StatusOr<bool> Step();
@@ -56,6 +59,8 @@ class Stmt {
   // Returns NaN for NULL, else the column as a real.
   double DoubleOrNan(int c) const;
   std::string Text(int c) const;
+  // Returns the column's bytes (a BLOB; empty for NULL).
+  std::vector<uint8_t> Blob(int c) const;
 
   sqlite3_stmt* get() const { return s_; }
   bool valid() const { return s_ != nullptr; }

@@ -82,7 +82,7 @@ TEST(StoreMigrationV2, VersionOneDbIsReadThenMigratedKeepingItsRows) {
     ASSERT_TRUE(rw->ClaimSweep("old").ok());
   }
   RawDb raw(path);
-  EXPECT_EQ(raw.One("PRAGMA user_version").num, 2);
+  EXPECT_EQ(raw.One("PRAGMA user_version").num, kStoreSchemaVersion);
   EXPECT_EQ(raw.One("PRAGMA integrity_check").text, "ok");
   EXPECT_EQ(raw.One("SELECT coordinator_host FROM sweeps WHERE name = 'old'").text, ThisHost());
   EXPECT_EQ(raw.One("SELECT coordinator_pid FROM sweeps WHERE name = 'old'").num,
