@@ -8,6 +8,8 @@ target_compile_definitions(dpw_sweep_fixture PUBLIC
 
 dpw_test(sweep_test sweep_test.cc LIBS dpw_sweep_fixture)
 add_dependencies(sweep_test dpw-coordinator dpw-worker)
+dpw_test(checkpoint_service_test checkpoint_service_test.cc LIBS dpw_sweep_fixture SQLite::SQLite3)
+add_dependencies(checkpoint_service_test dpw-coordinator dpw-worker)
 
 dpw_test(bad_samples_test bad_samples_test.cc LIBS dpw_sweep_fixture dpw_worker_service)
 add_dependencies(bad_samples_test dpw-coordinator dpw-worker)

@@ -1,0 +1,125 @@
+// Checkpoints of long jobs through the sweep service: a worker killed with SIGKILL, a
+// coordinator interrupted with SIGINT, a worker stopped with SIGTERM; each time the job
+// continues from its last stored checkpoint and the curve is bit-identical to an
+// uninterrupted run.
+#include <signal.h>
+#include <sqlite3.h>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <string>
+#include <thread>
+
+#include "tests/integration/sweep_fixture.h"
+
+namespace dpw::testing {
+namespace {
+
+using std::chrono::seconds;
+
+// One long Treasure Hunt job (several seconds on a loaded 2-core machine).
+std::string LongJobSpec(const std::string& name, int episodes = 300000) {
+  return "name = \"" + name + "\"\ntask = \"treasure_hunt\"\nseeds = 1\nepisodes = " +
+         std::to_string(episodes) + "\n[grid]\nlambda = [0.5]\ninit = [5]\n";
+}
+
+// The episode K of the first log line "… attempt N starts at episode K (checkpoint)" in
+// `log`, or -1.
+int64_t ResumedAt(const std::string& log, int attempt) {
+  const std::string needle = "attempt " + std::to_string(attempt) + " starts at episode ";
+  const size_t at = log.find(needle);
+  if (at == std::string::npos) return -1;
+  return std::stoll(log.substr(at + needle.size()));
+}
+
+// One integer from the DB (read-only), or -1 on an error.
+int64_t QueryInt(const std::string& db_path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  int64_t v = -1;
+  if (sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
+    sqlite3_stmt* s = nullptr;
+    if (sqlite3_prepare_v2(db, sql.c_str(), -1, &s, nullptr) == SQLITE_OK &&
+        sqlite3_step(s) == SQLITE_ROW)
+      v = sqlite3_column_int64(s, 0);
+    sqlite3_finalize(s);
+  }
+  sqlite3_close_v2(db);
+  return v;
+}
+
+// Waits until `sql` gives a positive integer, reading the DB every 50 ms up to `timeout`
+// (a DB state has no event to wait on).
+bool WaitForDb(const std::string& db_path, const std::string& sql, std::chrono::milliseconds timeout) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < until) {
+    if (QueryInt(db_path, sql) > 0) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return false;
+}
+
+class CheckpointServiceTest : public SweepFixture {};
+
+TEST_F(CheckpointServiceTest, KillNineOfTheWorkerResumesFromItsLastPeriodicCheckpoint) {
+  const std::string spec = WriteSpec(LongJobSpec("ckpt-kill"));
+  auto w1 = Worker(service_);
+  auto c = Coordinator({"sweep", spec, "--local-workers", "0", "--service", service_,
+                        "--checkpoint-every", "0.5"});
+  ASSERT_TRUE(c->WaitForStderr(" stored (", seconds(60))) << "no checkpoint was stored";
+  w1->Signal(SIGKILL);
+  EXPECT_EQ(w1->Wait(seconds(10)).exit_code, 128 + SIGKILL);
+  auto w2 = Worker(service_);
+  auto r = c->Wait(seconds(240));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const int64_t k = ResumedAt(r.err, 2);
+  EXPECT_GT(k, 0) << r.err;
+  EXPECT_LT(k, 300000);
+  ExpectCompleteAndIdentical(spec);
+  EXPECT_EQ(QueryInt(db_, "SELECT count(*) FROM checkpoints"), 0);  // done: dropped
+}
+
+TEST_F(CheckpointServiceTest, SigintToTheCoordinatorKeepsRowsAndCheckpointAndResumeContinues) {
+  const std::string spec = WriteSpec(LongJobSpec("ckpt-stop"));
+  {
+    auto c = Coordinator({"sweep", spec, "--local-workers", "1", "--checkpoint-every", "0.5"});
+    ASSERT_TRUE(c->WaitForStderr(" stored (", seconds(60))) << "no checkpoint was stored";
+    c->Signal(SIGINT);
+    auto r = c->Wait(seconds(60));
+    ASSERT_EQ(r.exit_code, 130) << r.err;
+  }
+  const int64_t k = QueryInt(db_, "SELECT next_episode FROM checkpoints");
+  ASSERT_GT(k, 0);
+  EXPECT_EQ(QueryInt(db_, "SELECT count(*) FROM curve_rows"), k);
+  EXPECT_EQ(QueryInt(db_, "SELECT max(episode) FROM curve_rows"), k - 1);
+  auto resumed = RunCoordinator({"resume", "--sweep", "ckpt-stop", "--local-workers", "1"},
+                                seconds(240));
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_EQ(ResumedAt(resumed.err, 2), k) << resumed.err;
+  ExpectCompleteAndIdentical(spec);
+  EXPECT_EQ(TotalFailures("ckpt-stop"), 0);
+}
+
+TEST_F(CheckpointServiceTest, SigtermToTheWorkerMovesTheJobOnFromItsFinalCheckpoint) {
+  const std::string spec = WriteSpec(LongJobSpec("ckpt-term"));
+  auto w1 = Worker(service_);
+  // Periodic checkpoints too rare to matter: the one the next attempt starts at is the
+  // final one w1 makes when it stops.
+  auto c = Coordinator({"sweep", spec, "--local-workers", "0", "--service", service_,
+                        "--checkpoint-every", "1000"});
+  // Rows stored: the job runs on w1, the only worker so far.
+  ASSERT_TRUE(WaitForDb(db_, "SELECT count(*) FROM curve_rows", seconds(60)));
+  auto w2 = Worker(service_);
+  ASSERT_TRUE(w2->WaitForStderr("serving", seconds(30)));
+  w1->Signal(SIGTERM);
+  const auto wr = w1->Wait(seconds(30));
+  EXPECT_EQ(wr.exit_code, 0) << wr.err;
+  auto r = c->Wait(seconds(240));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_GT(ResumedAt(r.err, 2), 0) << r.err;
+  ExpectCompleteAndIdentical(spec);
+  EXPECT_EQ(TotalFailures("ckpt-term"), 0);
+}
+
+}  // namespace
+}  // namespace dpw::testing
