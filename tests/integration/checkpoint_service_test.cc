@@ -100,6 +100,28 @@ TEST_F(CheckpointServiceTest, SigintToTheCoordinatorKeepsRowsAndCheckpointAndRes
   EXPECT_EQ(TotalFailures("ckpt-stop"), 0);
 }
 
+TEST_F(CheckpointServiceTest, SigintToTheCoordinatorStoresTheFinalCheckpointOfARunningJob) {
+  const std::string spec = WriteSpec(LongJobSpec("ckpt-final"));
+  {
+    // No periodic checkpoint in this run: what is stored is the one the worker makes when
+    // the interrupted coordinator cancels the job.
+    auto c = Coordinator({"sweep", spec, "--local-workers", "1", "--checkpoint-every", "1000"});
+    ASSERT_TRUE(WaitForDb(db_, "SELECT count(*) FROM curve_rows", seconds(60)));
+    c->Signal(SIGINT);
+    auto r = c->Wait(seconds(60));
+    ASSERT_EQ(r.exit_code, 130) << r.err;
+    EXPECT_EQ(r.err.find(" stored ("), r.err.rfind(" stored (")) << r.err;  // exactly one
+  }
+  const int64_t k = QueryInt(db_, "SELECT next_episode FROM checkpoints");
+  ASSERT_GT(k, 0);
+  EXPECT_EQ(QueryInt(db_, "SELECT count(*) FROM curve_rows"), k);
+  auto resumed = RunCoordinator({"resume", "--sweep", "ckpt-final", "--local-workers", "1"},
+                                seconds(240));
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_EQ(ResumedAt(resumed.err, 2), k) << resumed.err;
+  ExpectCompleteAndIdentical(spec);
+}
+
 TEST_F(CheckpointServiceTest, SigtermToTheWorkerMovesTheJobOnFromItsFinalCheckpoint) {
   const std::string spec = WriteSpec(LongJobSpec("ckpt-term"));
   auto w1 = Worker(service_);
