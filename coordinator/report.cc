@@ -134,6 +134,10 @@ Status WriteStatus(ResultsStore& store, const SweepRecord& sweep, std::FILE* out
   // Workers are recorded every few seconds while a coordinator runs: 15 s means live.
   auto a = store.Activity(sweep.name, 15.0, 60.0);
   if (!a.ok()) return a.status();
+  auto held = store.CheckpointCount(sweep.name);
+  if (!held.ok()) return held.status();
+  const std::string checkpoints =
+      *held > 0 ? "; " + std::to_string(*held) + " job(s) hold a checkpoint to resume from" : "";
   const int64_t total = p->pending + p->running + p->done + p->failed;
   const int64_t left = p->pending + p->running;
   const double rate = static_cast<double>(a->done_recently) / a->rate_window_s;
@@ -154,13 +158,13 @@ Status WriteStatus(ResultsStore& store, const SweepRecord& sweep, std::FILE* out
   std::snprintf(
       buf, sizeof buf,
       "sweep %s (%s): %s\n  jobs: %lld total, %lld done, %lld running, %lld pending, "
-      "%lld failed\n  live workers: %lld%s%s\n  curve rows stored: %lld; CPU time of "
+      "%lld failed\n  live workers: %lld%s%s\n  curve rows stored: %lld%s; CPU time of "
       "done jobs: %.1f s\n  created %s%s%s\n%s",
       sweep.name.c_str(), sweep.task.c_str(), gone.empty() ? sweep.state.c_str() : gone.c_str(),
       static_cast<long long>(total), static_cast<long long>(p->done),
       static_cast<long long>(p->running), static_cast<long long>(p->pending),
       static_cast<long long>(p->failed), static_cast<long long>(a->live_workers), aside.c_str(), activity.c_str(),
-      static_cast<long long>(p->episodes_stored), p->cpu_seconds, sweep.created_at.c_str(),
+      static_cast<long long>(p->episodes_stored), checkpoints.c_str(), p->cpu_seconds, sweep.created_at.c_str(),
       sweep.finished_at.empty() ? "" : ", finished ", sweep.finished_at.c_str(),
       store.snapshot() ? "  (read as an immutable snapshot: the DB's directory is not "
                          "writable; changes made meanwhile are not seen)\n"

@@ -92,6 +92,8 @@ TEST_F(CheckpointServiceTest, SigintToTheCoordinatorKeepsRowsAndCheckpointAndRes
   ASSERT_GT(k, 0);
   EXPECT_EQ(QueryInt(db_, "SELECT count(*) FROM curve_rows"), k);
   EXPECT_EQ(QueryInt(db_, "SELECT max(episode) FROM curve_rows"), k - 1);
+  auto status = RunCoordinator({"status", "--sweep", "ckpt-stop"});
+  EXPECT_NE(status.out.find("1 job(s) hold a checkpoint"), std::string::npos) << status.out;
   auto resumed = RunCoordinator({"resume", "--sweep", "ckpt-stop", "--local-workers", "1"},
                                 seconds(240));
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
