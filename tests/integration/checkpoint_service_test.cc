@@ -124,6 +124,37 @@ TEST_F(CheckpointServiceTest, SigintToTheCoordinatorStoresTheFinalCheckpointOfAR
   ExpectCompleteAndIdentical(spec);
 }
 
+TEST_F(CheckpointServiceTest, AnUnusableCheckpointFailsOneAttemptThenTheJobRunsFromZero) {
+  const std::string spec = WriteSpec(LongJobSpec("ckpt-bad", 100000));
+  {
+    auto c = Coordinator({"sweep", spec, "--local-workers", "1", "--checkpoint-every", "1000"});
+    ASSERT_TRUE(WaitForDb(db_, "SELECT count(*) FROM curve_rows", seconds(60)));
+    c->Signal(SIGINT);
+    ASSERT_EQ(c->Wait(seconds(60)).exit_code, 130);
+  }
+  ASSERT_GT(QueryInt(db_, "SELECT next_episode FROM checkpoints"), 0);
+  {
+    // Damage one byte in the middle of the record (its checksum no longer matches).
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(db_.c_str(), &db), SQLITE_OK);
+    char* err = nullptr;
+    ASSERT_EQ(sqlite3_exec(db,
+                           "UPDATE checkpoints SET record = substr(record, 1, 99) || "
+                           "x'ff' || substr(record, 101)",
+                           nullptr, nullptr, &err),
+              SQLITE_OK)
+        << (err ? err : "");
+    sqlite3_close(db);
+  }
+  auto resumed = RunCoordinator({"resume", "--sweep", "ckpt-bad", "--local-workers", "1"},
+                                seconds(240));
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find("unusable"), std::string::npos) << resumed.err;
+  EXPECT_EQ(ResumedAt(resumed.err, 3), -1) << resumed.err;  // attempt 3 started at 0
+  ExpectCompleteAndIdentical(spec);
+  EXPECT_EQ(TotalFailures("ckpt-bad"), 1);
+}
+
 TEST_F(CheckpointServiceTest, SigtermToTheWorkerMovesTheJobOnFromItsFinalCheckpoint) {
   const std::string spec = WriteSpec(LongJobSpec("ckpt-term"));
   auto w1 = Worker(service_);
