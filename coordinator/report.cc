@@ -155,20 +155,21 @@ Status WriteStatus(ResultsStore& store, const SweepRecord& sweep, std::FILE* out
                   eta.c_str());
     activity = buf;
   }
-  std::snprintf(
-      buf, sizeof buf,
-      "sweep %s (%s): %s\n  jobs: %lld total, %lld done, %lld running, %lld pending, "
-      "%lld failed\n  live workers: %lld%s%s\n  curve rows stored: %lld%s; CPU time of "
-      "done jobs: %.1f s\n  created %s%s%s\n%s",
-      sweep.name.c_str(), sweep.task.c_str(), gone.empty() ? sweep.state.c_str() : gone.c_str(),
-      static_cast<long long>(total), static_cast<long long>(p->done),
-      static_cast<long long>(p->running), static_cast<long long>(p->pending),
-      static_cast<long long>(p->failed), static_cast<long long>(a->live_workers), aside.c_str(), activity.c_str(),
-      static_cast<long long>(p->episodes_stored), checkpoints.c_str(), p->cpu_seconds, sweep.created_at.c_str(),
-      sweep.finished_at.empty() ? "" : ", finished ", sweep.finished_at.c_str(),
-      store.snapshot() ? "  (read as an immutable snapshot: the DB's directory is not "
-                         "writable; changes made meanwhile are not seen)\n"
-                       : "");
+  std::snprintf(buf, sizeof buf,
+                "sweep %s (%s): %s\n  jobs: %lld total, %lld done, %lld running, %lld pending, "
+                "%lld failed\n  live workers: %lld%s%s\n  curve rows stored: %lld%s; CPU time of "
+                "done jobs: %.1f s\n  created %s%s%s\n%s",
+                sweep.name.c_str(), sweep.task.c_str(),
+                gone.empty() ? sweep.state.c_str() : gone.c_str(), static_cast<long long>(total),
+                static_cast<long long>(p->done), static_cast<long long>(p->running),
+                static_cast<long long>(p->pending), static_cast<long long>(p->failed),
+                static_cast<long long>(a->live_workers), aside.c_str(), activity.c_str(),
+                static_cast<long long>(p->episodes_stored), checkpoints.c_str(), p->cpu_seconds,
+                sweep.created_at.c_str(), sweep.finished_at.empty() ? "" : ", finished ",
+                sweep.finished_at.c_str(),
+                store.snapshot() ? "  (read as an immutable snapshot: the DB's directory is not "
+                                   "writable; changes made meanwhile are not seen)\n"
+                                 : "");
   return WriteAll(out, buf);
 }
 

@@ -59,8 +59,8 @@ struct SchedulerEvent {
   std::string error;      // why (kRetry, kFailed, kRequeued)
   uint64_t digest = 0;    // kDone
   double cpu_seconds = 0; // kDone
-  int64_t keep_below = 0; // kRetry, kFailed, kRequeued: the store keeps the rows (and the
-                          // checkpoint) of episodes < keep_below; 0: deletes them all
+  int64_t keep_below = 0;  // kRetry, kFailed, kRequeued: the store keeps the rows (and the
+                           // checkpoint) of episodes < keep_below; 0: deletes them all
 };
 
 // How a report was taken.
@@ -182,8 +182,8 @@ class Scheduler {
     int64_t sends = 0;     // times the current attempt was sent
     double sent_at = 0;    // last send
     std::vector<std::string> avoid;  // workers it failed, timed out or went unheard on
-    int64_t resume_at = 0;       // the resume point: attempts start here (0: none)
-    uint64_t resume_digest = 0;  // the digest state of the rows [0, resume_at)
+    int64_t resume_at = 0;           // the resume point: attempts start here (0: none)
+    uint64_t resume_digest = 0;      // the digest state of the rows [0, resume_at)
   };
   struct WorkerEntry {
     int64_t slots = 0;

@@ -181,8 +181,10 @@ class SweepRunner::Loop {
     for (const auto& [id, worker] : where)
       if (Status s = edge_->Cancel(worker, id); !s.ok())
         spdlog::debug("cancelling job {} on {}: {}", id, worker, s.message());
-    spdlog::info("interrupted: waiting up to {:g} s for {} running job(s) to stop with a "
-                 "checkpoint", kDrainS, where.size());
+    spdlog::info(
+        "interrupted: waiting up to {:g} s for {} running job(s) to stop with a "
+        "checkpoint",
+        kDrainS, where.size());
     const auto until = Clock::now() + std::chrono::duration<double>(kDrainS);
     while (!scheduler_.Outstanding().empty() && Clock::now() < until) {
       EdgeEvents ev;
@@ -315,10 +317,10 @@ class SweepRunner::Loop {
   // in the open transaction with the chunk's rows.
   Status TakeCheckpoint(const ChunkIn& c) {
     if (c.refused_checkpoint_bytes > 0) {
-      spdlog::warn("job {} attempt {}: ignored a checkpoint of {} bytes from {} (over the {} MiB "
-                   "limit)",
-                   c.job_id, c.attempt, c.refused_checkpoint_bytes, c.worker_id,
-                   kMaxCheckpointBytes >> 20);
+      spdlog::warn(
+          "job {} attempt {}: ignored a checkpoint of {} bytes from {} (over the {} MiB "
+          "limit)",
+          c.job_id, c.attempt, c.refused_checkpoint_bytes, c.worker_id, kMaxCheckpointBytes >> 20);
       return Status::Ok();
     }
     if (c.checkpoint.empty()) return Status::Ok();

@@ -171,9 +171,9 @@ Status WorkerEdge::Wait(double timeout_s, std::vector<AssignedJob>* jobs,
           return;  // not from the coordinator this worker serves: not even answered
         auto job = DecodeJob(a);
         if (job.ok() && !(a.checkpoint_every_s >= 0 && a.checkpoint_every_s <= 1e9)) {
-          rejected->push_back({a.job_id, a.coordinator_id, a.attempt,
-                               "malformed assignment: checkpoint_every_s " +
-                                   std::to_string(a.checkpoint_every_s)});
+          rejected->push_back(
+              {a.job_id, a.coordinator_id, a.attempt,
+               "malformed assignment: checkpoint_every_s " + std::to_string(a.checkpoint_every_s)});
         } else if (job.ok()) {
           AssignedJob got;
           got.job_id = a.job_id;

@@ -1,10 +1,10 @@
 #include "worker/run_attempt.h"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <chrono>
 #include <vector>
-
-#include <spdlog/spdlog.h>
 
 #include "worker/checkpoint.h"
 #include "worker/job_runner.h"

@@ -285,8 +285,8 @@ struct ResultsStore::Impl {
 
   // Cached statements (read-write mode).
   Stmt begin, commit, rollback;
-  Stmt job_assigned, delete_curve, job_key, curve_one, curve_batch, job_done, job_retry,
-      job_failed, worker_seen, worker_set_aside, save_checkpoint, drop_checkpoint;
+  Stmt job_assigned, delete_curve, job_key, curve_one, curve_batch, job_done, job_retry, job_failed,
+      worker_seen, worker_set_aside, save_checkpoint, drop_checkpoint;
   // Integer keys of the jobs whose curves were appended lately (id → jobs.key).
   std::unordered_map<std::string, int64_t> keys;
 
@@ -789,8 +789,8 @@ StatusOr<std::vector<StoredJob>> ResultsStore::LoadMembers(
 
 // --- the hot path ---
 
-Status ResultsStore::JobAssigned(const std::string& id, int64_t attempt,
-                                 const std::string& worker, int64_t keep_below) {
+Status ResultsStore::JobAssigned(const std::string& id, int64_t attempt, const std::string& worker,
+                                 int64_t keep_below) {
   Impl& m = *impl_;
   STORE_RETURN_IF_ERROR(m.Begin());
   STORE_RETURN_IF_ERROR(m.job_assigned.BindText(1, id));

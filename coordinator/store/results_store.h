@@ -65,8 +65,8 @@ struct StoredJob {
   int64_t attempts = 0;   // assignments so far
   int64_t failures = 0;   // failed attempts so far
   std::string error;      // last error
-  int64_t resume_at = 0;        // > 0: a checkpoint is stored, rows [0, resume_at) with it
-  uint64_t resume_digest = 0;   // … and the digest state of those rows
+  int64_t resume_at = 0;  // > 0: a checkpoint is stored, rows [0, resume_at) with it
+  uint64_t resume_digest = 0;  // … and the digest state of those rows
 };
 
 // A job's stored checkpoint. Value type.

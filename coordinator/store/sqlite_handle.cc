@@ -78,9 +78,9 @@ Status Stmt::BindText(int i, std::string_view v) {
 }
 
 Status Stmt::BindBlob(int i, const uint8_t* p, size_t n) {
-  return Check(sqlite3_bind_blob64(s_, i, n ? p : reinterpret_cast<const uint8_t*>(""), n,
-                                   SQLITE_TRANSIENT),
-               "bind");
+  return Check(
+      sqlite3_bind_blob64(s_, i, n ? p : reinterpret_cast<const uint8_t*>(""), n, SQLITE_TRANSIENT),
+      "bind");
 }
 
 Status Stmt::BindStaticText(int i, std::string_view v) {

@@ -25,8 +25,8 @@ uint64_t DigestStateOf(int64_t n) {
   return d.value();
 }
 
-AttemptReport Report(const std::string& id, int64_t attempt, AttemptKind kind,
-                     int64_t episodes = 0, uint64_t digest = 0) {
+AttemptReport Report(const std::string& id, int64_t attempt, AttemptKind kind, int64_t episodes = 0,
+                     uint64_t digest = 0) {
   AttemptReport r;
   r.job_id = id;
   r.attempt = attempt;

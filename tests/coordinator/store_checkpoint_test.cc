@@ -26,8 +26,7 @@ std::vector<EpisodeStats> Curve(int first, int n) {
 }
 
 int64_t RowsOf(RawDb& db, const std::string& id) {
-  return static_cast<int64_t>(
-      db.One("SELECT count(*) FROM curve WHERE job_id = '" + id + "'").num);
+  return static_cast<int64_t>(db.One("SELECT count(*) FROM curve WHERE job_id = '" + id + "'").num);
 }
 
 TEST(StoreMigrationV3, VersionTwoDbGetsTheCheckpointsTableKeepingItsRows) {

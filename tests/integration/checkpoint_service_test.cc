@@ -2,10 +2,9 @@
 // coordinator interrupted with SIGINT, a worker stopped with SIGTERM; each time the job
 // continues from its last stored checkpoint and the curve is bit-identical to an
 // uninterrupted run.
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sqlite3.h>
-
-#include <gtest/gtest.h>
 
 #include <chrono>
 #include <string>
@@ -20,8 +19,9 @@ using std::chrono::seconds;
 
 // One long Treasure Hunt job (several seconds on a loaded 2-core machine).
 std::string LongJobSpec(const std::string& name, int episodes = 300000) {
-  return "name = \"" + name + "\"\ntask = \"treasure_hunt\"\nseeds = 1\nepisodes = " +
-         std::to_string(episodes) + "\n[grid]\nlambda = [0.5]\ninit = [5]\n";
+  return "name = \"" + name +
+         "\"\ntask = \"treasure_hunt\"\nseeds = 1\nepisodes = " + std::to_string(episodes) +
+         "\n[grid]\nlambda = [0.5]\ninit = [5]\n";
 }
 
 // The episode K of the first log line "… attempt N starts at episode K (checkpoint)" in
@@ -50,7 +50,8 @@ int64_t QueryInt(const std::string& db_path, const std::string& sql) {
 
 // Waits until `sql` gives a positive integer, reading the DB every 50 ms up to `timeout`
 // (a DB state has no event to wait on).
-bool WaitForDb(const std::string& db_path, const std::string& sql, std::chrono::milliseconds timeout) {
+bool WaitForDb(const std::string& db_path, const std::string& sql,
+               std::chrono::milliseconds timeout) {
   const auto until = std::chrono::steady_clock::now() + timeout;
   while (std::chrono::steady_clock::now() < until) {
     if (QueryInt(db_path, sql) > 0) return true;
@@ -64,8 +65,8 @@ class CheckpointServiceTest : public SweepFixture {};
 TEST_F(CheckpointServiceTest, KillNineOfTheWorkerResumesFromItsLastPeriodicCheckpoint) {
   const std::string spec = WriteSpec(LongJobSpec("ckpt-kill"));
   auto w1 = Worker(service_);
-  auto c = Coordinator({"sweep", spec, "--local-workers", "0", "--service", service_,
-                        "--checkpoint-every", "0.5"});
+  auto c = Coordinator(
+      {"sweep", spec, "--local-workers", "0", "--service", service_, "--checkpoint-every", "0.5"});
   ASSERT_TRUE(c->WaitForStderr(" stored (", seconds(60))) << "no checkpoint was stored";
   w1->Signal(SIGKILL);
   EXPECT_EQ(w1->Wait(seconds(10)).exit_code, 128 + SIGKILL);
@@ -94,8 +95,8 @@ TEST_F(CheckpointServiceTest, SigintToTheCoordinatorKeepsRowsAndCheckpointAndRes
   EXPECT_EQ(QueryInt(db_, "SELECT max(episode) FROM curve_rows"), k - 1);
   auto status = RunCoordinator({"status", "--sweep", "ckpt-stop"});
   EXPECT_NE(status.out.find("1 job(s) hold a checkpoint"), std::string::npos) << status.out;
-  auto resumed = RunCoordinator({"resume", "--sweep", "ckpt-stop", "--local-workers", "1"},
-                                seconds(240));
+  auto resumed =
+      RunCoordinator({"resume", "--sweep", "ckpt-stop", "--local-workers", "1"}, seconds(240));
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
   EXPECT_EQ(ResumedAt(resumed.err, 2), k) << resumed.err;
   ExpectCompleteAndIdentical(spec);
@@ -117,8 +118,8 @@ TEST_F(CheckpointServiceTest, SigintToTheCoordinatorStoresTheFinalCheckpointOfAR
   const int64_t k = QueryInt(db_, "SELECT next_episode FROM checkpoints");
   ASSERT_GT(k, 0);
   EXPECT_EQ(QueryInt(db_, "SELECT count(*) FROM curve_rows"), k);
-  auto resumed = RunCoordinator({"resume", "--sweep", "ckpt-final", "--local-workers", "1"},
-                                seconds(240));
+  auto resumed =
+      RunCoordinator({"resume", "--sweep", "ckpt-final", "--local-workers", "1"}, seconds(240));
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
   EXPECT_EQ(ResumedAt(resumed.err, 2), k) << resumed.err;
   ExpectCompleteAndIdentical(spec);
@@ -146,8 +147,8 @@ TEST_F(CheckpointServiceTest, AnUnusableCheckpointFailsOneAttemptThenTheJobRunsF
         << (err ? err : "");
     sqlite3_close(db);
   }
-  auto resumed = RunCoordinator({"resume", "--sweep", "ckpt-bad", "--local-workers", "1"},
-                                seconds(240));
+  auto resumed =
+      RunCoordinator({"resume", "--sweep", "ckpt-bad", "--local-workers", "1"}, seconds(240));
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
   EXPECT_NE(resumed.err.find("unusable"), std::string::npos) << resumed.err;
   EXPECT_EQ(ResumedAt(resumed.err, 3), -1) << resumed.err;  // attempt 3 started at 0
@@ -160,8 +161,8 @@ TEST_F(CheckpointServiceTest, SigtermToTheWorkerMovesTheJobOnFromItsFinalCheckpo
   auto w1 = Worker(service_);
   // Periodic checkpoints too rare to matter: the one the next attempt starts at is the
   // final one w1 makes when it stops.
-  auto c = Coordinator({"sweep", spec, "--local-workers", "0", "--service", service_,
-                        "--checkpoint-every", "1000"});
+  auto c = Coordinator(
+      {"sweep", spec, "--local-workers", "0", "--service", service_, "--checkpoint-every", "1000"});
   // Rows stored: the job runs on w1, the only worker so far.
   ASSERT_TRUE(WaitForDb(db_, "SELECT count(*) FROM curve_rows", seconds(60)));
   auto w2 = Worker(service_);
