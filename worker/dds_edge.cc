@@ -81,12 +81,13 @@ Status WorkerEdge::Write(dds_entity_t writer, const void* sample, bool one_shot)
 
 void WorkerEdge::Stop() { stopping_.store(true); }
 
-void WorkerEdge::WaitChunksAcked(double timeout_s) {
+void WorkerEdge::WaitReportsAcked(double timeout_s) {
   const dds_time_t deadline = dds_time() + static_cast<dds_duration_t>(timeout_s * 1e9);
-  // In slices, so that Stop() is seen.
-  while (!stopping_.load() && dds_time() < deadline) {
-    const dds_return_t rc = dds_wait_for_acks(chunk_w_.get(), DDS_MSECS(50));
-    if (rc != DDS_RETCODE_TIMEOUT) return;
+  for (dds_entity_t w : {chunk_w_.get(), end_w_.get()}) {
+    // In slices, so that Stop() is seen.
+    while (!stopping_.load() && dds_time() < deadline) {
+      if (dds_wait_for_acks(w, DDS_MSECS(50)) != DDS_RETCODE_TIMEOUT) break;
+    }
   }
 }
 

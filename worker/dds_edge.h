@@ -72,10 +72,11 @@ class WorkerEdge {
   Status PublishChunk(const AssignedJob& a, int64_t first, const EpisodeStats* rows, size_t n,
                       const Final* final = nullptr,
                       const std::vector<uint8_t>* checkpoint = nullptr);
-  // Waits up to `timeout_s` until every chunk published so far is acknowledged by the
-  // coordinator's reader, so that a report sent next cannot overtake them (the
-  // coordinator takes the chunks it holds before the reports). Gives up when stopping.
-  void WaitChunksAcked(double timeout_s);
+  // Waits up to `timeout_s` until every chunk and report published so far is
+  // acknowledged by the coordinator's reader: a report sent next cannot overtake them
+  // (the coordinator takes the chunks it holds before the reports), and a worker that
+  // leaves after it is not seen gone before its last reports. Gives up when stopping.
+  void WaitReportsAcked(double timeout_s);
   // Publishes `report` (an attempt's end, or its acknowledgement) of an attempt assigned
   // by `coordinator_id`.
   Status PublishEnd(const std::string& coordinator_id, const AttemptReport& report);

@@ -84,7 +84,7 @@ void RunAttempt(WorkerEdge& edge, const WorkerOptions& opt, Task& task) {
   } else if (summary->episodes < a.job.episodes) {
     flush(nullptr, nullptr);
     // The final checkpoint (and the rows before it) must be taken before the report.
-    edge.WaitChunksAcked(5.0);
+    edge.WaitReportsAcked(5.0);
     end.kind = AttemptKind::kInterrupted;
     end.episodes = summary->episodes;
     end.cpu_seconds = summary->cpu_seconds;

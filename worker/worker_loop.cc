@@ -151,6 +151,9 @@ void WorkerLoop::Stop(bool wait_for_readers) {
       spdlog::debug("job {}: reporting it interrupted: {}", t->a.job_id, st.message());
   }
   for (auto& th : slots_) th.join();
+  // The coordinator must hold the last reports before it sees this worker leave: else it
+  // could count a job that was interrupted (with a final checkpoint) as lost with it.
+  if (wait_for_readers) edge_.WaitReportsAcked(5.0);
 }
 
 }  // namespace dpw

@@ -174,7 +174,7 @@ TEST_F(CheckpointServiceTest, SigtermToTheWorkerMovesTheJobOnFromItsFinalCheckpo
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_GT(ResumedAt(r.err, 2), 0) << r.err;
   ExpectCompleteAndIdentical(spec);
-  EXPECT_EQ(TotalFailures("ckpt-term"), 0);
+  EXPECT_EQ(TotalFailures("ckpt-term"), 0) << r.err << "\n--- w1:\n" << wr.err;
 }
 
 }  // namespace
