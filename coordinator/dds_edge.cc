@@ -181,6 +181,7 @@ Status CoordinatorEdge::Wait(double timeout_s, EdgeEvents* ev) {
   const dds_return_t n = dds_waitset_wait(waitset_.get(), nullptr, 0,
                                           static_cast<dds_duration_t>(timeout_s * 1e9));
   if (n < 0) return dds::DdsError("waiting", n);
+  for (const dds::Entity* r : {&status_r_, &chunk_r_, &end_r_}) origins_.Learn(r->get());
   Status st = dds::TakeAll<dpw_idl_WorkerStatus>(
       status_r_.get(), "worker status", [&](const dpw_idl_WorkerStatus& s, const dds_sample_info_t& info) {
         const std::string origin = origins_.Of(status_r_.get(), info.publication_handle);

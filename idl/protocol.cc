@@ -225,6 +225,17 @@ StatusOr<std::string> ParticipantGuidOf(dds_entity_t entity) {
   return GuidHex(g);
 }
 
+void WriterOrigins::Learn(dds_entity_t reader) {
+  dds_subscription_matched_status_t st;
+  if (dds_get_subscription_matched_status(reader, &st) != DDS_RETCODE_OK) return;
+  uint32_t& seen = matched_[reader];
+  if (st.total_count == seen) return;
+  seen = st.total_count;
+  std::vector<dds_instance_handle_t> hs(st.current_count + 16);
+  const dds_return_t n = dds_get_matched_publications(reader, hs.data(), hs.size());
+  for (dds_return_t i = 0; i < n && static_cast<size_t>(i) < hs.size(); ++i) Of(reader, hs[i]);
+}
+
 std::string WriterOrigins::Of(dds_entity_t reader, dds_instance_handle_t publication) {
   if (publication == 0) return "";
   if (auto it = cache_.find(publication); it != cache_.end()) return it->second;

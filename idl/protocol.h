@@ -171,9 +171,14 @@ class WriterOrigins {
   // Returns the GUID (hex) of the participant owning the writer `publication` that
   // `reader` matched, or "" when DDS no longer knows that writer.
   std::string Of(dds_entity_t reader, dds_instance_handle_t publication);
+  // Resolves the writers `reader` matches now, if any matched since the last call: a
+  // writer's samples outlive DDS's knowledge of it (a worker's last report, taken after
+  // it left), so call this before each take. Cheap when nothing matched.
+  void Learn(dds_entity_t reader);
 
  private:
   std::unordered_map<dds_instance_handle_t, std::string> cache_;
+  std::unordered_map<dds_entity_t, uint32_t> matched_;  // per reader: total matches seen
 };
 
 // Returns the value of IDL enum field `e` as sent: a hostile sample may hold a value

@@ -164,6 +164,8 @@ Status WorkerEdge::Wait(double timeout_s, std::vector<AssignedJob>* jobs,
   const dds_return_t n = dds_waitset_wait(waitset_.get(), nullptr, 0,
                                           static_cast<dds_duration_t>(timeout_s * 1e9));
   if (n < 0) return dds::DdsError("waiting", n);
+  origins_.Learn(assign_r_.get());
+  origins_.Learn(control_r_.get());
   Status st = dds::TakeAll<dpw_idl_JobAssignment>(
       assign_r_.get(), "assignments", [&](const dpw_idl_JobAssignment& a, const dds_sample_info_t& info) {
         if (!info.valid_data || worker_id_ != a.worker_id) return;  // someone else's
