@@ -2,9 +2,9 @@
 // job and long jobs, and the runner's overhead with periodic checkpoints.
 // Usage: dpw-bench-checkpoint [long episodes (10000)] [overhead episodes (1000000)] [reps (3)]
 #include <atomic>
-#include <ctime>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -71,9 +71,10 @@ void SizeAndSpeed(const char* name, const Job& job, int reps) {
     if (!back.ok()) std::exit(1);
   }
   const auto& l = c->loop.learner;
-  std::printf("%-34s |S| %7zu  sum|A| %9zu  record %9zu B  encode %8.3f ms  decode %8.3f ms (CPU)\n",
-              name, l.num_states(), l.slots.size(), rec.size(), 1e3 * bench::Median(enc),
-              1e3 * bench::Median(dec));
+  std::printf(
+      "%-34s |S| %7zu  sum|A| %9zu  record %9zu B  encode %8.3f ms  decode %8.3f ms (CPU)\n", name,
+      l.num_states(), l.slots.size(), rec.size(), 1e3 * bench::Median(enc),
+      1e3 * bench::Median(dec));
 }
 
 double RunSeconds(const Job& job, double every_seconds, int* checkpoints) {
