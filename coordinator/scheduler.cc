@@ -171,11 +171,12 @@ std::vector<Assignment> Scheduler::Assign(double now) {
       const int64_t credit = w.slots * (1 + opt_.queue_per_slot);
       if (static_cast<int64_t>(w.jobs.size()) >= credit) continue;
       auto pick = pending_.begin();
-      while (pick != pending_.end() && pick - pending_.begin() < static_cast<long>(kLookahead) &&
-             !MayRun(jobs_.at(*pick), name))
+      size_t looked = 0;
+      while (pick != pending_.end() && looked < kLookahead && !MayRun(jobs_.at(*pick), name)) {
         ++pick;
-      if (pick == pending_.end() || pick - pending_.begin() >= static_cast<long>(kLookahead))
-        continue;
+        ++looked;
+      }
+      if (pick == pending_.end() || looked == kLookahead) continue;
       const std::string id = *pick;
       pending_.erase(pick);
       JobEntry& job = jobs_.at(id);

@@ -1,5 +1,5 @@
 // A job resumed from a checkpoint, in fresh objects, gives the uninterrupted run's curve
-// bit for bit (DESIGN §6), whatever episode the checkpoint was taken at.
+// bit for bit (docs/checkpoints.md), whatever episode the checkpoint was taken at.
 #include <gtest/gtest.h>
 
 #include <cmath>
