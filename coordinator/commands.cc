@@ -135,8 +135,8 @@ void AddRunOptions(CLI::App* c) {
                   ->envname("DPW_SECURITY");
   c->add_flag("--insecure", A().insecure,
               "no DDS Security, also for a local sweep (which otherwise makes throw-away "
-              "credentials for itself and its workers): anyone on the DDS domain can read and "
-              "forge assignments and results")
+              "credentials for itself and its workers): anyone on the DDS domain can read "
+              "assignments and results and join as a worker of its own (docs/security.md)")
       ->excludes(sec);
   c->add_option("--prefetch", A().prefetch,
                 "jobs queued per worker slot beyond the running one (credit flow control)")
