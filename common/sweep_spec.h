@@ -47,6 +47,15 @@ bool IsValidSweepName(const std::string& name);
 // Returns "" when `name` is a valid sweep name, else why not ("must be …, got '…'").
 std::string SweepNameProblem(const std::string& name);
 
+// One key of a spec's [sample] table: how its values are drawn. Value type.
+struct SampledParam {
+  enum class Dist { kUniform, kLogUniform, kInt, kChoice };
+  std::string key;
+  Dist dist = Dist::kUniform;
+  double lo = 0.0, hi = 0.0;        // kUniform, kLogUniform, kInt: the closed range
+  std::vector<ParamValue> choices;  // kChoice: the values, in the order given
+};
+
 // A parsed, fully validated sweep spec. Value type.
 struct SweepSpec {
   std::string name, task, description;
@@ -58,6 +67,12 @@ struct SweepSpec {
   std::map<std::string, ParamValue> params;
   // Swept values in file order; each list validated, non-empty and without duplicates.
   std::vector<std::pair<std::string, std::vector<ParamValue>>> grid;
+  // Sampled values ([sample]): `samples` points drawn by `sampler` ("sobol" or "random")
+  // with `sample_seed`; each point is a cell (crossed with the grid and the seeds).
+  std::vector<SampledParam> sample;  // in file order; empty: no [sample] table
+  int64_t samples = 0;
+  std::string sampler = "sobol";
+  uint64_t sample_seed = 0;
   std::string source;  // the spec text as given
 
   // Returns the number of jobs: product of grid list sizes × seeds.
