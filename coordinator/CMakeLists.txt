@@ -1,4 +1,5 @@
 add_subdirectory(store)
+add_subdirectory(analysis)
 # coordinator: scheduler (pure), results store (all SQL, in store/), DDS side, queries;
 # dpw-coordinator.
 add_library(dpw_scheduler scheduler.cc)
@@ -10,23 +11,17 @@ target_link_libraries(dpw_scheduler PUBLIC dpw_common)
 add_library(dpw_coordinator_intake dds_intake.cc)
 target_link_libraries(dpw_coordinator_intake PUBLIC dpw_idl dpw_common)
 
-# The coordinator proper: DDS edge, local workers, progress, the event loop, reports,
-# the commands. (envs only for validating task names and parameters.)
+# The coordinator proper: DDS edge, local workers, progress, the event loop, the
+# commands. (envs only for validating task names and parameters.)
 add_library(dpw_coordinator
   commands.cc
-  compare.cc
   dds_edge.cc
-  grid_keys.cc
   local_workers.cc
-  plot.cc
   progress.cc
-  report.cc
   security_command.cc
-  stats.cc
   sweep_runner.cc
-  text_format.cc
 )
-target_link_libraries(dpw_coordinator PUBLIC dpw_scheduler dpw_coordinator_intake dpw_store dpw_idl dpw_envs dpw_security dpw_common
+target_link_libraries(dpw_coordinator PUBLIC dpw_scheduler dpw_coordinator_intake dpw_analysis dpw_store dpw_idl dpw_envs dpw_security dpw_common
                                       CLI11::CLI11 PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(dpw-coordinator main.cc)

@@ -5,19 +5,13 @@
 
 #include <spdlog/spdlog.h>
 
+#include "coordinator/analysis/text_format.h"
+
 namespace dpw {
 
 ProgressReporter::ProgressReporter(bool bar, bool quiet, std::chrono::seconds log_every)
     : bar_(bar), quiet_(quiet), log_every_(log_every) {
   start_ = last_draw_ = last_log_ = std::chrono::steady_clock::now();
-}
-
-std::string ProgressReporter::FormatDuration(double s) {
-  if (!std::isfinite(s) || s < 0) return "?";
-  const long t = static_cast<long>(s + 0.5);
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
-  return buf;
 }
 
 std::string ProgressReporter::Line(const ProgressSnapshot& s, double jps, double eps) const {
@@ -31,7 +25,7 @@ std::string ProgressReporter::Line(const ProgressSnapshot& s, double jps, double
                 static_cast<long long>(s.running + s.queued), static_cast<long long>(s.failed),
                 static_cast<long long>(s.workers),
                 static_cast<long long>(s.slots), jps, eps,
-                left == 0 ? "0:00:00" : FormatDuration(eta).c_str());
+                left == 0 ? "0:00:00" : FormatClock(eta).c_str());
   return buf;
 }
 

@@ -26,8 +26,6 @@ class ProgressReporter {
   void Update(const ProgressSnapshot& s);
   // Clears the bar (before a message or at the end).
   void Finish();
-  // Returns "h:mm:ss" for `seconds`, or "?" when not finite.
-  static std::string FormatDuration(double seconds);
 
  private:
   std::string Line(const ProgressSnapshot& s, double jobs_per_s, double eps_per_s) const;

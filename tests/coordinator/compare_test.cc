@@ -1,6 +1,6 @@
 // `compare`: per-job values from the store, Welch comparisons of every λ pair per cell,
 // verdicts and the three output formats.
-#include "coordinator/compare.h"
+#include "coordinator/analysis/compare.h"
 
 #include <gtest/gtest.h>
 #include <stdio.h>

@@ -1,6 +1,6 @@
 // `plot`: layout, the generated files, real gnuplot runs (PNG header, SVG series), and
 // that every error leaves no file behind.
-#include "coordinator/plot.h"
+#include "coordinator/analysis/plot.h"
 
 #include <gtest/gtest.h>
 

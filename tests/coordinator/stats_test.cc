@@ -1,6 +1,6 @@
 // Student's t distribution and Welch's test against values computed with mpmath (30
 // digits: regularized incomplete beta, findroot) and the store's t95 table.
-#include "coordinator/stats.h"
+#include "coordinator/analysis/stats.h"
 
 #include <gtest/gtest.h>
 

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "coordinator/report.h"
+#include "coordinator/analysis/report.h"
 
 namespace dpw {
 namespace {

@@ -1,4 +1,4 @@
-#include "coordinator/compare.h"
+#include "coordinator/analysis/compare.h"
 
 #include <algorithm>
 #include <charconv>
@@ -6,8 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <utility>
 
-#include "coordinator/grid_keys.h"
-#include "coordinator/text_format.h"
+#include "coordinator/analysis/grid_keys.h"
+#include "coordinator/analysis/text_format.h"
 
 namespace dpw {
 namespace {

@@ -1,4 +1,4 @@
-#include "coordinator/plot.h"
+#include "coordinator/analysis/plot.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -14,8 +14,8 @@
 #include <map>
 #include <set>
 
-#include "coordinator/grid_keys.h"
-#include "coordinator/text_format.h"
+#include "coordinator/analysis/grid_keys.h"
+#include "coordinator/analysis/text_format.h"
 
 namespace dpw {
 namespace {

@@ -1,4 +1,4 @@
-#include "coordinator/stats.h"
+#include "coordinator/analysis/stats.h"
 
 #include <cmath>
 #include <limits>

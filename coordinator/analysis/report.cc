@@ -1,4 +1,4 @@
-#include "coordinator/report.h"
+#include "coordinator/analysis/report.h"
 
 #include <signal.h>
 #include <unistd.h>
@@ -12,8 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "coordinator/progress.h"
-#include "coordinator/text_format.h"
+#include "coordinator/analysis/text_format.h"
 
 namespace dpw {
 namespace {
@@ -149,7 +148,7 @@ Status WriteStatus(ResultsStore& store, const SweepRecord& sweep, std::FILE* out
   if (gone.empty()) {
     const std::string eta = left == 0 ? "done"
                             : rate > 0
-                                ? ProgressReporter::FormatDuration(static_cast<double>(left) / rate)
+                                ? FormatClock(static_cast<double>(left) / rate)
                                 : "unknown (no job finished in the last minute)";
     std::snprintf(buf, sizeof buf, "; throughput: %.1f jobs/s over the last minute; ETA: %s", rate,
                   eta.c_str());

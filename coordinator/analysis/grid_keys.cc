@@ -1,4 +1,4 @@
-#include "coordinator/grid_keys.h"
+#include "coordinator/analysis/grid_keys.h"
 
 #include <algorithm>
 #include <set>

@@ -1,4 +1,4 @@
-#include "coordinator/text_format.h"
+#include "coordinator/analysis/text_format.h"
 
 #include <charconv>
 #include <cmath>
@@ -55,6 +55,14 @@ Status WriteAll(std::FILE* out, const std::string& s) {
   if (std::fwrite(s.data(), 1, s.size(), out) != s.size())
     return Status::IoError("writing output failed");
   return Status::Ok();
+}
+
+std::string FormatClock(double s) {
+  if (!std::isfinite(s) || s < 0) return "?";
+  const long t = static_cast<long>(s + 0.5);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
+  return buf;
 }
 
 }  // namespace dpw

@@ -12,8 +12,8 @@
 
 #include "common/param.h"
 #include "common/status.h"
-#include "coordinator/report.h"
-#include "coordinator/stats.h"
+#include "coordinator/analysis/report.h"
+#include "coordinator/analysis/stats.h"
 #include "coordinator/store/results_store.h"
 
 namespace dpw {

@@ -1,0 +1,12 @@
+# analysis: what the results DB says, for people and scripts — results and status reports,
+# comparisons and their statistics, plots. Depends on the store only (no DDS, no envs).
+add_library(dpw_analysis
+  compare.cc
+  grid_keys.cc
+  plot.cc
+  report.cc
+  stats.cc
+  text_format.cc
+)
+target_include_directories(dpw_analysis PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(dpw_analysis PUBLIC dpw_store dpw_common nlohmann_json::nlohmann_json)

@@ -1,0 +1,119 @@
+// Internals of ResultsStore shared by its source files: results_store.cc (opening,
+// migration, transactions), store_writer.cc (what the coordinator writes) and
+// store_reader.cc (what reports read). Not for use outside coordinator/store.
+#pragma once
+
+#include <chrono>
+#include <map>
+#include <string>
+#include <unordered_map>
+
+#include "coordinator/store/results_store.h"
+#include "coordinator/store/sqlite_handle.h"
+
+// SQL of the current time as ISO-8601 UTC with milliseconds.
+#define STORE_SQL_NOW "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')"
+
+#define STORE_RETURN_IF_ERROR(expr) \
+  do {                              \
+    ::dpw::Status _st = (expr);     \
+    if (!_st.ok()) return _st;      \
+  } while (0)
+
+#define STORE_ASSIGN_OR_RETURN(lhs, expr)       \
+  auto lhs##_or = (expr);                       \
+  if (!lhs##_or.ok()) return lhs##_or.status(); \
+  auto lhs = std::move(lhs##_or).value()
+
+namespace dpw {
+namespace store {
+
+// Rows per multi-row curve INSERT; the remainder goes row by row.
+inline constexpr size_t kCurveBatchRows = 100;
+// MaybeFlush() commits a transaction older than this or with more statements.
+inline constexpr auto kMaxTransactionAge = std::chrono::milliseconds(100);
+inline constexpr int64_t kMaxTransactionStatements = 5000;
+inline constexpr int kBusyTimeoutMs = 5000;
+
+// True for a sweep state that ends a run ("done", "failed", "interrupted").
+bool IsFinalSweepState(const std::string& s);
+// Sets `*out` from a stored job state; false when `s` is none.
+bool ParseJobState(const std::string& s, JobState* out);
+// Returns `values` as a canonical JSON object: keys sorted, integers as integers, reals
+// in their shortest round-trip form, no whitespace.
+StatusOr<std::string> CanonicalJson(const std::map<std::string, ParamValue>& values);
+// Parses a JSON object of parameter values; Corruption naming `what` when malformed.
+StatusOr<std::map<std::string, ParamValue>> ParseParamJson(const std::string& text,
+                                                           const std::string& what);
+// Binds `v` to parameter `i` of `s` as an integer, real or text.
+Status BindParam(Stmt& s, int i, const ParamValue& v);
+// Returns the INSERT of `rows` curve rows.
+std::string CurveInsertSql(size_t rows);
+// Binds episode `e` to the 7 parameters of `s` from `base`.
+Status BindEpisode(Stmt& s, int base, const EpisodeStats& e);
+
+}  // namespace store
+
+struct ResultsStore::Impl {
+  store::Db db;  // first: destroyed after every statement below
+  Mode mode = Mode::kReadOnly;
+  std::string path;
+  bool snapshot = false;  // opened immutable
+  int version = 0;        // the file's schema version
+
+  // The sweep this process claimed (ClaimSweep), and when its heartbeat was last written.
+  std::string claimed;
+  std::chrono::steady_clock::time_point last_beat;
+  store::Stmt beat;
+
+  // The open hot-path transaction.
+  bool in_txn = false;
+  std::chrono::steady_clock::time_point txn_start;
+  int64_t txn_statements = 0;
+
+  // Cached statements (read-write mode).
+  store::Stmt begin, commit, rollback;
+  store::Stmt job_assigned, delete_curve, job_key, curve_one, curve_batch, job_done, job_retry,
+      job_failed, worker_seen, worker_set_aside, save_checkpoint, drop_checkpoint;
+  // Integer keys of the jobs whose curves were appended lately (id → jobs.key).
+  std::unordered_map<std::string, int64_t> keys;
+
+  // Prepare the transaction statements, and (once the schema exists) the hot path's.
+  Status PrepareTransactions();
+  Status PrepareHotPath();
+  Status RequireWritable() const;
+  Status Begin();
+  Status Commit();
+  void Rollback();
+  // Notes that a hot-path statement ran (or failed: the transaction may be gone).
+  void Counted() {
+    ++txn_statements;
+    if (in_txn && db.autocommit()) in_txn = false;
+  }
+  // Runs `body` in its own write transaction (after committing the hot-path one).
+  template <typename F>
+  Status InTransaction(F&& body);
+  // Runs a single-row UPDATE of job `id` inside the hot-path transaction.
+  Status UpdateJob(store::Stmt& s, const std::string& id);
+  // Deletes job `id`'s rows of episodes ≥ `from`; with `from` 0 also its checkpoint.
+  Status DeleteCurve(const std::string& id, int64_t from = 0);
+  Status DeleteCheckpoint(const std::string& id);
+  // Refreshes the claimed sweep's heartbeat in the open transaction (one of its own when
+  // none is open).
+  Status Beat();
+  // Returns NotFound unless sweep `name` exists.
+  Status RequireSweep(const std::string& name);
+};
+
+template <typename F>
+Status ResultsStore::Impl::InTransaction(F&& body) {
+  STORE_RETURN_IF_ERROR(RequireWritable());
+  STORE_RETURN_IF_ERROR(Commit());
+  STORE_RETURN_IF_ERROR(Begin());
+  Status st = body();
+  if (st.ok()) st = Commit();
+  if (!st.ok()) Rollback();
+  return st;
+}
+
+}  // namespace dpw

@@ -1,0 +1,410 @@
+// ResultsStore: what reports read (sweeps, jobs, checkpoints, results, curves).
+#include <algorithm>
+#include <chrono>
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <unordered_map>
+#include <utility>
+
+#include "common/job_id.h"
+#include "coordinator/store/results_store.h"
+#include "coordinator/store/schema.h"
+#include "coordinator/store/sqlite_handle.h"
+#include "coordinator/store/store_impl.h"
+#include "coordinator/store/student_t.h"
+
+namespace dpw {
+
+using store::BindEpisode;
+using store::BindParam;
+using store::CanonicalJson;
+using store::CurveInsertSql;
+using store::Db;
+using store::IsFinalSweepState;
+using store::kBusyTimeoutMs;
+using store::kCurveBatchRows;
+using store::kMaxTransactionAge;
+using store::kMaxTransactionStatements;
+using store::ParseJobState;
+using store::ParseParamJson;
+using store::ResetOnExit;
+using store::Stmt;
+
+namespace {
+
+// The columns ReadSweep reads, for a file of schema `version`.
+std::string SweepColumns(int version) {
+  return std::string("name, task, spec, n_jobs, state, created_at, COALESCE(finished_at, ''), ") +
+         (version >= 2 ? "COALESCE(coordinator_host, ''), COALESCE(coordinator_pid, 0), "
+                         "(julianday('now') - julianday(heartbeat_at)) * 86400.0"
+                       : "'', 0, NULL");
+}
+
+SweepRecord ReadSweep(const Stmt& s) {
+  SweepRecord r;
+  r.name = s.Text(0);
+  r.task = s.Text(1);
+  r.spec = s.Text(2);
+  r.n_jobs = s.Int(3);
+  r.state = s.Text(4);
+  r.created_at = s.Text(5);
+  r.finished_at = s.Text(6);
+  r.coordinator_host = s.Text(7);
+  r.coordinator_pid = s.Int(8);
+  r.heartbeat_age_s = s.DoubleOrNan(9);
+  return r;
+}
+
+}  // namespace
+
+StatusOr<std::optional<SweepRecord>> ResultsStore::GetSweep(const std::string& name) {
+  STORE_ASSIGN_OR_RETURN(s, impl_->db.Prepare("SELECT " + SweepColumns(impl_->version) +
+                                              " FROM sweeps WHERE name = ?1"));
+  STORE_RETURN_IF_ERROR(s.BindText(1, name));
+  STORE_ASSIGN_OR_RETURN(row, s.Step());
+  if (!row) return std::optional<SweepRecord>();
+  return std::optional<SweepRecord>(ReadSweep(s));
+}
+
+StatusOr<std::vector<SweepRecord>> ResultsStore::ListSweeps() {
+  STORE_ASSIGN_OR_RETURN(s, impl_->db.Prepare("SELECT " + SweepColumns(impl_->version) +
+                                              " FROM sweeps ORDER BY created_at, rowid"));
+  std::vector<SweepRecord> out;
+  for (;;) {
+    STORE_ASSIGN_OR_RETURN(row, s.Step());
+    if (!row) break;
+    out.push_back(ReadSweep(s));
+  }
+  return out;
+}
+
+StatusOr<std::vector<StoredJob>> ResultsStore::LoadSweepJobs(
+    const std::string& sweep,
+    const std::function<const TaskSchema*(const std::string&)>& schema_of) {
+  return LoadMembers(sweep, &schema_of);
+}
+
+StatusOr<std::vector<StoredJob>> ResultsStore::LoadSweepJobStates(const std::string& sweep) {
+  return LoadMembers(sweep, nullptr);
+}
+
+StatusOr<std::vector<StoredJob>> ResultsStore::LoadMembers(
+    const std::string& sweep,
+    const std::function<const TaskSchema*(const std::string&)>* schema_of) {
+  Impl& m = *impl_;
+  STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
+  STORE_ASSIGN_OR_RETURN(
+      s, m.db.Prepare(std::string("SELECT j.id, j.state, j.attempts, j.failures, "
+                                  "COALESCE(j.error, ''), j.task, j.seed, j.episodes, j.params, ") +
+                      (m.version >= 3 ? "c.next_episode, c.digest_state" : "NULL, NULL") +
+                      " FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id " +
+                      (m.version >= 3 ? "LEFT JOIN checkpoints AS c ON c.job = j.key " : "") +
+                      "WHERE sj.sweep = ?1 ORDER BY sj.position"));
+  STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
+  std::vector<StoredJob> out;
+  for (;;) {
+    STORE_ASSIGN_OR_RETURN(row, s.Step());
+    if (!row) break;
+    StoredJob sj;
+    sj.id = s.Text(0);
+    const std::string what = m.path + ": job " + sj.id;
+    if (!ParseJobState(s.Text(1), &sj.state))
+      return Status::Corruption(what + ": unknown state '" + s.Text(1) + "'");
+    sj.attempts = s.Int(2);
+    sj.failures = s.Int(3);
+    sj.error = s.Text(4);
+    if (!s.IsNull(9)) {
+      sj.resume_at = s.Int(9);
+      sj.resume_digest = std::strtoull(s.Text(10).c_str(), nullptr, 16);
+    }
+    if (schema_of) {  // rebuild the job, and check it is still the job of this id
+      const std::string task = s.Text(5);
+      const TaskSchema* schema = *schema_of ? (*schema_of)(task) : nullptr;
+      if (!schema) return Status::InvalidArgument(what + ": unknown task '" + task + "'");
+      STORE_ASSIGN_OR_RETURN(given, ParseParamJson(s.Text(8), what + ": params"));
+      auto job = MakeJob(*schema, given, s.Int(6), s.Int(7));
+      if (!job.ok()) return Status::Corruption(what + ": stored job: " + job.status().message());
+      sj.job = std::move(job).value();
+      if (JobId(sj.job) != sj.id)
+        return Status::Corruption(what + ": its stored parameters give another id (" +
+                                  JobId(sj.job) + "); did task '" + task + "' change?");
+    }
+    out.push_back(std::move(sj));
+  }
+  return out;
+}
+
+// --- checkpoints ---
+
+StatusOr<std::optional<StoredCheckpoint>> ResultsStore::LoadCheckpoint(const std::string& id) {
+  Impl& m = *impl_;
+  if (m.version < 3) return std::optional<StoredCheckpoint>();
+  STORE_ASSIGN_OR_RETURN(
+      s, m.db.Prepare("SELECT c.next_episode, c.digest_state, c.record FROM checkpoints AS c "
+                      "JOIN jobs AS j ON j.key = c.job WHERE j.id = ?1"));
+  STORE_RETURN_IF_ERROR(s.BindText(1, id));
+  STORE_ASSIGN_OR_RETURN(row, s.Step());
+  if (!row) return std::optional<StoredCheckpoint>();
+  StoredCheckpoint c;
+  c.next_episode = s.Int(0);
+  c.digest_state = std::strtoull(s.Text(1).c_str(), nullptr, 16);
+  c.record = s.Blob(2);
+  return std::optional<StoredCheckpoint>(std::move(c));
+}
+
+StatusOr<int64_t> ResultsStore::CheckpointCount(const std::string& sweep) {
+  Impl& m = *impl_;
+  if (m.version < 3) return int64_t{0};
+  STORE_ASSIGN_OR_RETURN(
+      s, m.db.Prepare("SELECT COUNT(*) FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id "
+                      "JOIN checkpoints AS c ON c.job = j.key WHERE sj.sweep = ?1"));
+  STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
+  STORE_ASSIGN_OR_RETURN(row, s.Step());
+  return row ? s.Int(0) : int64_t{0};
+}
+
+// --- queries ---
+
+StatusOr<SweepProgress> ResultsStore::Progress(const std::string& sweep) {
+  Impl& m = *impl_;
+  STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
+  STORE_ASSIGN_OR_RETURN(
+      s, m.db.Prepare(
+             "SELECT COALESCE(SUM(j.state = 'pending'), 0), COALESCE(SUM(j.state = 'running'), 0), "
+             "COALESCE(SUM(j.state = 'done'), 0), COALESCE(SUM(j.state = 'failed'), 0), "
+             "COALESCE(SUM((SELECT count(*) FROM curve_rows AS c WHERE c.job = j.key)), 0), "
+             "COALESCE(SUM(CASE WHEN j.state = 'done' THEN j.cpu_seconds END), 0.0) "
+             "FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id WHERE sj.sweep = ?1"));
+  STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
+  STORE_ASSIGN_OR_RETURN(row, s.Step());
+  if (!row) return Status::Internal(m.path + ": progress: no row");
+  SweepProgress p;
+  p.pending = s.Int(0);
+  p.running = s.Int(1);
+  p.done = s.Int(2);
+  p.failed = s.Int(3);
+  p.episodes_stored = s.Int(4);
+  p.cpu_seconds = s.Double(5);
+  return p;
+}
+
+StatusOr<SweepActivity> ResultsStore::Activity(const std::string& sweep, double live_window_s,
+                                               double rate_window_s) {
+  Impl& m = *impl_;
+  STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
+  STORE_ASSIGN_OR_RETURN(
+      s, m.db.Prepare("SELECT (SELECT count(*) FROM workers WHERE last_seen >= "
+                      "strftime('%Y-%m-%dT%H:%M:%fZ', 'now', ?2)), "
+                      "(SELECT count(*) FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id "
+                      "WHERE sj.sweep = ?1 AND j.state = 'done' AND j.finished_at >= "
+                      "strftime('%Y-%m-%dT%H:%M:%fZ', 'now', ?3)), "
+                      "(SELECT count(*) FROM workers WHERE last_seen >= "
+                      "strftime('%Y-%m-%dT%H:%M:%fZ', 'now', ?2) AND set_aside IS NOT NULL)"));
+  char live[32], rate[32];
+  std::snprintf(live, sizeof live, "-%.3f seconds", live_window_s);
+  std::snprintf(rate, sizeof rate, "-%.3f seconds", rate_window_s);
+  STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
+  STORE_RETURN_IF_ERROR(s.BindText(2, live));
+  STORE_RETURN_IF_ERROR(s.BindText(3, rate));
+  STORE_ASSIGN_OR_RETURN(row, s.Step());
+  if (!row) return Status::Internal(m.path + ": activity: no row");
+  SweepActivity a;
+  a.live_workers = s.Int(0);
+  a.done_recently = s.Int(1);
+  a.set_aside = s.Int(2);
+  a.rate_window_s = rate_window_s;
+  return a;
+}
+
+StatusOr<std::vector<CellResult>> ResultsStore::CellResults(const std::string& sweep,
+                                                            int64_t window) {
+  Impl& m = *impl_;
+  if (window < 1)
+    return Status::InvalidArgument(m.path + ": window must be >= 1, got " + std::to_string(window));
+  STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
+  // The SELECT of the cell_final view, with the window as a parameter and the sweep
+  // filtered inside (the view's outer filter would read every sweep's jobs): the same
+  // expressions, so the same numbers as the view.
+  const std::string sql =
+      "SELECT cell, seeds_done, mean, stddev, ci95, n_test, mean_test, ci95_test FROM (" +
+      store::CellFinalSelect("?2", "?1") + ") ORDER BY first_position";
+  STORE_ASSIGN_OR_RETURN(s, m.db.Prepare(sql));
+  STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
+  STORE_RETURN_IF_ERROR(s.BindInt(2, window));
+  std::vector<CellResult> out;
+  const double nan = std::nan("");
+  for (;;) {
+    STORE_ASSIGN_OR_RETURN(row, s.Step());
+    if (!row) break;
+    CellResult r;
+    STORE_ASSIGN_OR_RETURN(cell, ParseParamJson(s.Text(0), m.path + ": sweep " + sweep + ": cell"));
+    r.cell = std::move(cell);
+    r.seeds_done = s.Int(1);
+    const int64_t n_test = s.Int(5);
+    r.mean = s.DoubleOrNan(2);
+    r.stddev = s.IsNull(3) ? (r.seeds_done == 1 ? 0.0 : nan) : s.Double(3);
+    r.ci95 = s.IsNull(4) ? (r.seeds_done == 1 ? 0.0 : nan) : s.Double(4);
+    r.mean_test = s.DoubleOrNan(6);
+    r.ci95_test = s.IsNull(7) ? (n_test == 1 ? 0.0 : nan) : s.Double(7);
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+StatusOr<std::vector<CellCurve>> ResultsStore::CellCurves(const std::string& sweep, Metric metric) {
+  Impl& m = *impl_;
+  STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
+  // The cells in first-membership order.
+  STORE_ASSIGN_OR_RETURN(order,
+                         m.db.Prepare("SELECT cell FROM sweep_jobs WHERE sweep = ?1 GROUP BY cell "
+                                      "ORDER BY MIN(position)"));
+  STORE_RETURN_IF_ERROR(order.BindText(1, sweep));
+  std::unordered_map<std::string, size_t> rank;
+  for (;;) {
+    STORE_ASSIGN_OR_RETURN(row, order.Step());
+    if (!row) break;
+    rank.emplace(order.Text(0), rank.size());
+  }
+  const bool test = metric == Metric::kTest;
+  const std::string sql =
+      test ? "SELECT cell, episode, lambda, n_test, mean_test, NULL, ci95_test FROM "
+             "curve_stats WHERE sweep = ?1 AND n_test > 0 ORDER BY cell, episode"
+           : "SELECT cell, episode, lambda, n, mean, stddev, ci95 FROM curve_stats "
+             "WHERE sweep = ?1 ORDER BY cell, episode";
+  STORE_ASSIGN_OR_RETURN(s, m.db.Prepare(sql));
+  STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
+  std::vector<std::pair<size_t, CellCurve>> found;
+  std::string last_cell;
+  for (;;) {
+    STORE_ASSIGN_OR_RETURN(row, s.Step());
+    if (!row) break;
+    std::string cell = s.Text(0);
+    if (found.empty() || cell != last_cell) {
+      CellCurve c;
+      STORE_ASSIGN_OR_RETURN(values, ParseParamJson(cell, m.path + ": sweep " + sweep + ": cell"));
+      c.cell = std::move(values);
+      c.lambda = s.DoubleOrNan(2);
+      auto it = rank.find(cell);
+      found.emplace_back(it == rank.end() ? rank.size() : it->second, std::move(c));
+      last_cell = std::move(cell);
+    }
+    CurvePoint p;
+    p.episode = s.Int(1);
+    p.n = s.Int(3);
+    p.mean = s.Double(4);
+    p.ci95 = s.IsNull(6) ? 0.0 : s.Double(6);
+    if (!test) {
+      p.stddev = s.IsNull(5) ? 0.0 : s.Double(5);
+    } else if (p.n > 1) {  // the view has no stddev_test: undo its ci95_test
+      const double t =
+          p.n - 1 <= store::kT95MaxDf ? store::StudentT95(static_cast<int>(p.n - 1)) : store::kZ975;
+      p.stddev = p.ci95 * std::sqrt(static_cast<double>(p.n)) / t;
+    }
+    found.back().second.points.push_back(p);
+  }
+  std::stable_sort(found.begin(), found.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<CellCurve> out;
+  out.reserve(found.size());
+  for (auto& f : found) out.push_back(std::move(f.second));
+  return out;
+}
+
+StatusOr<std::vector<JobValue>> ResultsStore::JobValues(const std::string& sweep,
+                                                        const ValueRule& rule) {
+  Impl& m = *impl_;
+  if (rule.at_episode < 0 && rule.last < 1)
+    return Status::InvalidArgument(m.path + ": last must be >= 1, got " +
+                                   std::to_string(rule.last));
+  STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
+  const bool test = rule.metric == Metric::kTest;
+  std::string value;
+  if (rule.at_episode >= 0) {
+    value = std::string("(SELECT c.") + (test ? "test_return" : "train_return") +
+            " FROM curve_rows AS c WHERE c.job = j.key AND c.episode = ?2)";
+  } else if (rule.from_start && !test) {  // the mean of the first ?2 episodes
+    value =
+        "(SELECT AVG(c.train_return) FROM curve_rows AS c WHERE c.job = j.key AND "
+        "c.episode < ?2)";
+  } else if (rule.from_start) {  // the mean of the first ?2 recorded test returns
+    value =
+        "(SELECT AVG(c.test_return) FROM curve_rows AS c WHERE c.job = j.key AND "
+        "c.test_return IS NOT NULL AND c.episode <= (SELECT e.episode FROM curve_rows AS e "
+        "WHERE e.job = j.key AND e.test_return IS NOT NULL ORDER BY e.episode "
+        "LIMIT 1 OFFSET ?2 - 1))";
+  } else if (!test) {
+    value = store::FinalMeanExpr("?2");
+  } else {  // the mean of the last ?2 recorded test returns (NULL when fewer)
+    value =
+        "(SELECT AVG(c.test_return) FROM curve_rows AS c WHERE c.job = j.key AND "
+        "c.test_return IS NOT NULL AND c.episode >= (SELECT e.episode FROM curve_rows AS e "
+        "WHERE e.job = j.key AND e.test_return IS NOT NULL ORDER BY e.episode DESC "
+        "LIMIT 1 OFFSET ?2 - 1))";
+  }
+  STORE_ASSIGN_OR_RETURN(
+      s, m.db.Prepare("SELECT sj.cell, j.lambda, j.seed, " + value +
+                      " FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id "
+                      "WHERE sj.sweep = ?1 AND j.state = 'done' ORDER BY sj.position"));
+  STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
+  STORE_RETURN_IF_ERROR(s.BindInt(2, rule.at_episode >= 0 ? rule.at_episode : rule.last));
+  std::vector<JobValue> out;
+  std::string last_text;
+  std::map<std::string, ParamValue> last_cell;
+  for (;;) {
+    STORE_ASSIGN_OR_RETURN(row, s.Step());
+    if (!row) break;
+    JobValue v;
+    std::string text = s.Text(0);
+    if (out.empty() || text != last_text) {
+      STORE_ASSIGN_OR_RETURN(values, ParseParamJson(text, m.path + ": sweep " + sweep + ": cell"));
+      last_cell = std::move(values);
+      last_text = std::move(text);
+    }
+    v.cell = last_cell;
+    v.lambda = s.DoubleOrNan(1);
+    v.seed = static_cast<uint64_t>(s.Int(2));
+    v.value = s.DoubleOrNan(3);
+    out.push_back(std::move(v));
+  }
+  return out;
+}
+
+Status ResultsStore::ExportCurves(const std::string& sweep,
+                                  const std::function<Status(const ExportRow&)>& row) {
+  Impl& m = *impl_;
+  STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
+  STORE_ASSIGN_OR_RETURN(
+      s, m.db.Prepare("SELECT sj.job_id, j.seed, sj.cell, c.episode, c.train_return, "
+                      "c.test_return, c.steps, c.n_states, c.n_actions FROM sweep_jobs AS sj "
+                      "JOIN jobs AS j ON j.id = sj.job_id JOIN curve_rows AS c ON c.job = j.key "
+                      "WHERE sj.sweep = ?1 AND j.state = 'done' ORDER BY sj.position, c.episode"));
+  STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
+  ExportRow r;
+  for (;;) {
+    STORE_ASSIGN_OR_RETURN(more, s.Step());
+    if (!more) break;
+    std::string id = s.Text(0);
+    if (id != r.job_id) {
+      r.job_id = std::move(id);
+      r.seed = static_cast<uint64_t>(s.Int(1));
+      STORE_ASSIGN_OR_RETURN(cell,
+                             ParseParamJson(s.Text(2), m.path + ": job " + r.job_id + ": cell"));
+      r.cell = std::move(cell);
+    }
+    r.stats.episode = s.Int(3);
+    r.stats.train_return = s.Double(4);
+    r.stats.test_return = s.DoubleOrNan(5);
+    r.stats.steps = s.Int(6);
+    r.stats.n_states = s.Int(7);
+    r.stats.n_actions = s.Int(8);
+    Status st = row(r);
+    if (!st.ok()) return st;
+  }
+  return Status::Ok();
+}
+
+}  // namespace dpw

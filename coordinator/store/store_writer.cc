@@ -1,0 +1,328 @@
+// ResultsStore: what the coordinator writes (sweeps, memberships, the hot path).
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <unordered_map>
+#include <utility>
+
+#include "common/job_id.h"
+#include "coordinator/store/results_store.h"
+#include "coordinator/store/schema.h"
+#include "coordinator/store/sqlite_handle.h"
+#include "coordinator/store/store_impl.h"
+#include "coordinator/store/student_t.h"
+
+namespace dpw {
+
+using store::BindEpisode;
+using store::BindParam;
+using store::CanonicalJson;
+using store::CurveInsertSql;
+using store::Db;
+using store::IsFinalSweepState;
+using store::kBusyTimeoutMs;
+using store::kCurveBatchRows;
+using store::kMaxTransactionAge;
+using store::kMaxTransactionStatements;
+using store::ParseJobState;
+using store::ParseParamJson;
+using store::ResetOnExit;
+using store::Stmt;
+
+// --- sweeps and their jobs ---
+
+Status ResultsStore::PutSweep(const SweepRecord& sweep) {
+  Impl& m = *impl_;
+  if (sweep.name.empty()) return Status::InvalidArgument(m.path + ": sweep name is empty");
+  return m.InTransaction([&]() -> Status {
+    STORE_ASSIGN_OR_RETURN(q, m.db.Prepare("SELECT spec FROM sweeps WHERE name = ?1"));
+    STORE_RETURN_IF_ERROR(q.BindText(1, sweep.name));
+    STORE_ASSIGN_OR_RETURN(found, q.Step());
+    if (found) {
+      const bool same = q.Text(0) == sweep.spec;
+      q.Reset();
+      if (!same)
+        return Status::InvalidArgument(m.path + ": sweep '" + sweep.name +
+                                       "' already exists with a different spec");
+      STORE_ASSIGN_OR_RETURN(
+          u,
+          m.db.Prepare("UPDATE sweeps SET state = 'running', finished_at = NULL WHERE name = ?1"));
+      STORE_RETURN_IF_ERROR(u.BindText(1, sweep.name));
+      return u.Run();
+    }
+    q.Reset();
+    STORE_ASSIGN_OR_RETURN(
+        ins, m.db.Prepare("INSERT INTO sweeps(name, task, spec, n_jobs, state, created_at) "
+                          "VALUES (?1, ?2, ?3, ?4, 'running', " STORE_SQL_NOW ")"));
+    STORE_RETURN_IF_ERROR(ins.BindText(1, sweep.name));
+    STORE_RETURN_IF_ERROR(ins.BindText(2, sweep.task));
+    STORE_RETURN_IF_ERROR(ins.BindText(3, sweep.spec));
+    STORE_RETURN_IF_ERROR(ins.BindInt(4, sweep.n_jobs));
+    return ins.Run();
+  });
+}
+
+Status ResultsStore::SetSweepState(const std::string& name, const std::string& state) {
+  Impl& m = *impl_;
+  if (state != "running" && !IsFinalSweepState(state))
+    return Status::InvalidArgument(m.path + ": sweep state '" + state +
+                                   "' is not one of running, done, failed, interrupted");
+  return m.InTransaction([&]() -> Status {
+    STORE_ASSIGN_OR_RETURN(
+        u, m.db.Prepare("UPDATE sweeps SET state = ?2, finished_at = CASE WHEN ?2 = 'running' "
+                        "THEN NULL ELSE " STORE_SQL_NOW " END WHERE name = ?1"));
+    STORE_RETURN_IF_ERROR(u.BindText(1, name));
+    STORE_RETURN_IF_ERROR(u.BindText(2, state));
+    STORE_RETURN_IF_ERROR(u.Run());
+    if (sqlite3_changes(m.db.get()) != 1)
+      return Status::NotFound(m.path + ": no sweep named '" + name + "'");
+    if (state != "running" && m.claimed == name) m.claimed.clear();
+    return Status::Ok();
+  });
+}
+
+Status ResultsStore::ClaimSweep(const std::string& name) {
+  Impl& m = *impl_;
+  char host[256] = {};
+  if (gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
+  Status st = m.InTransaction([&]() -> Status {
+    STORE_ASSIGN_OR_RETURN(
+        u, m.db.Prepare("UPDATE sweeps SET state = 'running', finished_at = NULL, "
+                        "coordinator_host = ?2, coordinator_pid = ?3, heartbeat_at = " STORE_SQL_NOW
+                        " WHERE name = ?1"));
+    STORE_RETURN_IF_ERROR(u.BindText(1, name));
+    STORE_RETURN_IF_ERROR(u.BindText(2, host));
+    STORE_RETURN_IF_ERROR(u.BindInt(3, static_cast<int64_t>(getpid())));
+    STORE_RETURN_IF_ERROR(u.Run());
+    if (sqlite3_changes(m.db.get()) != 1)
+      return Status::NotFound(m.path + ": no sweep named '" + name + "'");
+    return Status::Ok();
+  });
+  if (!st.ok()) return st;
+  m.claimed = name;
+  m.last_beat = std::chrono::steady_clock::now();
+  return Status::Ok();
+}
+
+Status ResultsStore::AddSweepJobs(const std::string& sweep, const std::vector<NewJob>& jobs) {
+  Impl& m = *impl_;
+  return m.InTransaction([&]() -> Status {
+    STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
+    int64_t position = 0;
+    {
+      STORE_ASSIGN_OR_RETURN(
+          q,
+          m.db.Prepare("SELECT COALESCE(MAX(position) + 1, 0) FROM sweep_jobs WHERE sweep = ?1"));
+      STORE_RETURN_IF_ERROR(q.BindText(1, sweep));
+      STORE_ASSIGN_OR_RETURN(row, q.Step());
+      if (!row) return Status::Internal(m.path + ": no next position");
+      position = q.Int(0);
+    }
+    const auto& cols = store::ParamColumns();
+    std::string sql = "INSERT INTO jobs(id, task, seed, episodes, params";
+    std::string values = "VALUES (?1, ?2, ?3, ?4, ?5";
+    for (size_t k = 0; k < cols.size(); ++k) {
+      sql += ", " + cols[k];
+      values += ", ?" + std::to_string(6 + k);
+    }
+    sql += ") " + values + ") ON CONFLICT(id) DO NOTHING";
+    STORE_ASSIGN_OR_RETURN(ins_job, m.db.Prepare(sql));
+    STORE_ASSIGN_OR_RETURN(
+        ins_member, m.db.Prepare("INSERT INTO sweep_jobs(sweep, job_id, position, cell) VALUES "
+                                 "(?1, ?2, ?3, ?4) ON CONFLICT(sweep, job_id) DO NOTHING"));
+    for (const NewJob& nj : jobs) {
+      const std::string id = JobId(nj.job);
+      if (nj.id != id)
+        return Status::InvalidArgument(m.path + ": job " + nj.id + ": id does not match its job (" +
+                                       id + ")");
+      STORE_ASSIGN_OR_RETURN(params, CanonicalJson(nj.job.params.values()));
+      STORE_ASSIGN_OR_RETURN(cell, CanonicalJson(nj.cell));
+      STORE_RETURN_IF_ERROR(ins_job.BindText(1, id));
+      STORE_RETURN_IF_ERROR(ins_job.BindText(2, nj.job.task));
+      STORE_RETURN_IF_ERROR(ins_job.BindInt(3, static_cast<int64_t>(nj.job.seed)));
+      STORE_RETURN_IF_ERROR(ins_job.BindInt(4, nj.job.episodes));
+      STORE_RETURN_IF_ERROR(ins_job.BindText(5, params));
+      const auto& values = nj.job.params.values();
+      for (size_t k = 0; k < cols.size(); ++k) {
+        const int idx = static_cast<int>(6 + k);
+        auto it = values.find(cols[k]);
+        STORE_RETURN_IF_ERROR(it == values.end() ? ins_job.BindNull(idx)
+                                                 : BindParam(ins_job, idx, it->second));
+      }
+      STORE_RETURN_IF_ERROR(ins_job.Run());
+      STORE_RETURN_IF_ERROR(ins_member.BindText(1, sweep));
+      STORE_RETURN_IF_ERROR(ins_member.BindText(2, id));
+      STORE_RETURN_IF_ERROR(ins_member.BindInt(3, position));
+      STORE_RETURN_IF_ERROR(ins_member.BindText(4, cell));
+      STORE_RETURN_IF_ERROR(ins_member.Run());
+      if (sqlite3_changes(m.db.get()) == 1) ++position;
+    }
+    return Status::Ok();
+  });
+}
+
+// --- the hot path ---
+
+Status ResultsStore::JobAssigned(const std::string& id, int64_t attempt, const std::string& worker,
+                                 int64_t keep_below) {
+  Impl& m = *impl_;
+  STORE_RETURN_IF_ERROR(m.Begin());
+  STORE_RETURN_IF_ERROR(m.job_assigned.BindText(1, id));
+  STORE_RETURN_IF_ERROR(m.job_assigned.BindInt(2, attempt));
+  STORE_RETURN_IF_ERROR(m.job_assigned.BindText(3, worker));
+  STORE_RETURN_IF_ERROR(m.UpdateJob(m.job_assigned, id));
+  // Rows are only ever stored after their attempt's assignment was recorded (in the same
+  // or an earlier transaction), so a first attempt has none to delete.
+  return attempt > 1 ? m.DeleteCurve(id, keep_below) : Status::Ok();
+}
+
+Status ResultsStore::AppendCurve(const std::string& id, const EpisodeStats* rows, size_t n) {
+  Impl& m = *impl_;
+  if (n == 0) return Status::Ok();
+  STORE_RETURN_IF_ERROR(m.Begin());
+  auto it = m.keys.find(id);
+  if (it == m.keys.end()) {
+    if (m.keys.size() > 100000) m.keys.clear();  // bounded: finished jobs' keys go
+    STORE_RETURN_IF_ERROR(m.job_key.BindText(1, id));
+    STORE_ASSIGN_OR_RETURN(found, m.job_key.Step());
+    if (!found) {
+      m.job_key.Reset();
+      return Status::NotFound(m.path + ": job " + id + ": not stored");
+    }
+    it = m.keys.emplace(id, m.job_key.Int(0)).first;
+    m.job_key.Reset();
+  }
+  const int64_t key = it->second;
+  size_t i = 0;
+  for (; i + kCurveBatchRows <= n; i += kCurveBatchRows) {
+    Stmt& s = m.curve_batch;
+    STORE_RETURN_IF_ERROR(s.BindInt(1, key));
+    for (size_t r = 0; r < kCurveBatchRows; ++r)
+      STORE_RETURN_IF_ERROR(BindEpisode(s, static_cast<int>(2 + 6 * r), rows[i + r]));
+    Status st = s.Run();
+    m.Counted();
+    if (!st.ok()) return st;
+  }
+  for (; i < n; ++i) {
+    Stmt& s = m.curve_one;
+    STORE_RETURN_IF_ERROR(s.BindInt(1, key));
+    STORE_RETURN_IF_ERROR(BindEpisode(s, 2, rows[i]));
+    Status st = s.Run();
+    m.Counted();
+    if (!st.ok()) return st;
+  }
+  return Status::Ok();
+}
+
+Status ResultsStore::JobDone(const std::string& id, uint64_t digest, double cpu_seconds) {
+  Impl& m = *impl_;
+  STORE_RETURN_IF_ERROR(m.Begin());
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016" PRIx64, digest);
+  STORE_RETURN_IF_ERROR(m.job_done.BindText(1, id));
+  STORE_RETURN_IF_ERROR(m.job_done.BindText(2, hex));
+  STORE_RETURN_IF_ERROR(m.job_done.BindDouble(3, cpu_seconds));
+  STORE_RETURN_IF_ERROR(m.UpdateJob(m.job_done, id));
+  return m.DeleteCheckpoint(id);  // a done job resumes from nothing
+}
+
+Status ResultsStore::JobRetry(const std::string& id, int64_t failures, const std::string& error,
+                              int64_t keep_below) {
+  Impl& m = *impl_;
+  STORE_RETURN_IF_ERROR(m.Begin());
+  STORE_RETURN_IF_ERROR(m.job_retry.BindText(1, id));
+  STORE_RETURN_IF_ERROR(m.job_retry.BindInt(2, failures));
+  STORE_RETURN_IF_ERROR(m.job_retry.BindText(3, error));
+  STORE_RETURN_IF_ERROR(m.UpdateJob(m.job_retry, id));
+  return m.DeleteCurve(id, keep_below);
+}
+
+Status ResultsStore::JobFailed(const std::string& id, int64_t failures, const std::string& error,
+                               int64_t keep_below) {
+  Impl& m = *impl_;
+  STORE_RETURN_IF_ERROR(m.Begin());
+  STORE_RETURN_IF_ERROR(m.job_failed.BindText(1, id));
+  STORE_RETURN_IF_ERROR(m.job_failed.BindInt(2, failures));
+  STORE_RETURN_IF_ERROR(m.job_failed.BindText(3, error));
+  STORE_RETURN_IF_ERROR(m.UpdateJob(m.job_failed, id));
+  return m.DeleteCurve(id, keep_below);  // the last attempt's rows were never verified
+}
+
+Status ResultsStore::SaveCheckpoint(const std::string& id, int64_t next_episode,
+                                    uint64_t digest_state, const std::vector<uint8_t>& record) {
+  Impl& m = *impl_;
+  if (next_episode <= 0)
+    return Status::InvalidArgument("job " + id + ": a checkpoint at episode " +
+                                   std::to_string(next_episode));
+  STORE_RETURN_IF_ERROR(m.Begin());
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016" PRIx64, digest_state);
+  Stmt& s = m.save_checkpoint;
+  STORE_RETURN_IF_ERROR(s.BindText(1, id));
+  STORE_RETURN_IF_ERROR(s.BindInt(2, next_episode));
+  STORE_RETURN_IF_ERROR(s.BindText(3, hex));
+  STORE_RETURN_IF_ERROR(s.BindBlob(4, record.data(), record.size()));
+  Status st = s.Run();
+  m.Counted();
+  return st;
+}
+
+Status ResultsStore::DropCheckpoint(const std::string& id) {
+  Impl& m = *impl_;
+  STORE_RETURN_IF_ERROR(m.Begin());
+  return m.DeleteCheckpoint(id);
+}
+
+Status ResultsStore::WorkerSeen(const WorkerRecord& w) {
+  Impl& m = *impl_;
+  STORE_RETURN_IF_ERROR(m.Begin());
+  Stmt& s = m.worker_seen;
+  STORE_RETURN_IF_ERROR(s.BindText(1, w.id));
+  STORE_RETURN_IF_ERROR(s.BindText(2, w.host));
+  STORE_RETURN_IF_ERROR(s.BindInt(3, w.pid));
+  STORE_RETURN_IF_ERROR(s.BindInt(4, w.slots));
+  STORE_RETURN_IF_ERROR(s.BindText(5, w.version));
+  STORE_RETURN_IF_ERROR(s.BindInt(6, w.jobs_done));
+  Status st = s.Run();
+  m.Counted();
+  return st;
+}
+
+Status ResultsStore::WorkerSetAside(const std::string& id, const std::string& why) {
+  Impl& m = *impl_;
+  STORE_RETURN_IF_ERROR(m.Begin());
+  Stmt& s = m.worker_set_aside;
+  STORE_RETURN_IF_ERROR(s.BindText(1, id));
+  STORE_RETURN_IF_ERROR(s.BindText(2, why));
+  Status st = s.Run();
+  m.Counted();
+  return st;
+}
+
+Status ResultsStore::Flush() {
+  if (impl_->mode != Mode::kReadWrite) return Status::Ok();
+  return impl_->Commit();
+}
+
+Status ResultsStore::MaybeFlush() {
+  Impl& m = *impl_;
+  if (!m.claimed.empty()) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - m.last_beat >= std::chrono::duration<double>(kCoordinatorHeartbeatS))
+      STORE_RETURN_IF_ERROR(m.Beat());
+  }
+  if (!m.in_txn) return Status::Ok();
+  if (m.txn_statements > kMaxTransactionStatements ||
+      std::chrono::steady_clock::now() - m.txn_start >= kMaxTransactionAge)
+    return m.Commit();
+  return Status::Ok();
+}
+
+}  // namespace dpw
