@@ -12,13 +12,22 @@ add_library(dpw_coordinator_intake dds_intake.cc)
 target_link_libraries(dpw_coordinator_intake PUBLIC dpw_idl dpw_common)
 
 # The coordinator proper: DDS edge, local workers, progress, the event loop, the
-# commands. (envs only for validating task names and parameters.)
+# commands (commands/, one file each). (envs only for validating task names and parameters.)
 add_library(dpw_coordinator
-  commands.cc
+  commands/cli.cc
+  commands/commands.cc
+  commands/compare_command.cc
+  commands/export_command.cc
+  commands/plot_command.cc
+  commands/results_command.cc
+  commands/resume_command.cc
+  commands/run_session.cc
+  commands/security_command.cc
+  commands/status_command.cc
+  commands/sweep_command.cc
   dds_edge.cc
   local_workers.cc
   progress.cc
-  security_command.cc
   sweep_runner.cc
 )
 target_link_libraries(dpw_coordinator PUBLIC dpw_scheduler dpw_coordinator_intake dpw_analysis dpw_store dpw_idl dpw_envs dpw_security dpw_common

@@ -7,7 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "common/version.h"
-#include "coordinator/commands.h"
+#include "coordinator/commands/commands.h"
 
 int main(int argc, char** argv) {
   // Keep freed memory in the heap: every curve chunk is a ~100 KB buffer, and glibc's

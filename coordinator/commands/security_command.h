@@ -2,9 +2,8 @@
 // multi-host sweep (docs/security.md).
 #pragma once
 
-#include <functional>
-
 #include <CLI/CLI.hpp>
+#include <functional>
 
 namespace dpw {
 

@@ -1,6 +1,7 @@
-#include "coordinator/security_command.h"
+#include "coordinator/commands/security_command.h"
 
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -14,11 +15,6 @@ struct SecurityArgs {
   security::CreateOptions create;
 };
 
-SecurityArgs& S() {
-  static SecurityArgs a;
-  return a;
-}
-
 int Done(const Status& s, const std::string& what) {
   if (!s.ok()) {
     std::fprintf(stderr, "error: %s\n", s.message().c_str());
@@ -29,8 +25,7 @@ int Done(const Status& s, const std::string& what) {
   return 0;
 }
 
-int CreateCmd() {
-  const SecurityArgs& a = S();
+int CreateCmd(const SecurityArgs& a) {
   const Status s = security::CreateSecurityDir(a.dir, a.create);
   std::string msg = "security material for service '" + a.create.service + "' in " + a.dir +
                     ":\n  " + a.dir + "/ca/  the CA (its key never leaves this machine)\n  " +
@@ -42,8 +37,7 @@ int CreateCmd() {
   return Done(s, msg);
 }
 
-int AddWorkerCmd() {
-  const SecurityArgs& a = S();
+int AddWorkerCmd(const SecurityArgs& a) {
   return Done(security::AddWorkerBundle(a.dir, a.name), a.dir + "/worker-" + a.name +
                                                             "/  copy to worker host '" + a.name +
                                                             "', then: dpw-worker --security DIR");
@@ -52,7 +46,8 @@ int AddWorkerCmd() {
 }  // namespace
 
 CLI::App* AddSecurityCommand(CLI::App& app, std::function<int()>* run) {
-  SecurityArgs& a = S();
+  auto args = std::make_shared<SecurityArgs>();
+  SecurityArgs& a = *args;
   auto* sec =
       app.add_subcommand("security",
                          "Make DDS Security material (CA, identities, signed governance and "
@@ -77,7 +72,7 @@ CLI::App* AddSecurityCommand(CLI::App& app, std::function<int()>* run) {
       "add-worker", "Add the bundle DIR/worker-NAME/ signed by DIR's CA, for its service");
   add->add_option("DIR", a.dir, "directory made by 'security create'")->required();
   add->add_option("NAME", a.name, "worker name (dpw-worker's --name)")->required();
-  *run = [=]() { return create->parsed() ? CreateCmd() : AddWorkerCmd(); };
+  *run = [=]() { return create->parsed() ? CreateCmd(*args) : AddWorkerCmd(*args); };
   return sec;
 }
 

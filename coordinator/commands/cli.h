@@ -1,0 +1,56 @@
+// What every dpw-coordinator command shares: exit codes, error lines, the DB and sweep
+// options, and the parsing of --format and --metric.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "common/status.h"
+#include "coordinator/analysis/report.h"
+#include "coordinator/store/results_store.h"
+
+namespace dpw::cli {
+
+// Exit codes of every command.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailedJobs = 1;  // the sweep ended with failed jobs, or a runtime error
+inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitInterrupted = 130;
+
+// A registered subcommand: its CLI11 app, and what runs it once parsed (the exit code).
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+};
+
+// Prints "error: MSG" on stderr; returns `code`.
+int Fail(const std::string& msg, int code = kExitBadInput);
+
+// The options naming a DB and one of its sweeps, and the logging flags.
+struct DbFlags {
+  std::string db = "results.db";
+  std::string sweep;  // empty: the newest sweep of the DB (where optional)
+  bool quiet = false, verbose = false;
+};
+
+// Whether a command takes --sweep.
+enum class SweepOption { kNone, kOptional, kRequired };
+// Adds --db, --sweep (unless kNone) and --quiet/--verbose to `c`, bound to `*f`.
+void AddDbFlags(CLI::App* c, DbFlags* f, SweepOption sweep);
+
+// Opens `f->db` in `mode` and resolves `f->sweep` (the newest sweep when empty); NotFound
+// naming the DB when it has no such sweep (or none at all).
+StatusOr<std::unique_ptr<ResultsStore>> OpenForSweep(DbFlags* f, ResultsStore::Mode mode);
+
+// Returns the --format value `f` (table only when `table_ok`); InvalidArgument otherwise.
+StatusOr<ReportFormat> ParseFormat(const std::string& f, bool table_ok);
+// Returns the --metric value `m` (train or test); InvalidArgument otherwise.
+StatusOr<Metric> ParseMetric(const std::string& m);
+// The exit code of a failed report: bad input (option, nothing to compare) or runtime.
+int ExitCodeOf(const Status& s);
+// Returns the description of sweep `rec` from its stored spec ("" when unreadable).
+std::string Description(const SweepRecord& rec);
+
+}  // namespace dpw::cli

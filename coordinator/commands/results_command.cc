@@ -1,0 +1,41 @@
+// `dpw-coordinator results`: per parameter cell, seeds done and final mean ± 95% CI.
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "coordinator/analysis/report.h"
+#include "coordinator/commands/commands.h"
+
+namespace dpw::cli {
+namespace {
+
+struct ResultsFlags {
+  DbFlags db;
+  std::string format;
+  int64_t window = 20;
+};
+
+int RunResults(ResultsFlags& a) {
+  auto fmt = ParseFormat(a.format.empty() ? "table" : a.format, true);
+  if (!fmt.ok()) return Fail(fmt.status().message());
+  auto store = OpenForSweep(&a.db, ResultsStore::Mode::kReadOnly);
+  if (!store.ok()) return Fail(store.status().message());
+  Status s = WriteResults(**store, a.db.sweep, *fmt, a.window, stdout);
+  return s.ok() ? kExitOk : Fail(s.message(), kExitFailedJobs);
+}
+
+}  // namespace
+
+Command AddResultsCommand(CLI::App& app) {
+  auto f = std::make_shared<ResultsFlags>();
+  auto* c = app.add_subcommand("results",
+                               "Per parameter cell: seeds done and final mean return ± 95% CI");
+  AddDbFlags(c, &f->db, SweepOption::kOptional);
+  c->add_option("--format", f->format, "table | csv | json (default table)");
+  c->add_option("--last", f->window, "episodes at the end of each job to average")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  return {c, [f] { return RunResults(*f); }};
+}
+
+}  // namespace dpw::cli

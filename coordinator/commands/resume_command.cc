@@ -1,0 +1,47 @@
+// `dpw-coordinator resume`: continue an interrupted sweep from the DB alone.
+#include <memory>
+#include <string>
+
+#include "common/logging.h"
+#include "common/sweep_spec.h"
+#include "coordinator/commands/commands.h"
+#include "coordinator/commands/run_session.h"
+#include "envs/task_registry.h"
+
+namespace dpw::cli {
+namespace {
+
+struct ResumeFlags {
+  DbFlags db;
+  RunFlags run;
+};
+
+int RunResume(ResumeFlags& a) {
+  SetUpLogging("dpw-coordinator", a.db.quiet, a.db.verbose);
+  auto store = OpenForSweep(&a.db, ResultsStore::Mode::kReadWriteExisting);
+  if (!store.ok()) return Fail(store.status().message());
+  const std::string& sweep = a.db.sweep;
+  auto rec = (*store)->GetSweep(sweep);
+  if (!rec.ok() || !*rec) return Fail("cannot read sweep " + sweep);
+  auto spec = ParseSweepSpec((*rec)->spec, FindTask, TaskNames());
+  if (!spec.ok()) return Fail("stored spec of sweep " + sweep + ": " + spec.status().message());
+  RunSession session(a.db, a.run);
+  auto run_options = session.Options(*spec);
+  if (!run_options.ok()) return Fail(run_options.status().message());
+  if (Status s = (*store)->ClaimSweep(sweep); !s.ok()) return Fail(s.message());
+  session.WarnIfInsecure(run_options->dds.domain);
+  SweepRunner runner(**store, sweep, *run_options);
+  return session.RunAndReport(runner, **store, sweep, *run_options, nullptr);
+}
+
+}  // namespace
+
+Command AddResumeCommand(CLI::App& app) {
+  auto f = std::make_shared<ResumeFlags>();
+  auto* c = app.add_subcommand("resume", "Continue an interrupted sweep from the DB alone");
+  AddDbFlags(c, &f->db, SweepOption::kOptional);
+  AddRunFlags(c, &f->run);
+  return {c, [f] { return RunResume(*f); }};
+}
+
+}  // namespace dpw::cli

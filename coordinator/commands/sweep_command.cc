@@ -1,0 +1,84 @@
+// `dpw-coordinator sweep SPEC`: expand a spec into jobs, record them, run them.
+#include <spdlog/spdlog.h>
+
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "common/logging.h"
+#include "common/sweep_spec.h"
+#include "coordinator/commands/commands.h"
+#include "coordinator/commands/run_session.h"
+#include "envs/task_registry.h"
+
+namespace dpw::cli {
+namespace {
+
+struct SweepFlags {
+  DbFlags db;
+  RunFlags run;
+  std::string spec_path;
+};
+
+int RunSweep(const SweepFlags& a) {
+  SetUpLogging("dpw-coordinator", a.db.quiet, a.db.verbose);
+  auto spec = LoadSweepSpec(a.spec_path, FindTask, TaskNames());
+  if (!spec.ok()) return Fail(a.spec_path + ": " + spec.status().message());
+  auto jobs = ExpandSweep(*spec, FindTask);
+  if (!jobs.ok()) return Fail(a.spec_path + ": " + jobs.status().message());
+  RunSession session(a.db, a.run);
+  auto run_options = session.Options(*spec);  // checked, like the spec, before anything is written
+  if (!run_options.ok()) return Fail(run_options.status().message());
+  auto store = ResultsStore::Open(a.db.db, ResultsStore::Mode::kReadWrite);
+  if (!store.ok()) return Fail(store.status().message());
+  auto before = (*store)->GetSweep(spec->name);
+  if (!before.ok()) return Fail(before.status().message());
+  SweepRecord rec;
+  rec.name = spec->name;
+  rec.task = spec->task;
+  rec.spec = spec->source;
+  rec.n_jobs = static_cast<int64_t>(jobs->size());
+  if (Status s = (*store)->PutSweep(rec); !s.ok()) return Fail(s.message());
+  if (Status s = (*store)->ClaimSweep(spec->name); !s.ok()) return Fail(s.message());
+  session.WarnIfInsecure(run_options->dds.domain);
+  SweepRunner runner(**store, spec->name, *run_options);
+  // Unless everything is done already, the workers start and discover each other while
+  // the jobs are recorded.
+  if (!(*before && (*before)->state == "done")) {
+    if (Status s = runner.Start(); !s.ok()) return Fail(s.message(), kExitFailedJobs);
+  }
+  std::unordered_map<std::string, Job> by_id;
+  std::vector<SweepJob> expanded = std::move(jobs).value();
+  const size_t n_jobs = expanded.size();
+  {
+    // Freed before the run: freeing these maps after it, in a heap the run has
+    // fragmented, costs ~0.1 s of an otherwise idle machine.
+    std::vector<NewJob> nj;
+    nj.reserve(n_jobs);
+    for (auto& j : expanded) nj.push_back({std::move(j.id), std::move(j.job), std::move(j.cell)});
+    std::vector<SweepJob>().swap(expanded);
+    if (Status s = (*store)->AddSweepJobs(spec->name, nj); !s.ok())
+      return Fail(s.message(), kExitFailedJobs);
+    by_id.reserve(n_jobs);
+    for (auto& j : nj) by_id.emplace(std::move(j.id), std::move(j.job));
+  }
+  spdlog::info("sweep {}: {} jobs ({} × {} seeds) in {}", spec->name, n_jobs,
+               n_jobs / std::max<size_t>(1, spec->seeds.size()), spec->seeds.size(), a.db.db);
+  return session.RunAndReport(runner, **store, spec->name, *run_options, &by_id);
+}
+
+}  // namespace
+
+Command AddSweepCommand(CLI::App& app) {
+  auto f = std::make_shared<SweepFlags>();
+  auto* c = app.add_subcommand("sweep",
+                               "Run a sweep spec: expand it into jobs, run them on "
+                               "workers, store every curve (idempotent)");
+  c->add_option("SPEC", f->spec_path, "sweep spec (TOML)")->required()->check(CLI::ExistingFile);
+  AddDbFlags(c, &f->db, SweepOption::kNone);
+  AddRunFlags(c, &f->run);
+  return {c, [f] { return RunSweep(*f); }};
+}
+
+}  // namespace dpw::cli
