@@ -1,4 +1,4 @@
-// The protocol's timings (README: Fault tolerance), in seconds, in one place: both roles and the pure
+// The protocol's timings (docs/running.md: Fault tolerance), in seconds, in one place: both roles and the pure
 // scheduler read them, so this header holds no DDS types.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Which held assignments need an explicit acknowledgement (README: Fault tolerance): any report of an
+// Which held assignments need an explicit acknowledgement (docs/running.md: Fault tolerance): any report of an
 // attempt (a chunk, its end) acknowledges it, so a worker acknowledges only an assignment
 // whose attempt has reported nothing protocol::kAckDelayS after it arrived. Pure: times
 // are passed in (seconds); no DDS. Not thread-safe.
