@@ -56,7 +56,10 @@ find_package(fmt REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
-find_package(nanoflann REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+# Chart.js (Debian libjs-chart.js), embedded in dpw-coordinator for the dashboard.
+set(DPW_CHARTJS "/usr/share/javascript/chart.js/chart.min.js" CACHE FILEPATH
+    "Chart.js (UMD build) embedded in the dashboard")
 
 add_subdirectory(common)
 add_subdirectory(idl)

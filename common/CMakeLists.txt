@@ -12,6 +12,7 @@ add_library(dpw_common
   quote.cc
   rng.cc
   self_path.cc
+  spec_description.cc
   sweep_spec.cc
   toml_limits.cc
 )

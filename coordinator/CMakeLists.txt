@@ -1,5 +1,6 @@
 add_subdirectory(store)
 add_subdirectory(analysis)
+add_subdirectory(dashboard)
 # coordinator: scheduler (pure), results store (all SQL, in store/), DDS side, queries;
 # dpw-coordinator.
 add_library(dpw_scheduler scheduler.cc)
@@ -17,6 +18,7 @@ add_library(dpw_coordinator
   commands/cli.cc
   commands/commands.cc
   commands/compare_command.cc
+  commands/dashboard_command.cc
   commands/export_command.cc
   commands/plot_command.cc
   commands/results_command.cc
@@ -30,7 +32,7 @@ add_library(dpw_coordinator
   progress.cc
   sweep_runner.cc
 )
-target_link_libraries(dpw_coordinator PUBLIC dpw_scheduler dpw_coordinator_intake dpw_analysis dpw_store dpw_idl dpw_envs dpw_security dpw_common
+target_link_libraries(dpw_coordinator PUBLIC dpw_scheduler dpw_coordinator_intake dpw_dashboard dpw_analysis dpw_store dpw_idl dpw_envs dpw_security dpw_common
                                       CLI11::CLI11 PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(dpw-coordinator main.cc)

@@ -8,11 +8,12 @@ packages=(
   cyclonedds-dev cyclonedds-tools
   libeigen3-dev libopencv-dev libosmesa6-dev
   libsqlite3-dev sqlite3
-  libspdlog-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libnanoflann-dev
+  libspdlog-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libssl-dev openssl
   gnuplot-nox iproute2 procps
   clang libclang-rt-14-dev
+  libcpp-httplib-dev libjs-chart.js chromium
 )
 
 missing=()

@@ -114,18 +114,13 @@ std::string CoordinatorGoneState(const SweepRecord& sweep, const std::string& th
   return "not running (coordinator last seen " + AgeText(sweep.heartbeat_age_s) + " ago)";
 }
 
-namespace {
+bool PidIsAlive(int64_t pid) { return !(kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH); }
 
-// True unless no process `pid` exists on this host.
-bool PidAlive(int64_t pid) { return !(kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH); }
-
-std::string ThisHost() {
+std::string LocalHostName() {
   char host[256] = {};
   if (gethostname(host, sizeof host - 1) != 0) return "";
   return host;
 }
-
-}  // namespace
 
 Status WriteStatus(ResultsStore& store, const SweepRecord& sweep, std::FILE* out) {
   auto p = store.Progress(sweep.name);
@@ -140,7 +135,7 @@ Status WriteStatus(ResultsStore& store, const SweepRecord& sweep, std::FILE* out
   const int64_t total = p->pending + p->running + p->done + p->failed;
   const int64_t left = p->pending + p->running;
   const double rate = static_cast<double>(a->done_recently) / a->rate_window_s;
-  const std::string gone = CoordinatorGoneState(sweep, ThisHost(), PidAlive);
+  const std::string gone = CoordinatorGoneState(sweep, LocalHostName(), PidIsAlive);
   std::string activity;
   char buf[1024];
   const std::string aside =

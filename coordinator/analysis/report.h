@@ -28,6 +28,11 @@ inline constexpr double kCoordinatorGoneAfterS = 15.0;
 std::string CoordinatorGoneState(const SweepRecord& sweep, const std::string& this_host,
                                  bool (*pid_alive)(int64_t pid));
 
+// True unless no process `pid` exists on this host.
+bool PidIsAlive(int64_t pid);
+// Returns this host's name ("" when it cannot be read).
+std::string LocalHostName();
+
 // Returns "12 s", "3 min", "5 h" or "2 days" for a non-negative age in seconds.
 std::string AgeText(double seconds);
 

@@ -10,7 +10,7 @@ std::function<int()> AddCoordinatorCommands(CLI::App& app) {
   std::vector<cli::Command> all = {
       cli::AddSweepCommand(app),   cli::AddResumeCommand(app), cli::AddStatusCommand(app),
       cli::AddResultsCommand(app), cli::AddExportCommand(app), cli::AddPlotCommand(app),
-      cli::AddCompareCommand(app),
+      cli::AddCompareCommand(app),  cli::AddDashboardCommand(app),
   };
   cli::Command security;
   security.app = AddSecurityCommand(app, &security.run);

@@ -1,5 +1,5 @@
 // The dpw-coordinator commands, one file each (DESIGN: docs/design.md §1): sweep, resume,
-// status, results, export, plot, compare, security.
+// status, results, export, plot, compare, dashboard, security.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -23,6 +23,7 @@ Command AddResultsCommand(CLI::App& app);
 Command AddExportCommand(CLI::App& app);
 Command AddPlotCommand(CLI::App& app);
 Command AddCompareCommand(CLI::App& app);
+Command AddDashboardCommand(CLI::App& app);
 
 }  // namespace cli
 }  // namespace dpw

@@ -29,6 +29,7 @@ int RunResume(ResumeFlags& a) {
   auto run_options = session.Options(*spec);
   if (!run_options.ok()) return Fail(run_options.status().message());
   if (Status s = (*store)->ClaimSweep(sweep); !s.ok()) return Fail(s.message());
+  if (Status s = session.StartDashboard(); !s.ok()) return Fail(s.message(), kExitFailedJobs);
   session.WarnIfInsecure(run_options->dds.domain);
   SweepRunner runner(**store, sweep, *run_options);
   return session.RunAndReport(runner, **store, sweep, *run_options, nullptr);

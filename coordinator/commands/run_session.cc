@@ -72,6 +72,24 @@ void AddRunFlags(CLI::App* c, RunFlags* f) {
                 "interrupted job resumes from its last one (0: no checkpoints)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1e6));
+  f->dashboard = c->add_option("--dashboard", f->dashboard_port,
+                               "serve the live dashboard on 127.0.0.1:PORT (default 8765; 0: any "
+                               "free port) while the sweep runs, and print its URL")
+                     ->expected(0, 1)
+                     ->check(CLI::Range(0, 65535));
+}
+
+Status RunSession::StartDashboard() {
+  if (run_.dashboard == nullptr || run_.dashboard->count() == 0) return Status::Ok();
+  dashboard::ServerOptions o;
+  o.db = db_.db;
+  o.port = run_.dashboard_port.empty() ? 8765 : std::stoi(run_.dashboard_port);
+  auto s = dashboard::Server::Start(o);
+  if (!s.ok()) return s.status();
+  dashboard_ = std::move(s).value();
+  std::fprintf(stdout, "dashboard: %s\n", dashboard_->url().c_str());
+  std::fflush(stdout);
+  return Status::Ok();
 }
 
 void RunSession::WarnIfInsecure(int domain) {

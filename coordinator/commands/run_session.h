@@ -14,6 +14,7 @@
 #include "common/status.h"
 #include "common/sweep_spec.h"
 #include "coordinator/commands/cli.h"
+#include "coordinator/dashboard/server.h"
 #include "coordinator/store/results_store.h"
 #include "coordinator/sweep_runner.h"
 
@@ -33,6 +34,8 @@ struct RunFlags {
   std::string heartbeat;
   std::string security;  // the coordinator's bundle
   bool insecure = false;
+  CLI::Option* dashboard = nullptr;  // --dashboard [PORT]: given when count() > 0
+  std::string dashboard_port;       // its value ("" when given without one)
 };
 
 // Adds the run options to `c`, bound to `*f`.
@@ -52,6 +55,9 @@ class RunSession {
   // Warns once, when the sweep is about to join DDS `domain`, that it runs without DDS
   // Security (an open sweep without --security or --insecure).
   void WarnIfInsecure(int domain);
+  // With --dashboard, serves the DB's dashboard on loopback until the session ends and
+  // prints its URL once; IoError when it cannot listen.
+  Status StartDashboard();
   // Runs `runner` until done or interrupted, then prints the outcome from `store` while
   // the workers exit; returns the exit code.
   int RunAndReport(SweepRunner& runner, ResultsStore& store, const std::string& sweep,
@@ -65,6 +71,7 @@ class RunSession {
   const DbFlags& db_;
   const RunFlags& run_;
   std::unique_ptr<security::EphemeralSecurity> ephemeral_;
+  std::unique_ptr<dashboard::Server> dashboard_;
   bool warn_insecure_ = false;
 };
 

@@ -41,6 +41,7 @@ int RunSweep(const SweepFlags& a) {
   rec.n_jobs = static_cast<int64_t>(jobs->size());
   if (Status s = (*store)->PutSweep(rec); !s.ok()) return Fail(s.message());
   if (Status s = (*store)->ClaimSweep(spec->name); !s.ok()) return Fail(s.message());
+  if (Status s = session.StartDashboard(); !s.ok()) return Fail(s.message(), kExitFailedJobs);
   session.WarnIfInsecure(run_options->dds.domain);
   SweepRunner runner(**store, spec->name, *run_options);
   // Unless everything is done already, the workers start and discover each other while

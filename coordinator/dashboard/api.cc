@@ -1,0 +1,286 @@
+#include "coordinator/dashboard/api.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <set>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "common/spec_description.h"
+#include "coordinator/analysis/compare.h"
+#include "coordinator/analysis/report.h"
+#include "coordinator/analysis/text_format.h"
+#include "coordinator/store/results_store.h"
+
+namespace dpw::dashboard {
+
+using nlohmann::json;
+
+Reply ErrorReply(int status, const std::string& message) {
+  Reply r;
+  r.status = status;
+  r.body = json({{"error", message}}).dump() + "\n";
+  return r;
+}
+
+namespace {
+
+// A running sweep's curves are recomputed at most this often, whatever the number of
+// clients polling them.
+constexpr double kCurvesMinAgeS = 2.0;
+
+Reply JsonReply(const json& j) {
+  Reply r;
+  r.body = j.dump() + "\n";
+  return r;
+}
+
+// The HTTP status of a store error.
+int StatusOf(const Status& s) {
+  switch (s.code()) {
+    case Status::Code::kNotFound:
+      return 404;
+    case Status::Code::kInvalidArgument:
+      return 400;
+    default:
+      return 500;
+  }
+}
+
+Reply FromStatus(const Status& s) { return ErrorReply(StatusOf(s), s.message()); }
+
+// Splits "/api/a/b" into {"a", "b"}.
+std::vector<std::string> Segments(const std::string& path) {
+  std::vector<std::string> out;
+  size_t i = 5;  // after "/api/"
+  while (i <= path.size()) {
+    size_t j = path.find('/', i);
+    if (j == std::string::npos) j = path.size();
+    if (j > i) out.push_back(path.substr(i, j - i));
+    i = j + 1;
+  }
+  return out;
+}
+
+// Returns "" when every parameter of `q` is in `allowed`, else the 400 message.
+std::string UnknownParameter(const Query& q, const std::set<std::string>& allowed) {
+  for (const auto& [k, v] : q) {
+    if (allowed.count(k)) continue;
+    std::string list;
+    for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+    return "unknown query parameter '" + k + "'" +
+           (list.empty() ? " (this route takes none)" : " (this route takes: " + list + ")");
+  }
+  return "";
+}
+
+// The single value of parameter `name` ("" when absent).
+std::string Param(const Query& q, const std::string& name) {
+  auto it = q.find(name);
+  return it == q.end() ? "" : it->second;
+}
+
+// Parses parameter `name` as an integer in [lo, hi]; `*out` keeps its value when absent.
+std::string IntParam(const Query& q, const std::string& name, int64_t lo, int64_t hi,
+                     int64_t* out) {
+  const std::string v = Param(q, name);
+  if (v.empty()) return "";
+  char* end = nullptr;
+  errno = 0;
+  const long long n = std::strtoll(v.c_str(), &end, 10);
+  if (errno != 0 || *end != '\0' || n < lo || n > hi)
+    return "query parameter '" + name + "': '" + v + "' is not an integer in [" +
+           std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  *out = n;
+  return "";
+}
+
+// Parses parameter `metric` ("train" by default).
+std::string MetricParam(const Query& q, Metric* out) {
+  const std::string v = Param(q, "metric");
+  if (v.empty() || v == "train") {
+    *out = Metric::kTrain;
+  } else if (v == "test") {
+    *out = Metric::kTest;
+  } else {
+    return "query parameter 'metric': '" + v + "' is neither train nor test";
+  }
+  return "";
+}
+
+// Runs `write` into a memory buffer and returns what it wrote.
+template <typename F>
+StatusOr<std::string> Capture(F&& write) {
+  char* buf = nullptr;
+  size_t len = 0;
+  std::FILE* f = open_memstream(&buf, &len);
+  if (!f) return Status::IoError("open_memstream failed");
+  Status s = write(f);
+  std::fclose(f);
+  std::string text(buf ? buf : "", len);
+  std::free(buf);
+  if (!s.ok()) return s;
+  return text;
+}
+
+json SweepSummary(ResultsStore& store, const SweepRecord& rec) {
+  json j = {{"name", rec.name},          {"task", rec.task},
+            {"state", rec.state},        {"n_jobs", rec.n_jobs},
+            {"created_at", rec.created_at}, {"finished_at", rec.finished_at},
+            {"description", SpecDescription(rec.spec)}};
+  const std::string gone = CoordinatorGoneState(rec, LocalHostName(), PidIsAlive);
+  j["running"] = rec.state == "running" && gone.empty();
+  if (!gone.empty()) j["state_text"] = gone;
+  auto p = store.Progress(rec.name);
+  if (p.ok()) {
+    j["pending"] = p->pending;
+    j["in_flight"] = p->running;
+    j["done"] = p->done;
+    j["failed"] = p->failed;
+    j["episodes_stored"] = p->episodes_stored;
+    j["cpu_seconds"] = p->cpu_seconds;
+  }
+  return j;
+}
+
+}  // namespace
+
+// The routes, with access to the Api's cache.
+class ApiRoutes {
+ public:
+  static Reply Sweeps(Api& api, ResultsStore& store, const Query& q) {
+    if (auto e = UnknownParameter(q, {}); !e.empty()) return ErrorReply(400, e);
+    auto all = store.ListSweeps();
+    if (!all.ok()) return FromStatus(all.status());
+    json arr = json::array();
+    for (const auto& rec : *all) arr.push_back(SweepSummary(store, rec));
+    (void)api;
+    return JsonReply({{"db", api.db_path()}, {"sweeps", arr}});
+  }
+
+  static Reply Sweep(ResultsStore& store, const SweepRecord& rec, const Query& q) {
+    if (auto e = UnknownParameter(q, {}); !e.empty()) return ErrorReply(400, e);
+    json j = SweepSummary(store, rec);
+    auto a = store.Activity(rec.name, 15.0, 60.0);
+    if (a.ok()) {
+      j["live_workers"] = a->live_workers;
+      j["set_aside"] = a->set_aside;
+    }
+    return JsonReply(j);
+  }
+
+  static Reply Cells(ResultsStore& store, const SweepRecord& rec, const Query& q) {
+    if (auto e = UnknownParameter(q, {"last"}); !e.empty()) return ErrorReply(400, e);
+    int64_t last = 20;
+    if (auto e = IntParam(q, "last", 1, 1000000000, &last); !e.empty()) return ErrorReply(400, e);
+    auto text = Capture(
+        [&](std::FILE* f) { return WriteResults(store, rec.name, ReportFormat::kJson, last, f); });
+    if (!text.ok()) return FromStatus(text.status());
+    Reply r;
+    r.body = std::move(text).value();
+    return r;
+  }
+
+  static Reply Compare(ResultsStore& store, const SweepRecord& rec, const Query& q) {
+    if (auto e = UnknownParameter(q, {"metric", "last", "at_episode"}); !e.empty())
+      return ErrorReply(400, e);
+    ValueRule rule;
+    if (auto e = MetricParam(q, &rule.metric); !e.empty()) return ErrorReply(400, e);
+    rule.last = rule.metric == Metric::kTest ? 1 : 20;
+    if (auto e = IntParam(q, "last", 1, 1000000000, &rule.last); !e.empty())
+      return ErrorReply(400, e);
+    if (auto e = IntParam(q, "at_episode", 0, 1000000000, &rule.at_episode); !e.empty())
+      return ErrorReply(400, e);
+    auto text = Capture([&](std::FILE* f) {
+      return WriteComparison(store, rec.name, rule, ReportFormat::kJson, f);
+    });
+    if (!text.ok()) {
+      // Nothing to compare (one value per cell, no done job) is an answer, not an error.
+      if (text.status().code() == Status::Code::kInvalidArgument ||
+          text.status().code() == Status::Code::kNotFound)
+        return JsonReply({{"sweep", rec.name}, {"comparisons", json::array()},
+                          {"note", text.status().message()}});
+      return FromStatus(text.status());
+    }
+    Reply r;
+    r.body = std::move(text).value();
+    return r;
+  }
+
+  static Reply Curves(Api& api, ResultsStore& store, const SweepRecord& rec, const Query& q) {
+    if (auto e = UnknownParameter(q, {"metric"}); !e.empty()) return ErrorReply(400, e);
+    Metric metric = Metric::kTrain;
+    if (auto e = MetricParam(q, &metric); !e.empty()) return ErrorReply(400, e);
+    auto p = store.Progress(rec.name);
+    if (!p.ok()) return FromStatus(p.status());
+    const std::string key = rec.name + "\n" + (metric == Metric::kTest ? "test" : "train");
+    const auto now = std::chrono::steady_clock::now();
+    {
+      std::lock_guard<std::mutex> lock(api.mu_);
+      auto it = api.curves_.find(key);
+      if (it != api.curves_.end()) {
+        const bool same = it->second.done == p->done && it->second.failed == p->failed &&
+                          it->second.state == rec.state;
+        const bool fresh =
+            std::chrono::duration<double>(now - it->second.at).count() < kCurvesMinAgeS;
+        if (same || fresh) {
+          Reply r;
+          r.body = it->second.body;
+          return r;
+        }
+      }
+    }
+    auto curves = store.CellCurves(rec.name, metric);
+    if (!curves.ok()) return FromStatus(curves.status());
+    json cells = json::array();
+    for (const auto& c : *curves) {
+      json episode = json::array(), mean = json::array(), ci95 = json::array(),
+           n = json::array();
+      for (const auto& pt : c.points) {
+        episode.push_back(pt.episode);
+        mean.push_back(JsonNumber(pt.mean));
+        ci95.push_back(JsonNumber(pt.ci95));
+        n.push_back(pt.n);
+      }
+      cells.push_back({{"cell", CellJson(c.cell)},
+                       {"episode", episode},
+                       {"mean", mean},
+                       {"ci95", ci95},
+                       {"n", n}});
+    }
+    Reply r;
+    r.body = json({{"sweep", rec.name},
+                   {"metric", metric == Metric::kTest ? "test" : "train"},
+                   {"cells", cells}})
+                 .dump() +
+             "\n";
+    std::lock_guard<std::mutex> lock(api.mu_);
+    api.curves_[key] = {p->done, p->failed, rec.state, now, r.body};
+    return r;
+  }
+};
+
+Reply Api::Handle(const std::string& path, const Query& query) {
+  const std::vector<std::string> seg = Segments(path);
+  if (seg.empty()) return ErrorReply(404, "no such route: " + path);
+  auto opened = ResultsStore::Open(db_path_, ResultsStore::Mode::kReadOnly);
+  if (!opened.ok()) return FromStatus(opened.status());
+  ResultsStore& store = **opened;
+  if (seg[0] == "sweeps" && seg.size() == 1) return ApiRoutes::Sweeps(*this, store, query);
+  if (seg[0] == "sweeps" && seg.size() <= 3) {
+    auto rec = store.GetSweep(seg[1]);
+    if (!rec.ok()) return FromStatus(rec.status());
+    if (!*rec) return ErrorReply(404, "no sweep named '" + seg[1] + "'");
+    if (seg.size() == 2) return ApiRoutes::Sweep(store, **rec, query);
+    if (seg[2] == "cells") return ApiRoutes::Cells(store, **rec, query);
+    if (seg[2] == "curves") return ApiRoutes::Curves(*this, store, **rec, query);
+    if (seg[2] == "compare") return ApiRoutes::Compare(store, **rec, query);
+  }
+  return ErrorReply(404, "no such route: " + path);
+}
+
+}  // namespace dpw::dashboard

@@ -1,0 +1,287 @@
+// dpwsweep dashboard: draws the page the path names (/, /sweep/NAME, /job/ID) from the
+// JSON API under /api/ (docs/dashboard.md), and keeps it live while a sweep runs.
+"use strict";
+
+// Colour-blind-safe colours (Okabe–Ito), the same as `dpw-coordinator plot`.
+const COLOURS = ["#0072b2", "#d55e00", "#009e73", "#cc79a7", "#e69f00", "#56b4e9",
+                 "#000000", "#f0e442"];
+const POLL_MS = 1000;        // live counts while a sweep runs
+const HEAVY_POLL_MS = 5000;  // curves, tables and comparisons while it runs
+
+const params = new URLSearchParams(location.search);
+if (params.get("token")) sessionStorage.setItem("dpw_token", params.get("token"));
+const token = sessionStorage.getItem("dpw_token");
+
+async function api(path, query) {
+  const q = new URLSearchParams(query || {});
+  const url = "/api/" + path + (q.toString() ? "?" + q : "");
+  const headers = token ? { Authorization: "Bearer " + token } : {};
+  const res = await fetch(url, { headers, cache: "no-store" });
+  const body = await res.json();
+  if (!res.ok) throw new Error(body.error || res.statusText);
+  return body;
+}
+
+function el(tag, attrs, ...children) {
+  const e = document.createElement(tag);
+  for (const [k, v] of Object.entries(attrs || {})) {
+    if (v === undefined || v === null) continue;
+    if (k === "class") e.className = v;
+    else if (k === "text") e.textContent = v;
+    else e.setAttribute(k, v);
+  }
+  for (const c of children) e.append(c instanceof Node ? c : document.createTextNode(String(c)));
+  return e;
+}
+
+function fmt(x, digits) {
+  if (x === null || x === undefined || Number.isNaN(x)) return "–";
+  if (typeof x !== "number") return String(x);
+  return Math.abs(x) >= 1e6 || (Math.abs(x) < 1e-3 && x !== 0) ? x.toExponential(3)
+                                                                : x.toFixed(digits ?? 2);
+}
+
+function fmtValue(v) {
+  return typeof v === "number" ? String(Number(v.toPrecision(4))) : String(v);
+}
+
+function clock(s) {
+  if (!Number.isFinite(s) || s < 0) return "?";
+  s = Math.round(s);
+  const h = Math.floor(s / 3600), m = Math.floor(s / 60) % 60, r = s % 60;
+  return h + ":" + String(m).padStart(2, "0") + ":" + String(r).padStart(2, "0");
+}
+
+function progressBar(done, failed, total) {
+  const bar = el("span", { class: "bar", title: done + " done, " + failed + " failed of " + total });
+  const d = el("span");
+  d.style.width = (total ? 100 * done / total : 0) + "%";
+  const f = el("span", { class: "failed" });
+  f.style.width = (total ? 100 * failed / total : 0) + "%";
+  bar.append(f, d);
+  return bar;
+}
+
+function table(id, columns, rows) {
+  const t = el("table", { id });
+  t.append(el("thead", {}, el("tr", {}, ...columns.map(c =>
+    el("th", { class: c.num ? "num" : null, text: c.title })))));
+  const tb = el("tbody");
+  for (const r of rows) {
+    tb.append(el("tr", {}, ...columns.map(c => {
+      const v = c.value(r);
+      const td = el("td", { class: c.num ? "num" : null, "data-key": c.key });
+      if (c.num && typeof v === "number") td.setAttribute("data-value", String(v));
+      if (v instanceof Node) td.append(v); else td.textContent = c.num ? fmt(v) : v;
+      return td;
+    })));
+  }
+  t.append(tb);
+  return t;
+}
+
+// --- the sweeps page -------------------------------------------------------------
+
+async function sweepsPage(main) {
+  const data = await api("sweeps");
+  document.getElementById("db").textContent = data.db;
+  document.title = "dpwsweep — " + data.db;
+  const rows = data.sweeps.slice().reverse();
+  main.replaceChildren(
+    el("h1", { text: "Sweeps" }),
+    rows.length === 0 ? el("p", { class: "muted", text: "No sweeps in this DB yet." }) :
+    table("sweeps", [
+      { title: "sweep", key: "name", value: s => el("a", { href: "/sweep/" + encodeURIComponent(s.name), text: s.name }) },
+      { title: "task", key: "task", value: s => s.task },
+      { title: "state", key: "state", value: s => s.state_text || s.state },
+      { title: "progress", key: "progress", value: s => progressBar(s.done, s.failed, s.n_jobs) },
+      { title: "done", key: "done", num: true, value: s => s.done },
+      { title: "failed", key: "failed", num: true, value: s => s.failed },
+      { title: "total", key: "n_jobs", num: true, value: s => s.n_jobs },
+      { title: "created", key: "created_at", value: s => s.created_at.replace("T", " ").slice(0, 19) },
+      { title: "description", key: "description", value: s => s.description || "" },
+    ], rows));
+  return rows.some(s => s.running);
+}
+
+// --- one sweep ---------------------------------------------------------------------
+
+const sweepView = { lineKey: null, metric: "train", charts: [], samples: [], lastHeavy: 0 };
+
+function varyingKeys(cells) {
+  const values = {};
+  for (const c of cells) for (const [k, v] of Object.entries(c.cell)) {
+    (values[k] = values[k] || new Set()).add(JSON.stringify(v));
+  }
+  return Object.keys(values).filter(k => values[k].size > 1);
+}
+
+function drawCurves(container, curves) {
+  for (const c of sweepView.charts) c.destroy();
+  sweepView.charts = [];
+  container.replaceChildren();
+  if (!curves.cells.length) {
+    container.append(el("p", { class: "muted", text: "No job is done yet." }));
+    return;
+  }
+  const keys = varyingKeys(curves.cells);
+  const lineKey = keys.includes(sweepView.lineKey) ? sweepView.lineKey : null;
+  const panels = new Map();
+  for (const c of curves.cells) {
+    const rest = Object.entries(c.cell).filter(([k]) => k !== lineKey && keys.includes(k));
+    const title = rest.map(([k, v]) => k + "=" + fmtValue(v)).join(", ") || "all";
+    if (!panels.has(title)) panels.set(title, []);
+    panels.get(title).push(c);
+  }
+  const style = getComputedStyle(document.documentElement);
+  const fg = style.getPropertyValue("--fg").trim(), grid = style.getPropertyValue("--line").trim();
+  for (const [title, cells] of panels) {
+    const canvas = el("canvas");
+    container.append(el("div", { class: "panel" }, el("h3", { text: title }), canvas));
+    const datasets = [];
+    cells.forEach((c, i) => {
+      const colour = COLOURS[i % COLOURS.length];
+      const label = lineKey ? lineKey + "=" + fmtValue(c.cell[lineKey]) : "mean";
+      const pts = (ys) => c.episode.map((e, j) => ({ x: e, y: ys[j] }));
+      const lo = c.mean.map((m, j) => m - (c.ci95[j] || 0));
+      const hi = c.mean.map((m, j) => m + (c.ci95[j] || 0));
+      datasets.push({ label: label + " −CI", data: pts(lo), borderWidth: 0, pointRadius: 0,
+                      backgroundColor: colour + "33", fill: false, hidden: false, ci: true });
+      datasets.push({ label: label + " +CI", data: pts(hi), borderWidth: 0, pointRadius: 0,
+                      backgroundColor: colour + "33", fill: "-1", ci: true });
+      datasets.push({ label, data: pts(c.mean), borderColor: colour, backgroundColor: colour,
+                      borderWidth: 1.5, pointRadius: 0, fill: false });
+    });
+    sweepView.charts.push(new Chart(canvas, {
+      type: "line",
+      data: { datasets },
+      options: {
+        animation: false, parsing: false, normalized: true, responsive: true,
+        maintainAspectRatio: false,
+        scales: { x: { type: "linear", title: { display: true, text: "episode", color: fg },
+                       ticks: { color: fg }, grid: { color: grid } },
+                  y: { title: { display: true, text: curves.metric + " return (mean ± 95% CI)", color: fg },
+                       ticks: { color: fg }, grid: { color: grid } } },
+        plugins: { legend: { labels: { color: fg, filter: (item, data) => !data.datasets[item.datasetIndex].ci } },
+                   tooltip: { enabled: false } },
+      },
+    }));
+  }
+}
+
+function cellsTable(cells) {
+  const keys = cells.cells.length ? Object.keys(cells.cells[0].cell) : [];
+  const any_test = cells.cells.some(c => "test_mean" in c);
+  const cols = keys.map(k => ({ title: k, key: "cell." + k, value: c => fmtValue(c.cell[k]) }));
+  cols.push({ title: "seeds", key: "seeds_done", num: true, value: c => c.seeds_done });
+  cols.push({ title: "final mean", key: "final_mean", num: true, value: c => c.final_mean });
+  cols.push({ title: "± 95% CI", key: "final_ci95", num: true, value: c => c.final_ci95 });
+  if (any_test) {
+    cols.push({ title: "test mean", key: "test_mean", num: true, value: c => c.test_mean });
+    cols.push({ title: "± 95% CI", key: "test_ci95", num: true, value: c => c.test_ci95 });
+  }
+  return table("cells", cols, cells.cells);
+}
+
+function compareTable(cmp) {
+  const rows = cmp.comparisons || [];
+  if (!rows.length) return el("p", { class: "muted", id: "compare-note", text: cmp.note || "Nothing to compare yet." });
+  const keys = rows[0].cell ? Object.keys(rows[0].cell) : [];
+  const cols = keys.map(k => ({ title: k, key: "cell." + k, value: r => fmtValue(r.cell[k]) }));
+  for (const [k, t] of [["a", "a"], ["b", "b"]]) {
+    cols.push({ title: t, key: k, value: r => fmtValue(r[k] ?? r["lambda_" + k]) });
+  }
+  cols.push({ title: "n a", key: "n_a", num: true, value: r => r.n_a });
+  cols.push({ title: "n b", key: "n_b", num: true, value: r => r.n_b });
+  cols.push({ title: "mean a", key: "mean_a", num: true, value: r => r.mean_a });
+  cols.push({ title: "mean b", key: "mean_b", num: true, value: r => r.mean_b });
+  cols.push({ title: "verdict", key: "verdict", value: r => r.verdict });
+  return table("compare", cols, rows);
+}
+
+async function sweepPage(main, name) {
+  const s = await api("sweeps/" + encodeURIComponent(name));
+  document.title = "dpwsweep — " + s.name;
+  const now = performance.now() / 1000;
+  sweepView.samples.push({ t: now, done: s.done, episodes: s.episodes_stored });
+  while (sweepView.samples.length > 1 && now - sweepView.samples[0].t > 30) sweepView.samples.shift();
+  const first = sweepView.samples[0];
+  const dt = now - first.t;
+  const jps = dt > 0.5 ? (s.done - first.done) / dt : NaN;
+  const eps = dt > 0.5 ? (s.episodes_stored - first.episodes) / dt : NaN;
+  const left = s.n_jobs - s.done - s.failed;
+  let root = document.getElementById("sweep-root");
+  if (!root || root.dataset.name !== name) {
+    root = el("div", { id: "sweep-root", "data-name": name });
+    const lineSel = el("select", { id: "line-key" });
+    const metricSel = el("select", { id: "metric" }, el("option", { value: "train", text: "train" }),
+                         el("option", { value: "test", text: "test" }));
+    lineSel.addEventListener("change", () => { sweepView.lineKey = lineSel.value; sweepView.lastHeavy = 0; tick(); });
+    metricSel.addEventListener("change", () => { sweepView.metric = metricSel.value; sweepView.lastHeavy = 0; tick(); });
+    root.append(
+      el("h1", {}, el("span", { id: "sweep-name", text: s.name }), " ",
+         el("span", { class: "muted", id: "sweep-task", text: "(" + s.task + ")" })),
+      el("p", { id: "summary", class: "stats" }),
+      el("h2", { text: "Curves" }),
+      el("div", { class: "controls" },
+         el("label", {}, "lines by ", lineSel), el("label", {}, "metric ", metricSel)),
+      el("div", { class: "panels", id: "curves" }),
+      el("h2", { text: "Final return per cell" }), el("div", { id: "cells-box" }),
+      el("h2", {}, "Comparison by ", el("span", { id: "compare-key", text: "λ" })),
+      el("div", { id: "compare-box" }));
+    main.replaceChildren(root);
+  }
+  const summary = document.getElementById("summary");
+  summary.replaceChildren(
+    el("span", {}, progressBar(s.done, s.failed, s.n_jobs)),
+    el("span", { id: "state", text: s.state_text || s.state }),
+    el("span", {}, el("b", { id: "count-done", text: s.done }), " done"),
+    el("span", {}, el("b", { id: "count-in-flight", text: s.in_flight }), " in flight"),
+    el("span", { class: s.failed ? "bad" : null }, el("b", { id: "count-failed", text: s.failed }), " failed"),
+    el("span", {}, "of ", el("b", { id: "count-total", text: s.n_jobs })),
+    el("span", {}, el("b", { id: "live-workers", text: s.live_workers ?? "–" }), " live workers"),
+    el("span", { id: "rate", text: s.running ? fmt(jps, 1) + " jobs/s, " + fmt(eps, 0) + " episodes/s" : "" }),
+    el("span", { id: "eta", text: s.running ? "ETA " + (left === 0 ? "0:00:00" : clock(left / jps)) : "" }));
+  const heavyDue = performance.now() - sweepView.lastHeavy > (s.running ? HEAVY_POLL_MS : 1e12);
+  if (heavyDue) {
+    sweepView.lastHeavy = performance.now();
+    const [curves, cells, cmp] = await Promise.all([
+      api("sweeps/" + encodeURIComponent(name) + "/curves", { metric: sweepView.metric }),
+      api("sweeps/" + encodeURIComponent(name) + "/cells"),
+      api("sweeps/" + encodeURIComponent(name) + "/compare", { metric: sweepView.metric }),
+    ]);
+    const keys = varyingKeys(curves.cells.length ? curves.cells : cells.cells);
+    const sel = document.getElementById("line-key");
+    if (sweepView.lineKey === null) sweepView.lineKey = keys.includes("lambda") ? "lambda" : (keys[0] || "");
+    sel.replaceChildren(...keys.map(k => el("option", { value: k, text: k })));
+    sel.value = sweepView.lineKey;
+    drawCurves(document.getElementById("curves"), curves);
+    document.getElementById("cells-box").replaceChildren(cellsTable(cells));
+    document.getElementById("compare-box").replaceChildren(compareTable(cmp));
+  }
+  return s.running;
+}
+
+// --- the loop ------------------------------------------------------------------------
+
+async function draw() {
+  const main = document.getElementById("main");
+  const path = location.pathname;
+  if (path.startsWith("/sweep/")) return sweepPage(main, decodeURIComponent(path.slice(7)));
+  return sweepsPage(main);
+}
+
+let timer = null;
+async function tick() {
+  clearTimeout(timer);
+  const live = document.getElementById("live");
+  try {
+    const running = await draw();
+    live.textContent = running ? "live" : "";
+    if (running) timer = setTimeout(tick, POLL_MS);
+  } catch (e) {
+    document.getElementById("main").replaceChildren(el("p", { class: "bad", id: "error", text: "error: " + e.message }));
+  }
+}
+
+tick();
