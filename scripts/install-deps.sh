@@ -13,6 +13,7 @@ packages=(
   libssl-dev openssl
   gnuplot-nox iproute2 procps
   clang libclang-rt-14-dev
+  python3 python3-venv python3-pip python3-pandas python3-matplotlib
 )
 
 missing=()
