@@ -1,6 +1,7 @@
 """A dpwsweep results DB opened read-only: sweeps, jobs, curves, cells and comparisons."""
 
 import contextlib
+import itertools
 import json
 import math
 import os
@@ -10,7 +11,7 @@ import urllib.parse
 from typing import Any, Dict, Iterable, List, Optional, Sequence, Union
 
 from . import _compare, _sql, _stats
-from ._table import Table, load_pandas
+from ._table import Table, build_repeated, jobs_last_id, load_pandas
 
 try:
     import tomllib as _toml
@@ -24,6 +25,9 @@ SCHEMA_VERSION = 3
 OLDEST_SCHEMA_VERSION = 1
 
 Sweeps = Union[None, str, Sequence[str]]
+
+# The columns of a curve row after the job's: `export`'s.
+_CURVE_COLUMNS = ("episode", "train_return", "test_return", "steps", "n_states", "n_actions")
 
 
 class DbError(Exception):
@@ -274,51 +278,53 @@ class Database:
             return self._mean_curves(names, members, params, keys, metric)
 
     def _long_curves(self, names, members, params):
-        t = self._table(["sweep", "job_id", "seed"], params,
-                        ["episode", "train_return", "test_return", "steps", "n_states",
-                         "n_actions"])
-        cols = ("episode", "train_return", "test_return", "steps", "n_states", "n_actions")
+        # Per job its constants (one row of `jobs`) and its number of curve rows; the curve
+        # columns themselves as plain lists: build_repeated expands the jobs without a
+        # Python object per row and column.
+        jobs = self._table(["sweep", "job_id", "seed"], params, [])
+        counts: List[int] = []
+        curve: Dict[str, list] = {c: [] for c in _CURVE_COLUMNS}
         for n in names:
             by_id = {m["job_id"]: m for m in members[n]}
-            block: Dict[str, list] = {c: [] for c in cols}
-            current = None
-
-            def flush():
-                if current is not None and block["episode"]:
-                    m = by_id[current]
-                    constants = {"sweep": n, "job_id": current, "seed": m["seed"]}
-                    constants.update(m["params"])
-                    t.add_block(constants, block)
-
-            for r in self._con.execute(_sql.CURVE_ROWS, {"sweep": n}):
-                if r[0] != current:
-                    flush()
-                    current = r[0]
-                    block = {c: [] for c in cols}
-                for c, v in zip(cols, r[1:]):
-                    block[c].append(v)
-            flush()
-        return t.build(self._pd)
+            cur = self._con.execute(_sql.CURVE_ROWS, {"sweep": n})
+            while True:
+                chunk = cur.fetchmany(65536)
+                if not chunk:
+                    break
+                columns = list(zip(*chunk))
+                for c, values in zip(_CURVE_COLUMNS, columns[1:]):
+                    curve[c].extend(values)
+                for job_id, run in itertools.groupby(columns[0]):
+                    k = sum(1 for _ in run)
+                    if jobs_last_id(jobs) == (n, job_id):
+                        counts[-1] += k
+                        continue
+                    m = by_id[job_id]
+                    row = {"sweep": n, "job_id": job_id, "seed": m["seed"]}
+                    row.update(m["params"])
+                    jobs.add(row)
+                    counts.append(k)
+        return build_repeated(self._pd, jobs, counts, curve)
 
     def _mean_curves(self, names, members, params, keys, metric):
         value_at = 2 if metric == "train" else 3
         t = self._table(["sweep"] + keys, [p for p in params if p not in keys],
                         ["episode", "n", "mean", "stddev", "ci95"])
         for n in names:
-            by_id = {m["job_id"]: m for m in members[n]}
+            group_of: Dict[str, tuple] = {}  # job id → its group's values of `keys`
             groups: Dict[tuple, Dict[int, List[float]]] = {}
             shared: Dict[tuple, _Constant] = {}
-            seen_job = set()
-            for r in self._con.execute(_sql.CURVE_ROWS, {"sweep": n}):
-                m = by_id[r[0]]
+            for m in members[n]:
+                if m["state"] != "done":
+                    continue
                 values = dict(m["params"], seed=m["seed"])
                 g = tuple(values.get(k) for k in keys)
-                if r[0] not in seen_job:
-                    seen_job.add(r[0])
-                    shared.setdefault(g, _Constant()).add(m["params"])
+                group_of[m["job_id"]] = g
+                shared.setdefault(g, _Constant()).add(m["params"])
+            for r in self._con.execute(_sql.CURVE_ROWS, {"sweep": n}):
                 x = r[value_at]
                 if x is not None:
-                    groups.setdefault(g, {}).setdefault(r[1], []).append(x)
+                    groups.setdefault(group_of[r[0]], {}).setdefault(r[1], []).append(x)
             for g, by_episode in groups.items():
                 constant = {k: v for k, v in shared[g].values.items() if k not in keys}
                 for episode in sorted(by_episode):

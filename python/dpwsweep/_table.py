@@ -41,27 +41,15 @@ class Table:
             col.append(row.get(k))
         self._n += 1
 
-    def add_block(self, constants: dict, columns: Dict[str, list]) -> None:
-        """Appends len(next(iter(columns.values()))) rows: `constants` repeated in each, and
-        the values of `columns` (lists of equal length) one per row."""
-        n = len(next(iter(columns.values()))) if columns else 0
-        row = dict(constants)
-        row.update({k: None for k in columns})
-        for k in row:
-            if k not in self._cols:
-                self._cols[k] = [None] * self._n
-        for k, col in self._cols.items():
-            if k in columns:
-                col.extend(columns[k])
-            else:
-                col.extend([row.get(k)] * n)
-        self._n += n
-
     def drop_empty(self, columns) -> None:
         """Removes those of `columns` that are None in every row."""
         for c in columns:
             if c in self._cols and all(v is None for v in self._cols[c]):
                 del self._cols[c]
+
+    def last(self, column: str):
+        """Returns the value of `column` in the last row (the table is not empty)."""
+        return self._cols[column][-1]
 
     def __len__(self) -> int:
         return self._n
@@ -72,3 +60,32 @@ class Table:
             return pandas.DataFrame(self._cols, columns=list(self._cols))
         names = list(self._cols)
         return [dict(zip(names, vals)) for vals in zip(*self._cols.values())]
+
+
+def jobs_last_id(jobs: Table):
+    """Returns (sweep, job_id) of the last row of a table of jobs, or None when empty."""
+    if len(jobs) == 0:
+        return None
+    return jobs.last("sweep"), jobs.last("job_id")
+
+
+def build_repeated(pandas, left: Table, counts: List[int], right: Dict[str, list]):
+    """Returns the rows of `left`, row i repeated counts[i] times, beside the columns of
+    `right` (each of sum(counts) values): a DataFrame (with `pandas`) or a list of dicts."""
+    if pandas is not None:
+        import numpy
+        jobs = left.build(pandas)
+        index = numpy.repeat(numpy.arange(len(counts)), counts)
+        expanded = jobs.take(index).reset_index(drop=True)
+        return pandas.concat([expanded, pandas.DataFrame(right, columns=list(right))], axis=1)
+    out = []
+    names = list(right)
+    values = list(zip(*right.values()))
+    pos = 0
+    for base, k in zip(left.build(None), counts):
+        for row in values[pos:pos + k]:
+            d = dict(base)
+            d.update(zip(names, row))
+            out.append(d)
+        pos += k
+    return out
