@@ -273,8 +273,9 @@ class Database:
             known = set(params) | {"seed"}
             for k in keys:
                 if k not in known:
+                    grid = ", ".join(self._grid(names, []))
                     raise ValueError(f"by: '{k}' is not a parameter of sweep(s) "
-                                     f"{', '.join(names)} (grid: {', '.join(self._grid(names, []))})")
+                                     f"{', '.join(names)} (grid: {grid})")
             return self._mean_curves(names, members, params, keys, metric)
 
     def _long_curves(self, names, members, params):

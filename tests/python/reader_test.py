@@ -11,6 +11,7 @@ Usage: reader_test.py COORDINATOR_BIN   ($PYTHONPATH holds python/, $DPW_WORKER 
 """
 
 import hashlib
+import importlib.util
 import json
 import math
 import os
@@ -323,11 +324,9 @@ class WithPandas(ReaderChecks, unittest.TestCase):
 
     @classmethod
     def setUpClass(cls):
-        try:
-            import pandas  # noqa: F401
-        except ImportError as e:
-            print(f"reader_test: pandas is not importable ({e}): the DataFrame half is "
-                  "skipped (Debian: apt-get install python3-pandas)", file=sys.stderr)
+        if importlib.util.find_spec("pandas") is None:
+            print(f"reader_test: pandas is not importable by {sys.executable}: the DataFrame "
+                  "half is skipped (Debian: apt-get install python3-pandas)", file=sys.stderr)
             raise unittest.SkipTest("pandas is not installed")
 
     def test_dataframe_types(self):
