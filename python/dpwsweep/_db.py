@@ -1,6 +1,7 @@
 """A dpwsweep results DB opened read-only: sweeps, jobs, curves, cells and comparisons."""
 
 import contextlib
+import errno
 import itertools
 import json
 import math
@@ -36,8 +37,8 @@ class DbError(Exception):
 
 def _params_order(grid: List[str], seen: Iterable[str]) -> List[str]:
     # The grid keys in the spec's order, then every other parameter by name.
-    rest = sorted(set(seen) - set(grid))
-    return [k for k in grid if k in set(seen)] + rest
+    seen = set(seen)
+    return [k for k in grid if k in seen] + sorted(seen - set(grid))
 
 
 class _Constant:
@@ -64,27 +65,53 @@ class Database:
         self.path = os.fspath(path)
         self._pd = load_pandas(pandas)
         if not os.path.exists(self.path):
-            raise FileNotFoundError(2, "no such dpwsweep results DB", self.path)
+            raise FileNotFoundError(errno.ENOENT, "no such dpwsweep results DB", self.path)
         if os.path.isdir(self.path):
-            raise IsADirectoryError(21, "a directory, not a dpwsweep results DB", self.path)
+            raise IsADirectoryError(errno.EISDIR, "a directory, not a dpwsweep results DB",
+                                    self.path)
         if os.path.getsize(self.path) == 0:
             raise DbError(f"{self.path}: empty file, not a dpwsweep results DB")
-        uri = "file:" + urllib.parse.quote(os.path.abspath(self.path)) + "?mode=ro"
-        if immutable:
-            uri += "&immutable=1"
-        self._con = sqlite3.connect(uri, uri=True, timeout=10.0, isolation_level=None)
+        self.snapshot = immutable
+        self._depth = 0
+        self._con = self._connect(immutable)
         try:
-            self._check()
+            try:
+                self._check()
+            except sqlite3.OperationalError as e:
+                if immutable or not self._cannot_make_shm():
+                    raise DbError(f"{self.path}: cannot read it ({e})") from None
+                if _size(self.path + "-wal") > 0:
+                    raise DbError(f"{self.path}: cannot read it in a directory this process "
+                                  f"cannot write: its write-ahead log {self.path}-wal has no "
+                                  f"{self.path}-shm; copy the DB and its -wal to a writable "
+                                  "directory") from None
+                # A WAL DB on a read-only file system without its -shm and with no WAL
+                # content to miss: read the file as an immutable snapshot (as the CLI does).
+                self._con.close()
+                self._con = self._connect(True)
+                self.snapshot = True
+                self._check()
         except BaseException:
             self._con.close()
             raise
-        self._depth = 0
+
+    def _connect(self, immutable: bool) -> sqlite3.Connection:
+        uri = "file:" + urllib.parse.quote(os.path.abspath(self.path)) + "?mode=ro"
+        if immutable:
+            uri += "&immutable=1"
+        return sqlite3.connect(uri, uri=True, timeout=10.0, isolation_level=None)
+
+    def _cannot_make_shm(self) -> bool:
+        directory = os.path.dirname(os.path.abspath(self.path))
+        return _size(self.path + "-shm") < 0 and not os.access(directory, os.W_OK)
 
     def _check(self) -> None:
         try:
             app = self._con.execute("PRAGMA application_id").fetchone()[0]
             version = self._con.execute("PRAGMA user_version").fetchone()[0]
             self._con.execute("PRAGMA query_only = ON")
+        except sqlite3.OperationalError:
+            raise
         except sqlite3.DatabaseError as e:
             raise DbError(f"{self.path}: not a dpwsweep results DB ({e})") from None
         if app != APPLICATION_ID:
@@ -473,6 +500,14 @@ class Database:
             raise ValueError(f"sweep '{name}': no cell has two {label} values to compare "
                              f"({label} must be a [grid] key of the sweep)")
         return pairs
+
+
+def _size(path: str) -> int:
+    """Returns the size of the file at `path`, -1 when there is none."""
+    try:
+        return os.path.getsize(path)
+    except OSError:
+        return -1
 
 
 def _finite(v: float) -> Optional[float]:

@@ -410,6 +410,64 @@ class BadFiles(unittest.TestCase):
                              "the DB changed while only the reader read it")
 
 
+class ReadOnlyFileSystem(unittest.TestCase):
+    """A DB on a read-only file system (a read-only bind mount in a mount namespace of the
+    test's own: needs root and unshare)."""
+
+    SCRIPT = """
+import dpwsweep, sys
+try:
+    db = dpwsweep.open(sys.argv[1], pandas=False)
+    print("snapshot", db.snapshot, len(db.cells("th")))
+except dpwsweep.DbError as e:
+    print("DbError", e)
+"""
+
+    def setUp(self):
+        if os.geteuid() != 0 or shutil.which("unshare") is None:
+            print("reader_test: not root or no unshare: the read-only file system test is "
+                  "skipped", file=sys.stderr)
+            self.skipTest("needs root and unshare")
+        self.dir = tempfile.mkdtemp(prefix="dpw-py-ro-")
+
+    def tearDown(self):
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+    def read_only(self, path):
+        """Returns what SCRIPT prints for `path` with its folder mounted read-only."""
+        d = os.path.dirname(path)
+        cmd = (f"mount --bind {d} {d} && mount -o remount,bind,ro {d} && "
+               f"{sys.executable} -c '{self.SCRIPT}' {path}")
+        r = subprocess.run(["unshare", "-m", "sh", "-c", cmd], capture_output=True, text=True,
+                           timeout=60)
+        if r.returncode != 0 and "mount" in r.stderr:
+            self.skipTest(f"cannot mount read-only here: {r.stderr.strip()}")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        return r.stdout.strip()
+
+    def test_without_wal_content_reads_a_snapshot(self):
+        os.mkdir(os.path.join(self.dir, "a"))
+        p = os.path.join(self.dir, "a", "results.db")
+        shutil.copy(state["db"], p)
+        self.assertEqual(self.read_only(p), "snapshot True 6")
+
+    def test_with_wal_content_says_what_to_do(self):
+        os.mkdir(os.path.join(self.dir, "b"))
+        work = os.path.join(self.dir, "work.db")
+        shutil.copy(state["db"], work)
+        con = sqlite3.connect(work)
+        con.execute("PRAGMA journal_mode = WAL")
+        con.execute("INSERT INTO workers(id) VALUES ('py-test')")
+        con.commit()
+        p = os.path.join(self.dir, "b", "results.db")
+        shutil.copy(work, p)
+        shutil.copy(work + "-wal", p + "-wal")  # while `con` holds it: the WAL has content
+        con.close()
+        self.assertGreater(os.path.getsize(p + "-wal"), 0)
+        out = self.read_only(p)
+        self.assertIn("has no " + p + "-shm; copy the DB and its -wal to a writable", out)
+
+
 if __name__ == "__main__":
     print(f"reader_test: python {sys.version.split()[0]} at {sys.executable}, dpwsweep from "
           f"{os.path.dirname(dpwsweep.__file__)}", file=sys.stderr)
