@@ -2,13 +2,42 @@
 
 Student's t distribution for any (non-integer) degrees of freedom and Welch's
 unequal-variance t-test, so that `Database.compare` gives the numbers of
-`dpw-coordinator compare` (to the last bits of libm's lgamma). Pure functions.
+`dpw-coordinator compare`: bit for bit where the C library's lgamma can be called
+(ctypes), else to the last bits of CPython's own math.lgamma. Pure functions.
 """
 
 import math
 from typing import NamedTuple, Sequence
 
 _NAN = float("nan")
+
+
+def _c_lgamma():
+    """Returns the C library's lgamma (what coordinator/stats.cc calls), or None.
+
+    CPython's math.lgamma is its own implementation, which differs from glibc's in the
+    last bits; with the C one, p-values and intervals equal the CLI's bit for bit."""
+    try:
+        import ctypes
+        import ctypes.util
+        try:
+            lib = ctypes.CDLL("libm.so.6")
+        except OSError:
+            name = ctypes.util.find_library("m")
+            if name is None:
+                return None
+            lib = ctypes.CDLL(name)
+        f = lib.lgamma
+        f.restype = ctypes.c_double
+        f.argtypes = [ctypes.c_double]
+        if abs(f(4.5) - math.lgamma(4.5)) > 1e-12:  # not the function it should be
+            return None
+        return f
+    except (ImportError, OSError, AttributeError):
+        return None
+
+
+_lgamma = _c_lgamma() or math.lgamma
 
 
 def _beta_continued_fraction(a: float, b: float, x: float) -> float:
@@ -53,7 +82,7 @@ def _incomplete_beta(a: float, b: float, x: float) -> float:
         return 0.0
     if x >= 1.0:
         return 1.0
-    front = math.exp(math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b) + a * math.log(x) +
+    front = math.exp(_lgamma(a + b) - _lgamma(a) - _lgamma(b) + a * math.log(x) +
                      b * math.log1p(-x))
     if x < (a + 1.0) / (a + b + 2.0):
         return front * _beta_continued_fraction(a, b, x) / a

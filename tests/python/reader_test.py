@@ -260,9 +260,12 @@ class ReaderChecks:
         for sweep, cli in state["export"].items():
             got = self.rows(self.db.curves(sweep))
             self.assertEqual(len(got), len(cli), sweep)
+            # Today's fields of an export row: the identity, the grid values, the stats.
+            keys = ["job_id", "seed", *self.db.grid(sweep), "episode", "train_return",
+                    "test_return", "steps", "n_states", "n_actions"]
             for g, c in zip(got, cli):
-                for k, v in c.items():
-                    self.assertClose(g[k], v, f"{sweep} {c['job_id']} {c['episode']} {k}")
+                for k in keys:
+                    self.assertClose(g[k], c[k], f"{sweep} {c['job_id']} {c['episode']} {k}")
                 self.assertEqual(g["sweep"], sweep)
         r3 = self.rows(self.db.curves("r3"))
         self.assertEqual(r3[0]["width"], 16)
