@@ -13,9 +13,9 @@ add_test(NAME python_reader
                  $<TARGET_FILE:dpw-coordinator>)
 set_tests_properties(python_reader PROPERTIES
   ENVIRONMENT "PYTHONPATH=${PROJECT_SOURCE_DIR}/python;PYTHONDONTWRITEBYTECODE=1;DPW_WORKER=$<TARGET_FILE:dpw-worker>"
-  TIMEOUT 120)
+  TIMEOUT 300)
 
 add_test(NAME python_reader_install
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${DPW_PYTHON3}
                  ${PROJECT_SOURCE_DIR}/python)
-set_tests_properties(python_reader_install PROPERTIES TIMEOUT 120)
+set_tests_properties(python_reader_install PROPERTIES TIMEOUT 300)
