@@ -15,6 +15,7 @@ import importlib.util
 import json
 import math
 import os
+import re
 import shutil
 import sqlite3
 import subprocess
@@ -411,6 +412,19 @@ class BadFiles(unittest.TestCase):
         with open(state["db"], "rb") as f:
             self.assertEqual(hashlib.sha256(f.read()).hexdigest(), state["sha"],
                              "the DB changed while only the reader read it")
+
+
+class SchemaVersion(unittest.TestCase):
+    def test_reader_knows_the_stores_schema(self):
+        header = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
+                              "coordinator", "store", "results_store.h")
+        with open(header) as f:
+            m = re.search(r"kStoreSchemaVersion = (\d+);", f.read())
+        self.assertIsNotNone(m, f"no kStoreSchemaVersion in {header}")
+        self.assertEqual(
+            dpwsweep.SCHEMA_VERSION, int(m.group(1)),
+            "the store's schema changed: check what python/dpwsweep reads (python/dpwsweep/"
+            "_sql.py) and set SCHEMA_VERSION in python/dpwsweep/_db.py")
 
 
 class ReadOnlyFileSystem(unittest.TestCase):
