@@ -155,8 +155,7 @@ class Database:
                 self._con.execute("COMMIT")
 
     def _names(self, sweep: Sweeps) -> List[str]:
-        known = [r[0] for r in self._con.execute(
-            "SELECT name FROM sweeps ORDER BY created_at, rowid")]
+        known = [r[0] for r in self._con.execute(_sql.SWEEP_NAMES)]
         if sweep is None:
             return known
         names = [sweep] if isinstance(sweep, str) else list(sweep)
@@ -233,8 +232,7 @@ class Database:
             names = self._names(sweep)
             cells = []
             for n in names:
-                cells += [json.loads(c) for (c,) in self._con.execute(
-                    "SELECT DISTINCT cell FROM sweep_jobs WHERE sweep = ?", (n,))]
+                cells += [json.loads(c) for (c,) in self._con.execute(_sql.CELLS, (n,))]
             return self._grid(names, cells)
 
     def jobs(self, sweep: Sweeps = None, *, last: int = 20):

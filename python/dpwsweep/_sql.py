@@ -23,7 +23,11 @@ SWEEPS = (
     "FROM sweeps AS s LEFT JOIN sweep_jobs AS sj ON sj.sweep = s.name "
     "LEFT JOIN jobs AS j ON j.id = sj.job_id GROUP BY s.name ORDER BY s.created_at, s.rowid")
 
+SWEEP_NAMES = "SELECT name FROM sweeps ORDER BY created_at, rowid"
+
 SWEEP_SPEC = "SELECT spec, task FROM sweeps WHERE name = ?"
+
+CELLS = "SELECT DISTINCT cell FROM sweep_jobs WHERE sweep = ?"
 
 # Every member job of :sweep in membership order, with its final values (done jobs only).
 MEMBERS = (
