@@ -17,10 +17,12 @@ import math
 import os
 import re
 import shutil
+import signal
 import sqlite3
 import subprocess
 import sys
 import tempfile
+import threading
 import unittest
 
 import dpwsweep
@@ -70,6 +72,24 @@ lambda = [0.0, 0.5]
 """,
 }
 
+# Started without workers and interrupted: λ = 0 and 0.5 at init 1 are th's jobs (the same
+# ids, reused: done), λ = 0.75 is new (pending).
+PARTIAL = ("mix", """
+name = "mix"
+task = "treasure_hunt"
+seeds = 4
+episodes = 30
+[params]
+alpha = 0.15
+gamma = 0.85
+eval_every = 10
+eval_episodes = 3
+init = 1
+[grid]
+lambda = [0.0, 0.5, 0.75]
+""")
+SWEEPS = [*SPECS, PARTIAL[0]]
+
 # The CLI invocations whose JSON the reader must reproduce: (sweep, extra args, kwargs).
 COMPARISONS = [
     ("th", [], {}),
@@ -80,6 +100,7 @@ COMPARISONS = [
     ("r3", [], {}),
     ("r3", ["--metric", "test"], {"metric": "test"}),
     ("one", [], {}),
+    ("mix", [], {}),
 ]
 
 state = {}
@@ -91,6 +112,31 @@ def run_cli(*args) -> str:
         raise AssertionError(f"dpw-coordinator {' '.join(args)} exited {r.returncode}: "
                              f"{r.stderr}")
     return r.stdout
+
+
+def run_interrupted(spec, d, db, domain):
+    """Runs sweep `spec` (name, text) with no workers and interrupts it (SIGINT) once it
+    has stored its jobs: its jobs not done before stay pending."""
+    path = os.path.join(d, spec[0] + ".toml")
+    with open(path, "w") as f:
+        f.write(spec[1])
+    p = subprocess.Popen([COORDINATOR, "sweep", path, "--db", db, "--local-workers", "0",
+                          "--domain", domain, "--service", f"py-idle-{os.getpid()}"],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    watchdog = threading.Timer(60, p.kill)  # the deadline of the whole run
+    watchdog.start()
+    try:
+        seen = []
+        for line in p.stderr:  # "sweep mix: 12 jobs (…) in …" once the jobs are stored
+            seen.append(line)
+            if f"sweep {spec[0]}: " in line and " jobs (" in line:
+                p.send_signal(signal.SIGINT)
+                break
+        p.communicate()
+    finally:
+        watchdog.cancel()
+    if not any(" jobs (" in line for line in seen):
+        raise AssertionError(f"sweep {spec[0]} without workers: {''.join(seen)}")
 
 
 def setUpModule():
@@ -107,13 +153,14 @@ def setUpModule():
             f.write(text)
         run_cli("sweep", spec, "--db", db, "--local-workers", "2", "--domain", domain,
                 "--service", f"py-{os.getpid()}", "--quiet")
+    run_interrupted(PARTIAL, d, db, domain)
     state["results"] = {(s, last): json.loads(run_cli("results", "--db", db, "--sweep", s,
                                                       "--format", "json", "--last", str(last)))
-                        for s in SPECS for last in (20, 3)}
+                        for s in SWEEPS for last in (20, 3)}
     state["compare"] = [json.loads(run_cli("compare", "--db", db, "--sweep", s, *args,
                                            "--format", "json")) for s, args, _ in COMPARISONS]
     state["export"] = {s: json.loads(run_cli("export", "--db", db, "--sweep", s,
-                                             "--format", "json")) for s in SPECS}
+                                             "--format", "json")) for s in SWEEPS}
     with open(db, "rb") as f:
         state["sha"] = hashlib.sha256(f.read()).hexdigest()
 
@@ -155,7 +202,7 @@ class ReaderChecks:
 
     def test_sweeps(self):
         rows = self.rows(self.db.sweeps())
-        self.assertEqual([r["name"] for r in rows], ["th", "r3", "one"])
+        self.assertEqual([r["name"] for r in rows], ["th", "r3", "one", "mix"])
         by = {r["name"]: r for r in rows}
         self.assertEqual(by["th"]["task"], "treasure_hunt")
         self.assertEqual(by["r3"]["task"], "room3d")
@@ -167,6 +214,9 @@ class ReaderChecks:
             self.assertEqual(by[name]["failed"], 0)
             self.assertEqual(by[name]["state"], "done")
             self.assertIsNotNone(by[name]["finished_at"])
+        mix = by["mix"]
+        self.assertEqual((mix["state"], mix["n_jobs"], mix["done"], mix["pending"],
+                          mix["finished_at"] is None), ("interrupted", 12, 8, 4, False))
         self.assertIn('name = "th"', self.db.spec("th"))
         self.assertEqual(self.db.grid("th"), ["lambda", "init"])
         self.assertEqual(self.db.grid("r3"), ["shaping", "lambda"])
@@ -197,7 +247,12 @@ class ReaderChecks:
         self.assertIsNone(both[0]["shaping"])
         self.assertEqual(both[-1]["width"], 16)
         self.assertIsNone(both[-1]["variant"])
-        self.assertEqual(len(self.rows(self.db.jobs())), 38)
+        self.assertEqual(len(self.rows(self.db.jobs())), 38 + 12)
+        pending = [r for r in self.rows(self.db.jobs("mix")) if r["lambda"] == 0.75]
+        self.assertEqual(len(pending), 4)
+        for r in pending:
+            self.assertEqual((r["state"], r["final_mean"], r["episodes_stored"]),
+                             ("pending", None, 0))
         keys = list(both[0])
         self.assertEqual(keys[:5], ["sweep", "job_id", "seed", "lambda", "init"])
 
@@ -214,6 +269,10 @@ class ReaderChecks:
                     if k in c:
                         self.assertClose(g[k], c[k], f"{sweep} last={last} {c['cell']} {k}")
                 self.assertEqual(g["sweep"], sweep)
+        mix = self.rows(self.db.cells("mix"))
+        self.assertEqual([(r["lambda"], r["n_jobs"], r["seeds_done"]) for r in mix],
+                         [(0.0, 4, 4), (0.5, 4, 4), (0.75, 4, 0)])
+        self.assertIsNone(mix[2]["final_mean"])
         one = self.rows(self.db.cells("one"))
         self.assertEqual([(r["seeds_done"], r["final_stddev"], r["final_ci95"]) for r in one],
                          [(1, 0.0, 0.0), (1, 0.0, 0.0)])
@@ -274,7 +333,7 @@ class ReaderChecks:
 
     def test_curves_by_grid_equal_curve_stats(self):
         con = sqlite3.connect(state["db"])
-        for sweep in SPECS:
+        for sweep in SWEEPS:
             grid = self.db.grid(sweep)
             view = {}
             for cell, ep, n, mean, sd, ci, nt, mt, ct in con.execute(
