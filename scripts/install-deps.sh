@@ -14,6 +14,7 @@ packages=(
   gnuplot-nox iproute2 procps
   clang libclang-rt-14-dev
   libcpp-httplib-dev libjs-chart.js chromium
+  python3 python3-venv python3-pip python3-pandas python3-matplotlib
 )
 
 missing=()
