@@ -202,7 +202,7 @@ class ApiRoutes {
       // Nothing to compare (one value per cell, no done job) is an answer, not an error.
       if (text.status().code() == Status::Code::kInvalidArgument ||
           text.status().code() == Status::Code::kNotFound)
-        return JsonReply({{"sweep", rec.name}, {"comparisons", json::array()},
+        return JsonReply({{"sweep", rec.name}, {"pairs", json::array()},
                           {"note", text.status().message()}});
       return FromStatus(text.status());
     }

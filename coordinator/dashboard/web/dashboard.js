@@ -37,6 +37,7 @@ function el(tag, attrs, ...children) {
 function fmt(x, digits) {
   if (x === null || x === undefined || Number.isNaN(x)) return "–";
   if (typeof x !== "number") return String(x);
+  if (Number.isInteger(x) && Math.abs(x) < 1e15) return String(x);
   return Math.abs(x) >= 1e6 || (Math.abs(x) < 1e-3 && x !== 0) ? x.toExponential(3)
                                                                 : x.toFixed(digits ?? 2);
 }
@@ -106,7 +107,7 @@ async function sweepsPage(main) {
 
 // --- one sweep ---------------------------------------------------------------------
 
-const sweepView = { lineKey: null, metric: "train", charts: [], samples: [], lastHeavy: 0 };
+const sweepView = { lineKey: null, metric: "train", charts: [], samples: [], lastHeavy: -Infinity };
 
 function varyingKeys(cells) {
   const values = {};
@@ -183,13 +184,13 @@ function cellsTable(cells) {
   return table("cells", cols, cells.cells);
 }
 
-function compareTable(cmp) {
-  const rows = cmp.comparisons || [];
+function compareTable(cmp, by) {
+  const rows = cmp.pairs || [];
   if (!rows.length) return el("p", { class: "muted", id: "compare-note", text: cmp.note || "Nothing to compare yet." });
   const keys = rows[0].cell ? Object.keys(rows[0].cell) : [];
   const cols = keys.map(k => ({ title: k, key: "cell." + k, value: r => fmtValue(r.cell[k]) }));
-  for (const [k, t] of [["a", "a"], ["b", "b"]]) {
-    cols.push({ title: t, key: k, value: r => fmtValue(r[k] ?? r["lambda_" + k]) });
+  for (const k of ["a", "b"]) {
+    cols.push({ title: by + " " + k, key: by + "_" + k, value: r => fmtValue(r[by + "_" + k]) });
   }
   cols.push({ title: "n a", key: "n_a", num: true, value: r => r.n_a });
   cols.push({ title: "n b", key: "n_b", num: true, value: r => r.n_b });
@@ -216,8 +217,8 @@ async function sweepPage(main, name) {
     const lineSel = el("select", { id: "line-key" });
     const metricSel = el("select", { id: "metric" }, el("option", { value: "train", text: "train" }),
                          el("option", { value: "test", text: "test" }));
-    lineSel.addEventListener("change", () => { sweepView.lineKey = lineSel.value; sweepView.lastHeavy = 0; tick(); });
-    metricSel.addEventListener("change", () => { sweepView.metric = metricSel.value; sweepView.lastHeavy = 0; tick(); });
+    lineSel.addEventListener("change", () => { sweepView.lineKey = lineSel.value; sweepView.lastHeavy = -Infinity; tick(); });
+    metricSel.addEventListener("change", () => { sweepView.metric = metricSel.value; sweepView.lastHeavy = -Infinity; tick(); });
     root.append(
       el("h1", {}, el("span", { id: "sweep-name", text: s.name }), " ",
          el("span", { class: "muted", id: "sweep-task", text: "(" + s.task + ")" })),
@@ -257,7 +258,7 @@ async function sweepPage(main, name) {
     sel.value = sweepView.lineKey;
     drawCurves(document.getElementById("curves"), curves);
     document.getElementById("cells-box").replaceChildren(cellsTable(cells));
-    document.getElementById("compare-box").replaceChildren(compareTable(cmp));
+    document.getElementById("compare-box").replaceChildren(compareTable(cmp, cmp.by || "lambda"));
   }
   return s.running;
 }
