@@ -26,8 +26,9 @@ if [ "$sanitize" = 1 ]; then
   bash scripts/build.sh build-asan -DDPW_WERROR=ON -DDPW_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
   # Heavy tests run once, in the -Werror build above, not again here: the lossy-links
   # sweeps (minutes of resends), the network-namespace hosts, the long-job checkpoint
-  # sweeps, the hostile peer's long insecure sweeps and sixteen local workers.
-  heavy='^(lossy_links_test|netns_test|checkpoint_service_test)\.'
+  # sweeps, the hostile peer's long insecure sweeps, sixteen local workers and the
+  # browser (headless Chromium).
+  heavy='^(lossy_links_test|netns_test|checkpoint_service_test|dashboard_test)\.'
   heavy+='|^hostile_peer_test\.HostilePeerTest\.(AnInsecure|TwoSweeps)|SixteenLocalWorkers'
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
     ctest --test-dir build-asan -j "$(nproc)" --output-on-failure -E "$heavy"

@@ -1,11 +1,11 @@
 // `dpw-coordinator dashboard`: serve a results DB's live web page and JSON API.
+#include <spdlog/spdlog.h>
+
 #include <atomic>
 #include <csignal>
 #include <cstdio>
 #include <memory>
 #include <string>
-
-#include <spdlog/spdlog.h>
 
 #include "common/logging.h"
 #include "coordinator/commands/commands.h"
@@ -41,11 +41,9 @@ int RunDashboard(DashboardFlags& a) {
   return kExitOk;
 }
 
-  
 // Adds --bind, --port and --token, bound to `*s`.
 void AddDashboardServerFlags(CLI::App* c, dashboard::ServerOptions* s) {
-  c->add_option("--bind", s->bind,
-                "address to listen on; any other than loopback requires a token")
+  c->add_option("--bind", s->bind, "address to listen on; any other than loopback requires a token")
       ->capture_default_str();
   c->add_option("--port", s->port, "TCP port (0: any free port)")
       ->capture_default_str()
@@ -60,9 +58,9 @@ void AddDashboardServerFlags(CLI::App* c, dashboard::ServerOptions* s) {
 
 Command AddDashboardCommand(CLI::App& app) {
   auto f = std::make_shared<DashboardFlags>();
-  auto* c = app.add_subcommand(
-      "dashboard", "Serve a live web page of a DB's sweeps: progress, curves, results, "
-                   "comparisons (read-only; docs/dashboard.md)");
+  auto* c = app.add_subcommand("dashboard",
+                               "Serve a live web page of a DB's sweeps: progress, curves, results, "
+                               "comparisons (read-only; docs/dashboard.md)");
   AddDbFlags(c, &f->db, SweepOption::kNone);
   AddDashboardServerFlags(c, &f->server);
   return {c, [f] { return RunDashboard(*f); }};

@@ -35,7 +35,7 @@ struct RunFlags {
   std::string security;  // the coordinator's bundle
   bool insecure = false;
   CLI::Option* dashboard = nullptr;  // --dashboard [PORT]: given when count() > 0
-  std::string dashboard_port;       // its value ("" when given without one)
+  std::string dashboard_port;        // its value ("" when given without one)
 };
 
 // Adds the run options to `c`, bound to `*f`.

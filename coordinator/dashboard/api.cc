@@ -4,11 +4,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <utility>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "common/spec_description.h"
 #include "coordinator/analysis/compare.h"
@@ -128,9 +127,12 @@ StatusOr<std::string> Capture(F&& write) {
 }
 
 json SweepSummary(ResultsStore& store, const SweepRecord& rec) {
-  json j = {{"name", rec.name},          {"task", rec.task},
-            {"state", rec.state},        {"n_jobs", rec.n_jobs},
-            {"created_at", rec.created_at}, {"finished_at", rec.finished_at},
+  json j = {{"name", rec.name},
+            {"task", rec.task},
+            {"state", rec.state},
+            {"n_jobs", rec.n_jobs},
+            {"created_at", rec.created_at},
+            {"finished_at", rec.finished_at},
             {"description", SpecDescription(rec.spec)}};
   const std::string gone = CoordinatorGoneState(rec, LocalHostName(), PidIsAlive);
   j["running"] = rec.state == "running" && gone.empty();
@@ -202,8 +204,8 @@ class ApiRoutes {
       // Nothing to compare (one value per cell, no done job) is an answer, not an error.
       if (text.status().code() == Status::Code::kInvalidArgument ||
           text.status().code() == Status::Code::kNotFound)
-        return JsonReply({{"sweep", rec.name}, {"pairs", json::array()},
-                          {"note", text.status().message()}});
+        return JsonReply(
+            {{"sweep", rec.name}, {"pairs", json::array()}, {"note", text.status().message()}});
       return FromStatus(text.status());
     }
     Reply r;
@@ -238,8 +240,7 @@ class ApiRoutes {
     if (!curves.ok()) return FromStatus(curves.status());
     json cells = json::array();
     for (const auto& c : *curves) {
-      json episode = json::array(), mean = json::array(), ci95 = json::array(),
-           n = json::array();
+      json episode = json::array(), mean = json::array(), ci95 = json::array(), n = json::array();
       for (const auto& pt : c.points) {
         episode.push_back(pt.episode);
         mean.push_back(JsonNumber(pt.mean));

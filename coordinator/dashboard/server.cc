@@ -1,12 +1,11 @@
 #include "coordinator/dashboard/server.h"
 
+#include <httplib.h>
 #include <sys/random.h>
 
 #include <cstdio>
 #include <thread>
 #include <utility>
-
-#include <httplib.h>
 
 #include "coordinator/dashboard/api.h"
 #include "coordinator/dashboard/assets.h"
@@ -141,19 +140,21 @@ StatusOr<std::unique_ptr<Server>> Server::Start(ServerOptions opt) {
   m.http.set_read_timeout(5, 0);
   m.http.set_write_timeout(5, 0);
   m.http.set_keep_alive_timeout(5);
-  m.port = m.opt.port == 0 ? m.http.bind_to_any_port(m.opt.bind.c_str())
-                           : (m.http.bind_to_port(m.opt.bind.c_str(), m.opt.port) ? m.opt.port
-                                                                                  : -1);
+  m.port = m.opt.port == 0
+               ? m.http.bind_to_any_port(m.opt.bind.c_str())
+               : (m.http.bind_to_port(m.opt.bind.c_str(), m.opt.port) ? m.opt.port : -1);
   if (m.port < 0)
     return Status::IoError("dashboard: cannot listen on " + m.opt.bind + ":" +
-                           std::to_string(m.opt.port) + " (in use, or not an address of this host)");
+                           std::to_string(m.opt.port) +
+                           " (in use, or not an address of this host)");
   m.thread = std::thread([&m] { m.http.listen_after_bind(); });
   return std::unique_ptr<Server>(new Server(std::move(impl)));
 }
 
 std::string Server::url() const {
-  const std::string host =
-      impl_->opt.bind.find(':') != std::string::npos ? "[" + impl_->opt.bind + "]" : impl_->opt.bind;
+  const std::string host = impl_->opt.bind.find(':') != std::string::npos
+                               ? "[" + impl_->opt.bind + "]"
+                               : impl_->opt.bind;
   return "http://" + host + ":" + std::to_string(impl_->port) + "/" +
          (impl_->opt.token.empty() ? "" : "?token=" + impl_->opt.token);
 }

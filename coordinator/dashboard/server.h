@@ -12,9 +12,9 @@ namespace dpw::dashboard {
 
 // How to serve. Value type.
 struct ServerOptions {
-  std::string db;                 // the results DB (opened read-only per request)
+  std::string db;  // the results DB (opened read-only per request)
   std::string bind = "127.0.0.1";
-  int port = 8765;                // 0: any free port
+  int port = 8765;  // 0: any free port
   // Required on every request when not empty (?token=, a cookie set from it, or
   // "Authorization: Bearer"); Start() makes one when `bind` is not a loopback address.
   std::string token;

@@ -48,3 +48,7 @@ dpw_test(security_test security_test.cc LIBS dpw_sweep_fixture)
 target_compile_definitions(security_test PRIVATE
   DPW_SECURITY_PROBE_BIN="$<TARGET_FILE:security_probe>")
 add_dependencies(security_test dpw-coordinator dpw-worker security_probe)
+
+# The dashboard in headless Chromium (skips, saying why, where chromium is missing).
+dpw_test(dashboard_test dashboard_test.cc LIBS dpw_sweep_fixture PkgConfig::HTTPLIB
+         nlohmann_json::nlohmann_json opencv_imgcodecs)

@@ -53,12 +53,15 @@ void ChildProcess::Signal(int sig) {
   if (!reaped_) kill(pid_, sig);
 }
 
-// Reads available output until both pipes close, `needle` shows on stderr, or the
-// deadline. Returns true iff the needle was seen (or both pipes closed when no needle).
-bool ChildProcess::Pump(std::chrono::steady_clock::time_point deadline, const std::string* needle) {
+// Reads available output until both pipes close, `needle` shows on stderr (stdout with
+// `on_stdout`), or the deadline. Returns true iff the needle was seen (or both pipes
+// closed when no needle).
+bool ChildProcess::Pump(std::chrono::steady_clock::time_point deadline, const std::string* needle,
+                        bool on_stdout) {
   char buf[65536];
+  const std::string& watched = on_stdout ? result_.out : result_.err;
   while (out_fd_ >= 0 || err_fd_ >= 0) {
-    if (needle && result_.err.find(*needle) != std::string::npos) return true;
+    if (needle && watched.find(*needle) != std::string::npos) return true;
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
         deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) return false;
@@ -82,24 +85,30 @@ bool ChildProcess::Pump(std::chrono::steady_clock::time_point deadline, const st
       }
     }
   }
-  return needle ? result_.err.find(*needle) != std::string::npos : true;
+  return needle ? watched.find(*needle) != std::string::npos : true;
 }
 
 bool ChildProcess::WaitForStderr(const std::string& needle, std::chrono::milliseconds timeout) {
-  return Pump(std::chrono::steady_clock::now() + timeout, &needle);
+  return Pump(std::chrono::steady_clock::now() + timeout, &needle, false);
+}
+
+bool ChildProcess::WaitForStdout(const std::string& needle, std::chrono::milliseconds timeout) {
+  return Pump(std::chrono::steady_clock::now() + timeout, &needle, true);
 }
 
 ProcessResult ChildProcess::Wait(std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
-  if (!Pump(deadline, nullptr)) {
+  if (!Pump(deadline, nullptr, false)) {
     result_.timed_out = true;
     kill(pid_, SIGKILL);
   }
   int st = 0;
   waitpid(pid_, &st, 0);
   reaped_ = true;
-  if (WIFEXITED(st)) result_.exit_code = WEXITSTATUS(st);
-  else if (WIFSIGNALED(st)) result_.exit_code = 128 + WTERMSIG(st);
+  if (WIFEXITED(st))
+    result_.exit_code = WEXITSTATUS(st);
+  else if (WIFSIGNALED(st))
+    result_.exit_code = 128 + WTERMSIG(st);
   return result_;
 }
 

@@ -24,7 +24,8 @@ struct ProcessResult {
 class ChildProcess {
  public:
   // Starts argv[0] (a path) with `argv`, the parent's environment plus `env`.
-  ChildProcess(const std::vector<std::string>& argv, const std::map<std::string, std::string>& env = {});
+  ChildProcess(const std::vector<std::string>& argv,
+               const std::map<std::string, std::string>& env = {});
   ~ChildProcess();
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;
@@ -36,12 +37,17 @@ class ChildProcess {
   // Reads output until `needle` appears on stderr or the deadline passes; returns
   // whether it appeared. Output read so far is kept.
   bool WaitForStderr(const std::string& needle, std::chrono::milliseconds timeout);
+  // The same for stdout.
+  bool WaitForStdout(const std::string& needle, std::chrono::milliseconds timeout);
+  // Returns the output read so far.
+  const ProcessResult& output() const { return result_; }
   // Waits for the child to exit (reading its output) up to `timeout`; on timeout kills it
   // and sets timed_out. Returns the result.
   ProcessResult Wait(std::chrono::milliseconds timeout);
 
  private:
-  bool Pump(std::chrono::steady_clock::time_point deadline, const std::string* needle);
+  bool Pump(std::chrono::steady_clock::time_point deadline, const std::string* needle,
+            bool on_stdout);
   pid_t pid_ = -1;
   int out_fd_ = -1, err_fd_ = -1;
   bool reaped_ = false;
