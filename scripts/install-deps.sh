@@ -11,7 +11,7 @@ packages=(
   libspdlog-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libssl-dev openssl
-  gnuplot-nox iproute2 procps
+  gnuplot-nox iproute2 procps curl
   clang libclang-rt-14-dev
   libcpp-httplib-dev libjs-chart.js chromium
   python3 python3-venv python3-pip python3-pandas python3-matplotlib

@@ -236,7 +236,7 @@ class ApiRoutes {
         }
       }
     }
-    auto curves = store.CellCurves(rec.name, metric);
+    auto curves = store.MeanCurves(rec.name, metric);
     if (!curves.ok()) return FromStatus(curves.status());
     json cells = json::array();
     for (const auto& c : *curves) {

@@ -1,6 +1,7 @@
 # store: the SQLite results DB (DESIGN §8) — all of the project's SQL.
 add_library(dpw_store
   results_store.cc
+  store_curves.cc
   store_reader.cc
   store_writer.cc
   schema.cc

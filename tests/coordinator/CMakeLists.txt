@@ -9,3 +9,4 @@ dpw_test(store_concurrency_test store_concurrency_test.cc LIBS dpw_store dpw_env
 dpw_test(stats_test stats_test.cc LIBS dpw_analysis dpw_envs)
 dpw_test(compare_test compare_test.cc LIBS dpw_analysis dpw_envs nlohmann_json::nlohmann_json)
 dpw_test(plot_test plot_test.cc LIBS dpw_analysis dpw_envs)
+dpw_test(store_curves_test store_curves_test.cc LIBS dpw_store dpw_envs)

@@ -259,6 +259,8 @@ async function sweepPage(main, name) {
     drawCurves(document.getElementById("curves"), curves);
     document.getElementById("cells-box").replaceChildren(cellsTable(cells));
     document.getElementById("compare-box").replaceChildren(compareTable(cmp, cmp.by || "lambda"));
+    // When the page was first complete, counted from navigation (bench/bench_dashboard.sh).
+    if (!root.dataset.drawnMs) root.dataset.drawnMs = String(Math.round(performance.now()));
   }
   return s.running;
 }

@@ -1,0 +1,125 @@
+#!/usr/bin/env bash
+# The dashboard's costs on the DB of examples/fig1.toml (500 seeds: 4 000 jobs, 1.2 M
+# curve rows): the sweep page's curve data per request (a fresh server's first answer, and
+# the cached answer), the whole page drawn in headless Chromium (navigation to the last
+# chart, as the page itself records it), and how much 20 clients polling the API slow a
+# fig1 sweep (alternated runs with and without them; every run serves --dashboard).
+# Usage: bench/bench_dashboard.sh [BUILD_DIR] [--runs N] [--seeds N] [--clients N]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=build
+runs=3
+seeds=500
+clients=20
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --runs) runs=$2; shift 2 ;;
+    --seeds) seeds=$2; shift 2 ;;
+    --clients) clients=$2; shift 2 ;;
+    -h|--help) sed -n '2,7p' "$0"; exit 0 ;;
+    -*) echo "error: unknown option $1" >&2; exit 2 ;;
+    *) build=$1; shift ;;
+  esac
+done
+coord="$build/coordinator/dpw-coordinator"
+[ -x "$coord" ] || { echo "error: no $coord (build first)" >&2; exit 2; }
+command -v chromium >/dev/null || { echo "error: chromium is not installed" >&2; exit 2; }
+tmp=$(mktemp -d)
+trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$tmp"' EXIT
+sed "s/^seeds *=.*/seeds = $seeds/" examples/fig1.toml > "$tmp/fig1.toml"
+sweep=$(sed -n 's/^name *= *"\(.*\)"/\1/p' "$tmp/fig1.toml")
+median() { sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2}'; }
+
+# Starts `dashboard` on the DB $1 and sets $url.
+start_dashboard() {
+  "$coord" dashboard --db "$1" --port 0 > "$tmp/dash.out" 2>&1 &
+  dash_pid=$!
+  for _ in $(seq 200); do grep -q "http://" "$tmp/dash.out" && break; sleep 0.05; done
+  url=$(grep -o "http://[^ ]*" "$tmp/dash.out")
+}
+
+echo "bench_dashboard: building the fig1 DB ($seeds seeds)"
+"$coord" sweep "$tmp/fig1.toml" --db "$tmp/fig1.db" -q > /dev/null
+rows=$(sqlite3 "$tmp/fig1.db" "SELECT count(*) FROM curve_rows")
+echo "  $(sqlite3 "$tmp/fig1.db" "SELECT count(*) FROM jobs") jobs, $rows curve rows"
+
+first=()
+for _ in $(seq "$runs"); do
+  start_dashboard "$tmp/fig1.db"
+  first+=("$(curl -s -o /dev/null -w '%{time_total}' "${url}api/sweeps/$sweep/curves")")
+  kill "$dash_pid"; wait "$dash_pid" 2>/dev/null || true
+done
+start_dashboard "$tmp/fig1.db"
+cached=()
+for _ in $(seq 10); do
+  cached+=("$(curl -s -o /dev/null -w '%{time_total}' "${url}api/sweeps/$sweep/curves")")
+done
+cells=()
+for _ in $(seq 5); do
+  cells+=("$(curl -s -o /dev/null -w '%{time_total}' "${url}api/sweeps/$sweep/cells")")
+done
+drawn=()
+for _ in $(seq "$runs"); do
+  chromium --headless --no-sandbox --disable-gpu --user-data-dir="$tmp/chromium" \
+    --virtual-time-budget=20000 --dump-dom "${url}sweep/$sweep" 2>/dev/null > "$tmp/dom.html"
+  drawn+=("$(grep -o 'data-drawn-ms="[0-9]*"' "$tmp/dom.html" | grep -o '[0-9]*' || echo nan)")
+done
+kill "$dash_pid"; wait "$dash_pid" 2>/dev/null || true
+printf 'curve data, first answer of a fresh server: %.0f ms (median of %d)\n' \
+  "$(printf '%s\n' "${first[@]}" | median | awk '{print $1 * 1000}')" "$runs"
+printf 'curve data, cached answer: %.1f ms (median of 10)\n' \
+  "$(printf '%s\n' "${cached[@]}" | median | awk '{print $1 * 1000}')"
+printf 'results per cell: %.0f ms (median of 5)\n' \
+  "$(printf '%s\n' "${cells[@]}" | median | awk '{print $1 * 1000}')"
+printf 'page drawn in headless Chromium: %s ms from navigation (median of %d; runs: %s)\n' \
+  "$(printf '%s\n' "${drawn[@]}" | median)" "$runs" "${drawn[*]}"
+
+# Pollers: each client does what an open sweep page does — the sweep's summary every
+# second, its curves, cells and comparison every fifth second.
+cat > "$tmp/poll.py" <<'EOF'
+import sys, threading, time, urllib.request
+base, sweep, n = sys.argv[1], sys.argv[2], int(sys.argv[3])
+stop = threading.Event()
+def client(k):
+    i = k  # staggered
+    while not stop.is_set():
+        paths = ["api/sweeps/" + sweep]
+        if i % 5 == 0:
+            paths += ["api/sweeps/%s/%s" % (sweep, p) for p in ("curves", "cells", "compare")]
+        for p in paths:
+            try:
+                urllib.request.urlopen(base + p, timeout=10).read()
+            except Exception:
+                pass
+        i += 1
+        stop.wait(1.0)
+for k in range(n):
+    threading.Thread(target=client, args=(k,), daemon=True).start()
+sys.stdin.read()
+stop.set()
+EOF
+port=$(( 20000 + RANDOM % 20000 ))
+with=() without=()
+for r in $(seq "$runs"); do
+  for mode in without with; do
+    rm -f "$tmp/run.db"*
+    poller=""
+    if [ "$mode" = with ]; then
+      mkfifo "$tmp/fifo.$r"
+      python3 "$tmp/poll.py" "http://127.0.0.1:$port/" "$sweep" "$clients" < "$tmp/fifo.$r" &
+      poller=$!
+      exec 9> "$tmp/fifo.$r"
+    fi
+    t0=$(date +%s.%N)
+    "$coord" sweep "$tmp/fig1.toml" --db "$tmp/run.db" --dashboard "$port" -q > /dev/null
+    t1=$(date +%s.%N)
+    if [ -n "$poller" ]; then exec 9>&-; wait "$poller" || true; rm -f "$tmp/fifo.$r"; fi
+    wall=$(awk -v a="$t0" -v b="$t1" 'BEGIN {print b - a}')
+    echo "  fig1 sweep $mode $clients pollers: $wall s"
+    if [ "$mode" = with ]; then with+=("$wall"); else without+=("$wall"); fi
+  done
+done
+w=$(printf '%s\n' "${with[@]}" | median)
+wo=$(printf '%s\n' "${without[@]}" | median)
+printf 'fig1 sweep: %.2f s without pollers, %.2f s with %d (medians of %d): %+.1f %%\n' \
+  "$wo" "$w" "$clients" "$runs" "$(awk -v a="$w" -v b="$wo" 'BEGIN {print (a / b - 1) * 100}')"

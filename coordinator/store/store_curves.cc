@@ -1,0 +1,118 @@
+// ResultsStore::MeanCurves: every cell's mean curve in one pass over its done jobs' rows,
+// in key order (the curve_stats view's numbers without its GROUP BY over every row).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include "coordinator/store/results_store.h"
+#include "coordinator/store/sqlite_handle.h"
+#include "coordinator/store/store_impl.h"
+#include "coordinator/store/student_t.h"
+
+namespace dpw {
+namespace {
+
+// Running sums of one cell × episode, for the view's one-pass statistics.
+struct Sums {
+  int64_t n = 0;
+  double sum = 0.0, sum2 = 0.0;
+  double min = std::numeric_limits<double>::infinity();
+  double max = -std::numeric_limits<double>::infinity();
+  void Add(double x) {
+    ++n;
+    sum += x;
+    sum2 += x * x;
+    min = std::min(min, x);
+    max = std::max(max, x);
+  }
+};
+
+// Returns the point of `s` as curve_stats computes it: stddev by Σx² − (Σx)²/n, exactly
+// 0 when every value is equal; ci95 the Student t half-width (0 for one value).
+CurvePoint PointOf(int64_t episode, const Sums& s) {
+  CurvePoint p;
+  p.episode = episode;
+  p.n = s.n;
+  p.mean = s.sum / static_cast<double>(s.n);
+  if (s.n > 1 && s.min != s.max) {
+    const double n = static_cast<double>(s.n);
+    p.stddev = std::sqrt(std::max(0.0, (s.sum2 - s.sum * s.sum / n) / (n - 1)));
+  }
+  if (s.n > 1) {
+    const double t =
+        s.n - 1 <= store::kT95MaxDf ? store::StudentT95(static_cast<int>(s.n - 1)) : store::kZ975;
+    p.ci95 = t * p.stddev / std::sqrt(static_cast<double>(s.n));
+  }
+  return p;
+}
+
+}  // namespace
+
+StatusOr<std::vector<CellCurve>> ResultsStore::MeanCurves(const std::string& sweep, Metric metric) {
+  Impl& m = *impl_;
+  STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
+  // The cells in first-membership order, with their λ.
+  STORE_ASSIGN_OR_RETURN(
+      cells_q, m.db.Prepare("SELECT sj.cell, MIN(sj.position), MIN(j.lambda) FROM sweep_jobs AS sj "
+                            "JOIN jobs AS j ON j.id = sj.job_id WHERE sj.sweep = ?1 "
+                            "GROUP BY sj.cell ORDER BY 2"));
+  STORE_RETURN_IF_ERROR(cells_q.BindText(1, sweep));
+  std::vector<CellCurve> cells;
+  std::unordered_map<std::string, size_t> index;
+  for (;;) {
+    STORE_ASSIGN_OR_RETURN(row, cells_q.Step());
+    if (!row) break;
+    CellCurve c;
+    const std::string text = cells_q.Text(0);
+    STORE_ASSIGN_OR_RETURN(values,
+                           store::ParseParamJson(text, m.path + ": sweep " + sweep + ": cell"));
+    c.cell = std::move(values);
+    c.lambda = cells_q.DoubleOrNan(2);
+    index.emplace(text, cells.size());
+    cells.push_back(std::move(c));
+  }
+  // The done jobs, by key (the order of their rows in curve_rows).
+  STORE_ASSIGN_OR_RETURN(
+      jobs_q, m.db.Prepare("SELECT j.key, sj.cell FROM sweep_jobs AS sj JOIN jobs AS j "
+                           "ON j.id = sj.job_id WHERE sj.sweep = ?1 AND j.state = 'done' "
+                           "ORDER BY j.key"));
+  STORE_RETURN_IF_ERROR(jobs_q.BindText(1, sweep));
+  std::vector<std::pair<int64_t, size_t>> jobs;
+  for (;;) {
+    STORE_ASSIGN_OR_RETURN(row, jobs_q.Step());
+    if (!row) break;
+    auto it = index.find(jobs_q.Text(1));
+    if (it != index.end()) jobs.emplace_back(jobs_q.Int(0), it->second);
+  }
+  const bool test = metric == Metric::kTest;
+  STORE_ASSIGN_OR_RETURN(
+      rows_q, m.db.Prepare(test ? "SELECT episode, test_return FROM curve_rows WHERE job = ?1 "
+                                  "AND test_return IS NOT NULL"
+                                : "SELECT episode, train_return FROM curve_rows WHERE job = ?1"));
+  std::vector<std::vector<Sums>> sums(cells.size());
+  for (const auto& [key, cell] : jobs) {
+    STORE_RETURN_IF_ERROR(rows_q.BindInt(1, key));
+    store::ResetOnExit reset(rows_q);
+    std::vector<Sums>& s = sums[cell];
+    for (;;) {
+      STORE_ASSIGN_OR_RETURN(row, rows_q.Step());
+      if (!row) break;
+      const int64_t e = rows_q.Int(0);
+      if (e < 0) continue;
+      if (static_cast<size_t>(e) >= s.size()) s.resize(static_cast<size_t>(e) + 1);
+      s[static_cast<size_t>(e)].Add(rows_q.Double(1));
+    }
+  }
+  std::vector<CellCurve> out;
+  for (size_t c = 0; c < cells.size(); ++c) {
+    for (size_t e = 0; e < sums[c].size(); ++e)
+      if (sums[c][e].n > 0) cells[c].points.push_back(PointOf(static_cast<int64_t>(e), sums[c][e]));
+    if (!cells[c].points.empty()) out.push_back(std::move(cells[c]));
+  }
+  return out;
+}
+
+}  // namespace dpw
