@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <utility>
 #include <vector>
@@ -154,6 +155,95 @@ json SweepSummary(ResultsStore& store, const SweepRecord& rec) {
 // The routes, with access to the Api's cache.
 class ApiRoutes {
  public:
+  static json JobJson(const JobSummary& j) {
+    json o = {{"job_id", j.id},
+              {"seed", j.seed},
+              {"state", JobStateName(j.state)},
+              {"attempts", j.attempts},
+              {"failures", j.failures},
+              {"worker", j.worker},
+              {"error", j.error},
+              {"cpu_seconds", j.cpu_seconds}};
+    if (!j.cell.empty()) o["cell"] = CellJson(j.cell);
+    return o;
+  }
+
+  static Reply Jobs(ResultsStore& store, const SweepRecord& rec, const Query& q) {
+    if (auto e = UnknownParameter(q, {"state", "limit"}); !e.empty()) return ErrorReply(400, e);
+    std::optional<JobState> state;
+    const std::string st = Param(q, "state");
+    if (!st.empty()) {
+      bool known = false;
+      for (JobState k :
+           {JobState::kPending, JobState::kRunning, JobState::kDone, JobState::kFailed})
+        if (st == JobStateName(k)) {
+          state = k;
+          known = true;
+        }
+      if (!known)
+        return ErrorReply(
+            400, "query parameter 'state': '" + st + "' is none of pending, running, done, failed");
+    }
+    int64_t limit = 1000;
+    if (auto e = IntParam(q, "limit", 1, 1000000, &limit); !e.empty()) return ErrorReply(400, e);
+    auto jobs = store.ListJobs(rec.name, state, limit);
+    if (!jobs.ok()) return FromStatus(jobs.status());
+    json arr = json::array();
+    for (const auto& j : *jobs) arr.push_back(JobJson(j));
+    return JsonReply({{"sweep", rec.name}, {"jobs", arr}});
+  }
+
+  static Reply Workers(ResultsStore& store, const SweepRecord& rec, const Query& q) {
+    if (auto e = UnknownParameter(q, {}); !e.empty()) return ErrorReply(400, e);
+    auto ws = store.SweepWorkers(rec.name);
+    if (!ws.ok()) return FromStatus(ws.status());
+    json arr = json::array();
+    for (const auto& w : *ws)
+      arr.push_back({{"id", w.worker.id},
+                     {"host", w.worker.host},
+                     {"pid", w.worker.pid},
+                     {"slots", w.worker.slots},
+                     {"version", w.worker.version},
+                     {"first_seen", w.first_seen},
+                     {"last_seen", w.last_seen},
+                     {"last_seen_age_s", JsonNumber(w.last_seen_age_s)},
+                     {"set_aside", w.set_aside},
+                     {"jobs_done", w.sweep_jobs_done}});
+    return JsonReply({{"sweep", rec.name}, {"workers", arr}});
+  }
+
+  static Reply Job(ResultsStore& store, const std::string& id, const Query& q) {
+    if (auto e = UnknownParameter(q, {}); !e.empty()) return ErrorReply(400, e);
+    auto d = store.GetJob(id);
+    if (!d.ok()) return FromStatus(d.status());
+    if (!*d) return ErrorReply(404, "no job '" + id + "'");
+    auto curve = store.JobCurve(id);
+    if (!curve.ok()) return FromStatus(curve.status());
+    json j = JobJson((*d)->summary);
+    j["task"] = (*d)->task;
+    j["episodes"] = (*d)->episodes;
+    j["params"] = CellJson((*d)->params);
+    j["assigned_at"] = (*d)->assigned_at;
+    j["finished_at"] = (*d)->finished_at;
+    j["digest"] = (*d)->digest;
+    j["sweeps"] = (*d)->sweeps;
+    json episode = json::array(), train = json::array(), test = json::array(),
+         n_states = json::array(), n_actions = json::array();
+    for (const auto& e : *curve) {
+      episode.push_back(e.episode);
+      train.push_back(JsonNumber(e.train_return));
+      test.push_back(JsonNumber(e.test_return));
+      n_states.push_back(e.n_states);
+      n_actions.push_back(e.n_actions);
+    }
+    j["curve"] = {{"episode", episode},
+                  {"train_return", train},
+                  {"test_return", test},
+                  {"n_states", n_states},
+                  {"n_actions", n_actions}};
+    return JsonReply(j);
+  }
+
   static Reply Sweeps(Api& api, ResultsStore& store, const Query& q) {
     if (auto e = UnknownParameter(q, {}); !e.empty()) return ErrorReply(400, e);
     auto all = store.ListSweeps();
@@ -280,7 +370,10 @@ Reply Api::Handle(const std::string& path, const Query& query) {
     if (seg[2] == "cells") return ApiRoutes::Cells(store, **rec, query);
     if (seg[2] == "curves") return ApiRoutes::Curves(*this, store, **rec, query);
     if (seg[2] == "compare") return ApiRoutes::Compare(store, **rec, query);
+    if (seg[2] == "jobs") return ApiRoutes::Jobs(store, **rec, query);
+    if (seg[2] == "workers") return ApiRoutes::Workers(store, **rec, query);
   }
+  if (seg[0] == "jobs" && seg.size() == 2) return ApiRoutes::Job(store, seg[1], query);
   return ErrorReply(404, "no such route: " + path);
 }
 

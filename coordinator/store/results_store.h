@@ -157,6 +157,37 @@ struct JobValue {
   double value = 0.0;  // NaN when the job has none (episode beyond it, no test there)
 };
 
+// One job of a sweep as listed (the dashboard's job list). Value type.
+struct JobSummary {
+  std::string id;
+  uint64_t seed = 0;
+  std::map<std::string, ParamValue> cell;  // the varied values of its cell
+  JobState state = JobState::kPending;
+  int64_t attempts = 0, failures = 0;
+  std::string worker;  // of its current or last attempt ("" when never assigned)
+  std::string error;   // its last error
+  double cpu_seconds = 0.0;
+};
+
+// A job in full (the dashboard's job page). Value type.
+struct JobDetail {
+  JobSummary summary;  // `cell` empty: a job may be in several sweeps
+  std::string task;
+  int64_t episodes = 0;
+  std::map<std::string, ParamValue> params;  // every parameter
+  std::string assigned_at, finished_at, digest;
+  std::vector<std::string> sweeps;  // the sweeps it belongs to, oldest first
+};
+
+// A worker as recorded, with what it did for one sweep. Value type.
+struct WorkerSeenRecord {
+  WorkerRecord worker;
+  std::string first_seen, last_seen;
+  double last_seen_age_s = 0.0;  // by this host's clock
+  std::string set_aside;         // why it was set aside; "" when it was not
+  int64_t sweep_jobs_done = 0;   // done jobs of the sweep whose last attempt it ran
+};
+
 // A results DB file. Open() in kReadWrite creates or migrates the schema; kReadOnly never
 // writes (and never blocks the writer). Not thread-safe; copying disabled.
 class ResultsStore {
@@ -254,6 +285,18 @@ class ResultsStore {
   bool snapshot() const;
 
   // --- queries (read-only; usable in either mode) ---
+
+  // Returns the jobs of `sweep` in membership order (those in `state` when given), at
+  // most `limit` of them.
+  StatusOr<std::vector<JobSummary>> ListJobs(const std::string& sweep,
+                                             std::optional<JobState> state, int64_t limit);
+  // Returns job `id`, or nullopt when no such job is stored.
+  StatusOr<std::optional<JobDetail>> GetJob(const std::string& id);
+  // Returns the stored curve rows of job `id` in episode order (empty when none).
+  StatusOr<std::vector<EpisodeStats>> JobCurve(const std::string& id);
+  // Returns every worker that ran a job of `sweep` or was seen while it ran, most
+  // recently seen first.
+  StatusOr<std::vector<WorkerSeenRecord>> SweepWorkers(const std::string& sweep);
 
   // Returns the counts of `sweep`.
   StatusOr<SweepProgress> Progress(const std::string& sweep);

@@ -200,6 +200,88 @@ function compareTable(cmp, by) {
   return table("compare", cols, rows);
 }
 
+function jobLink(id, text) {
+  return el("a", { href: "/job/" + encodeURIComponent(id), text: text || id.slice(0, 12) });
+}
+
+function cellText(cell) {
+  return Object.entries(cell || {}).map(([k, v]) => k + "=" + fmtValue(v)).join(" ");
+}
+
+function failedTable(data) {
+  if (!data.jobs.length) return el("p", { class: "muted", id: "no-failed", text: "None." });
+  return table("failed", [
+    { title: "cell", key: "cell", value: j => cellText(j.cell) },
+    { title: "seed", key: "seed", num: true, value: j => j.seed },
+    { title: "attempts", key: "attempts", num: true, value: j => j.attempts },
+    { title: "error", key: "error", value: j => j.error },
+    { title: "job", key: "job_id", value: j => jobLink(j.job_id) },
+  ], data.jobs);
+}
+
+function ago(s) {
+  if (!Number.isFinite(s)) return "–";
+  return s < 90 ? Math.round(s) + " s ago" : s < 5400 ? Math.round(s / 60) + " min ago"
+                                                      : Math.round(s / 3600) + " h ago";
+}
+
+function workersTable(data) {
+  if (!data.workers.length) return el("p", { class: "muted", text: "No worker seen yet." });
+  return table("workers", [
+    { title: "worker", key: "id", value: w => w.id },
+    { title: "host", key: "host", value: w => w.host },
+    { title: "slots", key: "slots", num: true, value: w => w.slots },
+    { title: "jobs done here", key: "jobs_done", num: true, value: w => w.jobs_done },
+    { title: "last report", key: "last_seen", value: w => ago(w.last_seen_age_s) },
+    { title: "set aside", key: "set_aside", value: w => w.set_aside || "" },
+  ], data.workers);
+}
+
+// --- one job -------------------------------------------------------------------------
+
+async function jobPage(main, id) {
+  const j = await api("jobs/" + encodeURIComponent(id));
+  document.title = "dpwsweep — job " + id.slice(0, 12);
+  const canvas = el("canvas");
+  const params = Object.entries(j.params).map(([k, v]) => ({ k, v }));
+  main.replaceChildren(
+    el("h1", {}, "Job ", el("span", { id: "job-id", text: j.job_id })),
+    el("p", { class: "stats" },
+       el("span", { id: "job-state", text: j.state }),
+       el("span", {}, "task ", el("b", { text: j.task })),
+       el("span", {}, "seed ", el("b", { id: "job-seed", text: j.seed })),
+       el("span", {}, el("b", { text: j.episodes }), " episodes"),
+       el("span", {}, el("b", { id: "job-attempts", text: j.attempts }), " attempts, last on ",
+          el("b", { id: "job-worker", text: j.worker || "–" })),
+       el("span", {}, fmt(j.cpu_seconds, 3), " s CPU")),
+    j.error ? el("p", { class: "bad", id: "job-error", text: j.error }) : el("span"),
+    el("p", {}, "In sweeps: ", ...j.sweeps.flatMap((n, i) =>
+      [i ? ", " : "", el("a", { href: "/sweep/" + encodeURIComponent(n), text: n })])),
+    el("h2", { text: "Curve" }),
+    el("div", { class: "panel" }, canvas),
+    el("h2", { text: "Parameters" }),
+    table("params", [{ title: "parameter", key: "name", value: r => r.k },
+                     { title: "value", key: "value", value: r => fmtValue(r.v) }], params));
+  const style = getComputedStyle(document.documentElement);
+  const fg = style.getPropertyValue("--fg").trim(), grid = style.getPropertyValue("--line").trim();
+  const pts = ys => j.curve.episode.map((e, i) => ({ x: e, y: ys[i] })).filter(p => p.y !== null);
+  new Chart(canvas, {
+    type: "line",
+    data: { datasets: [
+      { label: "train return", data: pts(j.curve.train_return), borderColor: COLOURS[0],
+        backgroundColor: COLOURS[0], borderWidth: 1.5, pointRadius: 0 },
+      { label: "test return", data: pts(j.curve.test_return), borderColor: COLOURS[1],
+        backgroundColor: COLOURS[1], borderWidth: 1.5, pointRadius: 2, showLine: true } ]
+      .filter(d => d.data.length > 0) },
+    options: { animation: false, parsing: false, maintainAspectRatio: false,
+               scales: { x: { type: "linear", title: { display: true, text: "episode", color: fg },
+                              ticks: { color: fg }, grid: { color: grid } },
+                         y: { ticks: { color: fg }, grid: { color: grid } } },
+               plugins: { legend: { labels: { color: fg } } } },
+  });
+  return false;
+}
+
 async function sweepPage(main, name) {
   const s = await api("sweeps/" + encodeURIComponent(name));
   document.title = "dpwsweep — " + s.name;
@@ -229,7 +311,9 @@ async function sweepPage(main, name) {
       el("div", { class: "panels", id: "curves" }),
       el("h2", { text: "Final return per cell" }), el("div", { id: "cells-box" }),
       el("h2", {}, "Comparison by ", el("span", { id: "compare-key", text: "λ" })),
-      el("div", { id: "compare-box" }));
+      el("div", { id: "compare-box" }),
+      el("h2", { text: "Failed jobs" }), el("div", { id: "failed-box" }),
+      el("h2", { text: "Workers" }), el("div", { id: "workers-box" }));
     main.replaceChildren(root);
   }
   const summary = document.getElementById("summary");
@@ -246,11 +330,16 @@ async function sweepPage(main, name) {
   const heavyDue = performance.now() - sweepView.lastHeavy > (s.running ? HEAVY_POLL_MS : 1e12);
   if (heavyDue) {
     sweepView.lastHeavy = performance.now();
-    const [curves, cells, cmp] = await Promise.all([
-      api("sweeps/" + encodeURIComponent(name) + "/curves", { metric: sweepView.metric }),
-      api("sweeps/" + encodeURIComponent(name) + "/cells"),
-      api("sweeps/" + encodeURIComponent(name) + "/compare", { metric: sweepView.metric }),
+    const base = "sweeps/" + encodeURIComponent(name);
+    const [curves, cells, cmp, failed, workers] = await Promise.all([
+      api(base + "/curves", { metric: sweepView.metric }),
+      api(base + "/cells"),
+      api(base + "/compare", { metric: sweepView.metric }),
+      api(base + "/jobs", { state: "failed", limit: 200 }),
+      api(base + "/workers"),
     ]);
+    document.getElementById("failed-box").replaceChildren(failedTable(failed));
+    document.getElementById("workers-box").replaceChildren(workersTable(workers));
     const keys = varyingKeys(curves.cells.length ? curves.cells : cells.cells);
     const sel = document.getElementById("line-key");
     if (sweepView.lineKey === null) sweepView.lineKey = keys.includes("lambda") ? "lambda" : (keys[0] || "");
@@ -271,6 +360,7 @@ async function draw() {
   const main = document.getElementById("main");
   const path = location.pathname;
   if (path.startsWith("/sweep/")) return sweepPage(main, decodeURIComponent(path.slice(7)));
+  if (path.startsWith("/job/")) return jobPage(main, decodeURIComponent(path.slice(5)));
   return sweepsPage(main);
 }
 

@@ -1,0 +1,152 @@
+// ResultsStore: jobs and workers one at a time or listed, for the dashboard's pages.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "coordinator/store/results_store.h"
+#include "coordinator/store/sqlite_handle.h"
+#include "coordinator/store/store_impl.h"
+
+namespace dpw {
+
+StatusOr<std::vector<JobSummary>> ResultsStore::ListJobs(const std::string& sweep,
+                                                         std::optional<JobState> state,
+                                                         int64_t limit) {
+  Impl& m = *impl_;
+  STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
+  STORE_ASSIGN_OR_RETURN(
+      s, m.db.Prepare("SELECT j.id, j.seed, sj.cell, j.state, j.attempts, j.failures, "
+                      "COALESCE(j.worker, ''), COALESCE(j.error, ''), COALESCE(j.cpu_seconds, 0) "
+                      "FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id "
+                      "WHERE sj.sweep = ?1 AND (?2 IS NULL OR j.state = ?2) "
+                      "ORDER BY sj.position LIMIT ?3"));
+  STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
+  if (state) STORE_RETURN_IF_ERROR(s.BindText(2, JobStateName(*state)));
+  STORE_RETURN_IF_ERROR(s.BindInt(3, limit));
+  std::vector<JobSummary> out;
+  for (;;) {
+    STORE_ASSIGN_OR_RETURN(row, s.Step());
+    if (!row) break;
+    JobSummary j;
+    j.id = s.Text(0);
+    j.seed = static_cast<uint64_t>(s.Int(1));
+    STORE_ASSIGN_OR_RETURN(cell,
+                           store::ParseParamJson(s.Text(2), m.path + ": job " + j.id + ": cell"));
+    j.cell = std::move(cell);
+    if (!store::ParseJobState(s.Text(3), &j.state))
+      return Status::Corruption(m.path + ": job " + j.id + ": unknown state '" + s.Text(3) + "'");
+    j.attempts = s.Int(4);
+    j.failures = s.Int(5);
+    j.worker = s.Text(6);
+    j.error = s.Text(7);
+    j.cpu_seconds = s.Double(8);
+    out.push_back(std::move(j));
+  }
+  return out;
+}
+
+StatusOr<std::optional<JobDetail>> ResultsStore::GetJob(const std::string& id) {
+  Impl& m = *impl_;
+  STORE_ASSIGN_OR_RETURN(
+      s, m.db.Prepare("SELECT id, seed, state, attempts, failures, COALESCE(worker, ''), "
+                      "COALESCE(error, ''), COALESCE(cpu_seconds, 0), task, episodes, params, "
+                      "COALESCE(assigned_at, ''), COALESCE(finished_at, ''), COALESCE(digest, '') "
+                      "FROM jobs WHERE id = ?1"));
+  STORE_RETURN_IF_ERROR(s.BindText(1, id));
+  STORE_ASSIGN_OR_RETURN(row, s.Step());
+  if (!row) return std::optional<JobDetail>();
+  JobDetail d;
+  JobSummary& j = d.summary;
+  j.id = s.Text(0);
+  j.seed = static_cast<uint64_t>(s.Int(1));
+  if (!store::ParseJobState(s.Text(2), &j.state))
+    return Status::Corruption(m.path + ": job " + id + ": unknown state '" + s.Text(2) + "'");
+  j.attempts = s.Int(3);
+  j.failures = s.Int(4);
+  j.worker = s.Text(5);
+  j.error = s.Text(6);
+  j.cpu_seconds = s.Double(7);
+  d.task = s.Text(8);
+  d.episodes = s.Int(9);
+  STORE_ASSIGN_OR_RETURN(params, store::ParseParamJson(s.Text(10), m.path + ": job " + id));
+  d.params = std::move(params);
+  d.assigned_at = s.Text(11);
+  d.finished_at = s.Text(12);
+  d.digest = s.Text(13);
+  STORE_ASSIGN_OR_RETURN(
+      sw,
+      m.db.Prepare("SELECT sj.sweep FROM sweep_jobs AS sj JOIN sweeps AS w ON w.name = sj.sweep "
+                   "WHERE sj.job_id = ?1 ORDER BY w.created_at"));
+  STORE_RETURN_IF_ERROR(sw.BindText(1, id));
+  for (;;) {
+    STORE_ASSIGN_OR_RETURN(more, sw.Step());
+    if (!more) break;
+    d.sweeps.push_back(sw.Text(0));
+  }
+  return std::optional<JobDetail>(std::move(d));
+}
+
+StatusOr<std::vector<EpisodeStats>> ResultsStore::JobCurve(const std::string& id) {
+  Impl& m = *impl_;
+  STORE_ASSIGN_OR_RETURN(
+      s, m.db.Prepare("SELECT c.episode, c.train_return, c.test_return, c.steps, c.n_states, "
+                      "c.n_actions FROM curve_rows AS c WHERE c.job = (SELECT key FROM jobs "
+                      "WHERE id = ?1) ORDER BY c.episode"));
+  STORE_RETURN_IF_ERROR(s.BindText(1, id));
+  std::vector<EpisodeStats> out;
+  for (;;) {
+    STORE_ASSIGN_OR_RETURN(row, s.Step());
+    if (!row) break;
+    EpisodeStats e;
+    e.episode = s.Int(0);
+    e.train_return = s.Double(1);
+    e.test_return = s.DoubleOrNan(2);
+    e.steps = s.Int(3);
+    e.n_states = s.Int(4);
+    e.n_actions = s.Int(5);
+    out.push_back(e);
+  }
+  return out;
+}
+
+StatusOr<std::vector<WorkerSeenRecord>> ResultsStore::SweepWorkers(const std::string& sweep) {
+  Impl& m = *impl_;
+  STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
+  STORE_ASSIGN_OR_RETURN(
+      s, m.db.Prepare(
+             std::string("WITH mine AS (SELECT j.worker AS id, SUM(j.state = 'done') AS done "
+                         "FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id "
+                         "WHERE sj.sweep = ?1 AND j.worker IS NOT NULL GROUP BY j.worker), "
+                         "span AS (SELECT created_at AS t0, finished_at AS t1 FROM sweeps "
+                         "WHERE name = ?1) "
+                         "SELECT w.id, COALESCE(w.host, ''), COALESCE(w.pid, 0), "
+                         "COALESCE(w.slots, 0), COALESCE(w.version, ''), COALESCE(w.jobs_done, 0), "
+                         "COALESCE(w.first_seen, ''), COALESCE(w.last_seen, ''), "
+                         "(julianday('now') - julianday(w.last_seen)) * 86400.0, ") +
+             (m.version >= 2 ? "COALESCE(w.set_aside, '')" : "''") +
+             ", COALESCE(mine.done, 0) FROM workers AS w LEFT JOIN mine ON mine.id = w.id, span "
+             "WHERE mine.id IS NOT NULL OR (w.last_seen >= span.t0 AND (span.t1 IS NULL OR "
+             "w.first_seen <= span.t1)) ORDER BY w.last_seen DESC"));
+  STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
+  std::vector<WorkerSeenRecord> out;
+  for (;;) {
+    STORE_ASSIGN_OR_RETURN(row, s.Step());
+    if (!row) break;
+    WorkerSeenRecord w;
+    w.worker.id = s.Text(0);
+    w.worker.host = s.Text(1);
+    w.worker.pid = s.Int(2);
+    w.worker.slots = s.Int(3);
+    w.worker.version = s.Text(4);
+    w.worker.jobs_done = s.Int(5);
+    w.first_seen = s.Text(6);
+    w.last_seen = s.Text(7);
+    w.last_seen_age_s = s.DoubleOrNan(8);
+    w.set_aside = s.Text(9);
+    w.sweep_jobs_done = s.Int(10);
+    out.push_back(std::move(w));
+  }
+  return out;
+}
+
+}  // namespace dpw
