@@ -2,7 +2,7 @@
 # The main command: installs what is missing, builds, and runs the quickstart sweep
 # (examples/quickstart.toml: every Treasure Hunt variant, λ ∈ {0, 0.25, 1/3, 0.5},
 # init ∈ {1, 5}, 20 seeds) with local workers on loopback DDS, then prints the results
-# and where the DB and the plot are.
+# and where the DB and the plot are, and the dashboard command.
 # Usage: scripts/quickstart.sh [OUT_DIR]   (default: out/quickstart)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -20,3 +20,5 @@ echo "quickstart: results DB $db — try:"
 echo "  build/coordinator/dpw-coordinator results --db $db"
 echo "  build/coordinator/dpw-coordinator compare --db $db --sweep quickstart"
 echo "  sqlite3 $db \"SELECT variant, init, lambda, seeds_done, round(mean, 1), round(ci95, 1) FROM cell_final\""
+echo "quickstart: plot $out/quickstart.png; watch it in a browser (Ctrl-C to stop):"
+echo "  build/coordinator/dpw-coordinator dashboard --db $db    # then open http://127.0.0.1:8765/"
