@@ -13,6 +13,7 @@ packages=(
   libssl-dev openssl
   gnuplot-nox iproute2 procps
   clang libclang-rt-14-dev
+  slurmctld slurmd slurm-client munge  # tests/slurm only: a one-node Slurm for sweep.sbatch
 )
 
 missing=()

@@ -29,6 +29,7 @@ if [ "$sanitize" = 1 ]; then
   # sweeps, the hostile peer's long insecure sweeps and sixteen local workers.
   heavy='^(lossy_links_test|netns_test|checkpoint_service_test)\.'
   heavy+='|^hostile_peer_test\.HostilePeerTest\.(AnInsecure|TwoSweeps)|SixteenLocalWorkers'
+  heavy+='|^slurm_sweep$'  # the one-node Slurm (tests/slurm): daemons and real jobs
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
     ctest --test-dir build-asan -j "$(nproc)" --output-on-failure -E "$heavy"
 fi

@@ -3,6 +3,7 @@
 # slurm_up DIR starts munged (its own key and socket), slurmctld and slurmd with state,
 # spool, pid and log files under DIR and ports of their own, exports SLURM_CONF, and
 # waits (deadline) for the node to be idle; slurm_down stops each daemon by its pid file.
+# DIR's parents must be open to others (munged runs as user munge).
 # Nothing outside DIR is written; the machine's /etc/munge and /etc/slurm are not used.
 
 # Prints why a one-node Slurm cannot run here (empty when it can).
@@ -30,6 +31,8 @@ slurm_up() {
   SLURM_DIR=$dir
   mkdir -p "$dir/munge" "$dir/munge-run" "$dir/state" "$dir/spool" "$dir/log"
   chmod 755 "$dir"
+  runuser -u munge -- test -x "$dir" ||
+    { echo "user munge cannot enter $dir (a parent folder is closed to others)" >&2; return 1; }
   chown munge:munge "$dir/munge" "$dir/munge-run"
   chmod 700 "$dir/munge"
   chmod 755 "$dir/munge-run"  # munged wants its socket's folder open to all (execute)
@@ -86,11 +89,17 @@ EOF
   return 1
 }
 
-# Stops slurmd, slurmctld and munged (those slurm_up started), each by its pid file.
+# Cancels this cluster's jobs (their steps' processes outlive slurmd), then stops slurmd,
+# slurmctld and munged (those slurm_up started), each by its pid file.
 slurm_down() {
   local dir=${SLURM_DIR:-}
   [ -n "$dir" ] || return 0
   local f pid
+  if [ -s "$dir/slurmctld.pid" ] && [ -n "$(squeue -h -o %i 2> /dev/null)" ]; then
+    scancel --user="$(id -un)" 2> /dev/null || true
+    local wait_until=$((SECONDS + 20))
+    while [ -n "$(squeue -h -o %i 2> /dev/null)" ] && [ $SECONDS -lt $wait_until ]; do sleep 0.2; done
+  fi
   for f in "$dir/slurmd.pid" "$dir/slurmctld.pid" "$dir/munge-run/munged.pid"; do
     [ -s "$f" ] || continue
     pid=$(cat "$f")

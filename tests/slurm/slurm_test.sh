@@ -1,0 +1,156 @@
+#!/usr/bin/env bash
+# ctest slurm_sweep: scripts/slurm/sweep.sbatch on a real one-node Slurm that this script
+# starts (munged, slurmctld, slurmd in a temporary folder, ports of their own) and stops.
+# 1. A small spec, insecure: sbatch, wait for the job, check the DB and that its results,
+#    curves and digests equal a local run's of the same spec.
+# 2. A longer spec, DDS Security (the default): scancel it once a quarter of its jobs are
+#    done, submit the same command again, check that it resumed and finished, and the
+#    results equal a local run's.
+# DDS stays on loopback (the node's address is 127.0.0.1). Exits 77 (ctest: skipped) with
+# the reason when it cannot run: not root, or no Slurm/munge installed.
+# Usage: slurm_test.sh SOURCE_DIR BUILD_DIR
+set -euo pipefail
+src=$1 build=$2
+# shellcheck source=tests/slurm/one_node_slurm.sh
+source "$src/tests/slurm/one_node_slurm.sh"
+why=$(slurm_missing)
+if [ -n "$why" ]; then
+  echo "SKIP: $why"
+  exit 77
+fi
+start=$SECONDS
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/dpw_slurm_XXXXXX")
+chmod 711 "$tmp"  # munged (user munge) must reach its folder inside
+cleanup() {
+  slurm_down
+  rm -rf "$tmp"
+}
+trap cleanup EXIT
+fail() {
+  echo "FAIL: $*" >&2
+  for f in "$tmp"/submit/dpwsweep-*.out; do
+    [ -f "$f" ] && { echo "--- $f" >&2; cat "$f" >&2; }
+  done
+  exit 1
+}
+
+mkdir -p "$tmp/bin" "$tmp/submit"
+ln -s "$build/coordinator/dpw-coordinator" "$build/worker/dpw-worker" "$tmp/bin/"
+coordinator=$tmp/bin/dpw-coordinator
+unset CYCLONEDDS_URI DPW_SECURITY DPW_INTERFACE DPW_PEERS DPW_INSECURE DPW_PKI DPW_SERVICE \
+  DPW_SLOTS DPW_SPEC DPW_DB DPW_SWEEP DPW_COORDINATOR_ARGS DPW_WORKER_ARGS
+export DPW_BIN=$tmp/bin DPW_DOMAIN=207
+slurm_up "$tmp/slurm" || fail "could not start the one-node Slurm"
+echo "slurm: node $(sinfo -h -N -o '%N %T %c CPUs') after $((SECONDS - start)) s"
+cd "$tmp/submit"
+
+cat > small.toml << 'EOF'
+name = "slurm-small"
+task = "treasure_hunt"
+seeds = 8
+episodes = 200
+[params]
+alpha = 0.15
+gamma = 0.85
+[grid]
+variant = ["plain", "noise"]
+lambda = [0.0, 0.5]
+EOF
+sed -e 's/^name = .*/name = "slurm-long"/' -e 's/^seeds = .*/seeds = 16/' \
+  -e 's/^episodes = .*/episodes = 3000/' small.toml > long.toml
+
+# Prints the JobState of job $1.
+job_state() { scontrol show job -o "$1" | sed -n 's/.*JobState=\([A-Z_]*\).*/\1/p'; }
+# Waits (deadline $2 s) for job $1 to end; prints its final state.
+wait_job() {
+  local deadline=$((SECONDS + $2)) s
+  while [ $SECONDS -lt $deadline ]; do
+    s=$(job_state "$1")
+    case $s in PENDING | CONFIGURING | RUNNING | COMPLETING | SUSPENDED | "") ;; *)
+      echo "$s"
+      return
+      ;;
+    esac
+    sleep 0.2
+  done
+  echo "TIMEOUT($s)"
+}
+# Prints the number of done jobs of sweep $2 in DB $1 (0 while it has none).
+done_jobs() {
+  "$coordinator" status --db "$1" --sweep "$2" 2> /dev/null |
+    sed -n 's/.* total, \([0-9]*\) done.*/\1/p' | grep . || echo 0
+}
+# Fails unless sweep $1 of DB results.db has all $2 jobs done and the same results,
+# curves and digests as a local run of spec $3.
+check_against_local() {
+  local sweep=$1 n=$2 spec=$3 db=$tmp/submit/results.db ref=$tmp/ref-$1.db
+  "$coordinator" status --db "$db" --sweep "$sweep" | grep -q "jobs: $n total, $n done, 0 running, 0 pending, 0 failed" ||
+    fail "$sweep: not all done: $("$coordinator" status --db "$db" --sweep "$sweep")"
+  "$coordinator" sweep "$spec" --db "$ref" --local-workers 2 --domain 208 -q ||
+    fail "local run of $spec"
+  local what
+  for what in results export digests; do
+    for d in "$db" "$ref"; do
+      case $what in
+        results) "$coordinator" results --db "$d" --sweep "$sweep" --format json ;;
+        export) "$coordinator" export --db "$d" --sweep "$sweep" ;;
+        digests) sqlite3 "$d" "SELECT j.id, j.digest FROM jobs j JOIN sweep_jobs s ON s.job_id = j.id
+                                WHERE s.sweep = '$sweep' ORDER BY j.id" ;;
+      esac > "$d.$what"
+    done
+    [ -s "$db.$what" ] || fail "$sweep: empty $what"
+    cmp -s "$db.$what" "$ref.$what" || fail "$sweep: $what differ from the local run's"
+  done
+  echo "$sweep: $n of $n jobs done; results, curves and digests equal a local run's"
+}
+
+# 1. The small spec, insecure, 2 CPUs: one worker with 2 slots.
+job=$(DPW_INSECURE=1 sbatch --parsable -n 2 "$src/scripts/slurm/sweep.sbatch" small.toml) ||
+  fail "sbatch"
+state=$(wait_job "$job" 60)
+[ "$state" = COMPLETED ] || fail "job $job: $state"
+out=dpwsweep-$job.out
+grep -q "DDS domain 207 on lo, peers 127.0.0.1" "$out" || fail "$out: not on loopback"
+grep -q "worker on $(hostname -s): 2 slots" "$out" || fail "$out: no 2-slot worker"
+grep -q "DDS Security off" "$out" || fail "$out: DPW_INSECURE=1 not reported"
+grep -q "coordinator exited with status 0" "$out" || fail "$out: coordinator status"
+grep -q "worker .* stopped" "$out" || fail "$out: the worker was not stopped by SIGTERM"
+[ "$(sqlite3 results.db "SELECT slots, host FROM workers")" = "2|$(hostname)" ] ||
+  fail "workers table: $(sqlite3 results.db "SELECT * FROM workers")"
+[ ! -e results.db.pki ] || fail "insecure run made a PKI"
+check_against_local slurm-small 32 small.toml
+echo "small: $((SECONDS - start)) s"
+
+# 2. The longer spec, secure; cancelled once a quarter is done, then submitted again.
+job=$(sbatch --parsable -n 2 "$src/scripts/slurm/sweep.sbatch" long.toml) || fail "sbatch"
+deadline=$((SECONDS + 60))
+while [ "$(done_jobs results.db slurm-long)" -lt 16 ]; do
+  [ $SECONDS -lt $deadline ] || fail "job $job: 16 jobs not done in 60 s"
+  case $(job_state "$job") in PENDING | CONFIGURING | RUNNING) ;; *) fail "job $job ended early" ;; esac
+  sleep 0.2
+done
+scancel "$job"
+state=$(wait_job "$job" 60)
+[ "$state" = CANCELLED ] || fail "job $job after scancel: $state"
+deadline=$((SECONDS + 60))  # until its processes are gone (the job is no longer completing)
+while [ -n "$(squeue -h -j "$job" -o %i 2> /dev/null)" ]; do
+  [ $SECONDS -lt $deadline ] || fail "job $job still completing after 60 s"
+  sleep 0.2
+done
+"$coordinator" status --db results.db --sweep slurm-long | grep -q '(treasure_hunt): interrupted' ||
+  fail "sweep not interrupted: $("$coordinator" status --db results.db --sweep slurm-long)"
+cancelled=$(done_jobs results.db slurm-long)
+[ "$cancelled" -lt 64 ] || fail "job $job finished before it was cancelled"
+grep -q "sweep slurm-long interrupted" "dpwsweep-$job.out" || fail "no interruption reported"
+grep -q "DDS Security: made .*results.db.pki" "dpwsweep-$job.out" || fail "no PKI made"
+echo "long: cancelled job $job with $cancelled of 64 jobs done"
+job2=$(sbatch --parsable -n 2 "$src/scripts/slurm/sweep.sbatch" long.toml) || fail "sbatch again"
+state=$(wait_job "$job2" 90)
+[ "$state" = COMPLETED ] || fail "job $job2: $state"
+out=dpwsweep-$job2.out
+grep -q "results.db holds sweep slurm-long: resuming it" "$out" || fail "$out: not resumed"
+grep -q "DDS Security: made" "$out" && fail "$out: made a second PKI"
+grep -q "64 of 64 jobs done ($((64 - cancelled)) this run)" "$out" ||
+  fail "$out: not $((64 - cancelled)) jobs this run"
+check_against_local slurm-long 64 long.toml
+echo "slurm_test: ok in $((SECONDS - start)) s"
