@@ -121,36 +121,37 @@ grep -q "worker .* stopped" "$out" || fail "$out: the worker was not stopped by 
 check_against_local slurm-small 32 small.toml
 echo "small: $((SECONDS - start)) s"
 
-# 2. The longer spec, secure; cancelled once a quarter is done, then submitted again.
+# 2. The longer spec, secure; cancelled once a quarter is done. The same command, queued
+# behind it with --dependency=afternotok, starts when it is cancelled and resumes it.
 job=$(sbatch --parsable -n 2 "$src/scripts/slurm/sweep.sbatch" long.toml) || fail "sbatch"
+job2=$(sbatch --parsable -n 2 --dependency="afternotok:$job" "$src/scripts/slurm/sweep.sbatch" \
+  long.toml) || fail "sbatch --dependency"
 deadline=$((SECONDS + 60))
 while [ "$(done_jobs results.db slurm-long)" -lt 16 ]; do
   [ $SECONDS -lt $deadline ] || fail "job $job: 16 jobs not done in 60 s"
   case $(job_state "$job") in PENDING | CONFIGURING | RUNNING) ;; *) fail "job $job ended early" ;; esac
   sleep 0.2
 done
+# Watching from outside: status in a step of the job, on its first node (the DB's host).
+srun --jobid="$job" --overlap -N 1 -n 1 "$coordinator" status --db results.db > status.txt ||
+  fail "srun --overlap status"
+grep -q "sweep slurm-long (treasure_hunt): running" status.txt || fail "status: $(cat status.txt)"
+grep -q "live workers: [1-9]" status.txt || fail "status: $(cat status.txt)"
+[ "$(job_state "$job2")" = PENDING ] || fail "job $job2 did not wait for job $job"
 scancel "$job"
 state=$(wait_job "$job" 60)
 [ "$state" = CANCELLED ] || fail "job $job after scancel: $state"
-deadline=$((SECONDS + 60))  # until its processes are gone (the job is no longer completing)
-while [ -n "$(squeue -h -j "$job" -o %i 2> /dev/null)" ]; do
-  [ $SECONDS -lt $deadline ] || fail "job $job still completing after 60 s"
-  sleep 0.2
-done
-"$coordinator" status --db results.db --sweep slurm-long | grep -q '(treasure_hunt): interrupted' ||
-  fail "sweep not interrupted: $("$coordinator" status --db results.db --sweep slurm-long)"
-cancelled=$(done_jobs results.db slurm-long)
-[ "$cancelled" -lt 64 ] || fail "job $job finished before it was cancelled"
-grep -q "sweep slurm-long interrupted" "dpwsweep-$job.out" || fail "no interruption reported"
+cancelled=$(sed -n 's/^sweep slurm-long interrupted: \([0-9]*\) of 64 jobs done.*/\1/p' "dpwsweep-$job.out")
+[ -n "$cancelled" ] || fail "no interruption reported"
 grep -q "DDS Security: made .*results.db.pki" "dpwsweep-$job.out" || fail "no PKI made"
-echo "long: cancelled job $job with $cancelled of 64 jobs done"
-job2=$(sbatch --parsable -n 2 "$src/scripts/slurm/sweep.sbatch" long.toml) || fail "sbatch again"
 state=$(wait_job "$job2" 90)
 [ "$state" = COMPLETED ] || fail "job $job2: $state"
 out=dpwsweep-$job2.out
 grep -q "results.db holds sweep slurm-long: resuming it" "$out" || fail "$out: not resumed"
 grep -q "DDS Security: made" "$out" && fail "$out: made a second PKI"
+if [ "$cancelled" -lt 16 ] || [ "$cancelled" -ge 64 ]; then fail "job $job: $cancelled done"; fi
 grep -q "64 of 64 jobs done ($((64 - cancelled)) this run)" "$out" ||
-  fail "$out: not $((64 - cancelled)) jobs this run"
+  fail "$out: not the remaining $((64 - cancelled)) jobs this run"
+echo "long: job $job cancelled with $cancelled of 64 jobs done; job $job2 resumed and did the rest"
 check_against_local slurm-long 64 long.toml
 echo "slurm_test: ok in $((SECONDS - start)) s"
