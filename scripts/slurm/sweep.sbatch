@@ -59,8 +59,14 @@ if [ -n "$spec" ]; then
 fi
 mode=sweep
 if [ -n "$sweep" ] && [ -f "$db" ] &&
-  "$coordinator" status --db "$db" --sweep "$sweep" -q > /dev/null 2>&1; then
+  status=$("$coordinator" status --db "$db" --sweep "$sweep" -q 2> /dev/null); then
   mode=resume
+  # Nothing left to do (a job queued behind the one that finished it): report, exit.
+  if head -n 1 <<< "$status" | grep -q "^sweep $sweep (.*): done$"; then
+    say "$db: sweep $sweep is done already"
+    echo "$status"
+    exit 0
+  fi
 elif [ -z "$spec" ]; then
   die "no SPEC given and no sweep '${sweep}' in $db (give a spec, or DPW_SWEEP with a DB that has it)"
 fi

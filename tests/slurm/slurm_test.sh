@@ -122,9 +122,12 @@ check_against_local slurm-small 32 small.toml
 echo "small: $((SECONDS - start)) s"
 
 # 2. The longer spec, secure; cancelled once a quarter is done. The same command, queued
-# behind it with --dependency=afternotok, starts when it is cancelled and resumes it.
+# behind it with --dependency=afterany, starts when it is cancelled and resumes it; a
+# third one queued behind that finds the sweep done and only reports it.
 job=$(sbatch --parsable -n 2 "$src/scripts/slurm/sweep.sbatch" long.toml) || fail "sbatch"
-job2=$(sbatch --parsable -n 2 --dependency="afternotok:$job" "$src/scripts/slurm/sweep.sbatch" \
+job2=$(sbatch --parsable -n 2 --dependency="afterany:$job" "$src/scripts/slurm/sweep.sbatch" \
+  long.toml) || fail "sbatch --dependency"
+job3=$(sbatch --parsable -n 2 --dependency="afterany:$job2" "$src/scripts/slurm/sweep.sbatch" \
   long.toml) || fail "sbatch --dependency"
 deadline=$((SECONDS + 60))
 while [ "$(done_jobs results.db slurm-long)" -lt 16 ]; do
@@ -153,5 +156,9 @@ if [ "$cancelled" -lt 16 ] || [ "$cancelled" -ge 64 ]; then fail "job $job: $can
 grep -q "64 of 64 jobs done ($((64 - cancelled)) this run)" "$out" ||
   fail "$out: not the remaining $((64 - cancelled)) jobs this run"
 echo "long: job $job cancelled with $cancelled of 64 jobs done; job $job2 resumed and did the rest"
+state=$(wait_job "$job3" 60)
+[ "$state" = COMPLETED ] || fail "job $job3: $state"
+grep -q "sweep slurm-long is done already" "dpwsweep-$job3.out" || fail "job $job3 did not see it done"
+grep -q "dpw-workers\|worker on" "dpwsweep-$job3.out" && fail "job $job3 started workers"
 check_against_local slurm-long 64 long.toml
 echo "slurm_test: ok in $((SECONDS - start)) s"
