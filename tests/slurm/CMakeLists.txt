@@ -1,6 +1,7 @@
-# scripts/slurm/sweep.sbatch on a real one-node Slurm that the test starts and stops
-# (root, Debian's slurmctld slurmd slurm-client munge; skipped otherwise). Label slurm;
-# scripts/test.sh runs it once, not again under the sanitizers.
+# scripts/slurm/sweep.sbatch on real Slurm clusters the test starts and stops: one node,
+# then two nodes in network namespaces (root, Debian's slurmctld slurmd slurm-client
+# munge; skipped otherwise). Label slurm; scripts/test.sh runs it once, not again under
+# the sanitizers.
 add_test(NAME slurm_sweep
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh ${PROJECT_SOURCE_DIR}
                  ${PROJECT_BINARY_DIR})

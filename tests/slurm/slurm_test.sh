@@ -1,18 +1,22 @@
 #!/usr/bin/env bash
-# ctest slurm_sweep: scripts/slurm/sweep.sbatch on a real one-node Slurm that this script
+# ctest slurm_sweep: scripts/slurm/sweep.sbatch on real Slurm clusters that this script
 # starts (munged, slurmctld, slurmd in a temporary folder, ports of their own) and stops.
+# On a one-node cluster (this host, DDS on loopback):
 # 1. A small spec, insecure: sbatch, wait for the job, check the DB and that its results,
 #    curves and digests equal a local run's of the same spec.
 # 2. A longer spec, DDS Security (the default): scancel it once a quarter of its jobs are
 #    done, submit the same command again, check that it resumed and finished, and the
 #    results equal a local run's.
-# DDS stays on loopback (the node's address is 127.0.0.1). Exits 77 (ctest: skipped) with
-# the reason when it cannot run: not root, or no Slurm/munge installed.
+# 3. On a two-node cluster whose slurmds live in network namespaces of the test's own
+#    (10.0.0.1-2 on a private bridge): a secure sweep over both nodes' eth0, peers from
+#    the node list, a bundle per node, results equal to a local run's.
+# DDS stays on loopback or inside those namespaces. Exits 77 (ctest: skipped) with the
+# reason when it cannot run: not root, or no Slurm/munge installed.
 # Usage: slurm_test.sh SOURCE_DIR BUILD_DIR
 set -euo pipefail
 src=$1 build=$2
-# shellcheck source=tests/slurm/one_node_slurm.sh
-source "$src/tests/slurm/one_node_slurm.sh"
+# shellcheck source=tests/slurm/slurm_cluster.sh
+source "$src/tests/slurm/slurm_cluster.sh"
 why=$(slurm_missing)
 if [ -n "$why" ]; then
   echo "SKIP: $why"
@@ -28,7 +32,7 @@ cleanup() {
 trap cleanup EXIT
 fail() {
   echo "FAIL: $*" >&2
-  for f in "$tmp"/submit/dpwsweep-*.out; do
+  for f in "$tmp"/submit*/dpwsweep-*.out; do
     [ -f "$f" ] && { echo "--- $f" >&2; cat "$f" >&2; }
   done
   exit 1
@@ -42,6 +46,8 @@ unset CYCLONEDDS_URI DPW_SECURITY DPW_INTERFACE DPW_PEERS DPW_INSECURE DPW_PKI D
 export DPW_BIN=$tmp/bin DPW_DOMAIN=207
 slurm_up "$tmp/slurm" || fail "could not start the one-node Slurm"
 echo "slurm: node $(sinfo -h -N -o '%N %T %c CPUs') after $((SECONDS - start)) s"
+sbatch_sweep() { in_cluster sbatch --parsable "$@"; }
+script=$src/scripts/slurm/sweep.sbatch
 cd "$tmp/submit"
 
 cat > small.toml << 'EOF'
@@ -60,7 +66,7 @@ sed -e 's/^name = .*/name = "slurm-long"/' -e 's/^seeds = .*/seeds = 16/' \
   -e 's/^episodes = .*/episodes = 3000/' small.toml > long.toml
 
 # Prints the JobState of job $1.
-job_state() { scontrol show job -o "$1" | sed -n 's/.*JobState=\([A-Z_]*\).*/\1/p'; }
+job_state() { in_cluster scontrol show job -o "$1" | sed -n 's/.*JobState=\([A-Z_]*\).*/\1/p'; }
 # Waits (deadline $2 s) for job $1 to end; prints its final state.
 wait_job() {
   local deadline=$((SECONDS + $2)) s
@@ -80,10 +86,10 @@ done_jobs() {
   "$coordinator" status --db "$1" --sweep "$2" 2> /dev/null |
     sed -n 's/.* total, \([0-9]*\) done.*/\1/p' | grep . || echo 0
 }
-# Fails unless sweep $1 of DB results.db has all $2 jobs done and the same results,
-# curves and digests as a local run of spec $3.
+# Fails unless sweep $1 of DB results.db (here) has all $2 jobs done and the same
+# results, curves and digests as a local run of spec $3.
 check_against_local() {
-  local sweep=$1 n=$2 spec=$3 db=$tmp/submit/results.db ref=$tmp/ref-$1.db
+  local sweep=$1 n=$2 spec=$3 db=$PWD/results.db ref=$tmp/ref-$1.db
   "$coordinator" status --db "$db" --sweep "$sweep" | grep -q "jobs: $n total, $n done, 0 running, 0 pending, 0 failed" ||
     fail "$sweep: not all done: $("$coordinator" status --db "$db" --sweep "$sweep")"
   "$coordinator" sweep "$spec" --db "$ref" --local-workers 2 --domain 208 -q ||
@@ -105,7 +111,7 @@ check_against_local() {
 }
 
 # 1. The small spec, insecure, 2 CPUs: one worker with 2 slots.
-job=$(DPW_INSECURE=1 sbatch --parsable -n 2 "$src/scripts/slurm/sweep.sbatch" small.toml) ||
+job=$(DPW_INSECURE=1 sbatch_sweep -n 2 "$script" small.toml) ||
   fail "sbatch"
 state=$(wait_job "$job" 60)
 [ "$state" = COMPLETED ] || fail "job $job: $state"
@@ -124,11 +130,9 @@ echo "small: $((SECONDS - start)) s"
 # 2. The longer spec, secure; cancelled once a quarter is done. The same command, queued
 # behind it with --dependency=afterany, starts when it is cancelled and resumes it; a
 # third one queued behind that finds the sweep done and only reports it.
-job=$(sbatch --parsable -n 2 "$src/scripts/slurm/sweep.sbatch" long.toml) || fail "sbatch"
-job2=$(sbatch --parsable -n 2 --dependency="afterany:$job" "$src/scripts/slurm/sweep.sbatch" \
-  long.toml) || fail "sbatch --dependency"
-job3=$(sbatch --parsable -n 2 --dependency="afterany:$job2" "$src/scripts/slurm/sweep.sbatch" \
-  long.toml) || fail "sbatch --dependency"
+job=$(sbatch_sweep -n 2 "$script" long.toml) || fail "sbatch"
+job2=$(sbatch_sweep -n 2 --dependency="afterany:$job" "$script" long.toml) || fail "sbatch --dependency"
+job3=$(sbatch_sweep -n 2 --dependency="afterany:$job2" "$script" long.toml) || fail "sbatch --dependency"
 deadline=$((SECONDS + 60))
 while [ "$(done_jobs results.db slurm-long)" -lt 16 ]; do
   [ $SECONDS -lt $deadline ] || fail "job $job: 16 jobs not done in 60 s"
@@ -136,12 +140,12 @@ while [ "$(done_jobs results.db slurm-long)" -lt 16 ]; do
   sleep 0.2
 done
 # Watching from outside: status in a step of the job, on its first node (the DB's host).
-srun --jobid="$job" --overlap -N 1 -n 1 "$coordinator" status --db results.db > status.txt ||
+in_cluster srun --jobid="$job" --overlap -N 1 -n 1 "$coordinator" status --db results.db > status.txt ||
   fail "srun --overlap status"
 grep -q "sweep slurm-long (treasure_hunt): running" status.txt || fail "status: $(cat status.txt)"
 grep -q "live workers: [1-9]" status.txt || fail "status: $(cat status.txt)"
 [ "$(job_state "$job2")" = PENDING ] || fail "job $job2 did not wait for job $job"
-scancel "$job"
+in_cluster scancel "$job"
 state=$(wait_job "$job" 60)
 [ "$state" = CANCELLED ] || fail "job $job after scancel: $state"
 cancelled=$(sed -n 's/^sweep slurm-long interrupted: \([0-9]*\) of 64 jobs done.*/\1/p' "dpwsweep-$job.out")
@@ -161,4 +165,35 @@ state=$(wait_job "$job3" 60)
 grep -q "sweep slurm-long is done already" "dpwsweep-$job3.out" || fail "job $job3 did not see it done"
 grep -q "dpw-workers\|worker on" "dpwsweep-$job3.out" && fail "job $job3 started workers"
 check_against_local slurm-long 64 long.toml
+echo "one node: $((SECONDS - start)) s"
+
+# 3. Two nodes, each in a network namespace; the submit folder shared, as on a cluster.
+slurm_down
+if ! ip netns add "dpwsl$$probe" 2> /dev/null; then
+  echo "SKIP two nodes: cannot make network namespaces here (ip netns add failed)"
+  echo "slurm_test: ok (one node only) in $((SECONDS - start)) s"
+  exit 0
+fi
+ip netns del "dpwsl$$probe"
+slurm_up_netns "$tmp/slurm2" 2 || fail "could not start the two-node Slurm"
+echo "slurm: nodes $(in_cluster sinfo -h -N -o '%N %T' | tr '\n' ' ')after $((SECONDS - start)) s"
+mkdir -p "$tmp/submit2"
+cd "$tmp/submit2"
+sed -e 's/^name = .*/name = "slurm-two"/' -e 's/^seeds = .*/seeds = 6/' \
+  -e 's/^episodes = .*/episodes = 3000/' ../submit/small.toml > two.toml
+job=$(sbatch_sweep -N 2 "$script" two.toml) || fail "sbatch -N 2"
+state=$(wait_job "$job" 90)
+[ "$state" = COMPLETED ] || fail "job $job: $state"
+out=dpwsweep-$job.out
+grep -q "2 node(s) dpwn1 dpwn2; DDS domain 207 on eth0, peers 10.0.0.1 10.0.0.2" "$out" ||
+  fail "$out: not on eth0 with both nodes as peers"
+for n in dpwn1 dpwn2; do
+  grep -q "worker on $n: 1 slots, DDS on eth0" "$out" || fail "$out: no worker on $n"
+  [ -d "results.db.pki/worker-$n" ] || fail "no bundle worker-$n"
+done
+[ "$(sqlite3 results.db "SELECT group_concat(host) FROM (SELECT host FROM workers ORDER BY host)")" = dpwn1,dpwn2 ] ||
+  fail "workers: $(sqlite3 results.db "SELECT * FROM workers")"
+[ "$(sqlite3 results.db "SELECT COUNT(DISTINCT worker) FROM jobs WHERE state = 'done'")" = 2 ] ||
+  fail "not both workers did jobs: $(sqlite3 results.db "SELECT worker, COUNT(*) FROM jobs GROUP BY worker")"
+check_against_local slurm-two 24 two.toml
 echo "slurm_test: ok in $((SECONDS - start)) s"
