@@ -45,8 +45,14 @@ worker=$(bin_of dpw-worker)
 [ -x "$worker" ] || die "dpw-worker not found (put it on PATH or set DPW_BIN)"
 
 # One job per DB at a time (the lock file lives beside the DB, on its file system).
-exec 9> "$db.lock"
-flock -n 9 || die "another job is running a sweep of $db (lock $db.lock)"
+exec 9> "$db.lock" || die "cannot write $db.lock (is the DB's folder writable?)"
+lock=0
+flock -n -E 75 9 || lock=$?
+case $lock in
+  0) ;;
+  75) die "another job is running a sweep of $db (lock $db.lock)" ;;
+  *) say "warning: cannot lock $db.lock (a file system without locks?): going on unlocked" ;;
+esac
 
 # The sweep: the spec's top-level `name`; if the DB holds it, resume it.
 sweep=${DPW_SWEEP:-}

@@ -92,7 +92,7 @@ check_against_local() {
   local sweep=$1 n=$2 spec=$3 db=$PWD/results.db ref=$tmp/ref-$1.db
   "$coordinator" status --db "$db" --sweep "$sweep" | grep -q "jobs: $n total, $n done, 0 running, 0 pending, 0 failed" ||
     fail "$sweep: not all done: $("$coordinator" status --db "$db" --sweep "$sweep")"
-  "$coordinator" sweep "$spec" --db "$ref" --local-workers 2 --domain 208 -q ||
+  "$coordinator" sweep "$spec" --db "$ref" --local-workers 2 --domain 209 -q ||
     fail "local run of $spec"
   local what
   for what in results export digests; do
@@ -145,6 +145,12 @@ in_cluster srun --jobid="$job" --overlap -N 1 -n 1 "$coordinator" status --db re
 grep -q "sweep slurm-long (treasure_hunt): running" status.txt || fail "status: $(cat status.txt)"
 grep -q "live workers: [1-9]" status.txt || fail "status: $(cat status.txt)"
 [ "$(job_state "$job2")" = PENDING ] || fail "job $job2 did not wait for job $job"
+# A second run of the same DB while this one holds it stops at once (the DB's lock).
+rc=0
+SLURM_JOB_ID=0 bash "$script" long.toml > lock.txt 2>&1 || rc=$?
+if [ "$rc" != 2 ] || ! grep -q "another job is running a sweep of .*results.db" lock.txt; then
+  fail "a second run of the DB: status $rc, $(cat lock.txt)"
+fi
 in_cluster scancel "$job"
 state=$(wait_job "$job" 60)
 [ "$state" = CANCELLED ] || fail "job $job after scancel: $state"
