@@ -167,9 +167,6 @@ echo "sweep.sbatch: worker on $SLURMD_NODENAME: $slots slots, DDS on $iface"
 exec "$DPW_SLURM_WORKER" $DPW_SLURM_COMMON "$@" ${DPW_WORKER_ARGS:-}'
 export DPW_SLURM_PEERS="${peers[*]}" DPW_SLURM_PKI="$worker_security" \
   DPW_SLURM_WORKER="$worker" DPW_SLURM_COMMON="${common[*]}"
-srun --job-name=dpw-workers --nodes="${#nodes[@]}" --ntasks="${#nodes[@]}" --ntasks-per-node=1 \
-  --kill-on-bad-exit=0 bash -c "$(declare -f dpw_network); $worker_task" &
-workers=$!
 
 # Sends SIGTERM to the workers' tasks: each reports its running jobs interrupted and
 # exits. (SIGTERM to srun itself would kill the step with SIGKILL at once.)
@@ -178,6 +175,16 @@ stop_workers() {
   step=$(squeue -h -s -j "$SLURM_JOB_ID" -o '%i %j' 2> /dev/null | awk '$2 == "dpw-workers" { print $1 }')
   if [ -n "$step" ]; then scancel --signal=TERM "$step" 2> /dev/null || true; fi
 }
+# scancel, the time limit or a preemption: Slurm signals every process of the job; pass
+# it on (also when only this shell is signalled, --signal=B:TERM), so that the
+# coordinator marks the sweep interrupted and the workers stop.
+coord=
+stopping=0
+trap 'stopping=1; [ -z "$coord" ] || kill -TERM "$coord" 2> /dev/null || true; stop_workers' TERM INT
+
+srun --job-name=dpw-workers --nodes="${#nodes[@]}" --ntasks="${#nodes[@]}" --ntasks-per-node=1 \
+  --kill-on-bad-exit=0 bash -c "$(declare -f dpw_network); $worker_task" &
+workers=$!
 
 # The coordinator, here on the first node, beside its worker (it needs little CPU).
 if [ "$mode" = resume ]; then
@@ -191,18 +198,35 @@ cmd+=(--local-workers 0 --interface "$iface" "${peer_args[@]}" "${common[@]}"
   "${coord_extra[@]}" ${DPW_COORDINATOR_ARGS:-})
 "${cmd[@]}" &
 coord=$!
-# scancel, the time limit or a preemption: Slurm signals every process of the job; pass
-# it on, so that the coordinator marks the sweep interrupted and the workers stop.
-trap 'kill -TERM "$coord" 2> /dev/null || true; stop_workers' TERM INT
+
+# Until the coordinator exits. Should every worker exit first (a bad option, a missing
+# binary or bundle on the nodes), nothing could run the jobs: stop the coordinator.
 rc=0
-wait "$coord" || rc=$?
-while kill -0 "$coord" 2> /dev/null; do wait "$coord" || rc=$?; done
+workers_alive=1
+while :; do
+  ended=
+  status=0
+  wait -n -p ended "$coord" "$workers" || status=$?
+  if [ "$ended" = "$coord" ]; then
+    rc=$status
+    break
+  elif [ "$ended" = "$workers" ]; then
+    workers_alive=0
+    [ "$stopping" = 1 ] ||
+      say "error: the workers' step ended (status $status) while the sweep runs; stopping it"
+    kill -TERM "$coord" 2> /dev/null || true
+    wait "$coord" || rc=$?
+    break
+  fi  # else a trapped signal interrupted the wait: wait again
+done
 # The workers serve until stopped: the sweep is over, stop them (within a minute, else
 # their step is killed).
-stop_workers
-deadline=$((SECONDS + 60))
-while kill -0 "$workers" 2> /dev/null && [ "$SECONDS" -lt "$deadline" ]; do sleep 0.2; done
-kill -TERM "$workers" 2> /dev/null || true
-wait "$workers" 2> /dev/null || true
+if [ "$workers_alive" = 1 ]; then
+  stop_workers
+  deadline=$((SECONDS + 60))
+  while kill -0 "$workers" 2> /dev/null && [ "$SECONDS" -lt "$deadline" ]; do sleep 0.2; done
+  kill -TERM "$workers" 2> /dev/null || true
+  wait "$workers" 2> /dev/null || true
+fi
 say "coordinator exited with status $rc"
 exit "$rc"

@@ -88,11 +88,14 @@ done_jobs() {
 }
 # Fails unless sweep $1 of DB results.db (here) has all $2 jobs done and the same
 # results, curves and digests as a local run of spec $3.
+ref_domain=208
 check_against_local() {
   local sweep=$1 n=$2 spec=$3 db=$PWD/results.db ref=$tmp/ref-$1.db
   "$coordinator" status --db "$db" --sweep "$sweep" | grep -q "jobs: $n total, $n done, 0 running, 0 pending, 0 failed" ||
     fail "$sweep: not all done: $("$coordinator" status --db "$db" --sweep "$sweep")"
-  "$coordinator" sweep "$spec" --db "$ref" --local-workers 2 --domain 209 -q ||
+  # A domain per local run: one run's exiting workers (another throw-away CA) stay apart.
+  ref_domain=$((ref_domain + 1))
+  "$coordinator" sweep "$spec" --db "$ref" --local-workers 2 --domain "$ref_domain" -q ||
     fail "local run of $spec"
   local what
   for what in results export digests; do
@@ -125,6 +128,14 @@ grep -q "worker .* stopped" "$out" || fail "$out: the worker was not stopped by 
   fail "workers table: $(sqlite3 results.db "SELECT * FROM workers")"
 [ ! -e results.db.pki ] || fail "insecure run made a PKI"
 check_against_local slurm-small 32 small.toml
+# Workers that cannot start (here a bad option) end the job instead of leaving the
+# coordinator waiting until the time limit.
+job=$(DPW_INSECURE=1 DPW_WORKER_ARGS=--no-such-option sbatch_sweep -n 2 "$script" small.toml \
+  bad.db) || fail "sbatch"
+state=$(wait_job "$job" 60)
+[ "$state" = FAILED ] || fail "job $job with failing workers: $state"
+grep -q "error: the workers' step ended (status 2) while the sweep runs" "dpwsweep-$job.out" ||
+  fail "dpwsweep-$job.out: no word of the workers' end"
 echo "small: $((SECONDS - start)) s"
 
 # 2. The longer spec, secure; cancelled once a quarter is done. The same command, queued
