@@ -3,10 +3,12 @@
 # starts (munged, slurmctld, slurmd in a temporary folder, ports of their own) and stops.
 # On a one-node cluster (this host, DDS on loopback):
 # 1. A small spec, insecure: sbatch, wait for the job, check the DB and that its results,
-#    curves and digests equal a local run's of the same spec.
-# 2. A longer spec, DDS Security (the default): scancel it once a quarter of its jobs are
-#    done, submit the same command again, check that it resumed and finished, and the
-#    results equal a local run's.
+#    curves and digests equal a local run's of the same spec. A job whose workers cannot
+#    start fails at once.
+# 2. A longer spec, DDS Security (the default), with the same command queued twice behind
+#    it (--dependency=afterany): status through srun --overlap, a second run of the held
+#    DB refused, scancel once a quarter of its jobs are done; the next job resumes and
+#    finishes it (results equal a local run's), the last finds it done.
 # 3. On a two-node cluster whose slurmds live in network namespaces of the test's own
 #    (10.0.0.1-2 on a private bridge): a secure sweep over both nodes' eth0, peers from
 #    the node list, a bundle per node, results equal to a local run's.
@@ -38,6 +40,9 @@ fail() {
   exit 1
 }
 
+for b in coordinator/dpw-coordinator worker/dpw-worker; do
+  [ -x "$build/$b" ] || fail "$build/$b missing: build it first"
+done
 mkdir -p "$tmp/bin" "$tmp/submit"
 ln -s "$build/coordinator/dpw-coordinator" "$build/worker/dpw-worker" "$tmp/bin/"
 coordinator=$tmp/bin/dpw-coordinator
