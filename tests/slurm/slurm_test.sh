@@ -148,7 +148,9 @@ echo "small: $((SECONDS - start)) s"
 # third one queued behind that finds the sweep done and only reports it.
 job=$(sbatch_sweep -n 2 "$script" long.toml) || fail "sbatch"
 job2=$(sbatch_sweep -n 2 --dependency="afterany:$job" "$script" long.toml) || fail "sbatch --dependency"
-job3=$(sbatch_sweep -n 2 --dependency="afterany:$job2" "$script" long.toml) || fail "sbatch --dependency"
+# The last one by the sweep's name alone (DPW_SWEEP, no spec).
+job3=$(DPW_SWEEP=slurm-long sbatch_sweep -n 2 --dependency="afterany:$job2" "$script") ||
+  fail "sbatch --dependency"
 deadline=$((SECONDS + 60))
 while [ "$(done_jobs results.db slurm-long)" -lt 16 ]; do
   [ $SECONDS -lt $deadline ] || fail "job $job: 16 jobs not done in 60 s"
