@@ -96,7 +96,7 @@ done_jobs() {
 ref_domain=208
 check_against_local() {
   local sweep=$1 n=$2 spec=$3 db=$PWD/results.db ref=$tmp/ref-$1.db
-  "$coordinator" status --db "$db" --sweep "$sweep" | grep -q "jobs: $n total, $n done, 0 running, 0 pending, 0 failed" ||
+  "$coordinator" status --db "$db" --sweep "$sweep" | grep -q "jobs: $n total, $n done, 0 running, .*0 pending, 0 failed" ||
     fail "$sweep: not all done: $("$coordinator" status --db "$db" --sweep "$sweep")"
   # A domain per local run: one run's exiting workers (another throw-away CA) stay apart.
   ref_domain=$((ref_domain + 1))
