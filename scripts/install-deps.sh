@@ -15,6 +15,7 @@ packages=(
   clang libclang-rt-14-dev
   libcpp-httplib-dev libjs-chart.js chromium
   python3 python3-venv python3-pip python3-pandas python3-matplotlib
+  slurmctld slurmd slurm-client munge  # tests/slurm only: a one-node Slurm for sweep.sbatch
 )
 
 missing=()
