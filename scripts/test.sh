@@ -30,7 +30,7 @@ if [ "$sanitize" = 1 ]; then
   # browser (headless Chromium).
   heavy='^(lossy_links_test|netns_test|checkpoint_service_test|dashboard_test)\.'
   heavy+='|^hostile_peer_test\.HostilePeerTest\.(AnInsecure|TwoSweeps)|SixteenLocalWorkers'
-  heavy+='|^slurm_sweep$'  # the one-node Slurm (tests/slurm): daemons and real jobs
+  heavy+='|^slurm_sweep$|^python_reader_install$'  # Slurm daemons and real jobs; pip in a venv
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
     ctest --test-dir build-asan -j "$(nproc)" --output-on-failure -E "$heavy"
 fi
