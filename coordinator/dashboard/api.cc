@@ -155,7 +155,7 @@ json SweepSummary(ResultsStore& store, const SweepRecord& rec) {
 // The routes, with access to the Api's cache.
 class ApiRoutes {
  public:
-  static json JobJson(const JobSummary& j) {
+  static json JobJson(const JobListing& j) {
     json o = {{"job_id", j.id},
               {"seed", j.seed},
               {"state", JobStateName(j.state)},

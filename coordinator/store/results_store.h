@@ -158,7 +158,7 @@ struct JobValue {
 };
 
 // One job of a sweep as listed (the dashboard's job list). Value type.
-struct JobSummary {
+struct JobListing {
   std::string id;
   uint64_t seed = 0;
   std::map<std::string, ParamValue> cell;  // the varied values of its cell
@@ -171,7 +171,7 @@ struct JobSummary {
 
 // A job in full (the dashboard's job page). Value type.
 struct JobDetail {
-  JobSummary summary;  // `cell` empty: a job may be in several sweeps
+  JobListing summary;  // `cell` empty: a job may be in several sweeps
   std::string task;
   int64_t episodes = 0;
   std::map<std::string, ParamValue> params;  // every parameter
@@ -288,7 +288,7 @@ class ResultsStore {
 
   // Returns the jobs of `sweep` in membership order (those in `state` when given), at
   // most `limit` of them.
-  StatusOr<std::vector<JobSummary>> ListJobs(const std::string& sweep,
+  StatusOr<std::vector<JobListing>> ListJobs(const std::string& sweep,
                                              std::optional<JobState> state, int64_t limit);
   // Returns job `id`, or nullopt when no such job is stored.
   StatusOr<std::optional<JobDetail>> GetJob(const std::string& id);

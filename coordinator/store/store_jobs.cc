@@ -9,7 +9,7 @@
 
 namespace dpw {
 
-StatusOr<std::vector<JobSummary>> ResultsStore::ListJobs(const std::string& sweep,
+StatusOr<std::vector<JobListing>> ResultsStore::ListJobs(const std::string& sweep,
                                                          std::optional<JobState> state,
                                                          int64_t limit) {
   Impl& m = *impl_;
@@ -23,11 +23,11 @@ StatusOr<std::vector<JobSummary>> ResultsStore::ListJobs(const std::string& swee
   STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
   if (state) STORE_RETURN_IF_ERROR(s.BindText(2, JobStateName(*state)));
   STORE_RETURN_IF_ERROR(s.BindInt(3, limit));
-  std::vector<JobSummary> out;
+  std::vector<JobListing> out;
   for (;;) {
     STORE_ASSIGN_OR_RETURN(row, s.Step());
     if (!row) break;
-    JobSummary j;
+    JobListing j;
     j.id = s.Text(0);
     j.seed = static_cast<uint64_t>(s.Int(1));
     STORE_ASSIGN_OR_RETURN(cell,
@@ -56,7 +56,7 @@ StatusOr<std::optional<JobDetail>> ResultsStore::GetJob(const std::string& id) {
   STORE_ASSIGN_OR_RETURN(row, s.Step());
   if (!row) return std::optional<JobDetail>();
   JobDetail d;
-  JobSummary& j = d.summary;
+  JobListing& j = d.summary;
   j.id = s.Text(0);
   j.seed = static_cast<uint64_t>(s.Int(1));
   if (!store::ParseJobState(s.Text(2), &j.state))

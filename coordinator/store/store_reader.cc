@@ -176,9 +176,11 @@ StatusOr<SweepProgress> ResultsStore::Progress(const std::string& sweep) {
       s, m.db.Prepare(
              "SELECT COALESCE(SUM(j.state = 'pending'), 0), COALESCE(SUM(j.state = 'running'), 0), "
              "COALESCE(SUM(j.state = 'done'), 0), COALESCE(SUM(j.state = 'failed'), 0), "
-             // A done job holds exactly its episodes' rows: only the others are counted.
-             "COALESCE(SUM(CASE WHEN j.state = 'done' THEN j.episodes ELSE "
-             "(SELECT count(*) FROM curve_rows AS c WHERE c.job = j.key) END), 0), "
+             // A done job's rows are its episodes 0..n−1: the last one's key, found in the
+             // primary key, counts them without reading them all.
+             "COALESCE(SUM(CASE WHEN j.state = 'done' THEN (SELECT MAX(c.episode) + 1 FROM "
+             "curve_rows AS c WHERE c.job = j.key) ELSE (SELECT count(*) FROM curve_rows AS c "
+             "WHERE c.job = j.key) END), 0), "
              "COALESCE(SUM(CASE WHEN j.state = 'done' THEN j.cpu_seconds END), 0.0) "
              "FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id WHERE sj.sweep = ?1"));
   STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
