@@ -3,6 +3,7 @@ add_library(dpw_common
   attempt_report.cc
   curve.cc
   det_math.cc
+  did_you_mean.cc
   heartbeat.cc
   job.cc
   job_id.cc

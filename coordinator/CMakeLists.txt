@@ -17,14 +17,20 @@ add_library(dpw_coordinator
   commands/cli.cc
   commands/commands.cc
   commands/compare_command.cc
+  commands/delete_command.cc
   commands/export_command.cc
+  commands/lifecycle.cc
+  commands/list_command.cc
+  commands/note_command.cc
   commands/plot_command.cc
   commands/results_command.cc
   commands/resume_command.cc
   commands/run_session.cc
   commands/security_command.cc
+  commands/show_command.cc
   commands/status_command.cc
   commands/sweep_command.cc
+  commands/tag_command.cc
   dds_edge.cc
   local_workers.cc
   progress.cc

@@ -16,10 +16,12 @@ int main(int argc, char** argv) {
   // on one-step-episode ingest).
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
   mallopt(M_MMAP_THRESHOLD, 64 << 20);
-  CLI::App app{"dpw-coordinator: parameter sweeps of DPW Q-learning over Cyclone DDS workers"};
+  CLI::App app{"dpw-coordinator: parameter sweeps of DPW Q-learning over Cyclone DDS workers",
+               "dpw-coordinator"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string(dpw::kDpwVersion));
   auto run = dpw::AddCoordinatorCommands(app);
+  if (int rc = dpw::CheckCommandWord(app, argc, argv); rc >= 0) return rc;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

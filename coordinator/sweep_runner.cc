@@ -217,6 +217,7 @@ class SweepRunner::Loop {
     switch (e.kind) {
       case SchedulerEvent::Kind::kDone:
         ++done_this_run_;
+        ++unrecorded_done_[e.worker_id];
         job_cpu_seconds_ += e.cpu_seconds;
         jobs_.erase(e.job_id);
         spdlog::debug("job {} done by {}; jobs done: {}", e.job_id, e.worker_id,
@@ -265,15 +266,22 @@ class SweepRunner::Loop {
       if (!known || now - last > 5.0) {
         last = now;
         if (!known) spdlog::debug("worker {} joined with {} slot(s)", w.worker_id, w.slots);
-        WorkerRecord r{w.worker_id, w.host, w.pid, w.slots, w.version, static_cast<int64_t>(w.jobs_done)};
+        WorkerRecord r{w.worker_id, w.host, w.pid, w.slots, w.version, 0, sweep_};
         if (Status s = store_.WorkerSeen(r); !s.ok()) return s;
+        if (Status s = RecordJobsDone(w.worker_id); !s.ok()) return s;
       }
     }
     for (const auto& c : ev.chunks) {
+      // A job's first chunk that does not end it: the worker has started it (a job that
+      // ends in its first chunk goes from queued to done).
+      const bool starts = !c.last && scheduler_.phase(c.job_id) == JobPhase::kQueued;
       const ReportVerdict v = scheduler_.OnChunk(c.job_id, c.attempt, c.worker_id, c.first,
                                                  c.rows.data(), c.rows.size(), now);
       if (v == ReportVerdict::kAccepted) {
         if (Status s = store_.AppendCurve(c.job_id, c.rows.data(), c.rows.size()); !s.ok()) return s;
+        if (starts) {
+          if (Status s = store_.JobStarted(c.job_id); !s.ok()) return s;
+        }
         episodes_ += static_cast<int64_t>(c.rows.size());
         if (Status s = TakeCheckpoint(c); !s.ok()) return s;
         if (c.last) {
@@ -312,8 +320,19 @@ class SweepRunner::Loop {
       if (seen_.erase(w)) spdlog::info("worker {} left ({} job(s) to reassign)", w, events.size());
       for (const auto& e : events)
         if (Status s = Record(e); !s.ok()) return s;
+      if (Status s = RecordJobsDone(w); !s.ok()) return s;
+      if (Status s = store_.WorkerLeft(w); !s.ok()) return s;
     }
     return Status::Ok();
+  }
+
+  // Adds the jobs `worker` did since the last call to its record.
+  Status RecordJobsDone(const std::string& worker) {
+    auto it = unrecorded_done_.find(worker);
+    if (it == unrecorded_done_.end()) return Status::Ok();
+    const int64_t n = it->second;
+    unrecorded_done_.erase(it);
+    return store_.WorkerJobsDone(worker, n);
   }
 
   // Stores the checkpoint chunk `c` (just accepted) carries, if the scheduler takes it:
@@ -347,6 +366,8 @@ class SweepRunner::Loop {
                                      scheduler_.resume_at(id));
           !s.ok())
         return s;
+    while (!unrecorded_done_.empty())
+      if (Status s = RecordJobsDone(unrecorded_done_.begin()->first); !s.ok()) return s;
     if (Status s = store_.Flush(); !s.ok()) return s;
     // The store is final: results that arrive while the workers stop are not needed. The
     // workers exit on the shutdown message (SIGTERM after a grace period) while the
@@ -391,6 +412,7 @@ class SweepRunner::Loop {
   LocalWorkers local_;
   std::unordered_map<std::string, Job> jobs_;  // unfinished jobs, for assignment
   std::unordered_map<std::string, double> seen_;  // live workers → last recorded
+  std::unordered_map<std::string, int64_t> unrecorded_done_;  // worker → jobs done, not yet stored
   int64_t episodes_ = 0;
   int64_t not_assignee_ = 0;  // reports ignored because their worker was not the assignee
   int64_t done_this_run_ = 0;

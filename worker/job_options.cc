@@ -1,6 +1,7 @@
 #include "worker/job_options.h"
 
 #include <charconv>
+#include <map>
 #include <set>
 #include <vector>
 
@@ -68,35 +69,66 @@ StatusOr<int64_t> ParseInt(const std::string& name, const std::string& text) {
 
 }  // namespace
 
-void JobOptions::AddTo(CLI::App* cmd, int64_t episodes_min, const std::string& episodes_help) {
+void JobOptions::AddTo(CLI::App* cmd, int64_t episodes_min, const std::string& episodes_help,
+                       const std::vector<std::string>& offered) {
   episodes_min_ = episodes_min;
-  cmd->add_option(
-         "--task", task_,
-         "task: " +
-             [] {
-               std::string s;
-               for (const auto& n : TaskNames()) s += (s.empty() ? "" : " | ") + n;
-               return s;
-             }())
-      ->required();
+  const std::vector<std::string> tasks = offered.empty() ? TaskNames() : offered;
+  std::string task_list;
+  for (const auto& n : tasks) task_list += (task_list.empty() ? "" : " | ") + n;
+  cmd->add_option("--task", task_, "task: " + task_list)->required();
   cmd->add_option("--seed", seed_, "job seed (integer >= 0)")->required();
   cmd->add_option("--episodes", episodes_, episodes_help)->required();
 
-  // One option per parameter of any task; each applies only to tasks that define it.
-  std::set<std::string> seen;
-  auto add_param = [&](const ParamDef& d, const std::string& task) {
-    if (!seen.insert(d.name).second) return;
-    std::string help = d.help + " [" + ParamValueToDisplayString(d.default_value) + "; " +
-                       d.RuleText() + "]" + (task.empty() ? "" : " (" + task + ")");
-    if (!d.default_from.empty()) help = d.help + " [" + d.RuleText() + "]";
+  // One option per parameter of any task; each applies only to tasks that define it. Its
+  // help names those tasks, and each task's default where they differ.
+  struct Uses {
+    const ParamDef* def = nullptr;
+    std::vector<std::string> tasks, defaults, rules;
+  };
+  std::vector<std::string> order;
+  std::map<std::string, Uses> uses;
+  auto use = [&](const ParamDef& d, const std::string& task) {
+    Uses& u = uses[d.name];
+    if (!u.def) {
+      u.def = &d;
+      order.push_back(d.name);
+    } else if (task.empty()) {
+      return;  // a learner parameter: one entry
+    }
+    u.tasks.push_back(task);
+    u.defaults.push_back(d.default_from.empty() ? ParamValueToDisplayString(d.default_value)
+                                                : "the value of " + d.default_from);
+    u.rules.push_back(d.RuleText());
+  };
+  for (const auto& d : LearnerParamDefs()) use(d, "");
+  for (const auto& d : EvaluationParamDefs()) use(d, "");
+  for (const auto& name : tasks)
+    for (const auto& d : FindTask(name)->params) use(d, name);
+  // Returns `values` as one text when they are all equal, else "v1 (task1), v2 (task2)".
+  auto per_task = [](const std::vector<std::string>& values, const std::vector<std::string>& ts) {
+    bool same = true;
+    for (const auto& v : values) same &= v == values.front();
+    if (same) return values.front();
+    std::string s;
+    for (size_t i = 0; i < values.size(); ++i)
+      s += (i ? ", " : "") + values[i] + " (" + ts[i] + ")";
+    return s;
+  };
+  for (const auto& name : order) {
+    const Uses& u = uses.at(name);
+    const ParamDef& d = *u.def;
+    std::string help = d.help + " [";
+    if (d.default_from.empty()) help += "default: " + per_task(u.defaults, u.tasks) + "; ";
+    help += per_task(u.rules, u.tasks) + "]";
+    if (!u.tasks.front().empty() && u.tasks.size() < tasks.size()) {
+      help += " (";
+      for (size_t i = 0; i < u.tasks.size(); ++i) help += (i ? ", " : "") + u.tasks[i];
+      help += ")";
+    }
     cmd->add_option_function<std::string>(
         OptionName(d.name), [this, name = d.name](const std::string& v) { params_[name] = v; },
         help);
-  };
-  for (const auto& d : LearnerParamDefs()) add_param(d, "");
-  for (const auto& d : EvaluationParamDefs()) add_param(d, "");
-  for (const auto& name : TaskNames())
-    for (const auto& d : FindTask(name)->params) add_param(d, name);
+  }
 }
 
 StatusOr<Job> JobOptions::Build() const {

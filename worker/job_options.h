@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "common/job.h"
 #include "common/status.h"
@@ -21,8 +22,10 @@ class JobOptions {
 
   // Registers --task, --seed, --episodes (all required) and one option per parameter on
   // `cmd`. `episodes_min` is the least number of episodes accepted (1 for run-one; 0 for
-  // render, which may train none).
-  void AddTo(CLI::App* cmd, int64_t episodes_min, const std::string& episodes_help);
+  // render, which may train none). `tasks`, when not empty, are the only tasks offered
+  // (listed in --task's help, their parameters alone added); else every task.
+  void AddTo(CLI::App* cmd, int64_t episodes_min, const std::string& episodes_help,
+             const std::vector<std::string>& tasks = {});
 
   // Returns the job the parsed options give, or an error naming the option and the rule.
   // With 0 episodes (only when episodes_min is 0) the job is validated as for 1 episode

@@ -1,9 +1,13 @@
 // dpw-worker: serves DPW Q-learning jobs over DDS; `run-one` runs a single job locally;
 // `render` draws a room3d test episode.
 #include <cstdio>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "common/did_you_mean.h"
 #include "common/version.h"
 #include "worker/render_command.h"
 #include "worker/run_one_command.h"
@@ -19,6 +23,18 @@ int main(int argc, char** argv) {
   dpw::AddServeOptions(app);
   CLI::App* run_one = dpw::AddRunOneCommand(app);
   CLI::App* render = dpw::AddRenderCommand(app);
+  // Serving takes options only: a first word that is not a command is a misspelt one.
+  std::vector<std::pair<std::string, std::string>> commands;
+  bool known = false;
+  for (const CLI::App* c : app.get_subcommands([](const CLI::App*) { return true; })) {
+    commands.emplace_back(c->get_name(), c->get_description());
+    known |= argc > 1 && c->get_name() == argv[1];
+  }
+  if (argc > 1 && argv[1][0] != '-' && argv[1][0] != '\0' && !known) {
+    std::fprintf(stderr, "%s",
+                 dpw::UnknownCommandMessage("dpw-worker", argv[1], commands).c_str());
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -5,6 +5,7 @@ add_library(dpw_analysis
   grid_keys.cc
   plot.cc
   report.cc
+  status_report.cc
   stats.cc
   text_format.cc
 )

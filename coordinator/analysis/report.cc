@@ -1,10 +1,6 @@
 #include "coordinator/analysis/report.h"
 
-#include <signal.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <set>
@@ -88,88 +84,6 @@ Status WriteResults(ResultsStore& store, const std::string& sweep, ReportFormat 
     if (cells->empty()) text += "(no finished jobs yet)\n";
   }
   return WriteAll(out, text);
-}
-
-std::string AgeText(double seconds) {
-  const double s = std::max(0.0, seconds);
-  char buf[32];
-  if (s < 120)
-    std::snprintf(buf, sizeof buf, "%.0f s", s);
-  else if (s < 120 * 60)
-    std::snprintf(buf, sizeof buf, "%.0f min", s / 60);
-  else if (s < 48 * 3600)
-    std::snprintf(buf, sizeof buf, "%.0f h", s / 3600);
-  else
-    std::snprintf(buf, sizeof buf, "%.0f days", s / 86400);
-  return buf;
-}
-
-std::string CoordinatorGoneState(const SweepRecord& sweep, const std::string& this_host,
-                                 bool (*pid_alive)(int64_t pid)) {
-  if (sweep.state != "running" || std::isnan(sweep.heartbeat_age_s)) return "";
-  const bool stale = sweep.heartbeat_age_s > kCoordinatorGoneAfterS;
-  const bool dead = !sweep.coordinator_host.empty() && sweep.coordinator_host == this_host &&
-                    sweep.coordinator_pid > 0 && !pid_alive(sweep.coordinator_pid);
-  if (!stale && !dead) return "";
-  return "not running (coordinator last seen " + AgeText(sweep.heartbeat_age_s) + " ago)";
-}
-
-namespace {
-
-// True unless no process `pid` exists on this host.
-bool PidAlive(int64_t pid) { return !(kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH); }
-
-std::string ThisHost() {
-  char host[256] = {};
-  if (gethostname(host, sizeof host - 1) != 0) return "";
-  return host;
-}
-
-}  // namespace
-
-Status WriteStatus(ResultsStore& store, const SweepRecord& sweep, std::FILE* out) {
-  auto p = store.Progress(sweep.name);
-  if (!p.ok()) return p.status();
-  // Workers are recorded every few seconds while a coordinator runs: 15 s means live.
-  auto a = store.Activity(sweep.name, 15.0, 60.0);
-  if (!a.ok()) return a.status();
-  auto held = store.CheckpointCount(sweep.name);
-  if (!held.ok()) return held.status();
-  const std::string checkpoints =
-      *held > 0 ? "; " + std::to_string(*held) + " job(s) hold a checkpoint to resume from" : "";
-  const int64_t total = p->pending + p->running + p->done + p->failed;
-  const int64_t left = p->pending + p->running;
-  const double rate = static_cast<double>(a->done_recently) / a->rate_window_s;
-  const std::string gone = CoordinatorGoneState(sweep, ThisHost(), PidAlive);
-  std::string activity;
-  char buf[1024];
-  const std::string aside =
-      a->set_aside > 0 ? " (" + std::to_string(a->set_aside) + " set aside: they get no work)" : "";
-  if (gone.empty()) {
-    const std::string eta = left == 0 ? "done"
-                            : rate > 0
-                                ? FormatClock(static_cast<double>(left) / rate)
-                                : "unknown (no job finished in the last minute)";
-    std::snprintf(buf, sizeof buf, "; throughput: %.1f jobs/s over the last minute; ETA: %s", rate,
-                  eta.c_str());
-    activity = buf;
-  }
-  std::snprintf(buf, sizeof buf,
-                "sweep %s (%s): %s\n  jobs: %lld total, %lld done, %lld running, %lld pending, "
-                "%lld failed\n  live workers: %lld%s%s\n  curve rows stored: %lld%s; CPU time of "
-                "done jobs: %.1f s\n  created %s%s%s\n%s",
-                sweep.name.c_str(), sweep.task.c_str(),
-                gone.empty() ? sweep.state.c_str() : gone.c_str(), static_cast<long long>(total),
-                static_cast<long long>(p->done), static_cast<long long>(p->running),
-                static_cast<long long>(p->pending), static_cast<long long>(p->failed),
-                static_cast<long long>(a->live_workers), aside.c_str(), activity.c_str(),
-                static_cast<long long>(p->episodes_stored), checkpoints.c_str(), p->cpu_seconds,
-                sweep.created_at.c_str(), sweep.finished_at.empty() ? "" : ", finished ",
-                sweep.finished_at.c_str(),
-                store.snapshot() ? "  (read as an immutable snapshot: the DB's directory is not "
-                                   "writable; changes made meanwhile are not seen)\n"
-                                 : "");
-  return WriteAll(out, buf);
 }
 
 Status WriteExport(ResultsStore& store, const std::string& sweep, ReportFormat format,

@@ -22,8 +22,17 @@ void AddDbFlags(CLI::App* c, DbFlags* f, SweepOption sweep) {
     if (required) o->required();
     o->check(CLI::Validator([](std::string& v) { return SweepNameProblem(v); }, "NAME"));
   }
-  c->add_flag("--quiet,-q", f->quiet, "only warnings and errors");
+  c->add_flag("--quiet,-q", f->quiet,
+              "only warnings and errors (sweep, resume: and no results table; the one-line "
+              "outcome is still printed)");
   c->add_flag("--verbose,-v", f->verbose, "debug messages");
+}
+
+void AddSweepArgument(CLI::App* c, DbFlags* f) {
+  c->add_option("NAME", f->sweep, "sweep name")
+      ->required()
+      ->check(CLI::Validator([](std::string& v) { return SweepNameProblem(v); }, "NAME"));
+  AddDbFlags(c, f, SweepOption::kNone);
 }
 
 StatusOr<std::unique_ptr<ResultsStore>> OpenForSweep(DbFlags* f, ResultsStore::Mode mode) {

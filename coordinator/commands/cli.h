@@ -40,6 +40,10 @@ enum class SweepOption { kNone, kOptional, kRequired };
 // Adds --db, --sweep (unless kNone) and --quiet/--verbose to `c`, bound to `*f`.
 void AddDbFlags(CLI::App* c, DbFlags* f, SweepOption sweep);
 
+// Adds the required positional NAME (a sweep name) to `c`, bound to `f->sweep`, with
+// --db and --quiet/--verbose.
+void AddSweepArgument(CLI::App* c, DbFlags* f);
+
 // Opens `f->db` in `mode` and resolves `f->sweep` (the newest sweep when empty); NotFound
 // naming the DB when it has no such sweep (or none at all).
 StatusOr<std::unique_ptr<ResultsStore>> OpenForSweep(DbFlags* f, ResultsStore::Mode mode);

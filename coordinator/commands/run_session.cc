@@ -201,7 +201,7 @@ int RunSession::Report(ResultsStore& store, const std::string& sweep,
                  a.db.c_str(), sweep.c_str());
     return kExitInterrupted;
   }
-  if (!a.quiet) {
+  {  // the outcome, even with --quiet (which silences the logs and the table)
     std::string busy;
     if (local_cores > 0 && o.wall_seconds > 0 && o.done_this_run > 0) {
       char b[64];
@@ -216,6 +216,8 @@ int RunSession::Report(ResultsStore& store, const std::string& sweep,
         sweep.c_str(), static_cast<long long>(o.done), static_cast<long long>(o.total),
         static_cast<long long>(o.done_this_run), o.wall_seconds, o.job_cpu_seconds, busy.c_str(),
         a.db.c_str());
+  }
+  if (!a.quiet) {
     if (Status st = WriteResults(store, sweep, ReportFormat::kTable, 20, stdout); !st.ok())
       spdlog::warn("writing the results table: {}", st.message());
     std::fprintf(stdout,

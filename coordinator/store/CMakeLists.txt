@@ -3,6 +3,7 @@ add_library(dpw_store
   results_store.cc
   store_reader.cc
   store_writer.cc
+  store_lifecycle.cc
   schema.cc
   sqlite_handle.cc
   student_t.cc

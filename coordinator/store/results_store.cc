@@ -275,7 +275,8 @@ Status ResultsStore::Impl::PrepareHotPath() {
   const Item items[] = {
       {&job_assigned,
        "UPDATE jobs SET state = 'running', attempts = ?2, worker = ?3, "
-       "assigned_at = " STORE_SQL_NOW ", finished_at = NULL WHERE id = ?1"},
+       "assigned_at = " STORE_SQL_NOW ", finished_at = NULL, started_at = NULL WHERE id = ?1"},
+      {&job_started, "UPDATE jobs SET started_at = " STORE_SQL_NOW " WHERE id = ?1"},
       {&delete_curve,
        "DELETE FROM curve_rows WHERE job = (SELECT key FROM jobs WHERE id = ?1) AND episode >= ?2"},
       {&save_checkpoint,
@@ -294,18 +295,21 @@ Status ResultsStore::Impl::PrepareHotPath() {
        "finished_at = " STORE_SQL_NOW " WHERE id = ?1"},
       {&job_retry,
        "UPDATE jobs SET state = 'pending', failures = ?2, error = ?3, worker = NULL, "
-       "assigned_at = NULL, finished_at = NULL WHERE id = ?1"},
+       "assigned_at = NULL, finished_at = NULL, started_at = NULL WHERE id = ?1"},
       {&job_failed,
        "UPDATE jobs SET state = 'failed', failures = ?2, error = ?3, "
        "finished_at = " STORE_SQL_NOW " WHERE id = ?1"},
       {&beat, "UPDATE sweeps SET heartbeat_at = " STORE_SQL_NOW " WHERE name = ?1"},
       {&worker_seen,
-       "INSERT INTO workers(id, host, pid, slots, version, jobs_done, first_seen, last_seen) "
-       "VALUES (?1, ?2, ?3, ?4, ?5, ?6, " STORE_SQL_NOW ", " STORE_SQL_NOW
-       ") ON CONFLICT(id) DO UPDATE SET host = excluded.host, pid = excluded.pid, "
-       "slots = excluded.slots, version = excluded.version, jobs_done = excluded.jobs_done, "
-       "last_seen = excluded.last_seen"},
+       "INSERT INTO workers(id, host, pid, slots, version, jobs_done, first_seen, last_seen, "
+       "sweep) VALUES (?1, ?2, ?3, ?4, ?5, 0, " STORE_SQL_NOW ", " STORE_SQL_NOW
+       ", ?6) ON CONFLICT(id) DO UPDATE SET host = excluded.host, pid = excluded.pid, "
+       "slots = excluded.slots, version = excluded.version, last_seen = excluded.last_seen, "
+       "sweep = excluded.sweep"},
       {&worker_set_aside, "UPDATE workers SET set_aside = ?2 WHERE id = ?1"},
+      {&worker_jobs_done,
+       "UPDATE workers SET jobs_done = COALESCE(jobs_done, 0) + ?2 WHERE id = ?1"},
+      {&worker_left, "UPDATE workers SET sweep = NULL WHERE id = ?1"},
   };
   for (const auto& it : items) {
     auto s = db.Prepare(it.sql, /*persistent=*/true);

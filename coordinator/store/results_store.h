@@ -20,8 +20,9 @@ namespace dpw {
 
 // The schema version this build writes; an older file is migrated, a newer one refused.
 // Version 2 added the running coordinator's host, pid and heartbeat to `sweeps`; version 3
-// the table `checkpoints`.
-inline constexpr int kStoreSchemaVersion = 3;
+// the table `checkpoints`; version 4 sweep notes and tags, run claims, job starts and the
+// sweep each worker serves.
+inline constexpr int kStoreSchemaVersion = 4;
 // A read-only open reads files of this version or newer (up to kStoreSchemaVersion).
 inline constexpr int kStoreSchemaOldestReadable = 1;
 // While it runs a sweep, a coordinator refreshes the sweep's heartbeat at least this often.
@@ -48,6 +49,13 @@ struct SweepRecord {
   int64_t coordinator_pid = 0;
   // Seconds since that coordinator's last heartbeat, by this host's clock; NaN when none.
   double heartbeat_age_s = 0.0;
+  // Schema 4 (empty/NaN in older files): the note and tags (sorted); when the latest run
+  // claimed the sweep, and how long that run lasted: to finished_at, or to now while
+  // unfinished (NaN when never claimed).
+  std::string note;
+  std::vector<std::string> tags;
+  std::string claimed_at;
+  double run_seconds = 0.0;
 };
 
 // A job to record as a member of a sweep. Value type.
@@ -83,7 +91,26 @@ struct WorkerRecord {
   int64_t pid = 0;
   int64_t slots = 0;
   std::string version;
-  int64_t jobs_done = 0;
+  int64_t jobs_done = 0;  // read back only: counted by WorkerJobsDone, not taken from here
+  std::string sweep;      // the sweep it serves now (WorkerSeen records it); empty: none
+};
+
+// A worker as one sweep sees it (SweepWorkers). Value type.
+struct SweepWorker {
+  std::string id, host;
+  int64_t slots = 0;
+  int64_t done = 0;     // jobs of the sweep it did
+  int64_t held = 0;     // jobs of the sweep assigned to it now (queued or started there)
+  int64_t started = 0;  // … of which it has reported a first curve chunk of
+  bool serving = false;  // it serves the sweep now, seen within the live window
+  bool set_aside = false;
+};
+
+// What DeleteSweep removes (or removed). Value type.
+struct SweepFootprint {
+  int64_t jobs = 0;        // the sweep's members
+  int64_t own_jobs = 0;    // … held by no other sweep: deleted with their rows
+  int64_t curve_rows = 0;  // curve rows of those jobs
 };
 
 // Counts of one sweep's jobs by state, plus curve rows stored. Value type.
@@ -93,12 +120,11 @@ struct SweepProgress {
   double cpu_seconds = 0.0;  // Σ over done jobs
 };
 
-// Recent activity of one sweep, for `status`. Value type.
+// The activity of one sweep's latest run, for `status`. Value type.
 struct SweepActivity {
-  int64_t live_workers = 0;     // workers recorded within the last `live_window_s`
-  int64_t set_aside = 0;        // … of which set aside (they get no work)
-  int64_t done_recently = 0;    // the sweep's jobs finished within the last `rate_window_s`
-  double rate_window_s = 0;
+  int64_t live_workers = 0;   // workers serving the sweep now, recorded within the window
+  int64_t set_aside = 0;      // … of which set aside (they get no work)
+  int64_t done_this_run = 0;  // the sweep's jobs finished since its latest claim
 };
 
 // One parameter cell's final performance (DESIGN §8 view `cell_final`). Value type.
@@ -198,6 +224,22 @@ class ResultsStore {
   // Adds `jobs` to sweep `sweep`: a job already stored (same id, from any sweep) keeps its
   // state and rows; only the membership is added. Idempotent.
   Status AddSweepJobs(const std::string& sweep, const std::vector<NewJob>& jobs);
+  // --- the lifecycle (schema 4; each its own committed transaction) ---
+
+  // Sets (replaces) sweep `name`'s note; "" clears it. NotFound for an unknown sweep.
+  Status SetSweepNote(const std::string& name, const std::string& note);
+  // Adds `tags` to sweep `name` (those it has already are kept once). NotFound for an
+  // unknown sweep.
+  Status AddSweepTags(const std::string& name, const std::vector<std::string>& tags);
+  // Removes `tags` from sweep `name` (absent ones are ignored). NotFound likewise.
+  Status RemoveSweepTags(const std::string& name, const std::vector<std::string>& tags);
+  // In one write transaction: reads sweep `name` (NotFound when none), calls `check` on
+  // it (its error aborts: nothing deleted), then deletes the sweep, its tags and
+  // memberships, and the jobs no other sweep holds with their curve rows and checkpoints;
+  // workers serving it serve none. Returns what was removed.
+  StatusOr<SweepFootprint> DeleteSweep(const std::string& name,
+                                       const std::function<Status(const SweepRecord&)>& check);
+
   // Returns every job of `sweep` with its state, in membership insertion order. Jobs
   // are rebuilt from their stored parameters; `schema_of` gives the task's schema.
   StatusOr<std::vector<StoredJob>> LoadSweepJobs(
@@ -239,8 +281,15 @@ class ResultsStore {
   StatusOr<std::optional<StoredCheckpoint>> LoadCheckpoint(const std::string& id);
   // Returns how many jobs of `sweep` hold a checkpoint (0 for a file before schema 3).
   StatusOr<int64_t> CheckpointCount(const std::string& sweep);
-  // Records (inserts or updates) a worker.
+  // Records (inserts or updates) a worker, serving `w.sweep` now; its jobs_done is kept.
   Status WorkerSeen(const WorkerRecord& w);
+  // Adds `n` to the jobs done by worker `id` (a no-op for a worker never recorded).
+  Status WorkerJobsDone(const std::string& id, int64_t n);
+  // Records that worker `id` serves no sweep any more (it left).
+  Status WorkerLeft(const std::string& id);
+  // Records that attempt `attempt`'s worker started job `id` (its first curve chunk came);
+  // JobAssigned and JobRetry clear it.
+  Status JobStarted(const std::string& id);
   // Records that worker `id` (seen before) was set aside, and `why`.
   Status WorkerSetAside(const std::string& id, const std::string& why);
   // Commits the open transaction, if any.
@@ -257,10 +306,18 @@ class ResultsStore {
 
   // Returns the counts of `sweep`.
   StatusOr<SweepProgress> Progress(const std::string& sweep);
-  // Returns how many workers were seen within `live_window_s` seconds and how many of
-  // `sweep`'s jobs finished within `rate_window_s` seconds.
-  StatusOr<SweepActivity> Activity(const std::string& sweep, double live_window_s,
-                                   double rate_window_s);
+  // Returns how many workers serving `sweep` were recorded within `live_window_s` seconds
+  // (none before schema 4) and how many of its jobs finished since its latest claim.
+  StatusOr<SweepActivity> Activity(const std::string& sweep, double live_window_s);
+  // Returns every worker that did or holds jobs of `sweep` or serves it now (serving:
+  // recorded within `live_window_s`), by id; NotFound for an unknown sweep.
+  StatusOr<std::vector<SweepWorker>> SweepWorkers(const std::string& sweep,
+                                                  double live_window_s);
+  // Returns the counts by state of every sweep, by name (episodes_stored and cpu_seconds
+  // are left 0).
+  StatusOr<std::map<std::string, SweepProgress>> ProgressOfAll();
+  // Returns what DeleteSweep(`sweep`) would remove; NotFound for an unknown sweep.
+  StatusOr<SweepFootprint> Footprint(const std::string& sweep);
   // Returns every cell of `sweep` (cells in first-membership order) with its final
   // performance: per job the mean train_return of its last min(window, episodes) episodes.
   StatusOr<std::vector<CellResult>> CellResults(const std::string& sweep, int64_t window = 20);

@@ -196,6 +196,26 @@ Status AddCheckpoints(const Db& db) {
       ");");
 }
 
+// Schema v4, the sweep lifecycle and a status to trust: a sweep's note and tags
+// (ResultsStore::SetSweepNote, AddSweepTags), when its latest run claimed it (the rate
+// of `status`), when a job's current attempt started on its worker (queued vs running),
+// and which sweep a worker serves now. workers.jobs_done is recounted from the jobs
+// table: before v4 it held the worker's own report, which lagged behind.
+Status AddLifecycle(const Db& db) {
+  return db.Exec(
+      "ALTER TABLE sweeps ADD COLUMN note TEXT; "
+      "ALTER TABLE sweeps ADD COLUMN claimed_at TEXT; "
+      "ALTER TABLE jobs ADD COLUMN started_at TEXT; "
+      "ALTER TABLE workers ADD COLUMN sweep TEXT; "
+      "CREATE TABLE sweep_tags("
+      "  sweep TEXT NOT NULL REFERENCES sweeps(name),"
+      "  tag TEXT NOT NULL,"
+      "  PRIMARY KEY (sweep, tag)"
+      ") WITHOUT ROWID; "
+      "UPDATE workers SET jobs_done = (SELECT count(*) FROM jobs AS j WHERE j.worker = "
+      "workers.id AND j.state = 'done');");
+}
+
 }  // namespace
 
 const std::vector<std::string>& ParamColumns() {
@@ -243,8 +263,9 @@ const std::vector<MigrationStep>& SchemaMigrations() {
       CreateSchemaV1,         // 0 → 1: a new DB
       AddCoordinatorColumns,  // 1 → 2
       AddCheckpoints,         // 2 → 3
+      AddLifecycle,           // 3 → 4
   };
-  static_assert(kStoreSchemaVersion == 3, "add the migration step of the new version");
+  static_assert(kStoreSchemaVersion == 4, "add the migration step of the new version");
   return steps;
 }
 

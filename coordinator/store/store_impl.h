@@ -75,6 +75,7 @@ struct ResultsStore::Impl {
   store::Stmt begin, commit, rollback;
   store::Stmt job_assigned, delete_curve, job_key, curve_one, curve_batch, job_done, job_retry,
       job_failed, worker_seen, worker_set_aside, save_checkpoint, drop_checkpoint;
+  store::Stmt job_started, worker_jobs_done, worker_left;  // schema 4
   // Integer keys of the jobs whose curves were appended lately (id → jobs.key).
   std::unordered_map<std::string, int64_t> keys;
 
@@ -103,6 +104,9 @@ struct ResultsStore::Impl {
   Status Beat();
   // Returns NotFound unless sweep `name` exists.
   Status RequireSweep(const std::string& name);
+  // Returns the tags of sweep `name` (of every sweep when empty), sorted, by sweep; none
+  // before schema 4.
+  StatusOr<std::map<std::string, std::vector<std::string>>> TagsOf(const std::string& name);
 };
 
 template <typename F>

@@ -41,7 +41,10 @@ std::string SweepColumns(int version) {
   return std::string("name, task, spec, n_jobs, state, created_at, COALESCE(finished_at, ''), ") +
          (version >= 2 ? "COALESCE(coordinator_host, ''), COALESCE(coordinator_pid, 0), "
                          "(julianday('now') - julianday(heartbeat_at)) * 86400.0"
-                       : "'', 0, NULL");
+                       : "'', 0, NULL") +
+         (version >= 4 ? ", COALESCE(note, ''), COALESCE(claimed_at, ''), "
+                         "(julianday(COALESCE(finished_at, 'now')) - julianday(claimed_at)) * 86400.0"
+                       : ", '', '', NULL");
 }
 
 SweepRecord ReadSweep(const Stmt& s) {
@@ -56,6 +59,9 @@ SweepRecord ReadSweep(const Stmt& s) {
   r.coordinator_host = s.Text(7);
   r.coordinator_pid = s.Int(8);
   r.heartbeat_age_s = s.DoubleOrNan(9);
+  r.note = s.Text(10);
+  r.claimed_at = s.Text(11);
+  r.run_seconds = s.DoubleOrNan(12);
   return r;
 }
 
@@ -67,7 +73,10 @@ StatusOr<std::optional<SweepRecord>> ResultsStore::GetSweep(const std::string& n
   STORE_RETURN_IF_ERROR(s.BindText(1, name));
   STORE_ASSIGN_OR_RETURN(row, s.Step());
   if (!row) return std::optional<SweepRecord>();
-  return std::optional<SweepRecord>(ReadSweep(s));
+  SweepRecord r = ReadSweep(s);
+  STORE_ASSIGN_OR_RETURN(tags, impl_->TagsOf(name));
+  r.tags = std::move(tags[name]);
+  return std::optional<SweepRecord>(std::move(r));
 }
 
 StatusOr<std::vector<SweepRecord>> ResultsStore::ListSweeps() {
@@ -79,6 +88,8 @@ StatusOr<std::vector<SweepRecord>> ResultsStore::ListSweeps() {
     if (!row) break;
     out.push_back(ReadSweep(s));
   }
+  STORE_ASSIGN_OR_RETURN(tags, impl_->TagsOf(""));
+  for (auto& r : out) r.tags = std::move(tags[r.name]);
   return out;
 }
 
@@ -190,34 +201,6 @@ StatusOr<SweepProgress> ResultsStore::Progress(const std::string& sweep) {
   p.episodes_stored = s.Int(4);
   p.cpu_seconds = s.Double(5);
   return p;
-}
-
-StatusOr<SweepActivity> ResultsStore::Activity(const std::string& sweep, double live_window_s,
-                                               double rate_window_s) {
-  Impl& m = *impl_;
-  STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
-  STORE_ASSIGN_OR_RETURN(
-      s, m.db.Prepare("SELECT (SELECT count(*) FROM workers WHERE last_seen >= "
-                      "strftime('%Y-%m-%dT%H:%M:%fZ', 'now', ?2)), "
-                      "(SELECT count(*) FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id "
-                      "WHERE sj.sweep = ?1 AND j.state = 'done' AND j.finished_at >= "
-                      "strftime('%Y-%m-%dT%H:%M:%fZ', 'now', ?3)), "
-                      "(SELECT count(*) FROM workers WHERE last_seen >= "
-                      "strftime('%Y-%m-%dT%H:%M:%fZ', 'now', ?2) AND set_aside IS NOT NULL)"));
-  char live[32], rate[32];
-  std::snprintf(live, sizeof live, "-%.3f seconds", live_window_s);
-  std::snprintf(rate, sizeof rate, "-%.3f seconds", rate_window_s);
-  STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
-  STORE_RETURN_IF_ERROR(s.BindText(2, live));
-  STORE_RETURN_IF_ERROR(s.BindText(3, rate));
-  STORE_ASSIGN_OR_RETURN(row, s.Step());
-  if (!row) return Status::Internal(m.path + ": activity: no row");
-  SweepActivity a;
-  a.live_workers = s.Int(0);
-  a.done_recently = s.Int(1);
-  a.set_aside = s.Int(2);
-  a.rate_window_s = rate_window_s;
-  return a;
 }
 
 StatusOr<std::vector<CellResult>> ResultsStore::CellResults(const std::string& sweep,

@@ -84,7 +84,11 @@ Status ResultsStore::SetSweepState(const std::string& name, const std::string& s
     if (sqlite3_changes(m.db.get()) != 1)
       return Status::NotFound(m.path + ": no sweep named '" + name + "'");
     if (state != "running" && m.claimed == name) m.claimed.clear();
-    return Status::Ok();
+    if (state == "running") return Status::Ok();
+    // The run is over: its workers serve it no more.
+    STORE_ASSIGN_OR_RETURN(w, m.db.Prepare("UPDATE workers SET sweep = NULL WHERE sweep = ?1"));
+    STORE_RETURN_IF_ERROR(w.BindText(1, name));
+    return w.Run();
   });
 }
 
@@ -96,7 +100,7 @@ Status ResultsStore::ClaimSweep(const std::string& name) {
     STORE_ASSIGN_OR_RETURN(
         u, m.db.Prepare("UPDATE sweeps SET state = 'running', finished_at = NULL, "
                         "coordinator_host = ?2, coordinator_pid = ?3, heartbeat_at = " STORE_SQL_NOW
-                        " WHERE name = ?1"));
+                        ", claimed_at = " STORE_SQL_NOW " WHERE name = ?1"));
     STORE_RETURN_IF_ERROR(u.BindText(1, name));
     STORE_RETURN_IF_ERROR(u.BindText(2, host));
     STORE_RETURN_IF_ERROR(u.BindInt(3, static_cast<int64_t>(getpid())));
@@ -289,10 +293,38 @@ Status ResultsStore::WorkerSeen(const WorkerRecord& w) {
   STORE_RETURN_IF_ERROR(s.BindInt(3, w.pid));
   STORE_RETURN_IF_ERROR(s.BindInt(4, w.slots));
   STORE_RETURN_IF_ERROR(s.BindText(5, w.version));
-  STORE_RETURN_IF_ERROR(s.BindInt(6, w.jobs_done));
+  STORE_RETURN_IF_ERROR(w.sweep.empty() ? s.BindNull(6) : s.BindText(6, w.sweep));
   Status st = s.Run();
   m.Counted();
   return st;
+}
+
+Status ResultsStore::WorkerJobsDone(const std::string& id, int64_t n) {
+  Impl& m = *impl_;
+  STORE_RETURN_IF_ERROR(m.Begin());
+  Stmt& s = m.worker_jobs_done;
+  STORE_RETURN_IF_ERROR(s.BindText(1, id));
+  STORE_RETURN_IF_ERROR(s.BindInt(2, n));
+  Status st = s.Run();
+  m.Counted();
+  return st;
+}
+
+Status ResultsStore::WorkerLeft(const std::string& id) {
+  Impl& m = *impl_;
+  STORE_RETURN_IF_ERROR(m.Begin());
+  Stmt& s = m.worker_left;
+  STORE_RETURN_IF_ERROR(s.BindText(1, id));
+  Status st = s.Run();
+  m.Counted();
+  return st;
+}
+
+Status ResultsStore::JobStarted(const std::string& id) {
+  Impl& m = *impl_;
+  STORE_RETURN_IF_ERROR(m.Begin());
+  STORE_RETURN_IF_ERROR(m.job_started.BindText(1, id));
+  return m.UpdateJob(m.job_started, id);
 }
 
 Status ResultsStore::WorkerSetAside(const std::string& id, const std::string& why) {

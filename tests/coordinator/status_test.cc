@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "coordinator/analysis/report.h"
+#include "coordinator/analysis/status_report.h"
 
 namespace dpw {
 namespace {

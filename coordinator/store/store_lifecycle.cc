@@ -1,0 +1,236 @@
+// ResultsStore: the sweep lifecycle (notes, tags, deletion) and what `list` and `status`
+// read about sweeps and their workers (schema 4).
+#include <cstdio>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "coordinator/store/results_store.h"
+#include "coordinator/store/sqlite_handle.h"
+#include "coordinator/store/store_impl.h"
+
+namespace dpw {
+
+using store::ResetOnExit;
+using store::Stmt;
+
+namespace {
+
+// The jobs of sweep ?1 that no other sweep holds (SQL condition on sweep_jobs AS sj).
+constexpr char kOwnMember[] =
+    "NOT EXISTS (SELECT 1 FROM sweep_jobs AS o WHERE o.job_id = sj.job_id AND o.sweep <> ?1)";
+
+// Returns "-S seconds" for strftime's modifier.
+std::string SecondsAgo(double s) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "-%.3f seconds", s);
+  return buf;
+}
+
+}  // namespace
+
+StatusOr<std::map<std::string, std::vector<std::string>>> ResultsStore::Impl::TagsOf(
+    const std::string& name) {
+  std::map<std::string, std::vector<std::string>> out;
+  if (version < 4) return out;
+  STORE_ASSIGN_OR_RETURN(
+      s, db.Prepare(name.empty() ? "SELECT sweep, tag FROM sweep_tags ORDER BY sweep, tag"
+                                 : "SELECT sweep, tag FROM sweep_tags WHERE sweep = ?1 ORDER BY tag"));
+  if (!name.empty()) STORE_RETURN_IF_ERROR(s.BindText(1, name));
+  for (;;) {
+    STORE_ASSIGN_OR_RETURN(row, s.Step());
+    if (!row) break;
+    out[s.Text(0)].push_back(s.Text(1));
+  }
+  return out;
+}
+
+Status ResultsStore::SetSweepNote(const std::string& name, const std::string& note) {
+  Impl& m = *impl_;
+  return m.InTransaction([&]() -> Status {
+    STORE_ASSIGN_OR_RETURN(u, m.db.Prepare("UPDATE sweeps SET note = ?2 WHERE name = ?1"));
+    STORE_RETURN_IF_ERROR(u.BindText(1, name));
+    STORE_RETURN_IF_ERROR(note.empty() ? u.BindNull(2) : u.BindText(2, note));
+    STORE_RETURN_IF_ERROR(u.Run());
+    if (sqlite3_changes(m.db.get()) != 1)
+      return Status::NotFound(m.path + ": no sweep named '" + name + "'");
+    return Status::Ok();
+  });
+}
+
+Status ResultsStore::AddSweepTags(const std::string& name, const std::vector<std::string>& tags) {
+  Impl& m = *impl_;
+  return m.InTransaction([&]() -> Status {
+    STORE_RETURN_IF_ERROR(m.RequireSweep(name));
+    STORE_ASSIGN_OR_RETURN(
+        ins, m.db.Prepare("INSERT INTO sweep_tags(sweep, tag) VALUES (?1, ?2) ON CONFLICT DO NOTHING"));
+    for (const auto& t : tags) {
+      STORE_RETURN_IF_ERROR(ins.BindText(1, name));
+      STORE_RETURN_IF_ERROR(ins.BindText(2, t));
+      STORE_RETURN_IF_ERROR(ins.Run());
+    }
+    return Status::Ok();
+  });
+}
+
+Status ResultsStore::RemoveSweepTags(const std::string& name,
+                                     const std::vector<std::string>& tags) {
+  Impl& m = *impl_;
+  return m.InTransaction([&]() -> Status {
+    STORE_RETURN_IF_ERROR(m.RequireSweep(name));
+    STORE_ASSIGN_OR_RETURN(del,
+                           m.db.Prepare("DELETE FROM sweep_tags WHERE sweep = ?1 AND tag = ?2"));
+    for (const auto& t : tags) {
+      STORE_RETURN_IF_ERROR(del.BindText(1, name));
+      STORE_RETURN_IF_ERROR(del.BindText(2, t));
+      STORE_RETURN_IF_ERROR(del.Run());
+    }
+    return Status::Ok();
+  });
+}
+
+StatusOr<SweepFootprint> ResultsStore::Footprint(const std::string& sweep) {
+  Impl& m = *impl_;
+  STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
+  STORE_ASSIGN_OR_RETURN(
+      s, m.db.Prepare(std::string("SELECT count(*), COALESCE(SUM(own), 0), COALESCE(SUM(CASE WHEN "
+                                  "own THEN (SELECT count(*) FROM curve_rows AS c WHERE c.job = "
+                                  "j.key) END), 0) FROM (SELECT sj.job_id AS job_id, ") +
+                      kOwnMember +
+                      " AS own FROM sweep_jobs AS sj WHERE sj.sweep = ?1) AS x JOIN jobs AS j ON "
+                      "j.id = x.job_id"));
+  STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
+  STORE_ASSIGN_OR_RETURN(row, s.Step());
+  if (!row) return Status::Internal(m.path + ": footprint: no row");
+  SweepFootprint f;
+  f.jobs = s.Int(0);
+  f.own_jobs = s.Int(1);
+  f.curve_rows = s.Int(2);
+  return f;
+}
+
+StatusOr<SweepFootprint> ResultsStore::DeleteSweep(
+    const std::string& name, const std::function<Status(const SweepRecord&)>& check) {
+  Impl& m = *impl_;
+  SweepFootprint removed;
+  Status st = m.InTransaction([&]() -> Status {
+    STORE_ASSIGN_OR_RETURN(rec, GetSweep(name));
+    if (!rec) return Status::NotFound(m.path + ": no sweep named '" + name + "'");
+    if (check) STORE_RETURN_IF_ERROR(check(*rec));
+    STORE_ASSIGN_OR_RETURN(f, Footprint(name));
+    removed = f;
+    STORE_RETURN_IF_ERROR(
+        m.db.Exec("CREATE TEMP TABLE IF NOT EXISTS dpw_doomed(key INTEGER PRIMARY KEY); "
+                  "DELETE FROM temp.dpw_doomed;"));
+    const std::string steps[] = {
+        std::string("INSERT INTO temp.dpw_doomed(key) SELECT j.key FROM sweep_jobs AS sj JOIN "
+                    "jobs AS j ON j.id = sj.job_id WHERE sj.sweep = ?1 AND ") +
+            kOwnMember,
+        "DELETE FROM curve_rows WHERE job IN (SELECT key FROM temp.dpw_doomed)",
+        "DELETE FROM checkpoints WHERE job IN (SELECT key FROM temp.dpw_doomed)",
+        "DELETE FROM sweep_jobs WHERE sweep = ?1",
+        "DELETE FROM jobs WHERE key IN (SELECT key FROM temp.dpw_doomed)",
+        "DELETE FROM sweep_tags WHERE sweep = ?1",
+        "UPDATE workers SET sweep = NULL WHERE sweep = ?1",
+        "DELETE FROM sweeps WHERE name = ?1",
+        "DELETE FROM temp.dpw_doomed",
+    };
+    for (const auto& sql : steps) {
+      STORE_ASSIGN_OR_RETURN(s, m.db.Prepare(sql));
+      if (sqlite3_bind_parameter_count(s.get()) > 0) STORE_RETURN_IF_ERROR(s.BindText(1, name));
+      STORE_RETURN_IF_ERROR(s.Run());
+    }
+    return Status::Ok();
+  });
+  if (!st.ok()) return st;
+  m.keys.clear();  // deleted jobs' keys must not be reused for curve rows
+  return removed;
+}
+
+StatusOr<std::map<std::string, SweepProgress>> ResultsStore::ProgressOfAll() {
+  Impl& m = *impl_;
+  STORE_ASSIGN_OR_RETURN(
+      s, m.db.Prepare("SELECT sj.sweep, SUM(j.state = 'pending'), SUM(j.state = 'running'), "
+                      "SUM(j.state = 'done'), SUM(j.state = 'failed') FROM sweep_jobs AS sj "
+                      "JOIN jobs AS j ON j.id = sj.job_id GROUP BY sj.sweep"));
+  std::map<std::string, SweepProgress> out;
+  for (;;) {
+    STORE_ASSIGN_OR_RETURN(row, s.Step());
+    if (!row) break;
+    SweepProgress& p = out[s.Text(0)];
+    p.pending = s.Int(1);
+    p.running = s.Int(2);
+    p.done = s.Int(3);
+    p.failed = s.Int(4);
+  }
+  return out;
+}
+
+StatusOr<SweepActivity> ResultsStore::Activity(const std::string& sweep, double live_window_s) {
+  Impl& m = *impl_;
+  STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
+  SweepActivity a;
+  if (m.version < 4) return a;  // no record of whom workers serve, nor of runs
+  STORE_ASSIGN_OR_RETURN(
+      s, m.db.Prepare("SELECT (SELECT count(*) FROM workers WHERE sweep = ?1 AND last_seen >= "
+                      "strftime('%Y-%m-%dT%H:%M:%fZ', 'now', ?2)), "
+                      "(SELECT count(*) FROM workers WHERE sweep = ?1 AND last_seen >= "
+                      "strftime('%Y-%m-%dT%H:%M:%fZ', 'now', ?2) AND set_aside IS NOT NULL), "
+                      "(SELECT count(*) FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id "
+                      "WHERE sj.sweep = ?1 AND j.state = 'done' AND j.finished_at >= "
+                      "(SELECT claimed_at FROM sweeps WHERE name = ?1))"));
+  STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
+  STORE_RETURN_IF_ERROR(s.BindText(2, SecondsAgo(live_window_s)));
+  STORE_ASSIGN_OR_RETURN(row, s.Step());
+  if (!row) return Status::Internal(m.path + ": activity: no row");
+  a.live_workers = s.Int(0);
+  a.set_aside = s.Int(1);
+  a.done_this_run = s.Int(2);
+  return a;
+}
+
+StatusOr<std::vector<SweepWorker>> ResultsStore::SweepWorkers(const std::string& sweep,
+                                                              double live_window_s) {
+  Impl& m = *impl_;
+  STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
+  const bool v4 = m.version >= 4;
+  const std::string live =
+      v4 ? "COALESCE(w.sweep = ?1 AND w.last_seen >= strftime('%Y-%m-%dT%H:%M:%fZ', 'now', ?2), 0)"
+         : "0";
+  const std::string aside =
+      m.version >= 2 ? "COALESCE(w.set_aside IS NOT NULL, 0)" : "0";
+  std::string sql =
+      std::string("WITH per AS (SELECT j.worker AS id, SUM(j.state = 'done') AS done, "
+                  "SUM(j.state = 'running') AS held, ") +
+      (v4 ? "SUM(j.state = 'running' AND j.started_at IS NOT NULL)" : "0") +
+      " AS started FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id WHERE sj.sweep = ?1 "
+      "AND j.worker IS NOT NULL GROUP BY j.worker) "
+      "SELECT p.id, COALESCE(w.host, ''), COALESCE(w.slots, 0), p.done, p.held, p.started, " +
+      live + ", " + aside + " FROM per AS p LEFT JOIN workers AS w ON w.id = p.id";
+  if (v4)
+    sql += " UNION ALL SELECT w.id, COALESCE(w.host, ''), COALESCE(w.slots, 0), 0, 0, 0, " + live +
+           ", " + aside + " FROM workers AS w WHERE w.sweep = ?1 AND w.id NOT IN (SELECT id FROM per)";
+  sql += " ORDER BY 1";
+  STORE_ASSIGN_OR_RETURN(s, m.db.Prepare(sql));
+  STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
+  if (v4) STORE_RETURN_IF_ERROR(s.BindText(2, SecondsAgo(live_window_s)));
+  std::vector<SweepWorker> out;
+  for (;;) {
+    STORE_ASSIGN_OR_RETURN(row, s.Step());
+    if (!row) break;
+    SweepWorker w;
+    w.id = s.Text(0);
+    w.host = s.Text(1);
+    w.slots = s.Int(2);
+    w.done = s.Int(3);
+    w.held = s.Int(4);
+    w.started = s.Int(5);
+    w.serving = s.Int(6) != 0;
+    w.set_aside = s.Int(7) != 0;
+    out.push_back(std::move(w));
+  }
+  return out;
+}
+
+}  // namespace dpw
