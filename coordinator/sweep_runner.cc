@@ -366,8 +366,10 @@ class SweepRunner::Loop {
                                      scheduler_.resume_at(id));
           !s.ok())
         return s;
-    while (!unrecorded_done_.empty())
-      if (Status s = RecordJobsDone(unrecorded_done_.begin()->first); !s.ok()) return s;
+    while (!unrecorded_done_.empty()) {
+      const std::string worker = unrecorded_done_.begin()->first;  // erased by the call
+      if (Status s = RecordJobsDone(worker); !s.ok()) return s;
+    }
     if (Status s = store_.Flush(); !s.ok()) return s;
     // The store is final: results that arrive while the workers stop are not needed. The
     // workers exit on the shutdown message (SIGTERM after a grace period) while the

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <map>
+#include <optional>
 #include <set>
 #include <vector>
 
@@ -82,7 +83,7 @@ void JobOptions::AddTo(CLI::App* cmd, int64_t episodes_min, const std::string& e
   // One option per parameter of any task; each applies only to tasks that define it. Its
   // help names those tasks, and each task's default where they differ.
   struct Uses {
-    const ParamDef* def = nullptr;
+    std::optional<ParamDef> def;  // a copy: the definitions may be temporaries
     std::vector<std::string> tasks, defaults, rules;
   };
   std::vector<std::string> order;
@@ -90,7 +91,7 @@ void JobOptions::AddTo(CLI::App* cmd, int64_t episodes_min, const std::string& e
   auto use = [&](const ParamDef& d, const std::string& task) {
     Uses& u = uses[d.name];
     if (!u.def) {
-      u.def = &d;
+      u.def = d;
       order.push_back(d.name);
     } else if (task.empty()) {
       return;  // a learner parameter: one entry

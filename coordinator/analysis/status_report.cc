@@ -38,6 +38,15 @@ std::string RateText(double jobs_per_s) {
 
 }  // namespace
 
+std::string IndentedLines(const std::string& text, const std::string& indent) {
+  std::string out;
+  for (const char c : text) {
+    out += c;
+    if (c == '\n') out += indent;
+  }
+  return out;
+}
+
 std::string AgeText(double seconds) {
   const double s = std::max(0.0, seconds);
   char buf[32];
@@ -163,7 +172,7 @@ std::string StatusText(const StatusReport& r) {
   t += buf;
   t += "  created " + s.created_at + (s.finished_at.empty() ? "" : ", finished " + s.finished_at) +
        "\n";
-  if (!s.note.empty()) t += "  note: " + s.note + "\n";
+  if (!s.note.empty()) t += "  note: " + IndentedLines(s.note, "        ") + "\n";
   if (!s.tags.empty()) {
     t += "  tags:";
     for (const auto& tag : s.tags) t += " " + tag;

@@ -29,6 +29,9 @@ std::string CoordinatorGoneState(const SweepRecord& sweep, const std::string& th
 // CoordinatorGoneState decides with this host's name and processes.
 bool RunningNow(const SweepRecord& sweep);
 
+// Returns `text` with `indent` after each of its newlines (a note under its label).
+std::string IndentedLines(const std::string& text, const std::string& indent);
+
 // Returns "12 s", "3 min", "5 h" or "2 days" for a non-negative age in seconds.
 std::string AgeText(double seconds);
 

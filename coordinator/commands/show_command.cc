@@ -83,7 +83,7 @@ int RunShow(DbFlags& a) {
   t += "  created " + s.created_at + (s.finished_at.empty() ? "" : ", finished " + s.finished_at) +
        "\n";
   if (spec.ok() && !spec->description.empty()) t += "  description: " + spec->description + "\n";
-  if (!s.note.empty()) t += "  note: " + s.note + "\n";
+  if (!s.note.empty()) t += "  note: " + IndentedLines(s.note, "        ") + "\n";
   if (!s.tags.empty()) t += "  tags: " + JoinTags(s.tags, " ") + "\n";
   char buf[256];
   std::snprintf(buf, sizeof buf,

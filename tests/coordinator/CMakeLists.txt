@@ -2,6 +2,7 @@
 dpw_test(scheduler_test scheduler_test.cc LIBS dpw_scheduler)
 dpw_test(scheduler_checkpoint_test scheduler_checkpoint_test.cc LIBS dpw_scheduler)
 dpw_test(store_test store_test.cc LIBS dpw_store dpw_envs)
+dpw_test(store_lifecycle_test store_lifecycle_test.cc LIBS dpw_store dpw_envs)
 dpw_test(store_edges_test store_edges_test.cc LIBS dpw_store dpw_envs)
 dpw_test(store_checkpoint_test store_checkpoint_test.cc LIBS dpw_store dpw_envs)
 dpw_test(status_test status_test.cc LIBS dpw_coordinator)

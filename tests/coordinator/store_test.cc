@@ -53,14 +53,14 @@ TEST(StoreSchema, NewFileGetsTablesViewsAndPragmas) {
   EXPECT_EQ(static_cast<int64_t>(db.One("PRAGMA application_id").num), kOurAppId);
   EXPECT_EQ(static_cast<int64_t>(db.One("PRAGMA user_version").num), kStoreSchemaVersion);
   EXPECT_EQ(Names(db, "table"),
-            (std::vector<std::string>{"checkpoints", "curve_rows", "jobs", "sweep_jobs", "sweeps",
-                                      "t95", "workers"}));
+            (std::vector<std::string>{"checkpoints", "curve_rows", "jobs", "sweep_jobs",
+                                      "sweep_tags", "sweeps", "t95", "workers"}));
   EXPECT_EQ(Names(db, "view"),
             (std::vector<std::string>{"cell_final", "curve", "curve_stats", "job_final"}));
   EXPECT_EQ(Columns(db, "sweeps"),
             (std::vector<std::string>{"name", "task", "spec", "n_jobs", "state", "created_at",
                                       "finished_at", "coordinator_host", "coordinator_pid",
-                                      "heartbeat_at"}));
+                                      "heartbeat_at", "note", "claimed_at"}));
   EXPECT_EQ(
       Columns(db, "jobs"),
       (std::vector<std::string>{
@@ -69,7 +69,7 @@ TEST(StoreSchema, NewFileGetsTablesViewsAndPragmas) {
           "C",        "alpha",     "gamma",      "init",          "q_init",      "state_rule",
           "variant",  "max_steps", "eval_every", "eval_episodes", "params",      "state",
           "attempts", "failures",  "worker",     "assigned_at",   "finished_at", "cpu_seconds",
-          "error",    "digest"}));
+          "error",    "digest",    "started_at"}));
   EXPECT_EQ(Columns(db, "sweep_jobs"),
             (std::vector<std::string>{"sweep", "job_id", "position", "cell"}));
   EXPECT_EQ(Columns(db, "curve"),
@@ -77,7 +77,7 @@ TEST(StoreSchema, NewFileGetsTablesViewsAndPragmas) {
                                       "n_states", "n_actions"}));
   EXPECT_EQ(Columns(db, "workers"),
             (std::vector<std::string>{"id", "host", "pid", "slots", "version", "jobs_done",
-                                      "first_seen", "last_seen", "set_aside"}));
+                                      "first_seen", "last_seen", "set_aside", "sweep"}));
   EXPECT_EQ(Columns(db, "curve_stats"),
             (std::vector<std::string>{
                 "sweep", "cell",   "episode", "lambda",     "lambda_action", "C",         "alpha",
@@ -533,43 +533,88 @@ TEST_F(StoreHotPath, FailedAndUnknownJobs) {
   EXPECT_EQ(store_->CellResults("nope").status().code(), Status::Code::kNotFound);
 }
 
-TEST_F(StoreHotPath, ActivityCountsLiveWorkersAndRecentJobs) {
-  auto a = store_->Activity("s", 15, 60);
+TEST_F(StoreHotPath, ActivityCountsTheSweepsOwnWorkersAndItsRun) {
+  auto a = store_->Activity("s", 15);
   ASSERT_TRUE(a.ok()) << a.status().message();
   EXPECT_EQ(a->live_workers, 0);
-  EXPECT_EQ(a->done_recently, 0);
-  ASSERT_TRUE(store_->WorkerSeen({"w1", "h", 1, 1, "0.1.0", 0}).ok());
-  ASSERT_TRUE(store_->WorkerSeen({"w2", "h", 2, 1, "0.1.0", 0}).ok());
+  EXPECT_EQ(a->done_this_run, 0);
+  ASSERT_TRUE(store_->WorkerSeen({"w1", "h", 1, 1, "0.1.0", 0, "s"}).ok());
+  ASSERT_TRUE(store_->WorkerSeen({"w2", "h", 2, 1, "0.1.0", 0, "s"}).ok());
+  ASSERT_TRUE(store_->WorkerSeen({"w3", "h", 3, 1, "0.1.0", 0, "another"}).ok());  // not ours
   ASSERT_TRUE(store_->JobAssigned(jobs_[0].id, 1, "w1").ok());
-  ASSERT_TRUE(store_->JobDone(jobs_[0].id, 1, 0.1).ok());
+  ASSERT_TRUE(store_->JobDone(jobs_[0].id, 1, 0.1).ok());  // before the claim: another run's
   ASSERT_TRUE(store_->Flush().ok());
-  a = store_->Activity("s", 15, 60);
-  ASSERT_TRUE(a.ok());
-  EXPECT_EQ(a->live_workers, 2);
-  EXPECT_EQ(a->done_recently, 1);
-  EXPECT_EQ(a->set_aside, 0);
-  ASSERT_TRUE(store_->WorkerSetAside("w2", "3 attempts in a row timed out").ok());
-  ASSERT_TRUE(store_->WorkerSeen({"w2", "h", 2, 1, "0.1.0", 0}).ok());  // seen again: still aside
-  ASSERT_TRUE(store_->Flush().ok());
-  a = store_->Activity("s", 15, 60);
-  ASSERT_TRUE(a.ok());
-  EXPECT_EQ(a->live_workers, 2);
-  EXPECT_EQ(a->set_aside, 1);
-  {  // Age the records: nothing is recent any more.
+  {  // The claim's clock has millisecond resolution: make the job's end clearly earlier.
     RawDb db(path_, /*read_only=*/false);
-    db.Exec("UPDATE workers SET last_seen = '2000-01-01T00:00:00.000Z'");
     db.Exec("UPDATE jobs SET finished_at = '2000-01-01T00:00:00.000Z'");
   }
-  a = store_->Activity("s", 15, 60);
+  ASSERT_TRUE(store_->ClaimSweep("s").ok());
+  ASSERT_TRUE(store_->JobAssigned(jobs_[1].id, 1, "w2").ok());
+  ASSERT_TRUE(store_->JobDone(jobs_[1].id, 1, 0.1).ok());
+  ASSERT_TRUE(store_->Flush().ok());
+  a = store_->Activity("s", 15);
+  ASSERT_TRUE(a.ok());
+  EXPECT_EQ(a->live_workers, 2);
+  EXPECT_EQ(a->done_this_run, 1);
+  EXPECT_EQ(a->set_aside, 0);
+  ASSERT_TRUE(store_->WorkerSetAside("w2", "3 attempts in a row timed out").ok());
+  ASSERT_TRUE(store_->WorkerSeen({"w2", "h", 2, 1, "0.1.0", 0, "s"}).ok());  // still aside
+  ASSERT_TRUE(store_->WorkerLeft("w1").ok());
+  ASSERT_TRUE(store_->Flush().ok());
+  a = store_->Activity("s", 15);
+  ASSERT_TRUE(a.ok());
+  EXPECT_EQ(a->live_workers, 1);
+  EXPECT_EQ(a->set_aside, 1);
+  {  // Age the records: nothing is live any more.
+    RawDb db(path_, /*read_only=*/false);
+    db.Exec("UPDATE workers SET last_seen = '2000-01-01T00:00:00.000Z'");
+  }
+  a = store_->Activity("s", 15);
   ASSERT_TRUE(a.ok());
   EXPECT_EQ(a->live_workers, 0);
-  EXPECT_EQ(a->done_recently, 0);
   EXPECT_EQ(a->set_aside, 0);  // only live workers count
-  EXPECT_EQ(store_->Activity("nope", 15, 60).status().code(), Status::Code::kNotFound);
+  EXPECT_EQ(a->done_this_run, 1);
+  ASSERT_TRUE(store_->WorkerSeen({"w2", "h", 2, 1, "0.1.0", 0, "s"}).ok());
+  ASSERT_TRUE(store_->SetSweepState("s", "done").ok());  // the run is over: nobody serves it
+  a = store_->Activity("s", 15);
+  ASSERT_TRUE(a.ok());
+  EXPECT_EQ(a->live_workers, 0);
+  EXPECT_EQ(store_->Activity("nope", 15).status().code(), Status::Code::kNotFound);
+}
+
+TEST_F(StoreHotPath, SweepWorkersTellQueuedFromStarted) {
+  ASSERT_TRUE(store_->WorkerSeen({"w1", "h", 1, 2, "0.1.0", 0, "s"}).ok());
+  ASSERT_TRUE(store_->JobAssigned(jobs_[0].id, 1, "w1").ok());
+  ASSERT_TRUE(store_->JobAssigned(jobs_[1].id, 1, "w1").ok());
+  ASSERT_TRUE(store_->JobAssigned(jobs_[2].id, 1, "w2").ok());  // a worker not recorded
+  ASSERT_TRUE(store_->JobStarted(jobs_[0].id).ok());
+  ASSERT_TRUE(store_->Flush().ok());
+  auto w = store_->SweepWorkers("s", 15);
+  ASSERT_TRUE(w.ok()) << w.status().message();
+  ASSERT_EQ(w->size(), 2u);
+  EXPECT_EQ((*w)[0].id, "w1");
+  EXPECT_EQ((*w)[0].slots, 2);
+  EXPECT_EQ((*w)[0].held, 2);
+  EXPECT_EQ((*w)[0].started, 1);
+  EXPECT_TRUE((*w)[0].serving);
+  EXPECT_EQ((*w)[1].id, "w2");
+  EXPECT_EQ((*w)[1].held, 1);
+  EXPECT_FALSE((*w)[1].serving);
+  // A retry or a new attempt is not started until its first chunk says so.
+  ASSERT_TRUE(store_->JobRetry(jobs_[0].id, 1, "lost").ok());
+  ASSERT_TRUE(store_->JobAssigned(jobs_[0].id, 2, "w1").ok());
+  ASSERT_TRUE(store_->JobDone(jobs_[1].id, 1, 0.1).ok());
+  ASSERT_TRUE(store_->Flush().ok());
+  w = store_->SweepWorkers("s", 15);
+  ASSERT_TRUE(w.ok());
+  EXPECT_EQ((*w)[0].held, 1);
+  EXPECT_EQ((*w)[0].started, 0);
+  EXPECT_EQ((*w)[0].done, 1);
+  EXPECT_EQ(store_->SweepWorkers("nope", 15).status().code(), Status::Code::kNotFound);
 }
 
 TEST_F(StoreHotPath, WorkersInsertedThenUpdated) {
-  WorkerRecord w{"host-1/42", "host-1", 42, 8, "0.1.0", 0};
+  WorkerRecord w{"host-1/42", "host-1", 42, 8, "0.1.0", 0, ""};
   ASSERT_TRUE(store_->WorkerSeen(w).ok());
   ASSERT_TRUE(store_->Flush().ok());
   std::string first;
@@ -587,15 +632,18 @@ TEST_F(StoreHotPath, WorkersInsertedThenUpdated) {
     first = r[0][5].text;
     EXPECT_FALSE(first.empty());
   }
-  w.jobs_done = 17;
+  w.jobs_done = 17;  // a worker's own count is not taken
   w.slots = 4;
   ASSERT_TRUE(store_->WorkerSeen(w).ok());
+  ASSERT_TRUE(store_->WorkerJobsDone(w.id, 12).ok());
+  ASSERT_TRUE(store_->WorkerJobsDone(w.id, 8).ok());
+  ASSERT_TRUE(store_->WorkerSeen(w).ok());  // seen again: the count stays
   ASSERT_TRUE(store_->Flush().ok());
   RawDb db(path_);
   Rows r = db.Query("SELECT count(*), max(slots), max(jobs_done), max(first_seen) FROM workers");
   EXPECT_EQ(r[0][0].num, 1);
   EXPECT_EQ(r[0][1].num, 4);
-  EXPECT_EQ(r[0][2].num, 17);
+  EXPECT_EQ(r[0][2].num, 20);
   EXPECT_EQ(r[0][3].text, first);
 }
 

@@ -48,3 +48,8 @@ dpw_test(security_test security_test.cc LIBS dpw_sweep_fixture)
 target_compile_definitions(security_test PRIVATE
   DPW_SECURITY_PROBE_BIN="$<TARGET_FILE:security_probe>")
 add_dependencies(security_test dpw-coordinator dpw-worker security_probe)
+
+# The sweep lifecycle (list, show, note, tag, delete), status --watch/--format json,
+# unknown commands and bare usage, sweep -q.
+dpw_test(lifecycle_test lifecycle_test.cc LIBS dpw_sweep_fixture SQLite::SQLite3 nlohmann_json::nlohmann_json)
+add_dependencies(lifecycle_test dpw-coordinator dpw-worker)

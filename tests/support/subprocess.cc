@@ -23,6 +23,9 @@ ChildProcess::ChildProcess(const std::vector<std::string>& argv,
   pid_ = fork();
   if (pid_ < 0) throw std::runtime_error("fork failed");
   if (pid_ == 0) {
+    // No terminal to read from: a command that would ask (delete) sees none, as in CI.
+    const int null_in = open("/dev/null", O_RDONLY);
+    if (null_in >= 0) dup2(null_in, 0);
     dup2(out[1], 1);
     dup2(err[1], 2);
     for (const auto& [k, v] : env) setenv(k.c_str(), v.c_str(), 1);
