@@ -22,8 +22,7 @@ std::string ClosestMatch(const std::string& word, const std::vector<std::string>
 // Returns the lines `program` prints for the unknown command `word`: "error: unknown
 // command 'result' — did you mean 'results'?" (no question without a close match), then
 // every command of `commands` (name, one-line description) and where help is.
-std::string UnknownCommandMessage(
-    const std::string& program, const std::string& word,
-    const std::vector<std::pair<std::string, std::string>>& commands);
+std::string UnknownCommandMessage(const std::string& program, const std::string& word,
+                                  const std::vector<std::pair<std::string, std::string>>& commands);
 
 }  // namespace dpw

@@ -1,11 +1,10 @@
 // dpw-worker: serves DPW Q-learning jobs over DDS; `run-one` runs a single job locally;
 // `render` draws a room3d test episode.
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 #include "common/did_you_mean.h"
 #include "common/version.h"
@@ -31,8 +30,7 @@ int main(int argc, char** argv) {
     known |= argc > 1 && c->get_name() == argv[1];
   }
   if (argc > 1 && argv[1][0] != '-' && argv[1][0] != '\0' && !known) {
-    std::fprintf(stderr, "%s",
-                 dpw::UnknownCommandMessage("dpw-worker", argv[1], commands).c_str());
+    std::fprintf(stderr, "%s", dpw::UnknownCommandMessage("dpw-worker", argv[1], commands).c_str());
     return 2;
   }
   try {

@@ -45,8 +45,7 @@ CLI::App* AddRenderCommand(CLI::App& app) {
       "Train one room3d job (or none with --episodes 0), then run one greedy test episode and\n"
       "write it as OUT.avi (Motion-JPEG video) and OUT.png (film strip): the robot's view at\n"
       "each step beside a top-down map of the room with the path so far and the flag");
-  a.job.AddTo(cmd, 0, "learning episodes before the test episode (>= 0)",
-              {Room3dSchema().name});
+  a.job.AddTo(cmd, 0, "learning episodes before the test episode (>= 0)", {Room3dSchema().name});
   cmd->add_option("--out", a.out, "output prefix: writes OUT.avi and OUT.png")
       ->capture_default_str();
   cmd->add_option("--test-seed", a.test_seed,

@@ -7,7 +7,6 @@
 #include <cerrno>
 #include <cmath>
 #include <limits>
-
 #include <nlohmann/json.hpp>
 
 #include "coordinator/analysis/text_format.h"
@@ -146,8 +145,9 @@ std::string StatusText(const StatusReport& r) {
                 static_cast<long long>(r.pending), static_cast<long long>(r.failed));
   t += buf;
   if (!std::isnan(r.run_seconds)) {
-    std::snprintf(buf, sizeof buf, "  %s: %lld job(s) done in %s", r.alive ? "this run" : "last run",
-                  static_cast<long long>(r.done_this_run), FormatClock(r.run_seconds).c_str());
+    std::snprintf(buf, sizeof buf, "  %s: %lld job(s) done in %s",
+                  r.alive ? "this run" : "last run", static_cast<long long>(r.done_this_run),
+                  FormatClock(r.run_seconds).c_str());
     t += buf;
     if (r.run_seconds > 0) t += " (" + RateText(r.rate) + ")";
     if (r.alive) {
@@ -160,11 +160,11 @@ std::string StatusText(const StatusReport& r) {
   if (r.alive) {
     std::snprintf(buf, sizeof buf, "  live workers: %lld", static_cast<long long>(r.live_workers));
     t += buf;
-    if (r.set_aside > 0)
-      t += " (" + std::to_string(r.set_aside) + " set aside: they get no work)";
+    if (r.set_aside > 0) t += " (" + std::to_string(r.set_aside) + " set aside: they get no work)";
     t += "\n";
   }
-  std::snprintf(buf, sizeof buf, "  curve rows stored: %lld", static_cast<long long>(r.episodes_stored));
+  std::snprintf(buf, sizeof buf, "  curve rows stored: %lld",
+                static_cast<long long>(r.episodes_stored));
   t += buf;
   if (r.checkpoints > 0)
     t += "; " + std::to_string(r.checkpoints) + " job(s) hold a checkpoint to resume from";

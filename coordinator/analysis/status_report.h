@@ -44,7 +44,7 @@ struct StatusWorker {
 // What `status` says about one sweep. Value type.
 struct StatusReport {
   SweepRecord sweep;
-  bool alive = false;      // "running" with a coordinator that may be running it
+  bool alive = false;       // "running" with a coordinator that may be running it
   std::string shown_state;  // the state, or "not running (coordinator last seen …)"
   int64_t total = 0, done = 0, failed = 0, pending = 0;
   int64_t running = 0;  // started on a worker

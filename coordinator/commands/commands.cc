@@ -14,8 +14,8 @@ std::function<int()> AddCoordinatorCommands(CLI::App& app) {
   std::vector<cli::Command> all = {
       cli::AddSweepCommand(app),   cli::AddResumeCommand(app), cli::AddStatusCommand(app),
       cli::AddResultsCommand(app), cli::AddExportCommand(app), cli::AddPlotCommand(app),
-      cli::AddCompareCommand(app), cli::AddListCommand(app),    cli::AddShowCommand(app),
-      cli::AddDeleteCommand(app),  cli::AddNoteCommand(app),      cli::AddTagCommand(app),
+      cli::AddCompareCommand(app), cli::AddListCommand(app),   cli::AddShowCommand(app),
+      cli::AddDeleteCommand(app),  cli::AddNoteCommand(app),   cli::AddTagCommand(app),
   };
   cli::Command security;
   security.app = AddSecurityCommand(app, &security.run);

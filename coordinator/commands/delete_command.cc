@@ -30,8 +30,8 @@ Status RefuseIfRunning(const SweepRecord& rec) {
 
 // Returns "24 jobs, 2880 curve rows" (and the kept shared jobs) for `f`.
 std::string What(const SweepFootprint& f) {
-  std::string s = std::to_string(f.own_jobs) + " jobs, " + std::to_string(f.curve_rows) +
-                  " curve rows";
+  std::string s =
+      std::to_string(f.own_jobs) + " jobs, " + std::to_string(f.curve_rows) + " curve rows";
   if (f.jobs > f.own_jobs)
     s += "; " + std::to_string(f.jobs - f.own_jobs) + " jobs shared with other sweeps are kept";
   return s;

@@ -7,10 +7,9 @@
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "coordinator/analysis/text_format.h"
 #include "coordinator/commands/commands.h"
@@ -64,8 +63,8 @@ std::string About(const Row& r) {
 }
 
 std::string Table(const std::vector<Row>& rows) {
-  const std::vector<std::string> head = {"name", "task", "state", "done/failed/total", "created",
-                                         "tags"};
+  const std::vector<std::string> head = {"name",    "task", "state", "done/failed/total",
+                                         "created", "tags"};
   std::vector<std::vector<std::string>> cells;
   for (const auto& r : rows)
     cells.push_back({r.rec.name, r.rec.task, r.state,
@@ -151,7 +150,9 @@ int RunList(ListFlags& a) {
     r.rec = std::move(rec);
     rows.push_back(std::move(r));
   }
-  const std::string text = a.format == "csv" ? Csv(rows) : a.format == "json" ? Json(rows) : Table(rows);
+  const std::string text = a.format == "csv"    ? Csv(rows)
+                           : a.format == "json" ? Json(rows)
+                                                : Table(rows);
   Status s = WriteAll(stdout, text);
   return s.ok() ? kExitOk : Fail(s.message(), kExitFailedJobs);
 }

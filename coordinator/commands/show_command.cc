@@ -17,8 +17,7 @@ namespace {
 // Returns `values` as "[a, b, c]".
 std::string ValueList(const std::vector<ParamValue>& values) {
   std::string s = "[";
-  for (size_t i = 0; i < values.size(); ++i)
-    s += (i ? ", " : "") + CellValueText(values[i]);
+  for (size_t i = 0; i < values.size(); ++i) s += (i ? ", " : "") + CellValueText(values[i]);
   return s + "]";
 }
 
@@ -28,16 +27,17 @@ std::string SeedText(const std::vector<uint64_t>& seeds) {
   for (size_t i = 0; i < seeds.size(); ++i) range &= seeds[i] == i;
   std::string s = std::to_string(seeds.size()) + " (";
   if (range && !seeds.empty()) return s + "0.." + std::to_string(seeds.size() - 1) + ")";
-  for (size_t i = 0; i < seeds.size() && i < 8; ++i) s += (i ? ", " : "") + std::to_string(seeds[i]);
+  for (size_t i = 0; i < seeds.size() && i < 8; ++i)
+    s += (i ? ", " : "") + std::to_string(seeds[i]);
   return s + (seeds.size() > 8 ? ", …)" : ")");
 }
 
 // Returns the lines describing the parsed spec: seeds, episodes, params, grid, sample.
 std::string SpecLines(const SweepSpec& spec) {
-  std::string t = "  seeds: " + SeedText(spec.seeds) + "; episodes: " +
-                  std::to_string(spec.episodes) + "; max_attempts: " +
-                  std::to_string(spec.max_attempts) + "; job_timeout: " +
-                  ShortNumber(spec.job_timeout_s) + " s\n";
+  std::string t = "  seeds: " + SeedText(spec.seeds) +
+                  "; episodes: " + std::to_string(spec.episodes) +
+                  "; max_attempts: " + std::to_string(spec.max_attempts) +
+                  "; job_timeout: " + ShortNumber(spec.job_timeout_s) + " s\n";
   if (!spec.params.empty()) {
     t += "  params:";
     for (const auto& [k, v] : spec.params) t += " " + k + " = " + CellValueText(v) + ";";
@@ -50,7 +50,8 @@ std::string SpecLines(const SweepSpec& spec) {
     for (const auto& p : spec.sample) {
       switch (p.dist) {
         case SampledParam::Dist::kUniform:
-          t += "    " + p.key + " ~ uniform [" + ShortNumber(p.lo) + ", " + ShortNumber(p.hi) + "]\n";
+          t += "    " + p.key + " ~ uniform [" + ShortNumber(p.lo) + ", " + ShortNumber(p.hi) +
+               "]\n";
           break;
         case SampledParam::Dist::kLogUniform:
           t += "    " + p.key + " ~ loguniform [" + ShortNumber(p.lo) + ", " + ShortNumber(p.hi) +

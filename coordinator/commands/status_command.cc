@@ -34,8 +34,10 @@ int PrintOnce(ResultsStore& store, const StatusFlags& a, bool clear, bool* runni
     text = StatusJson(*r, a.watch ? -1 : 1) + "\n";  // --watch: one object per line
   } else {
     text = StatusText(*r);
-    if (clear) text = "\033[H\033[2J" + text;        // redraw in place on a terminal
-    else if (a.watch) text += "\n";                  // else one block per second
+    if (clear)
+      text = "\033[H\033[2J" + text;  // redraw in place on a terminal
+    else if (a.watch)
+      text += "\n";  // else one block per second
   }
   Status s = WriteAll(stdout, text);
   std::fflush(stdout);
@@ -63,8 +65,9 @@ int RunStatus(StatusFlags& a) {
 Command AddStatusCommand(CLI::App& app) {
   auto f = std::make_shared<StatusFlags>();
   auto* c = app.add_subcommand(
-      "status", "A sweep's jobs by state (running, queued on workers, pending, done, failed), "
-                "its latest run's rate and ETA, and its live workers");
+      "status",
+      "A sweep's jobs by state (running, queued on workers, pending, done, failed), "
+      "its latest run's rate and ETA, and its live workers");
   AddDbFlags(c, &f->db, SweepOption::kOptional);
   c->add_option("--format", f->format, "text | json (one object; docs/commands.md)")
       ->capture_default_str();

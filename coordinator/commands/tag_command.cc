@@ -39,8 +39,8 @@ int RunTag(TagFlags& a) {
 
 Command AddTagCommand(CLI::App& app) {
   auto f = std::make_shared<TagFlags>();
-  auto* c = app.add_subcommand("tag",
-                               "Add tags to a sweep (--remove: take them off); prints its tags");
+  auto* c =
+      app.add_subcommand("tag", "Add tags to a sweep (--remove: take them off); prints its tags");
   AddSweepArgument(c, &f->db);
   c->add_option("TAG", f->tags, "tags: 1 to 64 bytes each, no spaces or commas");
   c->add_flag("--remove,-r", f->remove, "remove the tags instead");

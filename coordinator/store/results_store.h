@@ -99,9 +99,9 @@ struct WorkerRecord {
 struct SweepWorker {
   std::string id, host;
   int64_t slots = 0;
-  int64_t done = 0;     // jobs of the sweep it did
-  int64_t held = 0;     // jobs of the sweep assigned to it now (queued or started there)
-  int64_t started = 0;  // … of which it has reported a first curve chunk of
+  int64_t done = 0;      // jobs of the sweep it did
+  int64_t held = 0;      // jobs of the sweep assigned to it now (queued or started there)
+  int64_t started = 0;   // … of which it has reported a first curve chunk of
   bool serving = false;  // it serves the sweep now, seen within the live window
   bool set_aside = false;
 };
@@ -311,8 +311,7 @@ class ResultsStore {
   StatusOr<SweepActivity> Activity(const std::string& sweep, double live_window_s);
   // Returns every worker that did or holds jobs of `sweep` or serves it now (serving:
   // recorded within `live_window_s`), by id; NotFound for an unknown sweep.
-  StatusOr<std::vector<SweepWorker>> SweepWorkers(const std::string& sweep,
-                                                  double live_window_s);
+  StatusOr<std::vector<SweepWorker>> SweepWorkers(const std::string& sweep, double live_window_s);
   // Returns the counts by state of every sweep, by name (episodes_stored and cpu_seconds
   // are left 0).
   StatusOr<std::map<std::string, SweepProgress>> ProgressOfAll();

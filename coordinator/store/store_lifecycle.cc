@@ -35,8 +35,9 @@ StatusOr<std::map<std::string, std::vector<std::string>>> ResultsStore::Impl::Ta
   std::map<std::string, std::vector<std::string>> out;
   if (version < 4) return out;
   STORE_ASSIGN_OR_RETURN(
-      s, db.Prepare(name.empty() ? "SELECT sweep, tag FROM sweep_tags ORDER BY sweep, tag"
-                                 : "SELECT sweep, tag FROM sweep_tags WHERE sweep = ?1 ORDER BY tag"));
+      s,
+      db.Prepare(name.empty() ? "SELECT sweep, tag FROM sweep_tags ORDER BY sweep, tag"
+                              : "SELECT sweep, tag FROM sweep_tags WHERE sweep = ?1 ORDER BY tag"));
   if (!name.empty()) STORE_RETURN_IF_ERROR(s.BindText(1, name));
   for (;;) {
     STORE_ASSIGN_OR_RETURN(row, s.Step());
@@ -64,7 +65,8 @@ Status ResultsStore::AddSweepTags(const std::string& name, const std::vector<std
   return m.InTransaction([&]() -> Status {
     STORE_RETURN_IF_ERROR(m.RequireSweep(name));
     STORE_ASSIGN_OR_RETURN(
-        ins, m.db.Prepare("INSERT INTO sweep_tags(sweep, tag) VALUES (?1, ?2) ON CONFLICT DO NOTHING"));
+        ins,
+        m.db.Prepare("INSERT INTO sweep_tags(sweep, tag) VALUES (?1, ?2) ON CONFLICT DO NOTHING"));
     for (const auto& t : tags) {
       STORE_RETURN_IF_ERROR(ins.BindText(1, name));
       STORE_RETURN_IF_ERROR(ins.BindText(2, t));
@@ -198,11 +200,11 @@ StatusOr<std::vector<SweepWorker>> ResultsStore::SweepWorkers(const std::string&
   const std::string live =
       v4 ? "COALESCE(w.sweep = ?1 AND w.last_seen >= strftime('%Y-%m-%dT%H:%M:%fZ', 'now', ?2), 0)"
          : "0";
-  const std::string aside =
-      m.version >= 2 ? "COALESCE(w.set_aside IS NOT NULL, 0)" : "0";
+  const std::string aside = m.version >= 2 ? "COALESCE(w.set_aside IS NOT NULL, 0)" : "0";
   std::string sql =
-      std::string("WITH per AS (SELECT j.worker AS id, SUM(j.state = 'done') AS done, "
-                  "SUM(j.state = 'running') AS held, ") +
+      std::string(
+          "WITH per AS (SELECT j.worker AS id, SUM(j.state = 'done') AS done, "
+          "SUM(j.state = 'running') AS held, ") +
       (v4 ? "SUM(j.state = 'running' AND j.started_at IS NOT NULL)" : "0") +
       " AS started FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id WHERE sj.sweep = ?1 "
       "AND j.worker IS NOT NULL GROUP BY j.worker) "
@@ -210,7 +212,8 @@ StatusOr<std::vector<SweepWorker>> ResultsStore::SweepWorkers(const std::string&
       live + ", " + aside + " FROM per AS p LEFT JOIN workers AS w ON w.id = p.id";
   if (v4)
     sql += " UNION ALL SELECT w.id, COALESCE(w.host, ''), COALESCE(w.slots, 0), 0, 0, 0, " + live +
-           ", " + aside + " FROM workers AS w WHERE w.sweep = ?1 AND w.id NOT IN (SELECT id FROM per)";
+           ", " + aside +
+           " FROM workers AS w WHERE w.sweep = ?1 AND w.id NOT IN (SELECT id FROM per)";
   sql += " ORDER BY 1";
   STORE_ASSIGN_OR_RETURN(s, m.db.Prepare(sql));
   STORE_RETURN_IF_ERROR(s.BindText(1, sweep));

@@ -42,9 +42,10 @@ std::string SweepColumns(int version) {
          (version >= 2 ? "COALESCE(coordinator_host, ''), COALESCE(coordinator_pid, 0), "
                          "(julianday('now') - julianday(heartbeat_at)) * 86400.0"
                        : "'', 0, NULL") +
-         (version >= 4 ? ", COALESCE(note, ''), COALESCE(claimed_at, ''), "
-                         "(julianday(COALESCE(finished_at, 'now')) - julianday(claimed_at)) * 86400.0"
-                       : ", '', '', NULL");
+         (version >= 4
+              ? ", COALESCE(note, ''), COALESCE(claimed_at, ''), "
+                "(julianday(COALESCE(finished_at, 'now')) - julianday(claimed_at)) * 86400.0"
+              : ", '', '', NULL");
 }
 
 SweepRecord ReadSweep(const Stmt& s) {

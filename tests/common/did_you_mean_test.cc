@@ -6,8 +6,8 @@
 namespace dpw {
 namespace {
 
-const std::vector<std::string> kCommands = {"sweep", "resume", "status", "results", "export",
-                                            "plot",  "compare", "list",  "show",    "delete",
+const std::vector<std::string> kCommands = {"sweep", "resume",  "status",  "results", "export",
+                                            "plot",  "compare", "list",    "show",    "delete",
                                             "note",  "tag",     "security"};
 
 TEST(EditDistance, CountsInsertionsDeletionsSubstitutionsAndSwaps) {

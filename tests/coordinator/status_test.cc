@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-
 #include <nlohmann/json.hpp>
 
 #include "coordinator/analysis/status_report.h"
@@ -99,7 +98,8 @@ TEST(StatusReport, RateIsOverTheRunsOwnTimeAndEtaFollowsIt) {
   EXPECT_DOUBLE_EQ(r.eta_s, 15 / (5.0 / 3.0));  // 15 jobs left: 9 s, not 5 min
   const std::string t = StatusText(r);
   EXPECT_NE(t.find("this run: 5 job(s) done in 0:00:03 (1.7 jobs/s); ETA: 0:00:09"),
-            std::string::npos) << t;
+            std::string::npos)
+      << t;
   EXPECT_NE(t.find("live workers: 2"), std::string::npos) << t;
 }
 

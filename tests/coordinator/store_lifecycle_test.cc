@@ -37,13 +37,18 @@ std::string SweepDump(const std::string& path, const std::string& s) {
   const std::string q = "'" + s + "'";
   return Dump(db, "SELECT * FROM sweeps WHERE name = " + q) +
          Dump(db, "SELECT * FROM sweep_jobs WHERE sweep = " + q + " ORDER BY position") +
-         Dump(db, "SELECT j.* FROM jobs AS j JOIN sweep_jobs AS sj ON sj.job_id = j.id WHERE "
-                  "sj.sweep = " + q + " ORDER BY j.key") +
-         Dump(db, "SELECT c.* FROM curve_rows AS c JOIN jobs AS j ON j.key = c.job JOIN "
-                  "sweep_jobs AS sj ON sj.job_id = j.id WHERE sj.sweep = " + q +
-                  " ORDER BY c.job, c.episode") +
-         Dump(db, "SELECT c.job, c.next_episode FROM checkpoints AS c JOIN jobs AS j ON j.key = "
-                  "c.job JOIN sweep_jobs AS sj ON sj.job_id = j.id WHERE sj.sweep = " + q) +
+         Dump(db,
+              "SELECT j.* FROM jobs AS j JOIN sweep_jobs AS sj ON sj.job_id = j.id WHERE "
+              "sj.sweep = " +
+                  q + " ORDER BY j.key") +
+         Dump(db,
+              "SELECT c.* FROM curve_rows AS c JOIN jobs AS j ON j.key = c.job JOIN "
+              "sweep_jobs AS sj ON sj.job_id = j.id WHERE sj.sweep = " +
+                  q + " ORDER BY c.job, c.episode") +
+         Dump(db,
+              "SELECT c.job, c.next_episode FROM checkpoints AS c JOIN jobs AS j ON j.key = "
+              "c.job JOIN sweep_jobs AS sj ON sj.job_id = j.id WHERE sj.sweep = " +
+                  q) +
          Dump(db, "SELECT * FROM cell_final WHERE sweep = " + q + " ORDER BY cell") +
          Dump(db, "SELECT * FROM sweep_tags WHERE sweep = " + q);
 }
@@ -60,7 +65,8 @@ class StoreLifecycle : public ::testing::Test {
     for (const std::string s : {"a", "b"}) {
       ASSERT_TRUE(store_->PutSweep(MakeSweep(s, 6, "spec of " + s)).ok());
       std::vector<NewJob> jobs;
-      for (double lambda : s == "a" ? std::vector<double>{0.0, 0.5} : std::vector<double>{0.5, 0.75})
+      for (double lambda :
+           s == "a" ? std::vector<double>{0.0, 0.5} : std::vector<double>{0.5, 0.75})
         for (int seed = 0; seed < 3; ++seed)
           jobs.push_back(MakeNewJob({{"lambda", lambda}}, seed, 5));
       ASSERT_TRUE(store_->AddSweepJobs(s, jobs).ok());
@@ -134,8 +140,8 @@ TEST_F(StoreLifecycle, DeleteRemovesOnlyWhatNoOtherSweepHolds) {
   auto f = store_->Footprint("a");
   ASSERT_TRUE(f.ok()) << f.status().message();
   EXPECT_EQ(f->jobs, 6);
-  EXPECT_EQ(f->own_jobs, 3);              // the λ 0 jobs; the λ 0.5 ones are b's too
-  EXPECT_EQ(f->curve_rows, 3 + 2 * 5);    // the unfinished one has 3
+  EXPECT_EQ(f->own_jobs, 3);            // the λ 0 jobs; the λ 0.5 ones are b's too
+  EXPECT_EQ(f->curve_rows, 3 + 2 * 5);  // the unfinished one has 3
   const std::string b_before = SweepDump(path_, "b");
   ASSERT_FALSE(b_before.empty());
 

@@ -2,15 +2,14 @@
 // delete on a DB of two sweeps sharing jobs; unknown commands and bare usage; status
 // --watch and --format json against a running sweep; sweep -q's outcome line.
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 
 #include <algorithm>
 #include <chrono>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
-#include <sqlite3.h>
 
 #include "tests/integration/sweep_fixture.h"
 
@@ -89,10 +88,10 @@ TEST_F(LifecycleTest, ListShowNoteTagAndDeleteKeepTheOtherSweep) {
 
   auto show = RunCoordinator({"show", "b"});
   ASSERT_EQ(show.exit_code, 0) << show.err;
-  for (const char* want : {"sweep b (treasure_hunt): done", "note: keep this one",
-                           "tags: fig1 paper", "grid: lambda = [0.5, 0.75]", "6 done",
-                           "seeds: 3 (0..2); episodes: 40", "spec (as stored):",
-                           "workers that ran its jobs:"})
+  for (const char* want :
+       {"sweep b (treasure_hunt): done", "note: keep this one", "tags: fig1 paper",
+        "grid: lambda = [0.5, 0.75]", "6 done", "seeds: 3 (0..2); episodes: 40",
+        "spec (as stored):", "workers that ran its jobs:"})
     EXPECT_NE(show.out.find(want), std::string::npos) << want << "\n" << show.out;
   EXPECT_EQ(RunCoordinator({"show", "nope"}).exit_code, 2);
 
@@ -179,9 +178,13 @@ TEST_F(LifecycleTest, StatusWatchFollowsARunningSweepAndExitsWhenItEnds) {
   // Every job counted once for the worker that did it.
   auto sum = RunCoordinator({"show", "watched"});
   int64_t done = 0;
+  bool in_workers = false;
   for (const auto& l : Lines(sum.out)) {
-    const auto at = l.find(": ");
-    if (l.rfind("    local:", 0) == 0 && at != std::string::npos) done += std::stoll(l.substr(at + 2));
+    if (l == "  workers that ran its jobs:") in_workers = true;
+    if (l == "  spec (as stored):") in_workers = false;
+    const auto at = l.rfind(": ");
+    if (in_workers && l.rfind("    ", 0) == 0 && at != std::string::npos)
+      done += std::stoll(l.substr(at + 2));  // "    ID on HOST: N done"
   }
   EXPECT_EQ(done, 20) << sum.out;
   // workers.jobs_done agrees with the jobs table, worker by worker.
