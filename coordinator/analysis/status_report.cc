@@ -113,7 +113,10 @@ StatusReport BuildStatusReport(const SweepRecord& sweep, const SweepProgress& p,
   r.eta_s = r.alive && r.rate > 0 && left > 0 ? static_cast<double>(left) / r.rate : kNan;
   if (r.alive) {
     r.live_workers = a.live_workers;
-    r.set_aside = a.set_aside;
+    r.set_aside = a.live_set_aside;
+  } else {
+    r.run_workers = a.run_workers;
+    r.run_set_aside = a.set_aside;
   }
   return r;
 }
@@ -162,6 +165,9 @@ std::string StatusText(const StatusReport& r) {
     t += buf;
     if (r.set_aside > 0) t += " (" + std::to_string(r.set_aside) + " set aside: they get no work)";
     t += "\n";
+  } else if (r.run_set_aside > 0) {
+    t += "  workers of its last run: " + std::to_string(r.run_workers) + " (" +
+         std::to_string(r.run_set_aside) + " set aside: they get no work)\n";
   }
   std::snprintf(buf, sizeof buf, "  curve rows stored: %lld",
                 static_cast<long long>(r.episodes_stored));
@@ -217,7 +223,7 @@ std::string StatusJson(const StatusReport& r, int indent) {
         {"rate_jobs_per_s", JsonNumber(r.rate)}}},
       {"eta_s", JsonNumber(r.eta_s)},
       {"live_workers", r.live_workers},
-      {"set_aside_workers", r.set_aside},
+      {"set_aside_workers", r.alive ? r.set_aside : r.run_set_aside},
       {"workers", workers},
       {"curve_rows", r.episodes_stored},
       {"checkpoints", r.checkpoints},

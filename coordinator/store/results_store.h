@@ -92,7 +92,7 @@ struct WorkerRecord {
   int64_t slots = 0;
   std::string version;
   int64_t jobs_done = 0;  // read back only: counted by WorkerJobsDone, not taken from here
-  std::string sweep;      // the sweep it serves now (WorkerSeen records it); empty: none
+  std::string sweep;      // the sweep it serves or last served (WorkerSeen); empty: none
 };
 
 // A worker as one sweep sees it (SweepWorkers). Value type.
@@ -122,8 +122,10 @@ struct SweepProgress {
 
 // The activity of one sweep's latest run, for `status`. Value type.
 struct SweepActivity {
-  int64_t live_workers = 0;   // workers serving the sweep now, recorded within the window
-  int64_t set_aside = 0;      // … of which set aside (they get no work)
+  int64_t live_workers = 0;   // workers serving the sweep, recorded within the window
+  int64_t live_set_aside = 0;  // … of which set aside (they get no work)
+  int64_t run_workers = 0;    // workers that served it last (whenever recorded)
+  int64_t set_aside = 0;      // … of which set aside
   int64_t done_this_run = 0;  // the sweep's jobs finished since its latest claim
 };
 
@@ -285,7 +287,8 @@ class ResultsStore {
   Status WorkerSeen(const WorkerRecord& w);
   // Adds `n` to the jobs done by worker `id` (a no-op for a worker never recorded).
   Status WorkerJobsDone(const std::string& id, int64_t n);
-  // Records that worker `id` serves no sweep any more (it left).
+  // Records that worker `id` serves no sweep any more (it left; a sweep whose run ends
+  // stays its last).
   Status WorkerLeft(const std::string& id);
   // Records that attempt `attempt`'s worker started job `id` (its first curve chunk came);
   // JobAssigned and JobRetry clear it.
@@ -306,8 +309,9 @@ class ResultsStore {
 
   // Returns the counts of `sweep`.
   StatusOr<SweepProgress> Progress(const std::string& sweep);
-  // Returns how many workers serving `sweep` were recorded within `live_window_s` seconds
-  // (none before schema 4) and how many of its jobs finished since its latest claim.
+  // Returns how many workers serving `sweep` were recorded within `live_window_s` seconds,
+  // how many served it last at all (none before schema 4), and how many of its jobs
+  // finished since its latest claim.
   StatusOr<SweepActivity> Activity(const std::string& sweep, double live_window_s);
   // Returns every worker that did or holds jobs of `sweep` or serves it now (serving:
   // recorded within `live_window_s`), by id; NotFound for an unknown sweep.

@@ -179,6 +179,8 @@ StatusOr<SweepActivity> ResultsStore::Activity(const std::string& sweep, double 
                       "strftime('%Y-%m-%dT%H:%M:%fZ', 'now', ?2)), "
                       "(SELECT count(*) FROM workers WHERE sweep = ?1 AND last_seen >= "
                       "strftime('%Y-%m-%dT%H:%M:%fZ', 'now', ?2) AND set_aside IS NOT NULL), "
+                      "(SELECT count(*) FROM workers WHERE sweep = ?1), "
+                      "(SELECT count(*) FROM workers WHERE sweep = ?1 AND set_aside IS NOT NULL), "
                       "(SELECT count(*) FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id "
                       "WHERE sj.sweep = ?1 AND j.state = 'done' AND j.finished_at >= "
                       "(SELECT claimed_at FROM sweeps WHERE name = ?1))"));
@@ -187,8 +189,10 @@ StatusOr<SweepActivity> ResultsStore::Activity(const std::string& sweep, double 
   STORE_ASSIGN_OR_RETURN(row, s.Step());
   if (!row) return Status::Internal(m.path + ": activity: no row");
   a.live_workers = s.Int(0);
-  a.set_aside = s.Int(1);
-  a.done_this_run = s.Int(2);
+  a.live_set_aside = s.Int(1);
+  a.run_workers = s.Int(2);
+  a.set_aside = s.Int(3);
+  a.done_this_run = s.Int(4);
   return a;
 }
 

@@ -84,11 +84,7 @@ Status ResultsStore::SetSweepState(const std::string& name, const std::string& s
     if (sqlite3_changes(m.db.get()) != 1)
       return Status::NotFound(m.path + ": no sweep named '" + name + "'");
     if (state != "running" && m.claimed == name) m.claimed.clear();
-    if (state == "running") return Status::Ok();
-    // The run is over: its workers serve it no more.
-    STORE_ASSIGN_OR_RETURN(w, m.db.Prepare("UPDATE workers SET sweep = NULL WHERE sweep = ?1"));
-    STORE_RETURN_IF_ERROR(w.BindText(1, name));
-    return w.Run();
+    return Status::Ok();
   });
 }
 

@@ -564,7 +564,7 @@ TEST_F(StoreHotPath, ActivityCountsTheSweepsOwnWorkersAndItsRun) {
   a = store_->Activity("s", 15);
   ASSERT_TRUE(a.ok());
   EXPECT_EQ(a->live_workers, 1);
-  EXPECT_EQ(a->set_aside, 1);
+  EXPECT_EQ(a->live_set_aside, 1);
   {  // Age the records: nothing is live any more.
     RawDb db(path_, /*read_only=*/false);
     db.Exec("UPDATE workers SET last_seen = '2000-01-01T00:00:00.000Z'");
@@ -572,13 +572,10 @@ TEST_F(StoreHotPath, ActivityCountsTheSweepsOwnWorkersAndItsRun) {
   a = store_->Activity("s", 15);
   ASSERT_TRUE(a.ok());
   EXPECT_EQ(a->live_workers, 0);
-  EXPECT_EQ(a->set_aside, 0);  // only live workers count
+  EXPECT_EQ(a->live_set_aside, 0);  // only live workers count
   EXPECT_EQ(a->done_this_run, 1);
-  ASSERT_TRUE(store_->WorkerSeen({"w2", "h", 2, 1, "0.1.0", 0, "s"}).ok());
-  ASSERT_TRUE(store_->SetSweepState("s", "done").ok());  // the run is over: nobody serves it
-  a = store_->Activity("s", 15);
-  ASSERT_TRUE(a.ok());
-  EXPECT_EQ(a->live_workers, 0);
+  EXPECT_EQ(a->run_workers, 1);  // w2 served it last; w1 left
+  EXPECT_EQ(a->set_aside, 1);
   EXPECT_EQ(store_->Activity("nope", 15).status().code(), Status::Code::kNotFound);
 }
 

@@ -193,9 +193,9 @@ TEST_F(LifecycleTest, StatusWatchFollowsARunningSweepAndExitsWhenItEnds) {
                    "FROM jobs AS j WHERE j.worker = w.id AND j.state = 'done')"),
             std::vector<std::string>{"0"});
   EXPECT_EQ(Column(db_, "SELECT SUM(jobs_done) FROM workers"), std::vector<std::string>{"20"});
-  // Nobody serves the sweep once it is over.
-  EXPECT_EQ(Column(db_, "SELECT count(*) FROM workers WHERE sweep IS NOT NULL"),
-            std::vector<std::string>{"0"});
+  // Both workers served it (its last run).
+  EXPECT_EQ(Column(db_, "SELECT count(*) FROM workers WHERE sweep = 'watched'"),
+            std::vector<std::string>{"2"});
 }
 
 TEST_F(LifecycleTest, QuietSweepPrintsOnlyItsOutcome) {
