@@ -57,7 +57,6 @@ struct StatusReport {
   double eta_s = 0.0;        // left ÷ rate while alive; NaN otherwise
   int64_t live_workers = 0, set_aside = 0;  // serving it now (0 unless alive)
   int64_t run_workers = 0, run_set_aside = 0;  // that served its latest run (when not alive)
-  int64_t run_workers = 0, run_set_aside = 0;  // that served its latest run (when not alive)
   std::vector<StatusWorker> workers;
   bool snapshot = false;  // the DB was read as an immutable snapshot
 };

@@ -140,19 +140,30 @@ TEST_F(LifecycleTest, UnknownCommandsGetASuggestionAndBareCommandsTheUsage) {
 }
 
 TEST_F(LifecycleTest, StatusWatchFollowsARunningSweepAndExitsWhenItEnds) {
-  const std::string spec = WriteSpec(Spec("watched", 10, 3000, "0.0, 0.5"));
+  const std::string spec = WriteSpec(Spec("watched", 10, 6000, "0.0, 0.5"));
   auto c = Coordinator({"sweep", spec, "--local-workers", "2"});
   ASSERT_TRUE(c->WaitForStderr("jobs done: 2", seconds(60)));
-  auto once = RunCoordinator({"status", "--format", "json"});
-  ASSERT_EQ(once.exit_code, 0) << once.err;
-  auto during = nlohmann::json::parse(once.out);
+  // The store commits within 100 ms of a job's end: read until a done job is seen.
+  nlohmann::json during;
+  const auto deadline = std::chrono::steady_clock::now() + seconds(30);
+  do {
+    auto once = RunCoordinator({"status", "--format", "json"});
+    ASSERT_EQ(once.exit_code, 0) << once.err;
+    during = nlohmann::json::parse(once.out);
+  } while (during["run"]["done"].get<int>() < 2 && std::chrono::steady_clock::now() < deadline);
+  const std::string once = during.dump();
   EXPECT_EQ(during["state"], "running");
   EXPECT_EQ(during["running_now"], true);
   EXPECT_GE(during["run"]["done"].get<int>(), 2);
-  EXPECT_TRUE(during["eta_s"].is_number()) << once.out;
-  EXPECT_EQ(during["live_workers"], 2) << once.out;
-  EXPECT_GE(during["jobs"]["running"].get<int>(), 1) << once.out;
-  EXPECT_LE(during["jobs"]["running"].get<int>(), 2) << once.out;  // one slot per worker
+  EXPECT_TRUE(during["eta_s"].is_number()) << once;
+  EXPECT_EQ(during["live_workers"], 2) << once;
+  EXPECT_GE(during["jobs"]["running"].get<int>(), 1) << once;
+  EXPECT_LE(during["jobs"]["running"].get<int>(), 2) << once;  // one slot per worker
+
+  // A running sweep is not deleted, --yes or not.
+  auto del = RunCoordinator({"delete", "watched", "--yes"});
+  EXPECT_EQ(del.exit_code, 1);
+  EXPECT_NE(del.err.find("is running"), std::string::npos) << del.err;
 
   auto watch = Coordinator({"status", "--watch", "--format", "json"});
   auto ran = c->Wait(seconds(120));
