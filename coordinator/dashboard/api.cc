@@ -13,6 +13,7 @@
 #include "common/spec_description.h"
 #include "coordinator/analysis/compare.h"
 #include "coordinator/analysis/report.h"
+#include "coordinator/analysis/status_report.h"
 #include "coordinator/analysis/text_format.h"
 #include "coordinator/store/results_store.h"
 
@@ -128,15 +129,12 @@ StatusOr<std::string> Capture(F&& write) {
 }
 
 json SweepSummary(ResultsStore& store, const SweepRecord& rec) {
-  json j = {{"name", rec.name},
-            {"task", rec.task},
-            {"state", rec.state},
-            {"n_jobs", rec.n_jobs},
-            {"created_at", rec.created_at},
-            {"finished_at", rec.finished_at},
+  json j = {{"name", rec.name},          {"task", rec.task},
+            {"state", rec.state},        {"n_jobs", rec.n_jobs},
+            {"created_at", rec.created_at}, {"finished_at", rec.finished_at},
             {"description", SpecDescription(rec.spec)}};
-  const std::string gone = CoordinatorGoneState(rec, LocalHostName(), PidIsAlive);
-  j["running"] = rec.state == "running" && gone.empty();
+  const std::string gone = GoneStateNow(rec);
+  j["running"] = RunningNow(rec);
   if (!gone.empty()) j["state_text"] = gone;
   auto p = store.Progress(rec.name);
   if (p.ok()) {
@@ -195,20 +193,20 @@ class ApiRoutes {
 
   static Reply Workers(ResultsStore& store, const SweepRecord& rec, const Query& q) {
     if (auto e = UnknownParameter(q, {}); !e.empty()) return ErrorReply(400, e);
-    auto ws = store.SweepWorkers(rec.name);
+    auto ws = store.SweepWorkers(rec.name, kWorkerLiveWindowS);
     if (!ws.ok()) return FromStatus(ws.status());
+    const bool alive = RunningNow(rec);
     json arr = json::array();
     for (const auto& w : *ws)
-      arr.push_back({{"id", w.worker.id},
-                     {"host", w.worker.host},
-                     {"pid", w.worker.pid},
-                     {"slots", w.worker.slots},
-                     {"version", w.worker.version},
-                     {"first_seen", w.first_seen},
-                     {"last_seen", w.last_seen},
-                     {"last_seen_age_s", JsonNumber(w.last_seen_age_s)},
+      arr.push_back({{"id", w.id},
+                     {"host", w.host},
+                     {"slots", w.slots},
+                     {"serving", alive && w.serving},
                      {"set_aside", w.set_aside},
-                     {"jobs_done", w.sweep_jobs_done}});
+                     {"done", w.done},
+                     {"held", w.held},
+                     {"started", w.started},
+                     {"last_seen_age_s", JsonNumber(w.last_seen_age_s)}});
     return JsonReply({{"sweep", rec.name}, {"workers", arr}});
   }
 
@@ -256,12 +254,11 @@ class ApiRoutes {
 
   static Reply Sweep(ResultsStore& store, const SweepRecord& rec, const Query& q) {
     if (auto e = UnknownParameter(q, {}); !e.empty()) return ErrorReply(400, e);
-    json j = SweepSummary(store, rec);
-    auto a = store.Activity(rec.name, 15.0, 60.0);
-    if (a.ok()) {
-      j["live_workers"] = a->live_workers;
-      j["set_aside"] = a->set_aside;
-    }
+    // Exactly `status --format json`, with the description.
+    auto r = ReadStatusReport(store, rec);
+    if (!r.ok()) return FromStatus(r.status());
+    json j = json::parse(StatusJson(*r, -1));
+    j["description"] = SpecDescription(rec.spec);
     return JsonReply(j);
   }
 

@@ -5,6 +5,7 @@ add_library(dpw_store
   store_jobs.cc
   store_reader.cc
   store_writer.cc
+  store_lifecycle.cc
   schema.cc
   sqlite_handle.cc
   student_t.cc

@@ -1,4 +1,4 @@
-// ResultsStore: jobs and workers one at a time or listed, for the dashboard's pages.
+// ResultsStore: jobs one at a time or listed, for the dashboard's pages.
 #include <optional>
 #include <string>
 #include <vector>
@@ -105,46 +105,6 @@ StatusOr<std::vector<EpisodeStats>> ResultsStore::JobCurve(const std::string& id
     e.n_states = s.Int(4);
     e.n_actions = s.Int(5);
     out.push_back(e);
-  }
-  return out;
-}
-
-StatusOr<std::vector<WorkerSeenRecord>> ResultsStore::SweepWorkers(const std::string& sweep) {
-  Impl& m = *impl_;
-  STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
-  STORE_ASSIGN_OR_RETURN(
-      s, m.db.Prepare(
-             std::string("WITH mine AS (SELECT j.worker AS id, SUM(j.state = 'done') AS done "
-                         "FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id "
-                         "WHERE sj.sweep = ?1 AND j.worker IS NOT NULL GROUP BY j.worker), "
-                         "span AS (SELECT created_at AS t0, finished_at AS t1 FROM sweeps "
-                         "WHERE name = ?1) "
-                         "SELECT w.id, COALESCE(w.host, ''), COALESCE(w.pid, 0), "
-                         "COALESCE(w.slots, 0), COALESCE(w.version, ''), COALESCE(w.jobs_done, 0), "
-                         "COALESCE(w.first_seen, ''), COALESCE(w.last_seen, ''), "
-                         "(julianday('now') - julianday(w.last_seen)) * 86400.0, ") +
-             (m.version >= 2 ? "COALESCE(w.set_aside, '')" : "''") +
-             ", COALESCE(mine.done, 0) FROM workers AS w LEFT JOIN mine ON mine.id = w.id, span "
-             "WHERE mine.id IS NOT NULL OR (w.last_seen >= span.t0 AND (span.t1 IS NULL OR "
-             "w.first_seen <= span.t1)) ORDER BY w.last_seen DESC"));
-  STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
-  std::vector<WorkerSeenRecord> out;
-  for (;;) {
-    STORE_ASSIGN_OR_RETURN(row, s.Step());
-    if (!row) break;
-    WorkerSeenRecord w;
-    w.worker.id = s.Text(0);
-    w.worker.host = s.Text(1);
-    w.worker.pid = s.Int(2);
-    w.worker.slots = s.Int(3);
-    w.worker.version = s.Text(4);
-    w.worker.jobs_done = s.Int(5);
-    w.first_seen = s.Text(6);
-    w.last_seen = s.Text(7);
-    w.last_seen_age_s = s.DoubleOrNan(8);
-    w.set_aside = s.Text(9);
-    w.sweep_jobs_done = s.Int(10);
-    out.push_back(std::move(w));
   }
   return out;
 }

@@ -52,3 +52,8 @@ add_dependencies(security_test dpw-coordinator dpw-worker security_probe)
 # The dashboard in headless Chromium (skips, saying why, where chromium is missing).
 dpw_test(dashboard_test dashboard_test.cc LIBS dpw_sweep_fixture PkgConfig::HTTPLIB
          nlohmann_json::nlohmann_json opencv_imgcodecs)
+
+# The sweep lifecycle (list, show, note, tag, delete), status --watch/--format json,
+# unknown commands and bare usage, sweep -q.
+dpw_test(lifecycle_test lifecycle_test.cc LIBS dpw_sweep_fixture SQLite::SQLite3 nlohmann_json::nlohmann_json)
+add_dependencies(lifecycle_test dpw-coordinator dpw-worker)

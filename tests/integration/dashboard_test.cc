@@ -147,7 +147,7 @@ TEST_F(DashboardTest, LiveSweepInTheBrowserMatchesTheCli) {
   auto done = [&]() -> int64_t {
     auto r = http.Get("/api/sweeps/live");
     if (!r || r->status != 200) return -1;
-    return nlohmann::json::parse(r->body).value("done", int64_t{-1});
+    return nlohmann::json::parse(r->body)["jobs"].value("done", int64_t{-1});
   };
   ASSERT_TRUE(WaitFor([&] { return done() >= 1; }, seconds(120)));
 

@@ -231,9 +231,11 @@ function workersTable(data) {
     { title: "worker", key: "id", value: w => w.id },
     { title: "host", key: "host", value: w => w.host },
     { title: "slots", key: "slots", num: true, value: w => w.slots },
-    { title: "jobs done here", key: "jobs_done", num: true, value: w => w.jobs_done },
+    { title: "done", key: "done", num: true, value: w => w.done },
+    { title: "holds", key: "held", num: true, value: w => w.held },
+    { title: "serving", key: "serving", value: w => w.serving ? "yes" : "" },
     { title: "last report", key: "last_seen", value: w => ago(w.last_seen_age_s) },
-    { title: "set aside", key: "set_aside", value: w => w.set_aside || "" },
+    { title: "set aside", key: "set_aside", value: w => w.set_aside ? "set aside" : "" },
   ], data.workers);
 }
 
@@ -283,16 +285,16 @@ async function jobPage(main, id) {
 }
 
 async function sweepPage(main, name) {
+  // The numbers of `status --format json`.
   const s = await api("sweeps/" + encodeURIComponent(name));
   document.title = "dpwsweep — " + s.name;
+  const jobs = s.jobs;
   const now = performance.now() / 1000;
-  sweepView.samples.push({ t: now, done: s.done, episodes: s.episodes_stored });
+  sweepView.samples.push({ t: now, episodes: s.curve_rows });
   while (sweepView.samples.length > 1 && now - sweepView.samples[0].t > 30) sweepView.samples.shift();
   const first = sweepView.samples[0];
   const dt = now - first.t;
-  const jps = dt > 0.5 ? (s.done - first.done) / dt : NaN;
-  const eps = dt > 0.5 ? (s.episodes_stored - first.episodes) / dt : NaN;
-  const left = s.n_jobs - s.done - s.failed;
+  const eps = dt > 0.5 ? (s.curve_rows - first.episodes) / dt : NaN;
   let root = document.getElementById("sweep-root");
   if (!root || root.dataset.name !== name) {
     root = el("div", { id: "sweep-root", "data-name": name });
@@ -318,16 +320,17 @@ async function sweepPage(main, name) {
   }
   const summary = document.getElementById("summary");
   summary.replaceChildren(
-    el("span", {}, progressBar(s.done, s.failed, s.n_jobs)),
-    el("span", { id: "state", text: s.state_text || s.state }),
-    el("span", {}, el("b", { id: "count-done", text: s.done }), " done"),
-    el("span", {}, el("b", { id: "count-in-flight", text: s.in_flight }), " in flight"),
-    el("span", { class: s.failed ? "bad" : null }, el("b", { id: "count-failed", text: s.failed }), " failed"),
-    el("span", {}, "of ", el("b", { id: "count-total", text: s.n_jobs })),
-    el("span", {}, el("b", { id: "live-workers", text: s.live_workers ?? "–" }), " live workers"),
-    el("span", { id: "rate", text: s.running ? fmt(jps, 1) + " jobs/s, " + fmt(eps, 0) + " episodes/s" : "" }),
-    el("span", { id: "eta", text: s.running ? "ETA " + (left === 0 ? "0:00:00" : clock(left / jps)) : "" }));
-  const heavyDue = performance.now() - sweepView.lastHeavy > (s.running ? HEAVY_POLL_MS : 1e12);
+    el("span", {}, progressBar(jobs.done, jobs.failed, jobs.total)),
+    el("span", { id: "state", text: s.shown_state }),
+    el("span", {}, el("b", { id: "count-done", text: jobs.done }), " done"),
+    el("span", {}, el("b", { id: "count-running", text: jobs.running }), " running"),
+    el("span", {}, el("b", { id: "count-queued", text: jobs.queued }), " queued on workers"),
+    el("span", { class: jobs.failed ? "bad" : null }, el("b", { id: "count-failed", text: jobs.failed }), " failed"),
+    el("span", {}, "of ", el("b", { id: "count-total", text: jobs.total })),
+    el("span", {}, el("b", { id: "live-workers", text: s.live_workers }), " live workers"),
+    el("span", { id: "rate", text: s.running_now ? fmt(s.run.rate_jobs_per_s, 1) + " jobs/s, " + fmt(eps, 0) + " episodes/s" : "" }),
+    el("span", { id: "eta", text: s.running_now && s.eta_s !== null ? "ETA " + clock(s.eta_s) : "" }));
+  const heavyDue = performance.now() - sweepView.lastHeavy > (s.running_now ? HEAVY_POLL_MS : 1e12);
   if (heavyDue) {
     sweepView.lastHeavy = performance.now();
     const base = "sweeps/" + encodeURIComponent(name);
@@ -351,7 +354,7 @@ async function sweepPage(main, name) {
     // When the page was first complete, counted from navigation (bench/bench_dashboard.sh).
     if (!root.dataset.drawnMs) root.dataset.drawnMs = String(Math.round(performance.now()));
   }
-  return s.running;
+  return s.running_now;
 }
 
 // --- the loop ------------------------------------------------------------------------
