@@ -12,6 +12,10 @@ add_library(dpw_common
   quote.cc
   rng.cc
   self_path.cc
+  format_seconds.cc
+  sobol.cc
+  spec_diff.cc
+  sweep_sample.cc
   sweep_spec.cc
   toml_limits.cc
 )

@@ -10,4 +10,12 @@ namespace dpw {
 // bit-identical across hosts for |x| < 2^62. Thread-safe.
 void SinCos(double x, double* s, double* c);
 
+// Returns ln(x) for finite x > 0 (NaN for x <= 0 or NaN, +inf for +inf). Relative error
+// below ~3e-16; bit-identical across hosts. Thread-safe.
+double DetLog(double x);
+
+// Returns e^x (0 below about -745, +inf above about 709.78). Relative error below ~3e-16;
+// bit-identical across hosts. Thread-safe.
+double DetExp(double x);
+
 }  // namespace dpw

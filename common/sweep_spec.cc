@@ -13,6 +13,8 @@
 
 #include "common/job_id.h"
 #include "common/quote.h"
+#include "common/sobol.h"
+#include "common/sweep_sample.h"
 #include "common/toml_limits.h"
 
 namespace dpw {
@@ -27,7 +29,11 @@ constexpr double kMaxJobTimeout = 604800.0;  // s: 7 days
 constexpr char kSeedsRule[] = "a positive count or a non-empty list of distinct integers >= 0";
 const char* const kTopLevelKeys[] = {"name",        "task",        "seeds",
                                      "episodes",    "description", "max_attempts",
-                                     "job_timeout", "params",      "grid"};
+                                     "job_timeout", "params",      "grid",
+                                     "sample"};
+// The settings of a [sample] table; its other keys are parameters.
+const char* const kSampleSettings[] = {"samples", "sampler", "sample_seed"};
+const char* const kDistributions[] = {"uniform", "loguniform", "int", "choice"};
 
 // The parameter definitions of a task, by name.
 using DefsByName = std::map<std::string, const ParamDef*>;
@@ -326,22 +332,172 @@ Status ParseGrid(const toml::table& root, const DefsByName& defs, SweepSpec* spe
   return Status::Ok();
 }
 
-// Returns the number of jobs of `grid` × `seeds`, saturated at UINT64_MAX.
+// Returns the number in `n` (a TOML integer or float), or nullopt.
+std::optional<double> NumberOf(const toml::node& n) {
+  if (const auto* i = n.as_integer()) return static_cast<double>(i->get());
+  if (const auto* d = n.as_floating_point()) return d->get();
+  return std::nullopt;
+}
+
+// Sets p->lo, p->hi from the range [lo, hi] at `n` (`path`) for `def`: two numbers
+// (integers for kInt), lo < hi, both valid values of the parameter; lo > 0 for kLogUniform.
+Status ParseRange(const toml::node& n, const ParamDef& def, const std::string& path,
+                  SampledParam* p) {
+  const bool ints = p->dist == SampledParam::Dist::kInt;
+  const std::string rule = ints ? "a list [lo, hi] of two integers, lo < hi"
+                                : "a list [lo, hi] of two numbers, lo < hi";
+  const auto* list = n.as_array();
+  if (!list || list->size() != 2)
+    return Invalid(path, "must be " + rule + ", got " + Describe(n));
+  std::optional<double> ends[2];
+  for (size_t i = 0; i < 2; ++i) {
+    const toml::node& e = (*list)[i];
+    ends[i] = ints ? (e.as_integer() ? NumberOf(e) : std::nullopt) : NumberOf(e);
+    if (!ends[i])
+      return Invalid(path + "[" + std::to_string(i) + "]",
+                     "must be " + std::string(ints ? "an integer" : "a number") + ", got " +
+                         Describe(e));
+    auto checked = ParseParamValue(e, def, path + "[" + std::to_string(i) + "]");
+    if (!checked.ok()) return checked.status();
+  }
+  if (!(*ends[0] < *ends[1]))
+    return Invalid(path, "lo must be below hi (must be " + rule + "), got [" +
+                             ParamValueToDisplayString(*ends[0]) + ", " +
+                             ParamValueToDisplayString(*ends[1]) + "]");
+  if (p->dist == SampledParam::Dist::kLogUniform && !(*ends[0] > 0))
+    return Invalid(path, "lo must be > 0 for a log-uniform range, got " +
+                             ParamValueToDisplayString(*ends[0]));
+  p->lo = *ends[0];
+  p->hi = *ends[1];
+  return Status::Ok();
+}
+
+// Returns the sampled parameter `name` of [sample] from its table at `n`.
+StatusOr<SampledParam> ParseSampledParam(const std::string& name, const toml::node& n,
+                                         const ParamDef& def) {
+  const std::string path = "sample." + KeyText(name);
+  const std::string forms = "a table with one of uniform = [lo, hi], loguniform = [lo, hi], "
+                            "int = [lo, hi], choice = [...]";
+  const auto* t = n.as_table();
+  if (!t || t->size() != 1)
+    return Invalid(path, "must be " + forms + ", got " +
+                             (t ? std::to_string(t->size()) + " keys" : Describe(n)));
+  const auto& [dist_key, dist_node] = *t->begin();
+  const std::string dist(dist_key.str());
+  const std::string dist_path = path + "." + KeyText(dist);
+  SampledParam p;
+  p.key = name;
+  if (dist == "uniform" || dist == "loguniform") {
+    if (def.kind != ParamKind::kReal)
+      return Invalid(dist_path, "is for real parameters; " + name + " is " +
+                                    (def.kind == ParamKind::kInt ? "an integer parameter (use "
+                                                                   "int = [lo, hi] or choice)"
+                                                                 : "a choice (use choice = [...])"));
+    p.dist = dist == "uniform" ? SampledParam::Dist::kUniform : SampledParam::Dist::kLogUniform;
+  } else if (dist == "int") {
+    if (def.kind != ParamKind::kInt)
+      return Invalid(dist_path, "is for integer parameters; " + name + " is " +
+                                    (def.kind == ParamKind::kReal
+                                         ? "a real parameter (use uniform or loguniform)"
+                                         : "a choice (use choice = [...])"));
+    p.dist = SampledParam::Dist::kInt;
+  } else if (dist == "choice") {
+    p.dist = SampledParam::Dist::kChoice;
+    auto values = ParseGridList(dist_node, def, dist_path);
+    if (!values.ok()) return values.status();
+    p.choices = std::move(values).value();
+    return p;
+  } else {
+    return Invalid(dist_path,
+                   "unknown distribution (allowed: " + Join(kDistributions) + ")");
+  }
+  Status s = ParseRange(dist_node, def, dist_path, &p);
+  if (!s.ok()) return s;
+  return p;
+}
+
+// Sets spec->samples, sampler and sample_seed from the settings of [sample] `t`.
+Status ParseSampleSettings(const toml::table& t, SweepSpec* spec) {
+  const toml::node* n = t.get("samples");
+  if (!n)
+    return Invalid("sample.samples", "required key is missing (must be an integer in [1, " +
+                                         std::to_string(kMaxSweepJobs) + "])");
+  Status s = ParseIntegerIn(*n, "sample.samples", 1, static_cast<int64_t>(kMaxSweepJobs),
+                            &spec->samples);
+  if (!s.ok()) return s;
+  if (const toml::node* m = t.get("sampler")) {
+    const auto* str = m->as_string();
+    if (!str || (str->get() != "sobol" && str->get() != "random"))
+      return Invalid("sample.sampler", "must be \"sobol\" or \"random\", got " + Describe(*m));
+    spec->sampler = str->get();
+  }
+  if (const toml::node* m = t.get("sample_seed")) {
+    int64_t seed = 0;
+    s = ParseIntegerIn(*m, "sample.sample_seed", 0, INT64_MAX, &seed);
+    if (!s.ok()) return s;
+    spec->sample_seed = static_cast<uint64_t>(seed);
+  }
+  return Status::Ok();
+}
+
+// Sets spec->sample and its settings from the optional table [sample]; requires
+// spec->params and spec->grid set.
+Status ParseSample(const toml::table& root, const DefsByName& defs, SweepSpec* spec) {
+  const toml::node* node = root.get("sample");
+  if (!node) return Status::Ok();
+  const auto* table = node->as_table();
+  if (!table)
+    return Invalid("sample", "must be a table (samples = N and one table per sampled "
+                             "parameter), got " + Describe(*node));
+  Status s = ParseSampleSettings(*table, spec);
+  if (!s.ok()) return s;
+  for (const auto& [name, n] : InFileOrder(*table)) {
+    if (std::find(std::begin(kSampleSettings), std::end(kSampleSettings), name) !=
+        std::end(kSampleSettings))
+      continue;
+    const std::string path = "sample." + KeyText(name);
+    auto def = FindDef(defs, name, path, spec->task);
+    if (!def.ok()) return def.status();
+    if (spec->params.count(name))
+      return Invalid(path, "also given in [params] (a parameter is fixed, swept or sampled)");
+    for (const auto& [key, values] : spec->grid)
+      if (key == name)
+        return Invalid(path, "also given in [grid] (a parameter is fixed, swept or sampled)");
+    auto p = ParseSampledParam(name, *n, **def);
+    if (!p.ok()) return p.status();
+    spec->sample.push_back(std::move(p).value());
+  }
+  if (spec->sample.empty())
+    return Invalid("sample", "no parameter to sample (give e.g. alpha = { uniform = [0.05, 0.5] })");
+  if (spec->sampler == "sobol" && spec->sample.size() > static_cast<size_t>(kSobolMaxDims))
+    return Invalid("sample", std::to_string(spec->sample.size()) + " sampled parameters exceed " +
+                                 std::to_string(kSobolMaxDims) +
+                                 ", the dimensions of the Sobol sampler (use sampler = \"random\")");
+  return Status::Ok();
+}
+
+// Returns the number of jobs of `grid` × `samples` × `seeds`, saturated at UINT64_MAX.
 uint64_t CountJobs(const std::vector<std::pair<std::string, std::vector<ParamValue>>>& grid,
-                   uint64_t seeds) {
+                   uint64_t samples, uint64_t seeds) {
   uint64_t n = seeds;
+  if (__builtin_mul_overflow(n, samples, &n)) return UINT64_MAX;
   for (const auto& [name, values] : grid) {
     if (__builtin_mul_overflow(n, static_cast<uint64_t>(values.size()), &n)) return UINT64_MAX;
   }
   return n;
 }
 
+// Returns the number of sample draws of `spec`: 1 without a [sample] table.
+uint64_t SampleCount(const SweepSpec& spec) {
+  return spec.sample.empty() ? 1 : static_cast<uint64_t>(std::max<int64_t>(spec.samples, 0));
+}
+
 // Returns ok iff the sweep has at most kMaxSweepJobs jobs.
 Status CheckJobLimit(const SweepSpec& spec, const SeedList& seeds) {
-  const uint64_t n = CountJobs(spec.grid, seeds.size());
+  const uint64_t n = CountJobs(spec.grid, SampleCount(spec), seeds.size());
   if (n <= kMaxSweepJobs) return Status::Ok();
   const std::string count = n == UINT64_MAX ? "more than " + std::to_string(n) : std::to_string(n);
-  return Invalid(spec.grid.empty() ? "seeds" : "grid",
+  return Invalid(!spec.sample.empty() ? "sample" : spec.grid.empty() ? "seeds" : "grid",
                  count + " jobs exceed the limit of " + std::to_string(kMaxSweepJobs));
 }
 
@@ -387,6 +543,11 @@ Status CheckExpandable(const SweepSpec& spec) {
   if (spec.seeds.empty()) return Invalid("seeds", std::string("must be ") + kSeedsRule);
   for (const auto& [name, values] : spec.grid)
     if (values.empty()) return Invalid("grid." + name, "must be a non-empty list");
+  if (!spec.sample.empty() && spec.samples < 1)
+    return Invalid("sample.samples", "must be an integer in [1, " + std::to_string(kMaxSweepJobs) + "]");
+  for (const auto& p : spec.sample)
+    if (p.dist == SampledParam::Dist::kChoice && p.choices.empty())
+      return Invalid("sample." + p.key + ".choice", "must be a non-empty list");
   if (spec.JobCount() > kMaxSweepJobs)
     return Invalid("grid", std::to_string(spec.JobCount()) + " jobs exceed the limit of " +
                                std::to_string(kMaxSweepJobs));
@@ -410,11 +571,16 @@ Status ParseInto(const toml::table& root, const TaskLookup& find_task,
   for (const auto& d : defs) by_name[d.name] = &d;
   s = ParseParams(root, by_name, spec);
   if (s.ok()) s = ParseGrid(root, by_name, spec);
+  if (s.ok()) s = ParseSample(root, by_name, spec);
   if (s.ok()) s = CheckJobLimit(*spec, seeds);
   if (!s.ok()) return s;
   spec->seeds = Materialize(std::move(seeds));
-  // Every value is checked; one job of the first cell catches cross-field rules.
-  auto job = CellJob(*spec, *schema, CellAt(spec->grid, std::vector<size_t>(spec->grid.size())));
+  // Every value is checked; one job of the first cell catches cross-field rules (of the
+  // other sampled points, ExpandSweep).
+  std::map<std::string, ParamValue> cell =
+      CellAt(spec->grid, std::vector<size_t>(spec->grid.size()));
+  for (const auto& p : spec->sample) cell[p.key] = SampleValue(p, 0.0);  // every lo
+  auto job = CellJob(*spec, *schema, cell);
   return job.ok() ? Status::Ok() : job.status();
 }
 
@@ -435,7 +601,7 @@ std::string SweepNameProblem(const std::string& name) {
   return std::string("must be ") + kNameRule + ", got " + Quote(name);
 }
 
-uint64_t SweepSpec::JobCount() const { return CountJobs(grid, seeds.size()); }
+uint64_t SweepSpec::JobCount() const { return CountJobs(grid, SampleCount(*this), seeds.size()); }
 
 StatusOr<SweepSpec> ParseSweepSpec(const std::string& toml_text, const TaskLookup& find_task,
                                    const std::vector<std::string>& known_tasks) {
@@ -463,18 +629,33 @@ StatusOr<std::vector<SweepJob>> ExpandSweep(const SweepSpec& spec, const TaskLoo
   if (!schema) return Invalid("task", "unknown task " + Quote(spec.task));
   Status s = CheckExpandable(spec);
   if (!s.ok()) return s;
+  const std::vector<std::vector<ParamValue>> points = SamplePoints(spec);
+  const size_t n_points = spec.sample.empty() ? 1 : points.size();
   std::vector<SweepJob> jobs;
   jobs.reserve(spec.JobCount());
   std::vector<size_t> index(spec.grid.size(), 0);
   do {
-    std::map<std::string, ParamValue> cell = CellAt(spec.grid, index);
-    auto job = CellJob(spec, *schema, cell);
-    if (!job.ok()) return job.status();
-    for (const uint64_t seed : spec.seeds) {
-      SweepJob sj{"", *job, cell};
-      sj.job.seed = seed;
-      sj.id = JobId(sj.job);
-      jobs.push_back(std::move(sj));
+    const std::map<std::string, ParamValue> grid_cell = CellAt(spec.grid, index);
+    for (size_t p = 0; p < n_points; ++p) {
+      std::map<std::string, ParamValue> cell = grid_cell;
+      std::string point_text;
+      for (size_t k = 0; k < spec.sample.size(); ++k) {
+        cell[spec.sample[k].key] = points[p][k];
+        point_text += (k ? " " : "") + spec.sample[k].key + "=" +
+                      ParamValueToDisplayString(points[p][k]);
+      }
+      auto job = CellJob(spec, *schema, cell);
+      if (!job.ok()) {
+        if (spec.sample.empty()) return job.status();
+        return Status::InvalidArgument("sample point " + std::to_string(p) + " (" + point_text +
+                                       "): " + job.status().message());
+      }
+      for (const uint64_t seed : spec.seeds) {
+        SweepJob sj{"", *job, cell};
+        sj.job.seed = seed;
+        sj.id = JobId(sj.job);
+        jobs.push_back(std::move(sj));
+      }
     }
   } while (NextCell(spec.grid, &index));
   return jobs;

@@ -1,5 +1,6 @@
-// Sweep specs: a TOML file naming a task, seeds, episodes, fixed parameters and a grid of
-// swept parameters; parsed and validated completely, then expanded into jobs.
+// Sweep specs: a TOML file naming a task, seeds, episodes, fixed parameters, a grid of
+// swept parameters and sampled parameters; parsed and validated completely, then
+// expanded into jobs.
 //
 // Format:
 //   name     = "fig1-treasure-hunt"  # required; [A-Za-z0-9][A-Za-z0-9._-]{0,63}
@@ -15,10 +16,22 @@
 //   [grid]                           # optional: cartesian product of every list here
 //   lambda = [0.0, 0.25, 0.5]
 //   variant = ["plain", "hole"]
+//   [sample]                         # optional: `samples` points drawn over the keys here
+//   samples = 16                     #   required; an integer in [1, kMaxSweepJobs]
+//   sampler = "sobol"                #   "sobol" (scrambled, the default) or "random"
+//   sample_seed = 0                  #   optional integer >= 0, default 0
+//   alpha = { uniform = [0.05, 0.5] }     # reals: uniform or loguniform (lo > 0)
+//   max_steps = { int = [100, 500] }      # integers: int (both ends included)
+//   variant = { choice = ["plain", "hole"] }  # any parameter: one of the values
+//   [sample.C]                       #   the same as C = { loguniform = [0.1, 10] }
+//   loguniform = [0.1, 10]
 // The text is at most kMaxSpecBytes (1 MiB) and nests at most kMaxSpecNesting (32) levels
 // (common/toml_limits.h), both checked before it is parsed; a sweep has at most
 // kMaxSweepJobs jobs, counted before anything is expanded.
-// A parameter may be in [params] or [grid], not both. Reals take TOML integers or floats;
+// A parameter may be in one of [params], [grid] and [sample]. A range's ends must both be
+// valid values of the parameter, lo < hi. Jobs: every grid cell × every distinct sample
+// point × every seed; equal sample points (possible with int and choice) count once,
+// so a sweep can have fewer than grid cells × samples × seeds jobs. Reals take TOML integers or floats;
 // integers take TOML integers (or floats without a fractional part); choices take strings.
 #pragma once
 
@@ -75,7 +88,8 @@ struct SweepSpec {
   uint64_t sample_seed = 0;
   std::string source;  // the spec text as given
 
-  // Returns the number of jobs: product of grid list sizes × seeds.
+  // Returns the number of jobs before equal sample points are merged: product of grid
+  // list sizes × samples (1 without [sample]) × seeds; saturates at UINT64_MAX.
   uint64_t JobCount() const;
 };
 
@@ -90,7 +104,8 @@ StatusOr<SweepSpec> ParseSweepSpec(const std::string& toml_text, const TaskLooku
 StatusOr<SweepSpec> LoadSweepSpec(const std::string& path, const TaskLookup& find_task,
                                   const std::vector<std::string>& known_tasks = {});
 
-// One job of a sweep: its id, the complete job and the grid values of its cell.
+// One job of a sweep: its id, the complete job and the grid and sampled values of its
+// cell.
 struct SweepJob {
   std::string id;
   Job job;
@@ -98,8 +113,10 @@ struct SweepJob {
 };
 
 // Returns every job of `spec`, in a deterministic order: grid cells in row-major order of
-// the grid keys as given (the first key outermost), seeds innermost. Fails only when the
-// task is unknown to `find_task` or `spec` did not come from ParseSweepSpec.
+// the grid keys as given (the first key outermost), then the distinct sample points in
+// draw order (SamplePoints, common/sweep_sample.h), seeds innermost. Fails when the task
+// is unknown to `find_task`, `spec` did not come from ParseSweepSpec, or a sampled point
+// breaks a rule tying parameters together ("sample point N (alpha=…): …").
 StatusOr<std::vector<SweepJob>> ExpandSweep(const SweepSpec& spec, const TaskLookup& find_task);
 
 }  // namespace dpw
