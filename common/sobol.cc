@@ -97,7 +97,10 @@ uint64_t OwenScramble(uint32_t x, uint64_t key) {
 }  // namespace
 
 SobolSequence::SobolSequence(int dims, bool scramble, uint64_t seed)
-    : dims_(dims < 1 ? 1 : dims > kSobolMaxDims ? kSobolMaxDims : dims), scramble_(scramble) {
+    : dims_(dims < 1               ? 1
+            : dims > kSobolMaxDims ? kSobolMaxDims
+                                   : dims),
+      scramble_(scramble) {
   Rng rng(SplitMix64(seed));
   for (int d = 0; d < dims_; ++d) {
     directions_.push_back(Directions(d));

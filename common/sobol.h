@@ -33,8 +33,8 @@ class SobolSequence {
  private:
   int dims_;
   bool scramble_;
-  std::vector<uint64_t> keys_;                       // one scramble key per dimension
-  std::vector<std::vector<uint32_t>> directions_;    // [dim][bit 0..31], v_k << (32 − k)
+  std::vector<uint64_t> keys_;                     // one scramble key per dimension
+  std::vector<std::vector<uint32_t>> directions_;  // [dim][bit 0..31], v_k << (32 − k)
 };
 
 }  // namespace dpw

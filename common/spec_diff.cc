@@ -54,8 +54,11 @@ void DiffSeeds(const SweepSpec& a, const SweepSpec& b, std::vector<SpecChange>* 
   std::vector<uint64_t> removed = Minus(a.seeds, b.seeds), added = Minus(b.seeds, a.seeds);
   std::sort(removed.begin(), removed.end());
   std::sort(added.begin(), added.end());
-  const auto noun = [](const std::vector<uint64_t>& v) { return v.size() == 1 ? "seed " : "seeds "; };
-  if (!removed.empty()) out->push_back({Kind::kRemoves, noun(removed) + SeedRanges(removed) + " removed"});
+  const auto noun = [](const std::vector<uint64_t>& v) {
+    return v.size() == 1 ? "seed " : "seeds ";
+  };
+  if (!removed.empty())
+    out->push_back({Kind::kRemoves, noun(removed) + SeedRanges(removed) + " removed"});
   if (!added.empty()) out->push_back({Kind::kAdds, noun(added) + SeedRanges(added) + " added"});
 }
 
@@ -64,16 +67,16 @@ void DiffParams(const SweepSpec& a, const SweepSpec& b, std::vector<SpecChange>*
   for (const auto& [key, value] : a.params) {
     auto it = b.params.find(key);
     if (it == b.params.end())
-      out->push_back({Kind::kAlters, "params." + key + " removed (was " +
-                                         ParamValueToDisplayString(value) + ")"});
+      out->push_back({Kind::kAlters,
+                      "params." + key + " removed (was " + ParamValueToDisplayString(value) + ")"});
     else if (it->second != value)
       out->push_back({Kind::kAlters, "params." + key + " " + ParamValueToDisplayString(value) +
                                          " → " + ParamValueToDisplayString(it->second)});
   }
   for (const auto& [key, value] : b.params)
     if (!a.params.count(key))
-      out->push_back({Kind::kAlters, "params." + key + " " + ParamValueToDisplayString(value) +
-                                         " added"});
+      out->push_back(
+          {Kind::kAlters, "params." + key + " " + ParamValueToDisplayString(value) + " added"});
 }
 
 // Returns the grid list of `key` in `spec`, or nullptr.
@@ -109,10 +112,14 @@ std::string DistText(const SampledParam& p) {
            ParamValueToDisplayString(p.hi) + "]";
   };
   switch (p.dist) {
-    case SampledParam::Dist::kUniform: return range("uniform");
-    case SampledParam::Dist::kLogUniform: return range("loguniform");
-    case SampledParam::Dist::kInt: return range("int");
-    case SampledParam::Dist::kChoice: return "choice [" + ValueList(p.choices) + "]";
+    case SampledParam::Dist::kUniform:
+      return range("uniform");
+    case SampledParam::Dist::kLogUniform:
+      return range("loguniform");
+    case SampledParam::Dist::kInt:
+      return range("int");
+    case SampledParam::Dist::kChoice:
+      return "choice [" + ValueList(p.choices) + "]";
   }
   return "";
 }
@@ -132,14 +139,14 @@ void DiffSample(const SweepSpec& a, const SweepSpec& b, std::vector<SpecChange>*
   }
   if (a.sample.empty()) return;
   if (a.samples != b.samples)
-    out->push_back({a.samples < b.samples ? Kind::kAdds : Kind::kRemoves,
-                    "sample.samples " + std::to_string(a.samples) + " → " +
-                        std::to_string(b.samples)});
+    out->push_back(
+        {a.samples < b.samples ? Kind::kAdds : Kind::kRemoves,
+         "sample.samples " + std::to_string(a.samples) + " → " + std::to_string(b.samples)});
   if (a.sampler != b.sampler)
     out->push_back({Kind::kAlters, "sample.sampler " + a.sampler + " → " + b.sampler});
   if (a.sample_seed != b.sample_seed)
-    out->push_back({Kind::kAlters, "sample.sample_seed " + std::to_string(a.sample_seed) +
-                                       " → " + std::to_string(b.sample_seed)});
+    out->push_back({Kind::kAlters, "sample.sample_seed " + std::to_string(a.sample_seed) + " → " +
+                                       std::to_string(b.sample_seed)});
   for (const auto& p : a.sample) {
     const SampledParam* q = Sampled(b, p.key);
     if (!q) {
@@ -179,8 +186,8 @@ std::vector<SpecChange> DiffSweepSpecs(const SweepSpec& a, const SweepSpec& b) {
   std::vector<SpecChange> out;
   if (a.task != b.task) out.push_back({Kind::kAlters, "task " + a.task + " → " + b.task});
   if (a.episodes != b.episodes)
-    out.push_back({Kind::kAlters, "episodes " + std::to_string(a.episodes) + " → " +
-                                      std::to_string(b.episodes)});
+    out.push_back({Kind::kAlters,
+                   "episodes " + std::to_string(a.episodes) + " → " + std::to_string(b.episodes)});
   DiffSeeds(a, b, &out);
   DiffParams(a, b, &out);
   DiffGrid(a, b, &out);

@@ -382,8 +382,9 @@ StatusOr<SampledParam> ParseSampledParam(const std::string& name, const toml::no
   if (!t || t->size() != 1)
     return Invalid(path, "must be " + forms + ", got " +
                              (t ? std::to_string(t->size()) + " keys" : Describe(n)));
-  const auto& [dist_key, dist_node] = *t->begin();
-  const std::string dist(dist_key.str());
+  const auto it = t->begin();  // toml++'s *it refers into the iterator: keep it alive
+  const std::string dist(it->first.str());
+  const toml::node& dist_node = it->second;
   const std::string dist_path = path + "." + KeyText(dist);
   SampledParam p;
   p.key = name;
