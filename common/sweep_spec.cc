@@ -27,10 +27,9 @@ constexpr char kNameRule[] =
 constexpr double kMinJobTimeout = 1.0;       // s
 constexpr double kMaxJobTimeout = 604800.0;  // s: 7 days
 constexpr char kSeedsRule[] = "a positive count or a non-empty list of distinct integers >= 0";
-const char* const kTopLevelKeys[] = {"name",        "task",        "seeds",
-                                     "episodes",    "description", "max_attempts",
-                                     "job_timeout", "params",      "grid",
-                                     "sample"};
+const char* const kTopLevelKeys[] = {"name",        "task",         "seeds",       "episodes",
+                                     "description", "max_attempts", "job_timeout", "params",
+                                     "grid",        "sample"};
 // The settings of a [sample] table; its other keys are parameters.
 const char* const kSampleSettings[] = {"samples", "sampler", "sample_seed"};
 const char* const kDistributions[] = {"uniform", "loguniform", "int", "choice"};
@@ -344,19 +343,18 @@ std::optional<double> NumberOf(const toml::node& n) {
 Status ParseRange(const toml::node& n, const ParamDef& def, const std::string& path,
                   SampledParam* p) {
   const bool ints = p->dist == SampledParam::Dist::kInt;
-  const std::string rule = ints ? "a list [lo, hi] of two integers, lo < hi"
-                                : "a list [lo, hi] of two numbers, lo < hi";
+  const std::string rule =
+      ints ? "a list [lo, hi] of two integers, lo < hi" : "a list [lo, hi] of two numbers, lo < hi";
   const auto* list = n.as_array();
-  if (!list || list->size() != 2)
-    return Invalid(path, "must be " + rule + ", got " + Describe(n));
+  if (!list || list->size() != 2) return Invalid(path, "must be " + rule + ", got " + Describe(n));
   std::optional<double> ends[2];
   for (size_t i = 0; i < 2; ++i) {
     const toml::node& e = (*list)[i];
     ends[i] = ints ? (e.as_integer() ? NumberOf(e) : std::nullopt) : NumberOf(e);
     if (!ends[i])
-      return Invalid(path + "[" + std::to_string(i) + "]",
-                     "must be " + std::string(ints ? "an integer" : "a number") + ", got " +
-                         Describe(e));
+      return Invalid(
+          path + "[" + std::to_string(i) + "]",
+          "must be " + std::string(ints ? "an integer" : "a number") + ", got " + Describe(e));
     auto checked = ParseParamValue(e, def, path + "[" + std::to_string(i) + "]");
     if (!checked.ok()) return checked.status();
   }
@@ -365,8 +363,8 @@ Status ParseRange(const toml::node& n, const ParamDef& def, const std::string& p
                              ParamValueToDisplayString(*ends[0]) + ", " +
                              ParamValueToDisplayString(*ends[1]) + "]");
   if (p->dist == SampledParam::Dist::kLogUniform && !(*ends[0] > 0))
-    return Invalid(path, "lo must be > 0 for a log-uniform range, got " +
-                             ParamValueToDisplayString(*ends[0]));
+    return Invalid(
+        path, "lo must be > 0 for a log-uniform range, got " + ParamValueToDisplayString(*ends[0]));
   p->lo = *ends[0];
   p->hi = *ends[1];
   return Status::Ok();
@@ -376,8 +374,9 @@ Status ParseRange(const toml::node& n, const ParamDef& def, const std::string& p
 StatusOr<SampledParam> ParseSampledParam(const std::string& name, const toml::node& n,
                                          const ParamDef& def) {
   const std::string path = "sample." + KeyText(name);
-  const std::string forms = "a table with one of uniform = [lo, hi], loguniform = [lo, hi], "
-                            "int = [lo, hi], choice = [...]";
+  const std::string forms =
+      "a table with one of uniform = [lo, hi], loguniform = [lo, hi], "
+      "int = [lo, hi], choice = [...]";
   const auto* t = n.as_table();
   if (!t || t->size() != 1)
     return Invalid(path, "must be " + forms + ", got " +
@@ -390,10 +389,11 @@ StatusOr<SampledParam> ParseSampledParam(const std::string& name, const toml::no
   p.key = name;
   if (dist == "uniform" || dist == "loguniform") {
     if (def.kind != ParamKind::kReal)
-      return Invalid(dist_path, "is for real parameters; " + name + " is " +
-                                    (def.kind == ParamKind::kInt ? "an integer parameter (use "
-                                                                   "int = [lo, hi] or choice)"
-                                                                 : "a choice (use choice = [...])"));
+      return Invalid(dist_path,
+                     "is for real parameters; " + name + " is " +
+                         (def.kind == ParamKind::kInt ? "an integer parameter (use "
+                                                        "int = [lo, hi] or choice)"
+                                                      : "a choice (use choice = [...])"));
     p.dist = dist == "uniform" ? SampledParam::Dist::kUniform : SampledParam::Dist::kLogUniform;
   } else if (dist == "int") {
     if (def.kind != ParamKind::kInt)
@@ -409,8 +409,7 @@ StatusOr<SampledParam> ParseSampledParam(const std::string& name, const toml::no
     p.choices = std::move(values).value();
     return p;
   } else {
-    return Invalid(dist_path,
-                   "unknown distribution (allowed: " + Join(kDistributions) + ")");
+    return Invalid(dist_path, "unknown distribution (allowed: " + Join(kDistributions) + ")");
   }
   Status s = ParseRange(dist_node, def, dist_path, &p);
   if (!s.ok()) return s;
@@ -423,8 +422,8 @@ Status ParseSampleSettings(const toml::table& t, SweepSpec* spec) {
   if (!n)
     return Invalid("sample.samples", "required key is missing (must be an integer in [1, " +
                                          std::to_string(kMaxSweepJobs) + "])");
-  Status s = ParseIntegerIn(*n, "sample.samples", 1, static_cast<int64_t>(kMaxSweepJobs),
-                            &spec->samples);
+  Status s =
+      ParseIntegerIn(*n, "sample.samples", 1, static_cast<int64_t>(kMaxSweepJobs), &spec->samples);
   if (!s.ok()) return s;
   if (const toml::node* m = t.get("sampler")) {
     const auto* str = m->as_string();
@@ -448,8 +447,10 @@ Status ParseSample(const toml::table& root, const DefsByName& defs, SweepSpec* s
   if (!node) return Status::Ok();
   const auto* table = node->as_table();
   if (!table)
-    return Invalid("sample", "must be a table (samples = N and one table per sampled "
-                             "parameter), got " + Describe(*node));
+    return Invalid("sample",
+                   "must be a table (samples = N and one table per sampled "
+                   "parameter), got " +
+                       Describe(*node));
   Status s = ParseSampleSettings(*table, spec);
   if (!s.ok()) return s;
   for (const auto& [name, n] : InFileOrder(*table)) {
@@ -469,11 +470,13 @@ Status ParseSample(const toml::table& root, const DefsByName& defs, SweepSpec* s
     spec->sample.push_back(std::move(p).value());
   }
   if (spec->sample.empty())
-    return Invalid("sample", "no parameter to sample (give e.g. alpha = { uniform = [0.05, 0.5] })");
+    return Invalid("sample",
+                   "no parameter to sample (give e.g. alpha = { uniform = [0.05, 0.5] })");
   if (spec->sampler == "sobol" && spec->sample.size() > static_cast<size_t>(kSobolMaxDims))
-    return Invalid("sample", std::to_string(spec->sample.size()) + " sampled parameters exceed " +
-                                 std::to_string(kSobolMaxDims) +
-                                 ", the dimensions of the Sobol sampler (use sampler = \"random\")");
+    return Invalid("sample",
+                   std::to_string(spec->sample.size()) + " sampled parameters exceed " +
+                       std::to_string(kSobolMaxDims) +
+                       ", the dimensions of the Sobol sampler (use sampler = \"random\")");
   return Status::Ok();
 }
 
@@ -498,7 +501,9 @@ Status CheckJobLimit(const SweepSpec& spec, const SeedList& seeds) {
   const uint64_t n = CountJobs(spec.grid, SampleCount(spec), seeds.size());
   if (n <= kMaxSweepJobs) return Status::Ok();
   const std::string count = n == UINT64_MAX ? "more than " + std::to_string(n) : std::to_string(n);
-  return Invalid(!spec.sample.empty() ? "sample" : spec.grid.empty() ? "seeds" : "grid",
+  return Invalid(!spec.sample.empty() ? "sample"
+                 : spec.grid.empty()  ? "seeds"
+                                      : "grid",
                  count + " jobs exceed the limit of " + std::to_string(kMaxSweepJobs));
 }
 
@@ -545,7 +550,8 @@ Status CheckExpandable(const SweepSpec& spec) {
   for (const auto& [name, values] : spec.grid)
     if (values.empty()) return Invalid("grid." + name, "must be a non-empty list");
   if (!spec.sample.empty() && spec.samples < 1)
-    return Invalid("sample.samples", "must be an integer in [1, " + std::to_string(kMaxSweepJobs) + "]");
+    return Invalid("sample.samples",
+                   "must be an integer in [1, " + std::to_string(kMaxSweepJobs) + "]");
   for (const auto& p : spec.sample)
     if (p.dist == SampledParam::Dist::kChoice && p.choices.empty())
       return Invalid("sample." + p.key + ".choice", "must be a non-empty list");
@@ -642,8 +648,8 @@ StatusOr<std::vector<SweepJob>> ExpandSweep(const SweepSpec& spec, const TaskLoo
       std::string point_text;
       for (size_t k = 0; k < spec.sample.size(); ++k) {
         cell[spec.sample[k].key] = points[p][k];
-        point_text += (k ? " " : "") + spec.sample[k].key + "=" +
-                      ParamValueToDisplayString(points[p][k]);
+        point_text +=
+            (k ? " " : "") + spec.sample[k].key + "=" + ParamValueToDisplayString(points[p][k]);
       }
       auto job = CellJob(spec, *schema, cell);
       if (!job.ok()) {

@@ -31,8 +31,8 @@
 // A parameter may be in one of [params], [grid] and [sample]. A range's ends must both be
 // valid values of the parameter, lo < hi. Jobs: every grid cell × every distinct sample
 // point × every seed; equal sample points (possible with int and choice) count once,
-// so a sweep can have fewer than grid cells × samples × seeds jobs. Reals take TOML integers or floats;
-// integers take TOML integers (or floats without a fractional part); choices take strings.
+// so a sweep can have fewer than grid cells × samples × seeds jobs. Reals take TOML integers or
+// floats; integers take TOML integers (or floats without a fractional part); choices take strings.
 #pragma once
 
 #include <cstdint>
