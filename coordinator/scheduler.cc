@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include <fmt/format.h>
+#include "common/format_seconds.h"
 
 namespace dpw {
 
@@ -352,7 +352,7 @@ std::vector<SchedulerEvent> Scheduler::CheckTimeouts(double now) {
     Blame(&job, /*strike=*/true);
     events.push_back(Fail(id, &job,
                           std::string(started ? "no progress" : "not started") + " for " +
-                              fmt::format("{:g}", opt_.job_timeout_s) + " s (job timeout)"));
+                              FormatSeconds(opt_.job_timeout_s) + " (job timeout)"));
   }
   return events;
 }

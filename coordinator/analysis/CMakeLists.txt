@@ -2,6 +2,7 @@
 # comparisons and their statistics, plots. Depends on the store only (no DDS, no envs).
 add_library(dpw_analysis
   compare.cc
+  failure_list.cc
   grid_keys.cc
   plot.cc
   report.cc

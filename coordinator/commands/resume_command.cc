@@ -1,4 +1,6 @@
 // `dpw-coordinator resume`: continue an interrupted sweep from the DB alone.
+#include <spdlog/spdlog.h>
+
 #include <memory>
 #include <string>
 
@@ -29,6 +31,11 @@ int RunResume(ResumeFlags& a) {
   auto run_options = session.Options(*spec);
   if (!run_options.ok()) return Fail(run_options.status().message());
   if (Status s = (*store)->ClaimSweep(sweep); !s.ok()) return Fail(s.message());
+  if (a.run.retry_failed) {
+    auto n = (*store)->RetryFailedJobs(sweep);
+    if (!n.ok()) return Fail(n.status().message(), kExitFailedJobs);
+    spdlog::info("sweep {}: {} failed job(s) get fresh attempts", sweep, *n);
+  }
   session.WarnIfInsecure(run_options->dds.domain);
   SweepRunner runner(**store, sweep, *run_options);
   return session.RunAndReport(runner, **store, sweep, *run_options, nullptr);

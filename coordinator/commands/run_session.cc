@@ -11,8 +11,12 @@
 #include <cstdlib>
 #include <thread>
 
+#include "common/format_seconds.h"
 #include "common/security/bundle.h"
+#include "common/sweep_sample.h"
+#include "coordinator/analysis/failure_list.h"
 #include "coordinator/analysis/report.h"
+#include "envs/task_registry.h"
 
 namespace dpw::cli {
 namespace {
@@ -24,6 +28,9 @@ extern "C" void OnStopSignal(int) { g_stop.store(true); }
 }  // namespace
 
 void AddRunFlags(CLI::App* c, RunFlags* f) {
+  c->add_flag("--retry-failed", f->retry_failed,
+              "give the sweep's failed jobs fresh attempts (their rows are discarded, each "
+              "failure stays in the table attempt_failures)");
   c->add_option("--local-workers", f->local_workers,
                 "dpw-worker processes to start on this machine, one slot each (0: wait for "
                 "workers started elsewhere); default: the number of cores")
@@ -209,13 +216,12 @@ int RunSession::Report(ResultsStore& store, const std::string& sweep,
                     100.0 * o.job_cpu_seconds / (local_cores * o.wall_seconds), local_cores);
       busy = b;
     }
-    std::fprintf(
-        stdout,
-        "sweep %s: %lld of %lld jobs done (%lld this run) in %.1f s (%.1f s of job CPU%s); "
-        "results in %s\n",
-        sweep.c_str(), static_cast<long long>(o.done), static_cast<long long>(o.total),
-        static_cast<long long>(o.done_this_run), o.wall_seconds, o.job_cpu_seconds, busy.c_str(),
-        a.db.c_str());
+    std::fprintf(stdout,
+                 "sweep %s: %lld of %lld jobs done (%lld this run) in %s (%s of job CPU%s); "
+                 "results in %s\n",
+                 sweep.c_str(), static_cast<long long>(o.done), static_cast<long long>(o.total),
+                 static_cast<long long>(o.done_this_run), FormatSeconds(o.wall_seconds).c_str(),
+                 FormatSeconds(o.job_cpu_seconds).c_str(), busy.c_str(), a.db.c_str());
     if (Status st = WriteResults(store, sweep, ReportFormat::kTable, 20, stdout); !st.ok())
       spdlog::warn("writing the results table: {}", st.message());
     std::fprintf(stdout,
@@ -224,12 +230,18 @@ int RunSession::Report(ResultsStore& store, const std::string& sweep,
                  a.db.c_str(), sweep.c_str(), a.db.c_str(), sweep.c_str());
   }
   if (o.failed > 0) {
-    auto jobs = store.LoadSweepJobStates(sweep);
-    std::fprintf(stderr, "error: %lld job(s) failed:\n", static_cast<long long>(o.failed));
-    if (jobs.ok())
-      for (const auto& j : *jobs)
-        if (j.state == JobState::kFailed)
-          std::fprintf(stderr, "  %s: %s\n", j.id.c_str(), j.error.c_str());
+    // The cell's keys in the spec's order.
+    std::vector<std::string> keys;
+    if (auto rec = store.GetSweep(sweep); rec.ok() && *rec)
+      if (auto spec = ParseSweepSpec((*rec)->spec, FindTask, TaskNames()); spec.ok())
+        keys = CellKeys(*spec);
+    std::fputs("error: ", stderr);
+    if (Status st = WriteFailures(store, sweep, keys, 20, stderr); !st.ok())
+      std::fprintf(stderr, "%lld job(s) failed (%s)\n", static_cast<long long>(o.failed),
+                   st.message().c_str());
+    std::fprintf(stderr,
+                 "rerun them with: dpw-coordinator resume --db %s --sweep %s --retry-failed\n",
+                 a.db.c_str(), sweep.c_str());
     return kExitFailedJobs;
   }
   return kExitOk;

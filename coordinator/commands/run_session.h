@@ -33,6 +33,7 @@ struct RunFlags {
   std::string heartbeat;
   std::string security;  // the coordinator's bundle
   bool insecure = false;
+  bool retry_failed = false;  // give the sweep's failed jobs fresh attempts first
 };
 
 // Adds the run options to `c`, bound to `*f`.

@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "common/logging.h"
+#include "common/spec_diff.h"
+#include "common/sweep_sample.h"
 #include "common/sweep_spec.h"
 #include "coordinator/commands/commands.h"
 #include "coordinator/commands/run_session.h"
@@ -20,6 +22,29 @@ struct SweepFlags {
   RunFlags run;
   std::string spec_path;
 };
+
+// For a sweep `before` that exists with another spec text than `spec`'s: ok when `jobs`
+// keep every job the sweep has (more seeds, grid values or samples; or text that defines
+// no job), logging what changed; else InvalidArgument with the exact difference.
+Status CheckGrowth(ResultsStore& store, const SweepRecord& before, const SweepSpec& spec,
+                   const std::vector<SweepJob>& jobs) {
+  auto stored = store.LoadSweepJobStates(before.name);
+  if (!stored.ok()) return stored.status();
+  std::vector<std::string> ids;
+  ids.reserve(stored->size());
+  for (const auto& j : *stored) ids.push_back(j.id);
+  const GrowthPlan plan = PlanGrowth(ids, jobs);
+  auto old = ParseSweepSpec(before.spec, FindTask, TaskNames());
+  const std::vector<SpecChange> changes =
+      old.ok() ? DiffSweepSpecs(*old, spec) : std::vector<SpecChange>{};
+  if (plan.missing > 0) return Status::InvalidArgument(GrowthRefusal(spec.name, plan.missing, changes));
+  const std::string what = changes.empty() ? "only comments or formatting" : JoinChanges(changes);
+  if (plan.added.empty())
+    spdlog::info("sweep {}: spec updated ({}); no new jobs", spec.name, what);
+  else
+    spdlog::info("sweep {} grows by {} job(s): {}", spec.name, plan.added.size(), what);
+  return Status::Ok();
+}
 
 int RunSweep(const SweepFlags& a) {
   SetUpLogging("dpw-coordinator", a.db.quiet, a.db.verbose);
@@ -39,6 +64,14 @@ int RunSweep(const SweepFlags& a) {
   rec.task = spec->task;
   rec.spec = spec->source;
   rec.n_jobs = static_cast<int64_t>(jobs->size());
+  // A sweep that exists with another text may grow: its spec is updated once the new
+  // jobs are recorded (a crash in between leaves the old text, which the next run of
+  // this spec updates again).
+  const bool grows = *before && (*before)->spec != spec->source;
+  if (grows) {
+    if (Status s = CheckGrowth(**store, **before, *spec, *jobs); !s.ok()) return Fail(s.message());
+    rec.spec = (*before)->spec;
+  }
   if (Status s = (*store)->PutSweep(rec); !s.ok()) return Fail(s.message());
   if (Status s = (*store)->ClaimSweep(spec->name); !s.ok()) return Fail(s.message());
   session.WarnIfInsecure(run_options->dds.domain);
@@ -60,11 +93,27 @@ int RunSweep(const SweepFlags& a) {
     std::vector<SweepJob>().swap(expanded);
     if (Status s = (*store)->AddSweepJobs(spec->name, nj); !s.ok())
       return Fail(s.message(), kExitFailedJobs);
+    if (grows) {
+      if (Status s = (*store)->UpdateSweepSpec(spec->name, spec->source, rec.n_jobs); !s.ok())
+        return Fail(s.message(), kExitFailedJobs);
+    }
+    if (a.run.retry_failed) {
+      auto n = (*store)->RetryFailedJobs(spec->name);
+      if (!n.ok()) return Fail(n.status().message(), kExitFailedJobs);
+      if (*n > 0) spdlog::info("sweep {}: {} failed job(s) get fresh attempts", spec->name, *n);
+    }
     by_id.reserve(n_jobs);
     for (auto& j : nj) by_id.emplace(std::move(j.id), std::move(j.job));
   }
-  spdlog::info("sweep {}: {} jobs ({} × {} seeds) in {}", spec->name, n_jobs,
-               n_jobs / std::max<size_t>(1, spec->seeds.size()), spec->seeds.size(), a.db.db);
+  std::string points;
+  if (!spec->sample.empty()) {
+    const size_t distinct = SamplePoints(*spec).size();
+    points = ", " + std::to_string(distinct) + " distinct sample point(s) of " +
+             std::to_string(spec->samples) + " drawn (" + spec->sampler + ")";
+  }
+  spdlog::info("sweep {}: {} jobs ({} cells × {} seeds{}) in {}", spec->name, n_jobs,
+               n_jobs / std::max<size_t>(1, spec->seeds.size()), spec->seeds.size(), points,
+               a.db.db);
   return session.RunAndReport(runner, **store, spec->name, *run_options, &by_id);
 }
 

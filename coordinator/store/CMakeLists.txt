@@ -2,6 +2,7 @@
 add_library(dpw_store
   results_store.cc
   store_reader.cc
+  store_retry.cc
   store_writer.cc
   schema.cc
   sqlite_handle.cc

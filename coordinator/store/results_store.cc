@@ -306,6 +306,11 @@ Status ResultsStore::Impl::PrepareHotPath() {
        "slots = excluded.slots, version = excluded.version, jobs_done = excluded.jobs_done, "
        "last_seen = excluded.last_seen"},
       {&worker_set_aside, "UPDATE workers SET set_aside = ?2 WHERE id = ?1"},
+      {&record_failure,
+       "INSERT INTO attempt_failures(job, attempt, worker, error, at) SELECT key, attempts, "
+       "worker, ?3, " STORE_SQL_NOW " FROM jobs WHERE id = ?1 AND ?2 > failures "
+       "ON CONFLICT(job, attempt) DO UPDATE SET worker = excluded.worker, "
+       "error = excluded.error, at = excluded.at"},
   };
   for (const auto& it : items) {
     auto s = db.Prepare(it.sql, /*persistent=*/true);

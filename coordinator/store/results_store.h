@@ -21,7 +21,9 @@ namespace dpw {
 // The schema version this build writes; an older file is migrated, a newer one refused.
 // Version 2 added the running coordinator's host, pid and heartbeat to `sweeps`; version 3
 // the table `checkpoints`.
-inline constexpr int kStoreSchemaVersion = 3;
+// Version 6: the table `attempt_failures` (every failed attempt of a job, kept across
+// retries).
+inline constexpr int kStoreSchemaVersion = 6;
 // A read-only open reads files of this version or newer (up to kStoreSchemaVersion).
 inline constexpr int kStoreSchemaOldestReadable = 1;
 // While it runs a sweep, a coordinator refreshes the sweep's heartbeat at least this often.
@@ -67,6 +69,23 @@ struct StoredJob {
   std::string error;      // last error
   int64_t resume_at = 0;  // > 0: a checkpoint is stored, rows [0, resume_at) with it
   uint64_t resume_digest = 0;  // … and the digest state of those rows
+};
+
+// A failed job of a sweep, for the list of failures. Value type.
+struct FailedJob {
+  std::string id;
+  uint64_t seed = 0;
+  std::map<std::string, ParamValue> cell;  // its cell's grid and sampled values
+  int64_t attempts = 0;                    // assignments so far
+  std::string error;                       // the last attempt's error
+};
+
+// One failed attempt of a job (table attempt_failures, schema v6). Value type.
+struct AttemptFailure {
+  int64_t attempt = 0;
+  std::string worker;
+  std::string error;
+  std::string at;  // ISO-8601 UTC
 };
 
 // A job's stored checkpoint. Value type.
@@ -186,6 +205,19 @@ class ResultsStore {
   Status PutSweep(const SweepRecord& sweep);
   // Returns the sweep named `name`, or nullopt.
   StatusOr<std::optional<SweepRecord>> GetSweep(const std::string& name);
+  // Sets sweep `name`'s spec text and job count (a spec that grew: the caller has checked
+  // that it keeps every job; commands/sweep_command.cc). NotFound for no such sweep.
+  Status UpdateSweepSpec(const std::string& name, const std::string& spec, int64_t n_jobs);
+  // Gives every failed job of `sweep` fresh attempts: pending, failures 0 (attempt numbers
+  // go on rising), its curve rows and checkpoint deleted, its last failure kept in
+  // attempt_failures. Returns how many jobs it reset. Its own transaction.
+  StatusOr<int64_t> RetryFailedJobs(const std::string& sweep);
+  // Returns the failed jobs of `sweep` in membership order, at most `limit` of them, and
+  // sets *total (when given) to how many there are.
+  StatusOr<std::vector<FailedJob>> FailedJobs(const std::string& sweep, int64_t limit,
+                                              int64_t* total = nullptr);
+  // Returns the failed attempts of job `id`, oldest first (empty before schema 6).
+  StatusOr<std::vector<AttemptFailure>> AttemptFailures(const std::string& id);
   // Returns every sweep, oldest first.
   StatusOr<std::vector<SweepRecord>> ListSweeps();
   // Sets a sweep's state; a final state ("done", "failed", "interrupted") sets finished_at
@@ -221,6 +253,8 @@ class ResultsStore {
   Status JobDone(const std::string& id, uint64_t digest, double cpu_seconds);
   // Marks job `id` pending again (to be retried) with `failures` and `error`; deletes
   // its curve rows of episodes ≥ `keep_below` (with 0, all of them and its checkpoint).
+  // When `failures` exceeds the stored count, records the attempt in attempt_failures
+  // (also in JobFailed); a requeue with the same count records nothing.
   Status JobRetry(const std::string& id, int64_t failures, const std::string& error,
                   int64_t keep_below = 0);
   // Marks job `id` failed for good with `failures` and `error`; deletes its curve rows

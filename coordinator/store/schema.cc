@@ -196,6 +196,26 @@ Status AddCheckpoints(const Db& db) {
       ");");
 }
 
+// Placeholder of schema v4 (being added on another branch; the real step replaces it).
+Status AddV4Placeholder(const Db&) { return Status::Ok(); }
+
+// Placeholder of schema v5 (being added on another branch; the real step replaces it).
+Status AddV5Placeholder(const Db&) { return Status::Ok(); }
+
+// Schema v6: every failed attempt of a job (ResultsStore::JobRetry, JobFailed), kept
+// when `--retry-failed` gives the job fresh attempts.
+Status AddAttemptFailures(const Db& db) {
+  return db.Exec(
+      "CREATE TABLE attempt_failures("
+      "  job INTEGER REFERENCES jobs(key),"
+      "  attempt INTEGER,"
+      "  worker TEXT,"
+      "  error TEXT,"
+      "  at TEXT,"
+      "  PRIMARY KEY (job, attempt)"
+      ");");
+}
+
 }  // namespace
 
 const std::vector<std::string>& ParamColumns() {
@@ -243,8 +263,11 @@ const std::vector<MigrationStep>& SchemaMigrations() {
       CreateSchemaV1,         // 0 → 1: a new DB
       AddCoordinatorColumns,  // 1 → 2
       AddCheckpoints,         // 2 → 3
+      AddV4Placeholder,       // 3 → 4
+      AddV5Placeholder,       // 4 → 5
+      AddAttemptFailures,     // 5 → 6
   };
-  static_assert(kStoreSchemaVersion == 3, "add the migration step of the new version");
+  static_assert(kStoreSchemaVersion == 6, "add the migration step of the new version");
   return steps;
 }
 

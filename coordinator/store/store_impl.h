@@ -75,6 +75,8 @@ struct ResultsStore::Impl {
   store::Stmt begin, commit, rollback;
   store::Stmt job_assigned, delete_curve, job_key, curve_one, curve_batch, job_done, job_retry,
       job_failed, worker_seen, worker_set_aside, save_checkpoint, drop_checkpoint;
+  // Records a failed attempt of a job (schema v6; RecordFailure, store_retry.cc).
+  store::Stmt record_failure;
   // Integer keys of the jobs whose curves were appended lately (id → jobs.key).
   std::unordered_map<std::string, int64_t> keys;
 
@@ -101,6 +103,9 @@ struct ResultsStore::Impl {
   // Refreshes the claimed sweep's heartbeat in the open transaction (one of its own when
   // none is open).
   Status Beat();
+  // In the hot-path transaction: records the current attempt of job `id` as failed with
+  // `error` in attempt_failures when `failures` exceeds the stored count.
+  Status RecordFailure(const std::string& id, int64_t failures, const std::string& error);
   // Returns NotFound unless sweep `name` exists.
   Status RequireSweep(const std::string& name);
 };

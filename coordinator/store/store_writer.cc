@@ -237,6 +237,7 @@ Status ResultsStore::JobRetry(const std::string& id, int64_t failures, const std
                               int64_t keep_below) {
   Impl& m = *impl_;
   STORE_RETURN_IF_ERROR(m.Begin());
+  STORE_RETURN_IF_ERROR(m.RecordFailure(id, failures, error));
   STORE_RETURN_IF_ERROR(m.job_retry.BindText(1, id));
   STORE_RETURN_IF_ERROR(m.job_retry.BindInt(2, failures));
   STORE_RETURN_IF_ERROR(m.job_retry.BindText(3, error));
@@ -248,6 +249,7 @@ Status ResultsStore::JobFailed(const std::string& id, int64_t failures, const st
                                int64_t keep_below) {
   Impl& m = *impl_;
   STORE_RETURN_IF_ERROR(m.Begin());
+  STORE_RETURN_IF_ERROR(m.RecordFailure(id, failures, error));
   STORE_RETURN_IF_ERROR(m.job_failed.BindText(1, id));
   STORE_RETURN_IF_ERROR(m.job_failed.BindInt(2, failures));
   STORE_RETURN_IF_ERROR(m.job_failed.BindText(3, error));

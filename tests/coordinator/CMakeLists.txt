@@ -4,6 +4,7 @@ dpw_test(scheduler_checkpoint_test scheduler_checkpoint_test.cc LIBS dpw_schedul
 dpw_test(store_test store_test.cc LIBS dpw_store dpw_envs)
 dpw_test(store_edges_test store_edges_test.cc LIBS dpw_store dpw_envs)
 dpw_test(store_checkpoint_test store_checkpoint_test.cc LIBS dpw_store dpw_envs)
+dpw_test(store_retry_test store_retry_test.cc LIBS dpw_store dpw_envs)
 dpw_test(status_test status_test.cc LIBS dpw_coordinator)
 dpw_test(store_concurrency_test store_concurrency_test.cc LIBS dpw_store dpw_envs Threads::Threads)
 dpw_test(stats_test stats_test.cc LIBS dpw_analysis dpw_envs)

@@ -53,8 +53,8 @@ TEST(StoreSchema, NewFileGetsTablesViewsAndPragmas) {
   EXPECT_EQ(static_cast<int64_t>(db.One("PRAGMA application_id").num), kOurAppId);
   EXPECT_EQ(static_cast<int64_t>(db.One("PRAGMA user_version").num), kStoreSchemaVersion);
   EXPECT_EQ(Names(db, "table"),
-            (std::vector<std::string>{"checkpoints", "curve_rows", "jobs", "sweep_jobs", "sweeps",
-                                      "t95", "workers"}));
+            (std::vector<std::string>{"attempt_failures", "checkpoints", "curve_rows", "jobs",
+                                      "sweep_jobs", "sweeps", "t95", "workers"}));
   EXPECT_EQ(Names(db, "view"),
             (std::vector<std::string>{"cell_final", "curve", "curve_stats", "job_final"}));
   EXPECT_EQ(Columns(db, "sweeps"),
