@@ -48,3 +48,7 @@ dpw_test(security_test security_test.cc LIBS dpw_sweep_fixture)
 target_compile_definitions(security_test PRIVATE
   DPW_SECURITY_PROBE_BIN="$<TARGET_FILE:security_probe>")
 add_dependencies(security_test dpw-coordinator dpw-worker security_probe)
+
+# Sweeps that grow, specs refused for changing jobs, failed jobs retried.
+dpw_test(grow_retry_test grow_retry_test.cc LIBS dpw_sweep_fixture SQLite::SQLite3)
+add_dependencies(grow_retry_test dpw-coordinator dpw-worker)
