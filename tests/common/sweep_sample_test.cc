@@ -329,5 +329,15 @@ TEST(SampleExpandTest, ACrossFieldRuleBrokenByAPointNamesIt) {
   EXPECT_EQ(Expand(s).size(), 8u);
 }
 
+TEST(SampleExampleTest, ExamplesSampledTomlParsesAndExpands) {
+  auto spec = LoadSweepSpec(std::string(DPW_SOURCE_DIR) + "/examples/sampled.toml", FindTask,
+                            TaskNames());
+  ASSERT_TRUE(spec.ok()) << spec.status().message();
+  auto jobs = ExpandSweep(*spec, FindTask);
+  ASSERT_TRUE(jobs.ok()) << jobs.status().message();
+  EXPECT_EQ(jobs->size(), 2u * 8u * 4u);
+  EXPECT_EQ(CellKeys(*spec), (std::vector<std::string>{"lambda", "alpha"}));
+}
+
 }  // namespace
 }  // namespace dpw

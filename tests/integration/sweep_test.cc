@@ -40,13 +40,19 @@ TEST_F(SweepTest, TwoLocalWorkersCompleteIdenticalToRunOneAndRerunDoesNothing) {
   // The fixture's CYCLONEDDS_URI opens the sweep: it runs without DDS Security, and says so.
   EXPECT_NE(r.err.find("DDS Security is off"), std::string::npos) << r.err;
   EXPECT_NE(r.out.find("results in " + db_), std::string::npos);
-  // The summary's job CPU is the jobs' recorded CPU time (printed to 0.1 s).
-  const size_t cpu_at = r.out.find(" s of job CPU");
+  // The summary's job CPU is the jobs' recorded CPU time (3 significant digits, with its
+  // unit: "68.8 ms", "1.23 s").
+  const size_t cpu_at = r.out.find(" of job CPU");
   ASSERT_NE(cpu_at, std::string::npos) << r.out;
   const size_t num_at = r.out.rfind('(', cpu_at);
   ASSERT_NE(num_at, std::string::npos);
-  EXPECT_NEAR(std::stod(r.out.substr(num_at + 1, cpu_at - num_at - 1)), JobCpuSeconds("two"), 0.051)
-      << r.out;
+  std::istringstream cpu_text(r.out.substr(num_at + 1, cpu_at - num_at - 1));
+  double cpu = 0;
+  std::string unit;
+  cpu_text >> cpu >> unit;
+  ASSERT_TRUE(unit == "s" || unit == "ms" || unit == "µs") << r.out;
+  cpu *= unit == "ms" ? 1e-3 : unit == "µs" ? 1e-6 : 1.0;
+  EXPECT_NEAR(cpu, JobCpuSeconds("two"), 0.005 * JobCpuSeconds("two") + 1e-6) << r.out;
   ExpectCompleteAndIdentical(spec);
   // The same spec again: everything is done already, nothing runs, nothing changes.
   auto again = RunCoordinator({"sweep", spec, "--local-workers", "2"});
