@@ -645,16 +645,20 @@ StatusOr<std::vector<SweepJob>> ExpandSweep(const SweepSpec& spec, const TaskLoo
     const std::map<std::string, ParamValue> grid_cell = CellAt(spec.grid, index);
     for (size_t p = 0; p < n_points; ++p) {
       std::map<std::string, ParamValue> cell = grid_cell;
-      std::string point_text;
-      for (size_t k = 0; k < spec.sample.size(); ++k) {
-        cell[spec.sample[k].key] = points[p][k];
-        point_text +=
-            (k ? " " : "") + spec.sample[k].key + "=" + ParamValueToDisplayString(points[p][k]);
-      }
+      for (size_t k = 0; k < spec.sample.size(); ++k) cell[spec.sample[k].key] = points[p][k];
       auto job = CellJob(spec, *schema, cell);
       if (!job.ok()) {
         if (spec.sample.empty()) return job.status();
-        return Status::InvalidArgument("sample point " + std::to_string(p) + " (" + point_text +
+        std::string point;  // the point's values, the first ~200 characters of them
+        for (size_t k = 0; k < spec.sample.size(); ++k) {
+          if (point.size() > 200) {
+            point += " …";
+            break;
+          }
+          point += (k ? " " : "") + spec.sample[k].key + "=" +
+                   ParamValueToDisplayString(points[p][k]);
+        }
+        return Status::InvalidArgument("sample point " + std::to_string(p) + " (" + point +
                                        "): " + job.status().message());
       }
       for (const uint64_t seed : spec.seeds) {

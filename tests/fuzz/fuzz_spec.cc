@@ -21,8 +21,17 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   Check(spec->job_timeout_s >= 1 && spec->job_timeout_s <= 604800, "job_timeout");
   if (spec->JobCount() > 2000) return 0;  // valid, but slow to expand per input
   auto jobs = dpw::ExpandSweep(*spec, dpw::FindTask);
+  // A sampled point may break a rule tying parameters together (room3d's geometry); the
+  // error names the point.
+  if (!jobs.ok() && !spec->sample.empty() &&
+      jobs.status().message().rfind("sample point ", 0) == 0) {
+    dpw::fuzz::CheckMessage(jobs.status().message());
+    return 0;
+  }
   Check(jobs.ok(), "a parsed spec expands", jobs.ok() ? "" : jobs.status().message());
-  Check(jobs->size() == spec->JobCount(), "expansion size");
+  // Equal sample points count once: fewer jobs than the count before expansion.
+  Check(spec->sample.empty() ? jobs->size() == spec->JobCount() : jobs->size() <= spec->JobCount(),
+        "expansion size");
   std::set<std::string> ids;
   for (const auto& j : *jobs) ids.insert(j.id);
   Check(ids.size() == jobs->size(), "job ids unique");
