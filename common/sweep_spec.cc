@@ -655,8 +655,8 @@ StatusOr<std::vector<SweepJob>> ExpandSweep(const SweepSpec& spec, const TaskLoo
             point += " …";
             break;
           }
-          point += (k ? " " : "") + spec.sample[k].key + "=" +
-                   ParamValueToDisplayString(points[p][k]);
+          point +=
+              (k ? " " : "") + spec.sample[k].key + "=" + ParamValueToDisplayString(points[p][k]);
         }
         return Status::InvalidArgument("sample point " + std::to_string(p) + " (" + point +
                                        "): " + job.status().message());

@@ -37,7 +37,8 @@ Status CheckGrowth(ResultsStore& store, const SweepRecord& before, const SweepSp
   auto old = ParseSweepSpec(before.spec, FindTask, TaskNames());
   const std::vector<SpecChange> changes =
       old.ok() ? DiffSweepSpecs(*old, spec) : std::vector<SpecChange>{};
-  if (plan.missing > 0) return Status::InvalidArgument(GrowthRefusal(spec.name, plan.missing, changes));
+  if (plan.missing > 0)
+    return Status::InvalidArgument(GrowthRefusal(spec.name, plan.missing, changes));
   const std::string what = changes.empty() ? "only comments or formatting" : JoinChanges(changes);
   if (plan.added.empty())
     spdlog::info("sweep {}: spec updated ({}); no new jobs", spec.name, what);

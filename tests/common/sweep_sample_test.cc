@@ -325,20 +325,22 @@ TEST(SampleExpandTest, IdsAreStableAndMoreSamplesOnlyAddJobs) {
 TEST(SampleExpandTest, ACrossFieldRuleBrokenByAPointNamesIt) {
   // The camera must be below the walls (1.5 m): every point above is refused, naming it.
   auto spec = ParseSweepSpec(
-      "name = \"r\"\ntask = \"room3d\"\nseeds = 1\nepisodes = 1\n[params]\nwall_height = 1.5\nflag_height = 1.0\n"
+      "name = \"r\"\ntask = \"room3d\"\nseeds = 1\nepisodes = 1\n[params]\nwall_height = "
+      "1.5\nflag_height = 1.0\n"
       "[sample]\nsamples = 8\neye_height = { uniform = [1.0, 1.75] }\n",
       FindTask, TaskNames());
   ASSERT_TRUE(spec.ok()) << spec.status().message();  // the first point (lo) is fine
   auto jobs = ExpandSweep(*spec, FindTask);
   ASSERT_FALSE(jobs.ok());
-  EXPECT_THAT(jobs.status().message(),
-              ::testing::MatchesRegex("sample point [0-9] \\(eye_height=1\\.[5-7][0-9]*\\): .*eye_height, "
-                                      "wall_height: the camera .*"));
+  EXPECT_THAT(
+      jobs.status().message(),
+      ::testing::MatchesRegex("sample point [0-9] \\(eye_height=1\\.[5-7][0-9]*\\): .*eye_height, "
+                              "wall_height: the camera .*"));
 }
 
 TEST(SampleExampleTest, ExamplesSampledTomlParsesAndExpands) {
-  auto spec = LoadSweepSpec(std::string(DPW_SOURCE_DIR) + "/examples/sampled.toml", FindTask,
-                            TaskNames());
+  auto spec =
+      LoadSweepSpec(std::string(DPW_SOURCE_DIR) + "/examples/sampled.toml", FindTask, TaskNames());
   ASSERT_TRUE(spec.ok()) << spec.status().message();
   auto jobs = ExpandSweep(*spec, FindTask);
   ASSERT_TRUE(jobs.ok()) << jobs.status().message();

@@ -31,8 +31,7 @@ struct Fixture {
     ASSERT_TRUE(store->JobAssigned(id, attempt, w).ok());
     const EpisodeStats rows[] = {Ep(0, 1.0), Ep(1, 2.0)};
     ASSERT_TRUE(store->AppendCurve(id, rows, 2).ok());
-    Status st =
-        last ? store->JobFailed(id, failures, error) : store->JobRetry(id, failures, error);
+    Status st = last ? store->JobFailed(id, failures, error) : store->JobRetry(id, failures, error);
     ASSERT_TRUE(st.ok()) << st.message();
     ASSERT_TRUE(store->Flush().ok());
   }
@@ -102,14 +101,16 @@ TEST(StoreRetryTest, RetryFailedJobsGivesFreshAttemptsAndKeepsTheHistory) {
   EXPECT_EQ((*states)[0].resume_at, 0);
   EXPECT_EQ((*states)[1].state, JobState::kDone);
   RawDb raw(f.path);
-  EXPECT_EQ(raw.One("SELECT COUNT(*) FROM curve_rows WHERE job = (SELECT key FROM jobs WHERE id = '" +
-                    f.a.id + "')")
-                .num,
-            0);
-  EXPECT_EQ(raw.One("SELECT COUNT(*) FROM curve_rows WHERE job = (SELECT key FROM jobs WHERE id = '" +
-                    f.b.id + "')")
-                .num,
-            1);
+  EXPECT_EQ(
+      raw.One("SELECT COUNT(*) FROM curve_rows WHERE job = (SELECT key FROM jobs WHERE id = '" +
+              f.a.id + "')")
+          .num,
+      0);
+  EXPECT_EQ(
+      raw.One("SELECT COUNT(*) FROM curve_rows WHERE job = (SELECT key FROM jobs WHERE id = '" +
+              f.b.id + "')")
+          .num,
+      1);
   EXPECT_EQ(raw.One("SELECT COUNT(*) FROM checkpoints").num, 0);
   EXPECT_EQ(f.store->AttemptFailures(f.a.id)->size(), 2u);
   // The next failure is attempt 3, counted from 1 again.

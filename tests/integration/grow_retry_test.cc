@@ -1,15 +1,16 @@
 // Sweeps that grow (more seeds, a new grid value, edits that define no job), are refused
 // when they would change jobs, and failed jobs retried: real coordinator and worker
 // processes, loopback DDS, a real SQLite file.
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sqlite3.h>
-
-#include <gtest/gtest.h>
 
 #include <chrono>
 #include <string>
 #include <vector>
 
+#include "common/sweep_spec.h"
+#include "envs/task_registry.h"
 #include "tests/integration/sweep_fixture.h"
 
 namespace dpw::testing {
@@ -49,11 +50,44 @@ class GrowRetryTest : public SweepFixture {
   // What a refused spec must leave unchanged: the sweep row, memberships, job states.
   std::vector<std::string> Snapshot() {
     std::vector<std::string> s = Rows(db_, "SELECT name, spec, n_jobs, state FROM sweeps");
-    for (const auto& r : Rows(db_, "SELECT sweep, job_id, position, cell FROM sweep_jobs ORDER BY "
-                                   "sweep, position"))
+    for (const auto& r : Rows(db_,
+                              "SELECT sweep, job_id, position, cell FROM sweep_jobs ORDER BY "
+                              "sweep, position"))
       s.push_back(r);
-    for (const auto& r : Rows(db_, "SELECT id, state, attempts FROM jobs ORDER BY id")) s.push_back(r);
+    for (const auto& r : Rows(db_, "SELECT id, state, attempts FROM jobs ORDER BY id"))
+      s.push_back(r);
     return s;
+  }
+  // Runs sweep "g" of two jobs with one worker, stopped while it runs the second job
+  // (λ = 0.5, a few seconds; λ = 0 is quick): that job fails after 1 s without progress
+  // (max_attempts = 1). Returns the spec's path.
+  std::string FailTheSecondJob() {
+    const std::string spec =
+        WriteSpec(Spec("1", "0.0, 0.5", 40000, "max_attempts = 1\njob_timeout = 1\n"), "a.toml");
+    auto parsed = LoadSweepSpec(spec, FindTask, TaskNames());
+    EXPECT_TRUE(parsed.ok());
+    auto jobs = ExpandSweep(*parsed, FindTask);
+    EXPECT_TRUE(jobs.ok() && jobs->size() == 2u);
+    const std::string second = (*jobs)[1].id;
+    auto w = Worker(service_);
+    // A checkpoint every 0.1 s: its log line says the second job runs.
+    auto c = Coordinator({"sweep", spec, "--local-workers", "0", "--service", service_,
+                          "--checkpoint-every", "0.1"});
+    EXPECT_TRUE(
+        c->WaitForStderr("job " + second + " attempt 1: checkpoint at episode", seconds(60)))
+        << "the second job did not start";
+    w->Signal(SIGSTOP);
+    auto r = c->Wait(seconds(60));
+    w->Signal(SIGKILL);
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_NE(r.err.find("error: 1 job(s) failed:\n  lambda=0.5 seed=0: no progress for 1 s (job "
+                         "timeout) (job " +
+                         second.substr(0, 8) +
+                         "…, 1 attempt)\nrerun them with: dpw-coordinator resume --db " + db_ +
+                         " --sweep g --retry-failed\n"),
+              std::string::npos)
+        << r.err;
+    return spec;
   }
 };
 
@@ -76,10 +110,10 @@ TEST_F(GrowRetryTest, MoreSeedsAndANewGridValueRunOnlyTheNewJobs) {
   EXPECT_NE(r.err.find("grid.lambda: 0.25 added"), std::string::npos) << r.err;
   ExpectCompleteAndIdentical(grid);
   // The stored spec is the latest; the new members come after the old ones.
-  EXPECT_EQ(Rows(db_, "SELECT n_jobs FROM sweeps WHERE name = 'g'"),
-            std::vector<std::string>{"9"});
-  const auto positions = Rows(db_, "SELECT j.seed, j.lambda FROM sweep_jobs s JOIN jobs j ON "
-                                   "j.id = s.job_id WHERE s.sweep = 'g' ORDER BY s.position");
+  EXPECT_EQ(Rows(db_, "SELECT n_jobs FROM sweeps WHERE name = 'g'"), std::vector<std::string>{"9"});
+  const auto positions = Rows(db_,
+                              "SELECT j.seed, j.lambda FROM sweep_jobs s JOIN jobs j ON "
+                              "j.id = s.job_id WHERE s.sweep = 'g' ORDER BY s.position");
   ASSERT_EQ(positions.size(), 9u);
   EXPECT_EQ(positions[4], "2|0.0");
   EXPECT_EQ(positions[6], "0|0.25");
@@ -114,9 +148,10 @@ TEST_F(GrowRetryTest, AChangedEpisodeCountIsRefusedWithTheDifferenceAndNothingCh
 TEST_F(GrowRetryTest, ACommentOrDescriptionEditIsAccepted) {
   const std::string first = WriteSpec(Spec("2", "0.0, 0.5"), "a.toml");
   ASSERT_EQ(RunCoordinator({"sweep", first, "--local-workers", "1"}).exit_code, 0);
-  const std::string edited = WriteSpec(
-      "# the same sweep, described\n" + Spec("2", "0.0,   0.5", 40, "description = \"now with words\"\n"),
-      "b.toml");
+  const std::string edited =
+      WriteSpec("# the same sweep, described\n" +
+                    Spec("2", "0.0,   0.5", 40, "description = \"now with words\"\n"),
+                "b.toml");
   auto r = RunCoordinator({"sweep", edited, "--local-workers", "1"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("4 of 4 jobs done (0 this run)"), std::string::npos) << r.out;
@@ -128,27 +163,8 @@ TEST_F(GrowRetryTest, ACommentOrDescriptionEditIsAccepted) {
 }
 
 TEST_F(GrowRetryTest, AFailedJobIsRetriedByResumeAndItsFailureKept) {
-  // λ = 0 is quick, λ = 0.5 takes a few seconds: once the first job is done, the worker is
-  // stopped during the second, which fails after 1 s without progress (one attempt).
-  const std::string spec =
-      WriteSpec(Spec("1", "0.0, 0.5", 40000, "max_attempts = 1\njob_timeout = 1\n"), "a.toml");
-  auto w = Worker(service_);
-  {
-    auto c = Coordinator({"sweep", spec, "--local-workers", "0", "--service", service_});
-    ASSERT_TRUE(c->WaitForStderr("jobs done: 1", seconds(60))) << "no job finished";
-    w->Signal(SIGSTOP);
-    auto r = c->Wait(seconds(60));
-    w->Signal(SIGKILL);
-    ASSERT_EQ(r.exit_code, 1) << r.err;
-    // "no progress" or "not started", as the stop found the job.
-    const size_t line = r.err.find("error: 1 job(s) failed:\n  lambda=0.5 seed=0: no");
-    ASSERT_NE(line, std::string::npos) << r.err;
-    EXPECT_NE(r.err.find(" for 1 s (job timeout) (job ", line), std::string::npos) << r.err;
-    EXPECT_NE(r.err.find("…, 1 attempt)\nrerun them with: dpw-coordinator resume --db " + db_ +
-                         " --sweep g --retry-failed"),
-              std::string::npos)
-        << r.err;
-  }
+  const std::string spec = FailTheSecondJob();
+  ASSERT_FALSE(HasFailure());
   // Without --retry-failed nothing runs again.
   auto again = RunCoordinator({"resume", "--sweep", "g", "--local-workers", "0"});
   EXPECT_EQ(again.exit_code, 1);
@@ -159,14 +175,33 @@ TEST_F(GrowRetryTest, AFailedJobIsRetriedByResumeAndItsFailureKept) {
   EXPECT_NE(r.err.find("1 failed job(s) get fresh attempts"), std::string::npos) << r.err;
   EXPECT_NE(r.out.find("2 of 2 jobs done (1 this run)"), std::string::npos) << r.out;
   ExpectCompleteAndIdentical(spec);
-  const auto history = Rows(db_, "SELECT a.attempt, a.error, a.worker IS NOT NULL FROM "
-                                "attempt_failures a JOIN jobs j ON j.key = a.job WHERE j.lambda = 0.5");
-  ASSERT_EQ(history.size(), 1u);
-  EXPECT_TRUE(history[0] == "1|no progress for 1 s (job timeout)|1" ||
-              history[0] == "1|not started for 1 s (job timeout)|1")
-      << history[0];
+  const auto history = Rows(db_,
+                            "SELECT a.attempt, a.error, a.worker IS NOT NULL FROM "
+                            "attempt_failures a JOIN jobs j ON j.key = a.job WHERE j.lambda = 0.5");
+  EXPECT_EQ(history, std::vector<std::string>{"1|no progress for 1 s (job timeout)|1"});
   EXPECT_EQ(Rows(db_, "SELECT attempts, failures, state FROM jobs WHERE lambda = 0.5"),
             std::vector<std::string>{"2|0|done"});
+}
+
+TEST_F(GrowRetryTest, ANewSweepNameReusesTheFailedJobAndSweepRetryFailedRunsIt) {
+  FailTheSecondJob();
+  ASSERT_FALSE(HasFailure());
+  // The same jobs under another name with a sane timeout: the failed job is failed there
+  // too until --retry-failed.
+  const std::string other = WriteSpec(
+      "name = \"g2\"\ntask = \"treasure_hunt\"\nseeds = 1\nepisodes = 40000\n"
+      "job_timeout = 60\n[grid]\nlambda = [0.0, 0.5]\n",
+      "b.toml");
+  auto r = RunCoordinator({"sweep", other, "--local-workers", "1"});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.out.find("1 of 2 jobs done (0 this run)"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("  lambda=0.5 seed=0: no progress for 1 s (job timeout)"), std::string::npos)
+      << r.err;
+  r = RunCoordinator({"sweep", other, "--local-workers", "1", "--retry-failed"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("2 of 2 jobs done (1 this run)"), std::string::npos) << r.out;
+  ExpectCompleteAndIdentical(other);
+  EXPECT_EQ(Rows(db_, "SELECT COUNT(*) FROM attempt_failures"), std::vector<std::string>{"1"});
 }
 
 }  // namespace
