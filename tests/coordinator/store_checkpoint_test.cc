@@ -49,7 +49,7 @@ TEST(StoreMigrationV3, VersionTwoDbGetsTheCheckpointsTableKeepingItsRows) {
     ASSERT_NE(rw, nullptr);
   }
   RawDb raw(path);
-  EXPECT_EQ(raw.One("PRAGMA user_version").num, 3);
+  EXPECT_EQ(raw.One("PRAGMA user_version").num, kStoreSchemaVersion);
   EXPECT_EQ(raw.One("SELECT count(*) FROM checkpoints").num, 0);
   EXPECT_EQ(raw.One("PRAGMA integrity_check").text, "ok");
 }
@@ -71,7 +71,7 @@ TEST(StoreMigrationV3, AVersionTwoDbWithJobsIsReadOnlyWithoutResumePointsThenMig
   {
     // Back to schema 2, the way a build of schema 2 left it.
     RawDb raw(path, /*read_only=*/false);
-    raw.Exec("DROP TABLE checkpoints; PRAGMA user_version = 2;");
+    raw.Exec("DROP TABLE checkpoints; DROP TABLE attempt_failures; PRAGMA user_version = 2;");
   }
   {
     auto ro = OpenOrDie(path, ResultsStore::Mode::kReadOnly);
@@ -91,7 +91,7 @@ TEST(StoreMigrationV3, AVersionTwoDbWithJobsIsReadOnlyWithoutResumePointsThenMig
     ASSERT_TRUE(rw->Flush().ok());
   }
   RawDb raw(path);
-  EXPECT_EQ(raw.One("PRAGMA user_version").num, 3);
+  EXPECT_EQ(raw.One("PRAGMA user_version").num, kStoreSchemaVersion);
   EXPECT_EQ(RowsOf(raw, job.id), 4);
   EXPECT_EQ(raw.One("SELECT next_episode FROM checkpoints").num, 4);
 }

@@ -141,6 +141,43 @@ TEST(StoreRetryTest, AFailureWithoutHistoryIsKeptFromTheJobsRow) {
   EXPECT_EQ((*h)[0].error, "old boom");
 }
 
+TEST(StoreRetryTest, AVersionFiveDbGetsTheTableAndKeepsItsFailuresOnRetry) {
+  TempDir dir;
+  const std::string path = dir.File("v5.db");
+  const NewJob job = MakeNewJob({{"lambda", 0.5}}, 1, 4);
+  {
+    auto s = OpenOrDie(path);
+    ASSERT_TRUE(s->PutSweep(MakeSweep("s", 1)).ok());
+    ASSERT_TRUE(s->AddSweepJobs("s", {job}).ok());
+    ASSERT_TRUE(s->JobAssigned(job.id, 1, "w9").ok());
+    ASSERT_TRUE(s->JobFailed(job.id, 1, "failed under v5").ok());
+    ASSERT_TRUE(s->Flush().ok());
+  }
+  {
+    // Back to schema 5, the way a build of schema 5 left it.
+    RawDb raw(path, /*read_only=*/false);
+    raw.Exec("DROP TABLE attempt_failures; PRAGMA user_version = 5;");
+  }
+  {
+    auto ro = OpenOrDie(path, ResultsStore::Mode::kReadOnly);
+    ASSERT_NE(ro, nullptr);
+    auto h = ro->AttemptFailures(job.id);
+    ASSERT_TRUE(h.ok()) << h.status().message();
+    EXPECT_TRUE(h->empty());
+    EXPECT_EQ(ro->FailedJobs("s", 10)->size(), 1u);
+  }
+  auto rw = OpenOrDie(path);  // migrates
+  ASSERT_NE(rw, nullptr);
+  EXPECT_EQ(*rw->RetryFailedJobs("s"), 1);
+  auto h = rw->AttemptFailures(job.id);
+  ASSERT_TRUE(h.ok());
+  ASSERT_EQ(h->size(), 1u);
+  EXPECT_EQ((*h)[0].worker, "w9");
+  EXPECT_EQ((*h)[0].error, "failed under v5");
+  RawDb raw(path);
+  EXPECT_EQ(raw.One("PRAGMA user_version").num, kStoreSchemaVersion);
+}
+
 TEST(StoreRetryTest, RetryTouchesOnlyTheSweepsMembers) {
   Fixture f;
   const NewJob c = MakeNewJob({{"lambda", 0.75}}, 1, 4);
