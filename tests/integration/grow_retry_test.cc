@@ -123,6 +123,41 @@ TEST_F(GrowRetryTest, MoreSeedsAndANewGridValueRunOnlyTheNewJobs) {
   EXPECT_NE(res.out.find("0.25"), std::string::npos) << res.out;
 }
 
+TEST_F(GrowRetryTest, ASampledSweepGrowsByMoreSamplesKeepingItsPoints) {
+  const auto sampled = [](int samples) {
+    return Spec("2", "0.0, 0.5", 40, "") + "[sample]\nsamples = " + std::to_string(samples) +
+           "\nalpha = { loguniform = [0.05, 0.5] }\n";
+  };
+  const std::string first = WriteSpec(sampled(4), "a.toml");
+  auto r = RunCoordinator({"sweep", first, "--local-workers", "1"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("16 of 16 jobs done (16 this run)"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("4 distinct sample point(s) of 4 drawn (sobol)"), std::string::npos)
+      << r.err;
+  const std::string more = WriteSpec(sampled(6), "b.toml");
+  r = RunCoordinator({"sweep", more, "--local-workers", "1"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("24 of 24 jobs done (8 this run)"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("sweep g grows by 8 job(s): sample.samples 4 → 6"), std::string::npos)
+      << r.err;
+  ExpectCompleteAndIdentical(more);
+  // Each sampled point is a cell of the results: 2 λ × 6 α.
+  EXPECT_EQ(Rows(db_, "SELECT COUNT(DISTINCT cell) FROM sweep_jobs WHERE sweep = 'g'"),
+            std::vector<std::string>{"12"});
+  auto res = RunCoordinator({"results", "--sweep", "g", "--format", "csv"});
+  ASSERT_EQ(res.exit_code, 0) << res.err;
+  EXPECT_NE(res.out.find("alpha"), std::string::npos) << res.out;
+  // A wider range moves every point: refused.
+  const std::string wider =
+      WriteSpec(sampled(6).replace(sampled(6).find("0.05, 0.5"), 9, "0.05, 0.6"), "c.toml");
+  r = RunCoordinator({"sweep", wider, "--local-workers", "1"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("would change 24 of its jobs: sample.alpha loguniform [0.05, 0.5] → "
+                       "loguniform [0.05, 0.6]"),
+            std::string::npos)
+      << r.err;
+}
+
 TEST_F(GrowRetryTest, AChangedEpisodeCountIsRefusedWithTheDifferenceAndNothingChanges) {
   const std::string first = WriteSpec(Spec("2", "0.0, 0.5"), "a.toml");
   ASSERT_EQ(RunCoordinator({"sweep", first, "--local-workers", "1"}).exit_code, 0);
