@@ -14,6 +14,7 @@ add_library(dpw_common
   self_path.cc
   format_seconds.cc
   sobol.cc
+  spec_description.cc
   spec_diff.cc
   sweep_sample.cc
   sweep_spec.cc

@@ -36,6 +36,7 @@ int RunResume(ResumeFlags& a) {
     if (!n.ok()) return Fail(n.status().message(), kExitFailedJobs);
     spdlog::info("sweep {}: {} failed job(s) get fresh attempts", sweep, *n);
   }
+  if (Status s = session.StartDashboard(); !s.ok()) return Fail(s.message(), kExitFailedJobs);
   session.WarnIfInsecure(run_options->dds.domain);
   SweepRunner runner(**store, sweep, *run_options);
   return session.RunAndReport(runner, **store, sweep, *run_options, nullptr);
