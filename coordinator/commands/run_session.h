@@ -34,6 +34,7 @@ struct RunFlags {
   std::string heartbeat;
   std::string security;  // the coordinator's bundle
   bool insecure = false;
+  bool retry_failed = false;  // give the sweep's failed jobs fresh attempts first
   CLI::Option* dashboard = nullptr;  // --dashboard [PORT]: given when count() > 0
   std::string dashboard_port;        // its value ("" when given without one)
 };

@@ -4,6 +4,7 @@ add_library(dpw_store
   store_curves.cc
   store_jobs.cc
   store_reader.cc
+  store_retry.cc
   store_writer.cc
   store_lifecycle.cc
   schema.cc

@@ -310,6 +310,11 @@ Status ResultsStore::Impl::PrepareHotPath() {
       {&worker_jobs_done,
        "UPDATE workers SET jobs_done = COALESCE(jobs_done, 0) + ?2 WHERE id = ?1"},
       {&worker_left, "UPDATE workers SET sweep = NULL WHERE id = ?1"},
+      {&record_failure,
+       "INSERT INTO attempt_failures(job, attempt, worker, error, at) SELECT key, attempts, "
+       "worker, ?3, " STORE_SQL_NOW " FROM jobs WHERE id = ?1 AND ?2 > failures "
+       "ON CONFLICT(job, attempt) DO UPDATE SET worker = excluded.worker, "
+       "error = excluded.error, at = excluded.at"},
   };
   for (const auto& it : items) {
     auto s = db.Prepare(it.sql, /*persistent=*/true);

@@ -216,6 +216,23 @@ Status AddLifecycle(const Db& db) {
       "workers.id AND j.state = 'done');");
 }
 
+// Placeholder of schema v5 (being added on another branch; the real step replaces it).
+Status AddV5Placeholder(const Db&) { return Status::Ok(); }
+
+// Schema v6: every failed attempt of a job (ResultsStore::JobRetry, JobFailed), kept
+// when `--retry-failed` gives the job fresh attempts.
+Status AddAttemptFailures(const Db& db) {
+  return db.Exec(
+      "CREATE TABLE attempt_failures("
+      "  job INTEGER REFERENCES jobs(key),"
+      "  attempt INTEGER,"
+      "  worker TEXT,"
+      "  error TEXT,"
+      "  at TEXT,"
+      "  PRIMARY KEY (job, attempt)"
+      ");");
+}
+
 }  // namespace
 
 const std::vector<std::string>& ParamColumns() {
@@ -264,8 +281,10 @@ const std::vector<MigrationStep>& SchemaMigrations() {
       AddCoordinatorColumns,  // 1 → 2
       AddCheckpoints,         // 2 → 3
       AddLifecycle,           // 3 → 4
+      AddV5Placeholder,       // 4 → 5
+      AddAttemptFailures,     // 5 → 6
   };
-  static_assert(kStoreSchemaVersion == 4, "add the migration step of the new version");
+  static_assert(kStoreSchemaVersion == 6, "add the migration step of the new version");
   return steps;
 }
 

@@ -131,6 +131,7 @@ StatusOr<SweepFootprint> ResultsStore::DeleteSweep(
             kOwnMember,
         "DELETE FROM curve_rows WHERE job IN (SELECT key FROM temp.dpw_doomed)",
         "DELETE FROM checkpoints WHERE job IN (SELECT key FROM temp.dpw_doomed)",
+        "DELETE FROM attempt_failures WHERE job IN (SELECT key FROM temp.dpw_doomed)",
         "DELETE FROM sweep_jobs WHERE sweep = ?1",
         "DELETE FROM jobs WHERE key IN (SELECT key FROM temp.dpw_doomed)",
         "DELETE FROM sweep_tags WHERE sweep = ?1",

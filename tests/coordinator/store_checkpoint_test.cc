@@ -72,9 +72,10 @@ TEST(StoreMigrationV3, AVersionTwoDbWithJobsIsReadOnlyWithoutResumePointsThenMig
     // Back to schema 2, the way a build of schema 2 left it.
     RawDb raw(path, /*read_only=*/false);
     raw.Exec(
-        "DROP TABLE checkpoints; DROP TABLE sweep_tags; ALTER TABLE sweeps DROP COLUMN note; "
-        "ALTER TABLE sweeps DROP COLUMN claimed_at; ALTER TABLE jobs DROP COLUMN started_at; "
-        "ALTER TABLE workers DROP COLUMN sweep; PRAGMA user_version = 2;");
+        "DROP TABLE checkpoints; DROP TABLE attempt_failures; DROP TABLE sweep_tags; "
+        "ALTER TABLE sweeps DROP COLUMN note; ALTER TABLE sweeps DROP COLUMN claimed_at; "
+        "ALTER TABLE jobs DROP COLUMN started_at; ALTER TABLE workers DROP COLUMN sweep; "
+        "PRAGMA user_version = 2;");
   }
   {
     auto ro = OpenOrDie(path, ResultsStore::Mode::kReadOnly);

@@ -57,3 +57,6 @@ dpw_test(dashboard_test dashboard_test.cc LIBS dpw_sweep_fixture PkgConfig::HTTP
 # unknown commands and bare usage, sweep -q.
 dpw_test(lifecycle_test lifecycle_test.cc LIBS dpw_sweep_fixture SQLite::SQLite3 nlohmann_json::nlohmann_json)
 add_dependencies(lifecycle_test dpw-coordinator dpw-worker)
+# Sweeps that grow, specs refused for changing jobs, failed jobs retried.
+dpw_test(grow_retry_test grow_retry_test.cc LIBS dpw_sweep_fixture SQLite::SQLite3)
+add_dependencies(grow_retry_test dpw-coordinator dpw-worker)
