@@ -6,6 +6,7 @@ add_library(dpw_analysis
   plot.cc
   report.cc
   stats.cc
+  table.cc
   text_format.cc
 )
 target_include_directories(dpw_analysis PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,12 +1,10 @@
 #include "coordinator/analysis/compare.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
-#include <nlohmann/json.hpp>
+#include <set>
 #include <utility>
 
-#include "coordinator/analysis/grid_keys.h"
 #include "coordinator/analysis/text_format.h"
 
 namespace dpw {
@@ -25,79 +23,148 @@ std::string Signed(double v) {
   return buf;
 }
 
-// Returns `sweep`'s job values under `rule`, or an error naming the sweep when there are
-// no done jobs or no value at all under the rule.
-StatusOr<std::vector<JobValue>> ReadValues(ResultsStore& store, const std::string& sweep,
+// "sweep 'a'" or "sweeps 'a', 'b'", for error messages.
+std::string Quoted(const std::vector<std::string>& sweeps) {
+  std::string s = sweeps.size() == 1 ? "sweep " : "sweeps ";
+  for (size_t i = 0; i < sweeps.size(); ++i) s += (i ? ", '" : "'") + sweeps[i] + "'";
+  return s;
+}
+
+std::vector<std::string> Names(const std::vector<JobValue>& values) {
+  std::vector<std::string> names;
+  for (const auto& v : values)
+    if (std::find(names.begin(), names.end(), v.sweep) == names.end()) names.push_back(v.sweep);
+  return names;
+}
+
+// Returns the sweeps' job values under `rule`, or an error naming a sweep that has no
+// done jobs, or the sweeps when there is no value at all under the rule.
+StatusOr<std::vector<JobValue>> ReadValues(ResultsStore& store,
+                                           const std::vector<std::string>& sweeps,
                                            const ValueRule& rule) {
-  auto values = store.JobValues(sweep, rule);
-  if (!values.ok()) return values.status();
-  if (values->empty()) return Status::NotFound("sweep '" + sweep + "' has no done jobs yet");
-  const bool any = std::any_of(values->begin(), values->end(),
+  std::vector<JobValue> all;
+  for (const auto& sweep : sweeps) {
+    auto values = store.JobValues(sweep, rule);
+    if (!values.ok()) return values.status();
+    if (values->empty()) return Status::NotFound("sweep '" + sweep + "' has no done jobs yet");
+    for (auto& v : *values) all.push_back(std::move(v));
+  }
+  const bool any = std::any_of(all.begin(), all.end(),
                                [](const JobValue& v) { return !std::isnan(v.value); });
   const bool test = rule.metric == Metric::kTest;
+  const std::string who = Quoted(sweeps);
   if (!any) {
     if (rule.at_episode >= 0)
       return Status::NotFound(
-          "sweep '" + sweep + "' has no " + (test ? "test return" : "train return") +
-          " at episode " + std::to_string(rule.at_episode) +
+          who + " has no " + (test ? "test return" : "train return") + " at episode " +
+          std::to_string(rule.at_episode) +
           (test ? " (evaluations run every eval_every episodes)" : " (episodes count from 0)"));
     return Status::NotFound(
-        "sweep '" + sweep + "' has " +
+        who + " has " +
         (test ? "no test returns (set eval_every in the spec to record them)" : "no curve rows"));
   }
-  return values;
+  return all;
 }
 
-// Writes a table: a header line, then `head` and each row left-aligned (numbers from
-// column `numbers_from` on right-aligned), with `last` (the verdict) appended unpadded.
-std::string Table(const std::vector<std::string>& head, const std::string& last_head,
-                  const std::vector<std::vector<std::string>>& rows,
-                  const std::vector<std::string>& last, size_t numbers_from) {
-  std::vector<size_t> width(head.size());
-  for (size_t i = 0; i < head.size(); ++i) {
-    width[i] = head[i].size();
-    for (const auto& r : rows) width[i] = std::max(width[i], r[i].size());
+// The jobs of one or more sweeps keyed by every parameter (and `sweep` when there are
+// several), the keys that vary among them, and the cell keys for a key `by`.
+struct Keyed {
+  std::vector<std::map<std::string, ParamValue>> maps;
+  std::vector<std::string> sweeps;
+  std::vector<std::string> varied;
+  std::vector<std::string> cell_keys;  // varied but `by`
+};
+
+Keyed KeyJobs(const std::vector<JobValue>& values, const std::string& by, const SweepKeys& keys) {
+  Keyed k;
+  k.sweeps = Names(values);
+  const bool several = k.sweeps.size() > 1;
+  k.maps.reserve(values.size());
+  for (const auto& v : values) {
+    // Older rows without parameters still have their grid values.
+    const auto& base = v.params.empty() ? v.cell : v.params;
+    k.maps.push_back(several ? WithSweep(base, v.sweep) : base);
+    if (v.params.empty() && !k.maps.back().count("lambda") && !std::isnan(v.lambda))
+      k.maps.back()["lambda"] = v.lambda;
   }
-  auto line = [&](const std::vector<std::string>& r, const std::string& tail) {
-    std::string l;
-    for (size_t i = 0; i < r.size(); ++i) {
-      const std::string pad(width[i] - r[i].size(), ' ');
-      l += i >= numbers_from ? pad + r[i] : r[i] + pad;
-      l += "  ";
+  std::vector<const std::map<std::string, ParamValue>*> ptrs;
+  for (const auto& m : k.maps) ptrs.push_back(&m);
+  k.varied = VariedKeys(ptrs, keys.spec);
+  for (const auto& key : k.varied)
+    if (key != by) k.cell_keys.push_back(key);
+  return k;
+}
+
+// The problem with key `by`, or "" when it varies.
+std::string ByProblem(const Keyed& k, const std::string& by) {
+  if (std::find(k.varied.begin(), k.varied.end(), by) != k.varied.end()) return "";
+  const std::string where = SweepsText(k.sweeps);
+  if (k.varied.empty()) return "nothing varies in " + where + ": there is no key to compare by";
+  std::string list;
+  for (const auto& v : k.varied) list += (list.empty() ? "" : ", ") + v;
+  const bool known = by == kSweepKey || std::any_of(k.maps.begin(), k.maps.end(), [&](const auto& m) {
+                       return m.count(by) > 0;
+                     });
+  if (by == "lambda") return "λ does not vary in " + where + "; compare by one of: " + list;
+  if (known) return "--by " + by + ": " + by + " does not vary in " + where + "; compare by one of: " + list;
+  return "--by " + by + ": no such key in " + where + "; compare by one of: " + list;
+}
+
+std::map<std::string, ParamValue> CellOf(const std::map<std::string, ParamValue>& m,
+                                         const std::vector<std::string>& keys) {
+  std::map<std::string, ParamValue> cell;
+  for (const auto& key : keys) {
+    auto it = m.find(key);
+    if (it != m.end()) cell.emplace(key, it->second);
+  }
+  return cell;
+}
+
+// Items grouped by cell (first-appearance order), then by the key's value.
+template <class T>
+struct Groups {
+  std::vector<std::map<std::string, ParamValue>> cells;
+  std::vector<std::vector<std::pair<ParamValue, std::vector<T>>>> by_value;
+
+  std::vector<T>& At(const std::map<std::string, ParamValue>& cell, const ParamValue& value) {
+    auto it = std::find(cells.begin(), cells.end(), cell);
+    size_t i = static_cast<size_t>(it - cells.begin());
+    if (it == cells.end()) {
+      cells.push_back(cell);
+      by_value.emplace_back();
     }
-    return l + tail + "\n";
-  };
-  std::string text = line(head, last_head);
-  for (size_t i = 0; i < rows.size(); ++i) text += line(rows[i], last[i]);
-  return text;
-}
-
-// Values grouped by cell without λ (cells in first-appearance order), then by λ ascending.
-template <class T>
-using ByCellAndLambda =
-    std::vector<std::pair<std::map<std::string, ParamValue>, std::map<double, std::vector<T>>>>;
-
-// Returns the group of `v`'s cell and λ in *cells, added if new.
-template <class T>
-std::vector<T>& GroupOf(ByCellAndLambda<T>* cells, const JobValue& v) {
-  std::map<std::string, ParamValue> key = v.cell;
-  key.erase("lambda");
-  auto it =
-      std::find_if(cells->begin(), cells->end(), [&](const auto& c) { return c.first == key; });
-  if (it == cells->end()) {
-    cells->emplace_back(std::move(key), std::map<double, std::vector<T>>{});
-    it = cells->end() - 1;
+    auto& values = by_value[i];
+    auto v = std::find_if(values.begin(), values.end(), [&](const auto& p) { return p.first == value; });
+    if (v == values.end()) {
+      values.emplace_back(value, std::vector<T>{});
+      return values.back().second;
+    }
+    return v->second;
   }
-  return it->second[v.lambda];
+  // Orders each cell's values as `levels`.
+  void Order(const std::vector<ParamValue>& levels) {
+    auto rank = [&](const ParamValue& v) {
+      return std::find(levels.begin(), levels.end(), v) - levels.begin();
+    };
+    for (auto& values : by_value)
+      std::stable_sort(values.begin(), values.end(),
+                       [&](const auto& a, const auto& b) { return rank(a.first) < rank(b.first); });
+  }
+};
+
+std::vector<ParamValue> Levels(const Keyed& k, const std::string& by) {
+  std::vector<const std::map<std::string, ParamValue>*> ptrs;
+  for (const auto& m : k.maps) ptrs.push_back(&m);
+  return KeyLevels(ptrs, by);
 }
 
-// Returns the paired test of late − early over one cell × λ's jobs.
-LearningTrend TestTrend(const std::map<std::string, ParamValue>& cell, double lambda,
+// Returns the paired test of late − early over one cell × value's jobs.
+LearningTrend TestTrend(const std::map<std::string, ParamValue>& cell, const ParamValue& value,
                         const std::vector<double>& early, const std::vector<double>& late,
                         const std::vector<double>& diff) {
   LearningTrend t;
   t.cell = cell;
-  t.lambda = lambda;
+  t.value = value;
   const int64_t n = static_cast<int64_t>(diff.size());
   t.early = Summarize(early.data(), n);
   t.late = Summarize(late.data(), n);
@@ -127,56 +194,90 @@ LearningTrend TestTrend(const std::map<std::string, ParamValue>& cell, double la
   return t;
 }
 
+std::vector<int64_t> EpisodesOf(const std::vector<JobValue>& values) {
+  std::set<int64_t> e;
+  for (const auto& v : values)
+    if (v.episodes > 0) e.insert(v.episodes);
+  return {e.begin(), e.end()};
+}
+
+TableValue Value(const std::map<std::string, ParamValue>& cell, const std::string& key) {
+  auto it = cell.find(key);
+  return it == cell.end() ? TableValue() : ToTableValue(it->second);
+}
+
+nlohmann::json SweepsJson(const std::vector<std::string>& sweeps) {
+  return sweeps.size() == 1 ? nlohmann::json(sweeps[0]) : nlohmann::json(sweeps);
+}
+
 }  // namespace
 
-std::string CompareVerdict(const LambdaComparison& c) {
-  const std::string la = "λ=" + ShortNumber(c.lambda_a), lb = "λ=" + ShortNumber(c.lambda_b);
+std::string CompareVerdict(const Comparison& c, const std::string& by) {
+  const std::string label = KeyLabel(by);
+  const std::string la = label + "=" + CellValueText(c.value_a),
+                    lb = label + "=" + CellValueText(c.value_b);
   const WelchResult& w = c.welch;
   if (!w.valid)
     return "too few seeds to test (" + std::to_string(c.a.n) + " and " + std::to_string(c.b.n) +
            " values; need at least 2 each)";
   char ci[32];
   std::snprintf(ci, sizeof ci, "%.4g", w.ci95);
-  if (std::isnan(c.better))
+  if (c.better == 0)
     return "no significant difference (" + lb + " − " + la + ": " + Signed(w.diff) + " ± " + ci +
            ", " + PText(w.p) + ")";
-  const bool b_better = c.better == c.lambda_b;
+  const bool b_better = c.better > 0;
   return (b_better ? lb + " better than " + la : la + " better than " + lb) + " (diff " +
          Signed(b_better ? w.diff : -w.diff) + " ± " + ci + ", " + PText(w.p) + ")";
 }
 
-StatusOr<std::vector<LambdaComparison>> CompareLambdas(const std::vector<JobValue>& values) {
-  ByCellAndLambda<double> cells;
-  for (const JobValue& v : values) {
-    if (std::isnan(v.value) || std::isnan(v.lambda)) continue;
-    GroupOf(&cells, v).push_back(v.value);
+StatusOr<ComparisonSet> CompareBy(const std::vector<JobValue>& values, const std::string& by,
+                                  const SweepKeys& keys) {
+  const Keyed k = KeyJobs(values, by, keys);
+  if (const std::string p = ByProblem(k, by); !p.empty()) return Status::InvalidArgument(p);
+  Groups<double> groups;
+  for (size_t i = 0; i < values.size(); ++i) {
+    if (std::isnan(values[i].value)) continue;
+    auto it = k.maps[i].find(by);
+    if (it == k.maps[i].end()) continue;
+    groups.At(CellOf(k.maps[i], k.cell_keys), it->second).push_back(values[i].value);
   }
-  std::vector<LambdaComparison> out;
-  for (const auto& [cell, by_lambda] : cells) {
-    for (auto a = by_lambda.begin(); a != by_lambda.end(); ++a) {
-      for (auto b = std::next(a); b != by_lambda.end(); ++b) {
-        LambdaComparison c;
-        c.cell = cell;
-        c.lambda_a = a->first;
-        c.lambda_b = b->first;
-        c.a = Summarize(a->second.data(), static_cast<int64_t>(a->second.size()));
-        c.b = Summarize(b->second.data(), static_cast<int64_t>(b->second.size()));
+  groups.Order(Levels(k, by));
+  ComparisonSet set;
+  set.by = by;
+  set.cell_keys = k.cell_keys;
+  for (size_t ci = 0; ci < groups.cells.size(); ++ci) {
+    const auto& levels = groups.by_value[ci];
+    for (size_t a = 0; a < levels.size(); ++a) {
+      for (size_t b = a + 1; b < levels.size(); ++b) {
+        Comparison c;
+        c.cell = groups.cells[ci];
+        c.value_a = levels[a].first;
+        c.value_b = levels[b].first;
+        const auto &xa = levels[a].second, &xb = levels[b].second;
+        c.a = Summarize(xa.data(), static_cast<int64_t>(xa.size()));
+        c.b = Summarize(xb.data(), static_cast<int64_t>(xb.size()));
         c.welch = WelchTest(c.a, c.b);
-        c.better = std::nan("");
         if (c.welch.valid && c.welch.p < kCompareAlpha && c.welch.diff != 0.0)
-          c.better = c.welch.diff > 0 ? c.lambda_b : c.lambda_a;
-        c.verdict = CompareVerdict(c);
-        out.push_back(std::move(c));
+          c.better = c.welch.diff > 0 ? 1 : -1;
+        c.verdict = CompareVerdict(c, by);
+        set.pairs.push_back(std::move(c));
       }
     }
   }
-  if (out.empty())
-    return Status::InvalidArgument(
-        "no cell has two λ values to compare (λ must be a [grid] key of the sweep)");
-  return out;
+  if (set.pairs.empty()) {
+    std::string msg = "no cell has two " + (by == "lambda" ? std::string("λ") : by) +
+                      " values to compare";
+    if (k.sweeps.size() > 1 && by != kSweepKey)
+      msg += " (with several sweeps, sweep is one of the cell keys: compare --by sweep pairs "
+             "their cells of equal parameters)";
+    else if (by == kSweepKey)
+      msg += " (no cell of one sweep has the parameters of a cell of another)";
+    return Status::InvalidArgument(msg);
+  }
+  return set;
 }
 
-std::string DescribeValueRule(const ValueRule& rule) {
+std::string DescribeValueRule(const ValueRule& rule, const std::vector<int64_t>& episodes) {
   const bool test = rule.metric == Metric::kTest;
   const std::string what = test ? "test return" : "train return";
   if (rule.at_episode >= 0) return what + " at episode " + std::to_string(rule.at_episode);
@@ -184,208 +285,207 @@ std::string DescribeValueRule(const ValueRule& rule) {
     return rule.last == 1
                ? "last test return of each job"
                : "mean of each job's last " + std::to_string(rule.last) + " test returns";
+  const bool shorter = std::any_of(episodes.begin(), episodes.end(),
+                                   [&](int64_t e) { return e < rule.last; });
+  if (shorter && episodes.size() == 1)  // every job has fewer episodes than the window
+    return "mean train return of each job's last " + std::to_string(episodes[0]) +
+           " episodes (all of them)";
+  if (shorter)
+    return "mean train return of each job's last " + std::to_string(rule.last) +
+           " episodes (all of them where it has fewer)";
   return "mean train return of each job's last " + std::to_string(rule.last) + " episodes";
+}
+
+StatusOr<Table> ComparisonTable(ResultsStore& store, const CompareOptions& options,
+                                const ValueRule& rule) {
+  auto values = ReadValues(store, options.sweeps, rule);
+  if (!values.ok()) return values.status();
+  auto cmp = CompareBy(*values, options.by, options.keys);
+  if (!cmp.ok())
+    return Status::InvalidArgument(Quoted(options.sweeps) + ": " + cmp.status().message());
+  const std::string& by = cmp->by;
+  const std::string desc = DescribeValueRule(rule, EpisodesOf(*values));
+  Table t;
+  t.notes.push_back(SweepsText(options.sweeps) + ": " + desc + "; Welch's t-test per pair of " +
+                    (by == "lambda" ? std::string("λ") : by + " values") +
+                    " in each cell, 95% CI of the difference, α = 0.05 (no correction for "
+                    "multiple comparisons)");
+  using F = TableColumn::Forms;
+  for (const auto& key : cmp->cell_keys) t.columns.push_back({key});
+  t.columns.push_back({by + "_a"});
+  t.columns.push_back({by + "_b"});
+  t.columns.push_back({"n_a", F::kAll, "", true});
+  t.columns.push_back({"n_b", F::kAll, "", true});
+  t.columns.push_back({"mean_a", F::kAll, "", true, 2});
+  t.columns.push_back({"mean_b", F::kAll, "", true, 2});
+  for (const char* name : {"sd_a", "sd_b", "diff", "ci95", "ci_low", "ci_high", "df", "p"})
+    t.columns.push_back({name, F::kDataOnly});
+  t.columns.push_back({"better_" + by, F::kDataOnly});
+  t.columns.push_back({"verdict"});
+  const double nan = std::nan("");
+  for (const auto& c : cmp->pairs) {
+    std::vector<TableValue> row;
+    for (const auto& key : cmp->cell_keys) row.push_back(Value(c.cell, key));
+    const WelchResult& w = c.welch;
+    row.push_back(ToTableValue(c.value_a));
+    row.push_back(ToTableValue(c.value_b));
+    row.push_back(c.a.n);
+    row.push_back(c.b.n);
+    row.push_back(c.a.mean);
+    row.push_back(c.b.mean);
+    row.push_back(c.a.n > 1 ? std::sqrt(c.a.variance) : nan);
+    row.push_back(c.b.n > 1 ? std::sqrt(c.b.variance) : nan);
+    row.push_back(w.diff);
+    row.push_back(w.valid ? w.ci95 : nan);
+    row.push_back(w.valid ? w.diff - w.ci95 : nan);
+    row.push_back(w.valid ? w.diff + w.ci95 : nan);
+    row.push_back(w.valid ? w.df : nan);
+    row.push_back(w.valid ? w.p : nan);
+    row.push_back(c.better > 0   ? ToTableValue(c.value_b)
+                  : c.better < 0 ? ToTableValue(c.value_a)
+                                 : TableValue());
+    row.push_back(c.verdict);
+    t.rows.push_back(std::move(row));
+  }
+  t.rows_name = "pairs";
+  t.meta = {{"sweep", SweepsJson(options.sweeps)},
+            {"by", by},
+            {"metric", rule.metric == Metric::kTest ? "test" : "train"},
+            {"value", desc},
+            {"test", "Welch two-sided t-test of mean(" + by + "_b) - mean(" + by + "_a)"},
+            {"alpha", kCompareAlpha}};
+  if (rule.at_episode >= 0)
+    t.meta["at_episode"] = rule.at_episode;
+  else
+    t.meta["last"] = rule.last;
+  return t;
+}
+
+Status WriteComparison(ResultsStore& store, const CompareOptions& options, const ValueRule& rule,
+                       ReportFormat format, std::FILE* out) {
+  auto t = ComparisonTable(store, options, rule);
+  if (!t.ok()) return t.status();
+  return WriteTable(*t, format, out);
 }
 
 Status WriteComparison(ResultsStore& store, const std::string& sweep, const ValueRule& rule,
                        ReportFormat format, std::FILE* out) {
-  auto values = ReadValues(store, sweep, rule);
-  if (!values.ok()) return values.status();
-  const bool test = rule.metric == Metric::kTest;
-  auto cmp = CompareLambdas(*values);
-  if (!cmp.ok()) return Status::InvalidArgument("sweep '" + sweep + "': " + cmp.status().message());
-  // The cell columns outermost first, as in the spec's grid.
-  std::vector<const std::map<std::string, ParamValue>*> cells;
-  for (const auto& v : *values) cells.push_back(&v.cell);
-  const std::vector<std::string> keys = OuterToInnerKeys(cells, {"lambda"});
-
-  std::string text;
-  if (format == ReportFormat::kJson) {
-    nlohmann::json pairs = nlohmann::json::array();
-    for (const auto& c : *cmp) {
-      const nlohmann::json cell = CellJson(c.cell);
-      const WelchResult& w = c.welch;
-      pairs.push_back({{"cell", cell},
-                       {"lambda_a", c.lambda_a},
-                       {"lambda_b", c.lambda_b},
-                       {"n_a", c.a.n},
-                       {"n_b", c.b.n},
-                       {"mean_a", c.a.mean},
-                       {"mean_b", c.b.mean},
-                       {"sd_a", JsonNumber(c.a.n > 1 ? std::sqrt(c.a.variance) : NAN)},
-                       {"sd_b", JsonNumber(c.b.n > 1 ? std::sqrt(c.b.variance) : NAN)},
-                       {"diff", w.diff},
-                       {"ci95", w.valid ? JsonNumber(w.ci95) : nlohmann::json()},
-                       {"df", w.valid ? JsonNumber(w.df) : nlohmann::json()},
-                       {"p", w.valid ? JsonNumber(w.p) : nlohmann::json()},
-                       {"better_lambda", JsonNumber(c.better)},
-                       {"verdict", c.verdict}});
-    }
-    nlohmann::json doc = {{"sweep", sweep},
-                          {"metric", test ? "test" : "train"},
-                          {"value", DescribeValueRule(rule)},
-                          {"test", "Welch two-sided t-test of mean(lambda_b) - mean(lambda_a)"},
-                          {"alpha", kCompareAlpha},
-                          {"pairs", pairs}};
-    if (rule.at_episode >= 0)
-      doc["at_episode"] = rule.at_episode;
-    else
-      doc["last"] = rule.last;
-    text = doc.dump(1) + "\n";
-  } else if (format == ReportFormat::kCsv) {
-    for (const auto& k : keys) text += CsvField(k) + ",";
-    text +=
-        "lambda_a,lambda_b,n_a,n_b,mean_a,mean_b,sd_a,sd_b,diff,ci95,ci_low,ci_high,df,p,"
-        "better_lambda,verdict\n";
-    for (const auto& c : *cmp) {
-      const WelchResult& w = c.welch;
-      for (const auto& k : keys) text += CsvField(CellValueText(c.cell, k)) + ",";
-      const double nan = std::nan("");
-      text += RoundTripNumber(c.lambda_a) + "," + RoundTripNumber(c.lambda_b) + "," +
-              std::to_string(c.a.n) + "," + std::to_string(c.b.n) + "," +
-              RoundTripNumber(c.a.mean) + "," + RoundTripNumber(c.b.mean) + "," +
-              RoundTripNumber(c.a.n > 1 ? std::sqrt(c.a.variance) : nan) + "," +
-              RoundTripNumber(c.b.n > 1 ? std::sqrt(c.b.variance) : nan) + "," +
-              RoundTripNumber(w.diff) + "," + RoundTripNumber(w.valid ? w.ci95 : nan) + "," +
-              RoundTripNumber(w.valid ? w.diff - w.ci95 : nan) + "," +
-              RoundTripNumber(w.valid ? w.diff + w.ci95 : nan) + "," +
-              RoundTripNumber(w.valid ? w.df : nan) + "," + RoundTripNumber(w.valid ? w.p : nan) +
-              "," + RoundTripNumber(c.better) + "," + CsvField(c.verdict) + "\n";
-    }
-  } else {
-    text = "sweep " + sweep + ": " + DescribeValueRule(rule) +
-           "; Welch's t-test per pair of λ in each cell, 95% CI of the difference, α = 0.05 "
-           "(no correction for multiple comparisons)\n";
-    std::vector<std::string> head = keys;
-    for (const char* h : {"lambda_a", "lambda_b", "n_a", "n_b", "mean_a", "mean_b"})
-      head.push_back(h);
-    std::vector<std::vector<std::string>> rows;
-    for (const auto& c : *cmp) {
-      std::vector<std::string> r;
-      for (const auto& k : keys) r.push_back(CellValueText(c.cell, k));
-      char a[32], b[32];
-      std::snprintf(a, sizeof a, "%.2f", c.a.mean);
-      std::snprintf(b, sizeof b, "%.2f", c.b.mean);
-      for (std::string s : {ShortNumber(c.lambda_a), ShortNumber(c.lambda_b), std::to_string(c.a.n),
-                            std::to_string(c.b.n), std::string(a), std::string(b)})
-        r.push_back(std::move(s));
-      rows.push_back(std::move(r));
-    }
-    std::vector<std::string> verdicts;
-    for (const auto& c : *cmp) verdicts.push_back(c.verdict);
-    text += Table(head, "verdict", rows, verdicts, keys.size() + 2);  // numbers right-aligned
-  }
-  return WriteAll(out, text);
+  CompareOptions o;
+  o.sweeps = {sweep};
+  return WriteComparison(store, o, rule, format, out);
 }
 
-StatusOr<std::vector<LearningTrend>> CompareEarlyLate(const std::vector<JobValue>& early,
-                                                      const std::vector<JobValue>& late) {
+StatusOr<TrendSet> CompareEarlyLate(const std::vector<JobValue>& early,
+                                    const std::vector<JobValue>& late, const std::string& by,
+                                    const SweepKeys& keys) {
   if (early.size() != late.size())
     return Status::InvalidArgument("early and late values are not of the same jobs");
-  ByCellAndLambda<std::pair<double, double>> cells;  // (early, late) per job
+  for (size_t i = 0; i < early.size(); ++i)
+    if (early[i].seed != late[i].seed || early[i].cell != late[i].cell ||
+        early[i].sweep != late[i].sweep)
+      return Status::InvalidArgument("early and late values are not of the same jobs");
+  const Keyed k = KeyJobs(early, by, keys);
+  const bool known = by == kSweepKey
+                         ? k.sweeps.size() > 1
+                         : std::any_of(k.maps.begin(), k.maps.end(),
+                                       [&](const auto& m) { return m.count(by) > 0; });
+  if (!known && !early.empty()) {
+    std::string list;
+    for (const auto& v : k.varied) list += (list.empty() ? "" : ", ") + v;
+    return Status::InvalidArgument("--by " + by + ": no such key in " + SweepsText(k.sweeps) +
+                                   (list.empty() ? "" : "; one of: " + list));
+  }
+  Groups<std::pair<double, double>> groups;  // (early, late) per job
   for (size_t i = 0; i < early.size(); ++i) {
     const JobValue &a = early[i], &b = late[i];
-    if (a.seed != b.seed || a.cell != b.cell)
-      return Status::InvalidArgument("early and late values are not of the same jobs");
-    if (std::isnan(a.value) || std::isnan(b.value) || std::isnan(a.lambda)) continue;
-    GroupOf(&cells, a).emplace_back(a.value, b.value);
+    if (std::isnan(a.value) || std::isnan(b.value)) continue;
+    auto it = k.maps[i].find(by);
+    if (it == k.maps[i].end()) continue;
+    groups.At(CellOf(k.maps[i], k.cell_keys), it->second).emplace_back(a.value, b.value);
   }
-  std::vector<LearningTrend> out;
-  for (const auto& [cell, by_lambda] : cells) {
-    for (const auto& [lambda, pairs] : by_lambda) {
+  groups.Order(Levels(k, by));
+  TrendSet set;
+  set.by = by;
+  set.cell_keys = k.cell_keys;
+  for (size_t ci = 0; ci < groups.cells.size(); ++ci) {
+    for (const auto& [value, pairs] : groups.by_value[ci]) {
       std::vector<double> e, l, d;
       for (const auto& [x, y] : pairs) {
         e.push_back(x);
         l.push_back(y);
         d.push_back(y - x);
       }
-      out.push_back(TestTrend(cell, lambda, e, l, d));
+      set.trends.push_back(TestTrend(groups.cells[ci], value, e, l, d));
     }
   }
-  if (out.empty()) return Status::InvalidArgument("no job has both early and late values");
-  return out;
+  if (set.trends.empty()) return Status::InvalidArgument("no job has both early and late values");
+  return set;
 }
 
-Status WriteTrend(ResultsStore& store, const std::string& sweep, Metric metric, int64_t window,
-                  ReportFormat format, std::FILE* out) {
+Status WriteTrend(ResultsStore& store, const CompareOptions& options, Metric metric,
+                  int64_t window, ReportFormat format, std::FILE* out) {
   if (window < 1) return Status::InvalidArgument("--window: must be >= 1");
   ValueRule first, last;
   first.metric = last.metric = metric;
   first.last = last.last = window;
   first.from_start = true;
-  auto early = ReadValues(store, sweep, first);
+  auto early = ReadValues(store, options.sweeps, first);
   if (!early.ok()) return early.status();
-  auto late = ReadValues(store, sweep, last);
+  auto late = ReadValues(store, options.sweeps, last);
   if (!late.ok()) return late.status();
-  auto trends = CompareEarlyLate(*early, *late);
+  auto trends = CompareEarlyLate(*early, *late, options.by, options.keys);
   if (!trends.ok())
-    return Status::InvalidArgument("sweep '" + sweep + "': " + trends.status().message());
+    return Status::InvalidArgument(Quoted(options.sweeps) + ": " + trends.status().message());
   const bool test = metric == Metric::kTest;
   const std::string unit = test ? " test returns" : " episodes";
   const std::string what = std::string(test ? "test" : "train") +
                            " return, mean of each job's first " + std::to_string(window) + unit +
                            " (early) against its last " + std::to_string(window) + unit + " (late)";
-  std::vector<const std::map<std::string, ParamValue>*> cells;
-  for (const auto& v : *early) cells.push_back(&v.cell);
-  const std::vector<std::string> keys = OuterToInnerKeys(cells, {"lambda"});
-  std::string text;
-  if (format == ReportFormat::kJson) {
-    nlohmann::json rows = nlohmann::json::array();
-    for (const auto& t : *trends) {
-      const nlohmann::json cell = CellJson(t.cell);
-      rows.push_back({{"cell", cell},
-                      {"lambda", JsonNumber(t.lambda)},
-                      {"n", t.diff.n},
-                      {"early", t.early.mean},
-                      {"late", t.late.mean},
-                      {"diff", t.diff.mean},
-                      {"ci95", t.valid ? JsonNumber(t.ci95) : nlohmann::json()},
-                      {"p", t.valid ? JsonNumber(t.p) : nlohmann::json()},
-                      {"verdict", t.verdict}});
-    }
-    text = nlohmann::json({{"sweep", sweep},
-                           {"metric", test ? "test" : "train"},
-                           {"value", what},
-                           {"window", window},
-                           {"test", "paired two-sided t-test of mean(late - early)"},
-                           {"alpha", kCompareAlpha},
-                           {"trends", rows}})
-               .dump(1) +
-           "\n";
-  } else if (format == ReportFormat::kCsv) {
-    for (const auto& k : keys) text += CsvField(k) + ",";
-    text += "lambda,n,early,late,diff,ci95,ci_low,ci_high,p,verdict\n";
-    const double nan = std::nan("");
-    for (const auto& t : *trends) {
-      for (const auto& k : keys) text += CsvField(CellValueText(t.cell, k)) + ",";
-      text += RoundTripNumber(t.lambda) + "," + std::to_string(t.diff.n) + "," +
-              RoundTripNumber(t.early.mean) + "," + RoundTripNumber(t.late.mean) + "," +
-              RoundTripNumber(t.diff.mean) + "," + RoundTripNumber(t.valid ? t.ci95 : nan) + "," +
-              RoundTripNumber(t.valid ? t.diff.mean - t.ci95 : nan) + "," +
-              RoundTripNumber(t.valid ? t.diff.mean + t.ci95 : nan) + "," +
-              RoundTripNumber(t.valid ? t.p : nan) + "," + CsvField(t.verdict) + "\n";
-    }
-  } else {
-    text = "sweep " + sweep + ": " + what + "; paired t-test per cell and λ, 95% CI, α = 0.05\n";
-    std::vector<std::string> head = keys;
-    for (const char* h : {"lambda", "n", "early", "late"}) head.push_back(h);
-    std::vector<std::vector<std::string>> rows;
-    std::vector<std::string> verdicts;
-    for (const auto& t : *trends) {
-      std::vector<std::string> r;
-      for (const auto& k : keys) r.push_back(CellValueText(t.cell, k));
-      char e[32], l[32];
-      std::snprintf(e, sizeof e, "%.2f", t.early.mean);
-      std::snprintf(l, sizeof l, "%.2f", t.late.mean);
-      for (std::string v : {std::isnan(t.lambda) ? std::string() : ShortNumber(t.lambda),
-                            std::to_string(t.diff.n), std::string(e), std::string(l)})
-        r.push_back(std::move(v));
-      rows.push_back(std::move(r));
-      verdicts.push_back(t.verdict);
-    }
-    text += Table(head, "verdict", rows, verdicts, keys.size() + 1);
+  const std::string& by = trends->by;
+  Table t;
+  t.notes.push_back(SweepsText(options.sweeps) + ": " + what + "; paired t-test per cell and " +
+                    KeyLabel(by) + ", 95% CI, α = 0.05");
+  using F = TableColumn::Forms;
+  for (const auto& key : trends->cell_keys) t.columns.push_back({key});
+  t.columns.push_back({by});
+  t.columns.push_back({"n", F::kAll, "", true});
+  t.columns.push_back({"early", F::kAll, "", true, 2});
+  t.columns.push_back({"late", F::kAll, "", true, 2});
+  for (const char* name : {"diff", "ci95", "ci_low", "ci_high", "p"})
+    t.columns.push_back({name, F::kDataOnly});
+  t.columns.push_back({"verdict"});
+  const double nan = std::nan("");
+  for (const auto& tr : trends->trends) {
+    std::vector<TableValue> row;
+    for (const auto& key : trends->cell_keys) row.push_back(Value(tr.cell, key));
+    row.push_back(ToTableValue(tr.value));
+    row.push_back(tr.diff.n);
+    row.push_back(tr.early.mean);
+    row.push_back(tr.late.mean);
+    row.push_back(tr.diff.mean);
+    row.push_back(tr.valid ? tr.ci95 : nan);
+    row.push_back(tr.valid ? tr.diff.mean - tr.ci95 : nan);
+    row.push_back(tr.valid ? tr.diff.mean + tr.ci95 : nan);
+    row.push_back(tr.valid ? tr.p : nan);
+    row.push_back(tr.verdict);
+    t.rows.push_back(std::move(row));
   }
-  return WriteAll(out, text);
+  t.rows_name = "trends";
+  t.meta = {{"sweep", SweepsJson(options.sweeps)},
+            {"by", by},
+            {"metric", test ? "test" : "train"},
+            {"value", what},
+            {"window", window},
+            {"test", "paired two-sided t-test of mean(late - early)"},
+            {"alpha", kCompareAlpha}};
+  return WriteTable(t, format, out);
+}
+
+Status WriteTrend(ResultsStore& store, const std::string& sweep, Metric metric, int64_t window,
+                  ReportFormat format, std::FILE* out) {
+  CompareOptions o;
+  o.sweeps = {sweep};
+  return WriteTrend(store, o, metric, window, format, out);
 }
 
 }  // namespace dpw

@@ -5,6 +5,16 @@
 #include <utility>
 
 namespace dpw {
+namespace {
+
+bool IsNumber(const ParamValue& v) { return !std::holds_alternative<std::string>(v); }
+
+double AsDouble(const ParamValue& v) {
+  if (const auto* i = std::get_if<int64_t>(&v)) return static_cast<double>(*i);
+  return std::get<double>(v);
+}
+
+}  // namespace
 
 std::vector<std::string> OuterToInnerKeys(
     const std::vector<const std::map<std::string, ParamValue>*>& cells,
@@ -28,6 +38,100 @@ std::vector<std::string> OuterToInnerKeys(
   std::vector<std::string> out;
   for (auto& [n, k] : changes) out.push_back(std::move(k));
   return out;
+}
+
+std::map<std::string, ParamValue> WithSweep(const std::map<std::string, ParamValue>& params,
+                                            const std::string& sweep) {
+  std::map<std::string, ParamValue> m = params;
+  m[kSweepKey] = sweep;
+  return m;
+}
+
+std::vector<std::string> VariedKeys(const std::vector<const std::map<std::string, ParamValue>*>& items,
+                                    const std::vector<std::string>& order) {
+  std::set<std::string> varied;
+  if (!items.empty()) {
+    std::set<std::string> keys;
+    for (const auto* m : items)
+      for (const auto& [k, v] : *m) keys.insert(k);
+    for (const auto& k : keys) {
+      const auto first = items[0]->find(k);
+      for (const auto* m : items) {
+        const auto it = m->find(k);
+        if (it == m->end() || first == items[0]->end() || !(it->second == first->second)) {
+          varied.insert(k);
+          break;
+        }
+      }
+    }
+  }
+  std::vector<std::string> out;
+  auto take = [&](const std::string& k) {
+    if (varied.count(k) && std::find(out.begin(), out.end(), k) == out.end()) out.push_back(k);
+  };
+  take(kSweepKey);
+  for (const auto& k : order) take(k);
+  if (out.size() < varied.size()) {
+    std::vector<std::string> except = out;
+    std::vector<std::map<std::string, ParamValue>> rest;
+    rest.reserve(items.size());
+    for (const auto* m : items) {
+      std::map<std::string, ParamValue> r;
+      for (const auto& [k, v] : *m)
+        if (varied.count(k)) r.emplace(k, v);
+      rest.push_back(std::move(r));
+    }
+    std::vector<const std::map<std::string, ParamValue>*> ptrs;
+    for (const auto& r : rest) ptrs.push_back(&r);
+    for (const auto& k : OuterToInnerKeys(ptrs, except)) take(k);
+  }
+  return out;
+}
+
+std::vector<std::string> AllKeys(const std::vector<const std::map<std::string, ParamValue>*>& items,
+                                 const std::vector<std::string>& order) {
+  std::vector<std::string> out = order;
+  std::set<std::string> seen(order.begin(), order.end());
+  std::set<std::string> rest;
+  for (const auto* m : items)
+    for (const auto& [k, v] : *m)
+      if (!seen.count(k)) rest.insert(k);
+  out.insert(out.end(), rest.begin(), rest.end());
+  return out;
+}
+
+std::vector<ParamValue> KeyLevels(const std::vector<const std::map<std::string, ParamValue>*>& items,
+                                  const std::string& key) {
+  std::vector<ParamValue> levels;
+  for (const auto* m : items) {
+    auto it = m->find(key);
+    if (it == m->end()) continue;
+    if (std::find(levels.begin(), levels.end(), it->second) == levels.end())
+      levels.push_back(it->second);
+  }
+  const bool numbers = std::all_of(levels.begin(), levels.end(), IsNumber);
+  if (numbers)
+    std::stable_sort(levels.begin(), levels.end(),
+                     [](const ParamValue& a, const ParamValue& b) { return AsDouble(a) < AsDouble(b); });
+  return levels;
+}
+
+std::string KeyLabel(const std::string& key) { return key == "lambda" ? "λ" : key; }
+
+std::string JoinNames(const std::vector<std::string>& names) {
+  std::string s;
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (i > 0) s += i + 1 == names.size() ? " and " : ", ";
+    s += names[i];
+  }
+  return s;
+}
+
+std::string SweepsText(const std::vector<std::string>& sweeps) {
+  if (sweeps.size() == 1) return "sweep " + sweeps[0];
+  std::string s = "sweeps ";
+  for (size_t i = 0; i < sweeps.size(); ++i) s += (i ? ", " : "") + sweeps[i];
+  return s;
 }
 
 }  // namespace dpw

@@ -7,6 +7,8 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <map>
+#include <memory>
 #include <set>
 #include <vector>
 
@@ -17,77 +19,125 @@
 namespace dpw {
 namespace {
 
-std::vector<std::string> CellKeys(const std::vector<CellResult>& cells) {
-  std::set<std::string> keys;
-  for (const auto& c : cells)
-    for (const auto& [k, v] : c.cell) keys.insert(k);
-  return {keys.begin(), keys.end()};
+nlohmann::json SweepsJson(const std::vector<std::string>& sweeps) {
+  return sweeps.size() == 1 ? nlohmann::json(sweeps[0]) : nlohmann::json(sweeps);
+}
+
+std::string MeanCi(int64_t n, double mean, double ci) {
+  if (n == 0 || std::isnan(mean)) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.2f ± %.2f", mean, ci);
+  return buf;
+}
+
+TableValue ValueOf(const std::map<std::string, ParamValue>& m, const std::string& key) {
+  auto it = m.find(key);
+  return it == m.end() ? TableValue() : ToTableValue(it->second);
+}
+
+// The window text of `results`: the real one when jobs are shorter than `window`.
+std::string WindowText(int64_t window, const std::set<int64_t>& episodes) {
+  const bool shorter =
+      std::any_of(episodes.begin(), episodes.end(), [&](int64_t e) { return e < window; });
+  if (shorter && episodes.size() == 1)
+    return "the last " + std::to_string(*episodes.begin()) + " episodes (all of them)";
+  if (shorter)
+    return "the last " + std::to_string(window) + " episodes (all of them where it has fewer)";
+  return "the last " + std::to_string(window) + " episodes";
 }
 
 }  // namespace
 
+StatusOr<Table> ResultsTable(ResultsStore& store, const ReportOptions& options) {
+  std::vector<CellResult> cells;
+  for (const auto& sweep : options.sweeps) {
+    auto c = store.CellResults(sweep, options.window);
+    if (!c.ok()) return c.status();
+    for (auto& r : *c) cells.push_back(std::move(r));
+  }
+  const bool several = options.sweeps.size() > 1;
+  std::vector<std::map<std::string, ParamValue>> keyed;
+  std::vector<const std::map<std::string, ParamValue>*> params, keyed_ptrs;
+  std::set<int64_t> episodes;
+  bool any_test = false;
+  for (const auto& c : cells) {
+    keyed.push_back(several ? WithSweep(c.params, c.sweep) : c.params);
+    params.push_back(&c.params);
+    if (c.episodes > 0) episodes.insert(c.episodes);
+    any_test |= c.n_test > 0;
+  }
+  for (const auto& k : keyed) keyed_ptrs.push_back(&k);
+  const std::vector<std::string> varied = VariedKeys(keyed_ptrs, options.keys.spec);
+  const std::vector<std::string> all = AllKeys(params, options.keys.params);
+
+  using F = TableColumn::Forms;
+  Table t;
+  const std::string window = WindowText(options.window, episodes);
+  t.notes.push_back(SweepsText(options.sweeps) + ": final return = each job's mean train return over " +
+                    window + "; mean ± 95% CI (Student t) over the done seeds");
+  if (!cells.empty()) {
+    std::string fixed;
+    for (const auto& k : all) {
+      if (std::find(varied.begin(), varied.end(), k) != varied.end()) continue;
+      auto it = cells[0].params.find(k);
+      if (it == cells[0].params.end()) continue;
+      fixed += (fixed.empty() ? "" : ", ") + k + "=" + ParamValueToDisplayString(it->second);
+    }
+    if (!fixed.empty()) t.notes.push_back("fixed: " + fixed);
+  }
+  t.columns.push_back({kSweepKey, several ? F::kAll : F::kDataOnly});
+  for (const auto& k : varied)
+    if (k != kSweepKey) t.columns.push_back({k, F::kTextOnly});
+  for (const auto& k : all) t.columns.push_back({k, F::kDataOnly});
+  t.columns.push_back({"seeds_done", F::kAll, "seeds", true});
+  t.columns.push_back({"final_window", F::kDataOnly});
+  t.columns.push_back({"final", F::kTextOnly, "final return", true});
+  for (const char* n : {"final_mean", "final_stddev", "final_ci95", "test_n", "test_mean",
+                        "test_stddev", "test_ci95"})
+    t.columns.push_back({n, F::kDataOnly});
+  if (any_test) t.columns.push_back({"test", F::kTextOnly, "test return", true});
+  const double nan = std::nan("");
+  for (size_t i = 0; i < cells.size(); ++i) {
+    const CellResult& c = cells[i];
+    std::vector<TableValue> row;
+    row.push_back(c.sweep);
+    for (const auto& k : varied)
+      if (k != kSweepKey) row.push_back(ValueOf(keyed[i], k));
+    for (const auto& k : all) row.push_back(ValueOf(c.params, k));
+    row.push_back(c.seeds_done);
+    row.push_back(c.episodes > 0 ? TableValue(std::min(options.window, c.episodes)) : TableValue());
+    row.push_back(MeanCi(c.seeds_done, c.mean, c.ci95));
+    row.push_back(c.mean);
+    row.push_back(c.stddev);
+    row.push_back(c.ci95);
+    row.push_back(c.n_test);
+    row.push_back(c.n_test > 0 ? c.mean_test : nan);
+    row.push_back(c.n_test > 0 ? c.stddev_test : nan);
+    row.push_back(c.n_test > 0 ? c.ci95_test : nan);
+    if (any_test) row.push_back(MeanCi(c.n_test, c.mean_test, c.ci95_test));
+    t.rows.push_back(std::move(row));
+  }
+  t.empty_note = "(no finished jobs yet)";
+  t.rows_name = "cells";
+  t.meta = {{"sweep", SweepsJson(options.sweeps)},
+            {"window", options.window},
+            {"value", "each job's mean train return over " + window}};
+  return t;
+}
+
+Status WriteResults(ResultsStore& store, const ReportOptions& options, ReportFormat format,
+                    std::FILE* out) {
+  auto t = ResultsTable(store, options);
+  if (!t.ok()) return t.status();
+  return WriteTable(*t, format, out);
+}
+
 Status WriteResults(ResultsStore& store, const std::string& sweep, ReportFormat format,
                     int64_t window, std::FILE* out) {
-  auto cells = store.CellResults(sweep, window);
-  if (!cells.ok()) return cells.status();
-  const auto keys = CellKeys(*cells);
-  bool any_test = false;
-  for (const auto& c : *cells) any_test |= !std::isnan(c.mean_test);
-  std::string text;
-  if (format == ReportFormat::kJson) {
-    nlohmann::json arr = nlohmann::json::array();
-    for (const auto& c : *cells) {
-      const nlohmann::json cell = CellJson(c.cell);
-      nlohmann::json row = {{"cell", cell}, {"seeds_done", c.seeds_done}, {"final_mean", c.mean},
-                            {"final_stddev", c.stddev}, {"final_ci95", c.ci95}};
-      if (any_test) {
-        row["test_mean"] = std::isnan(c.mean_test) ? nlohmann::json() : nlohmann::json(c.mean_test);
-        row["test_ci95"] = std::isnan(c.ci95_test) ? nlohmann::json() : nlohmann::json(c.ci95_test);
-      }
-      arr.push_back(row);
-    }
-    text = nlohmann::json({{"sweep", sweep}, {"window", window}, {"cells", arr}}).dump(1) + "\n";
-  } else if (format == ReportFormat::kCsv) {
-    for (const auto& k : keys) text += k + ",";
-    text += "seeds_done,final_mean,final_stddev,final_ci95";
-    text += any_test ? ",test_mean,test_ci95\n" : "\n";
-    for (const auto& c : *cells) {
-      for (const auto& k : keys) {
-        auto it = c.cell.find(k);
-        text += (it == c.cell.end() ? "" : CsvField(ParamValueToString(it->second))) + ",";
-      }
-      text += std::to_string(c.seeds_done) + "," + RoundTripNumber(c.mean) + "," + RoundTripNumber(c.stddev) + "," + RoundTripNumber(c.ci95);
-      if (any_test) text += "," + RoundTripNumber(c.mean_test) + "," + RoundTripNumber(c.ci95_test);
-      text += "\n";
-    }
-  } else {
-    char buf[256];
-    std::string head;
-    for (const auto& k : keys) {
-      std::snprintf(buf, sizeof buf, "%-12s ", k.c_str());
-      head += buf;
-    }
-    std::snprintf(buf, sizeof buf, "%6s  %-24s", "seeds", ("final return (last " + std::to_string(window) + ")").c_str());
-    head += buf;
-    if (any_test) head += "  test return";
-    text = head + "\n";
-    for (const auto& c : *cells) {
-      for (const auto& k : keys) {
-        std::snprintf(buf, sizeof buf, "%-12s ", CellValueText(c.cell, k).c_str());
-        text += buf;
-      }
-      std::snprintf(buf, sizeof buf, "%6lld  %10.2f ± %-10.2f", static_cast<long long>(c.seeds_done),
-                    c.mean, c.ci95);
-      text += buf;
-      if (any_test && !std::isnan(c.mean_test)) {
-        std::snprintf(buf, sizeof buf, "  %10.2f ± %.2f", c.mean_test, c.ci95_test);
-        text += buf;
-      }
-      text += "\n";
-    }
-    if (cells->empty()) text += "(no finished jobs yet)\n";
-  }
-  return WriteAll(out, text);
+  ReportOptions o;
+  o.sweeps = {sweep};
+  o.window = window;
+  return WriteResults(store, o, format, out);
 }
 
 std::string AgeText(double seconds) {
@@ -172,50 +222,55 @@ Status WriteStatus(ResultsStore& store, const SweepRecord& sweep, std::FILE* out
   return WriteAll(out, buf);
 }
 
+Status WriteExport(ResultsStore& store, const ReportOptions& options, ReportFormat format,
+                   std::FILE* out) {
+  std::vector<std::string> params = options.keys.params;
+  Table t;  // the columns; rows are streamed
+  t.rows_name.clear();
+  std::unique_ptr<TableStreamWriter> w;
+  auto begin = [&]() -> Status {
+    for (const char* c : {"sweep", "job_id", "seed"}) t.columns.push_back({c});
+    for (const auto& k : params) t.columns.push_back({k});
+    for (const char* c : {"episode", "train_return", "test_return", "steps", "n_states", "n_actions"})
+      t.columns.push_back({c});
+    w = std::make_unique<TableStreamWriter>(t, format, out);
+    return w->Begin();
+  };
+  std::vector<TableValue> row;
+  for (const auto& sweep : options.sweeps) {
+    Status st = store.ExportCurves(sweep, [&](const ExportRow& r) -> Status {
+      if (!w) {
+        if (params.empty())
+          for (const auto& [k, v] : r.params) params.push_back(k);
+        if (Status s = begin(); !s.ok()) return s;
+      }
+      const EpisodeStats& e = r.stats;
+      row.clear();
+      row.push_back(r.sweep);
+      row.push_back(r.job_id);
+      row.push_back(static_cast<int64_t>(r.seed));
+      for (const auto& k : params) row.push_back(ValueOf(r.params, k));
+      row.push_back(e.episode);
+      row.push_back(e.train_return);
+      row.push_back(e.has_test() ? TableValue(e.test_return) : TableValue());
+      row.push_back(e.steps);
+      row.push_back(e.n_states);
+      row.push_back(e.n_actions);
+      return w->Row(row);
+    });
+    if (!st.ok()) return st;
+  }
+  if (!w) {
+    if (Status s = begin(); !s.ok()) return s;
+  }
+  return w->End();
+}
+
 Status WriteExport(ResultsStore& store, const std::string& sweep, ReportFormat format,
                    std::FILE* out) {
-  bool first = true;
-  std::vector<std::string> keys;
-  if (format == ReportFormat::kJson) {
-    if (Status s = WriteAll(out, "["); !s.ok()) return s;
-  }
-  Status st = store.ExportCurves(sweep, [&](const ExportRow& r) -> Status {
-    const EpisodeStats& e = r.stats;
-    if (format == ReportFormat::kJson) {
-      nlohmann::json o = {{"job_id", r.job_id}, {"seed", r.seed}};
-      for (const auto& [k, v] : r.cell) o[k] = ParamJson(v);
-      o["episode"] = e.episode;
-      o["train_return"] = e.train_return;
-      o["test_return"] = e.has_test() ? nlohmann::json(e.test_return) : nlohmann::json();
-      o["steps"] = e.steps;
-      o["n_states"] = e.n_states;
-      o["n_actions"] = e.n_actions;
-      const std::string s = (first ? "\n" : ",\n") + o.dump();
-      first = false;
-      return WriteAll(out, s);
-    }
-    std::string line;
-    if (first) {
-      for (const auto& [k, v] : r.cell) keys.push_back(k);
-      line = "job_id,seed,";
-      for (const auto& k : keys) line += k + ",";
-      line += "episode,train_return,test_return,steps,n_states,n_actions\n";
-      first = false;
-    }
-    line += r.job_id + "," + std::to_string(r.seed) + ",";
-    for (const auto& k : keys) {
-      auto it = r.cell.find(k);
-      line += (it == r.cell.end() ? "" : CsvField(ParamValueToString(it->second))) + ",";
-    }
-    line += std::to_string(e.episode) + "," + RoundTripNumber(e.train_return) + "," +
-            (e.has_test() ? RoundTripNumber(e.test_return) : "") + "," + std::to_string(e.steps) + "," +
-            std::to_string(e.n_states) + "," + std::to_string(e.n_actions) + "\n";
-    return WriteAll(out, line);
-  });
-  if (!st.ok()) return st;
-  if (format == ReportFormat::kJson) return WriteAll(out, first ? "]\n" : "\n]\n");
-  if (first) return WriteAll(out, "job_id,seed,episode,train_return,test_return,steps,n_states,n_actions\n");
-  return Status::Ok();
+  ReportOptions o;
+  o.sweeps = {sweep};
+  return WriteExport(store, o, format, out);
 }
 
 }  // namespace dpw

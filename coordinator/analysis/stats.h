@@ -1,18 +1,18 @@
-// Small exact statistics for comparing λ values: Student's t distribution for any
-// (non-integer) degrees of freedom, and Welch's unequal-variance t-test. Pure functions.
+// Small exact statistics for comparisons: sample summaries and Welch's unequal-variance
+// t-test, over Student's t distribution for any (non-integer) degrees of freedom. Pure
+// functions.
 #pragma once
 
 #include <cstdint>
 
+#include "coordinator/store/student_t.h"
+
 namespace dpw {
 
-// Returns P(T ≤ t) for Student's t with `df` > 0 degrees of freedom (regularized
-// incomplete beta by continued fraction; absolute error below 1e-13). NaN for df ≤ 0.
-double StudentTCdf(double t, double df);
-
-// Returns the t with StudentTCdf(t, df) = p, for 0 < p < 1 and df > 0 (bisection to full
-// double precision of the CDF). NaN outside that domain.
-double StudentTQuantile(double p, double df);
+// Student's t CDF and quantile: the store's (coordinator/store/student_t.h), the one
+// source of t values for the reports and the DB's t95 table.
+using store::StudentTCdf;
+using store::StudentTQuantile;
 
 // Summary of one sample: size, mean and sample variance (n − 1 denominator). Value type.
 struct SampleSummary {

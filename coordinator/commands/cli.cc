@@ -1,5 +1,6 @@
 #include "coordinator/commands/cli.h"
 
+#include <algorithm>
 #include <cstdio>
 
 #include "common/sweep_spec.h"
@@ -14,7 +15,15 @@ int Fail(const std::string& msg, int code) {
 
 void AddDbFlags(CLI::App* c, DbFlags* f, SweepOption sweep) {
   c->add_option("--db", f->db, "results DB file")->capture_default_str();
-  if (sweep != SweepOption::kNone) {
+  if (sweep == SweepOption::kManyOptional || sweep == SweepOption::kManyRequired) {
+    const bool required = sweep == SweepOption::kManyRequired;
+    auto* o = c->add_option("--sweep", f->sweeps,
+                            std::string(required ? "sweep name" : "sweep name (default: the newest "
+                                                                  "sweep in the DB)") +
+                                "; repeat it to report on several sweeps together");
+    if (required) o->required();
+    o->check(CLI::Validator([](std::string& v) { return SweepNameProblem(v); }, "NAME"));
+  } else if (sweep != SweepOption::kNone) {
     const bool required = sweep == SweepOption::kRequired;
     auto* o =
         c->add_option("--sweep", f->sweep,
@@ -40,6 +49,44 @@ StatusOr<std::unique_ptr<ResultsStore>> OpenForSweep(DbFlags* f, ResultsStore::M
     if (!*s) return Status::NotFound(f->db + ": no sweep named '" + f->sweep + "'");
   }
   return store;
+}
+
+StatusOr<std::unique_ptr<ResultsStore>> OpenForSweeps(DbFlags* f, ResultsStore::Mode mode) {
+  f->sweep = f->sweeps.empty() ? std::string() : f->sweeps[0];
+  auto store = OpenForSweep(f, mode);
+  if (!store.ok()) return store.status();
+  if (f->sweeps.empty()) f->sweeps.push_back(f->sweep);
+  std::vector<std::string> unique;
+  for (const auto& name : f->sweeps) {
+    if (std::find(unique.begin(), unique.end(), name) != unique.end()) continue;
+    auto s = (*store)->GetSweep(name);
+    if (!s.ok()) return s.status();
+    if (!*s) return Status::NotFound(f->db + ": no sweep named '" + name + "'");
+    unique.push_back(name);
+  }
+  f->sweeps = unique;
+  return store;
+}
+
+SweepKeys KeysOf(ResultsStore& store, const std::vector<std::string>& sweeps) {
+  SweepKeys keys;
+  auto add = [](std::vector<std::string>* to, const std::string& k) {
+    if (std::find(to->begin(), to->end(), k) == to->end()) to->push_back(k);
+  };
+  for (const auto& name : sweeps) {
+    auto rec = store.GetSweep(name);
+    if (!rec.ok() || !*rec) continue;
+    if (const TaskSchema* task = FindTask((*rec)->task))
+      for (const auto& d : JobParamDefs(*task)) add(&keys.params, d.name);
+    auto spec = ParseSweepSpec((*rec)->spec, FindTask, TaskNames());
+    if (!spec.ok()) continue;
+    for (const auto& [k, values] : spec->grid) add(&keys.spec, k);
+    for (const auto& p : spec->sample) {
+      add(&keys.spec, p.key);
+      add(&keys.sampled, p.key);
+    }
+  }
+  return keys;
 }
 
 StatusOr<ReportFormat> ParseFormat(const std::string& f, bool table_ok) {

@@ -6,8 +6,10 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "common/status.h"
+#include "coordinator/analysis/grid_keys.h"
 #include "coordinator/analysis/report.h"
 #include "coordinator/store/results_store.h"
 
@@ -32,17 +34,27 @@ int Fail(const std::string& msg, int code = kExitBadInput);
 struct DbFlags {
   std::string db = "results.db";
   std::string sweep;  // empty: the newest sweep of the DB (where optional)
+  std::vector<std::string> sweeps;  // kMany*: every --sweep given (sweep: the first)
   bool quiet = false, verbose = false;
 };
 
-// Whether a command takes --sweep.
-enum class SweepOption { kNone, kOptional, kRequired };
+// Whether a command takes --sweep: not, once (optional or required) or repeatedly.
+enum class SweepOption { kNone, kOptional, kRequired, kManyOptional, kManyRequired };
 // Adds --db, --sweep (unless kNone) and --quiet/--verbose to `c`, bound to `*f`.
 void AddDbFlags(CLI::App* c, DbFlags* f, SweepOption sweep);
 
 // Opens `f->db` in `mode` and resolves `f->sweep` (the newest sweep when empty); NotFound
 // naming the DB when it has no such sweep (or none at all).
 StatusOr<std::unique_ptr<ResultsStore>> OpenForSweep(DbFlags* f, ResultsStore::Mode mode);
+
+// Opens `f->db` as OpenForSweep does and resolves every name of `f->sweeps` (the newest
+// sweep when none is given), setting `f->sweep` to the first; NotFound naming a missing one.
+StatusOr<std::unique_ptr<ResultsStore>> OpenForSweeps(DbFlags* f, ResultsStore::Mode mode);
+
+// Returns the key orders of `sweeps` from their stored specs and tasks' schemas (the
+// analysis library links no envs): every parameter in schema order, the [grid] and
+// [sample] keys in file order, the sampled keys. A spec this build cannot parse adds none.
+SweepKeys KeysOf(ResultsStore& store, const std::vector<std::string>& sweeps);
 
 // Returns the --format value `f` (table only when `table_ok`); InvalidArgument otherwise.
 StatusOr<ReportFormat> ParseFormat(const std::string& f, bool table_ok);

@@ -1,4 +1,4 @@
-// `dpw-coordinator export`: every curve row of a sweep in long format.
+// `dpw-coordinator export`: every curve row of one or more sweeps in long format.
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -18,7 +18,7 @@ struct ExportFlags {
 int RunExport(ExportFlags& a) {
   auto fmt = ParseFormat(a.format.empty() ? "csv" : a.format, false);
   if (!fmt.ok()) return Fail(fmt.status().message());
-  auto store = OpenForSweep(&a.db, ResultsStore::Mode::kReadOnly);
+  auto store = OpenForSweeps(&a.db, ResultsStore::Mode::kReadOnly);
   if (!store.ok()) return Fail(store.status().message());
   std::FILE* out = stdout;
   std::string tmp;
@@ -27,7 +27,10 @@ int RunExport(ExportFlags& a) {
     out = std::fopen(tmp.c_str(), "w");
     if (!out) return Fail("--out: cannot write " + tmp);
   }
-  Status s = WriteExport(**store, a.db.sweep, *fmt, out);
+  ReportOptions o;
+  o.sweeps = a.db.sweeps;
+  o.keys = KeysOf(**store, o.sweeps);
+  Status s = WriteExport(**store, o, *fmt, out);
   if (out != stdout) {
     if (std::fclose(out) != 0 && s.ok()) s = Status::IoError("writing " + tmp + " failed");
     if (s.ok() && std::rename(tmp.c_str(), a.out.c_str()) != 0)
@@ -41,8 +44,8 @@ int RunExport(ExportFlags& a) {
 
 Command AddExportCommand(CLI::App& app) {
   auto f = std::make_shared<ExportFlags>();
-  auto* c = app.add_subcommand("export", "Every curve row of a sweep in long format");
-  AddDbFlags(c, &f->db, SweepOption::kRequired);
+  auto* c = app.add_subcommand("export", "Every curve row of one or more sweeps in long format, with the sweep and every parameter");
+  AddDbFlags(c, &f->db, SweepOption::kManyRequired);
   c->add_option("--format", f->format, "csv | json (default csv)");
   c->add_option("--out", f->out, "output file (default: stdout)");
   return {c, [f] { return RunExport(*f); }};

@@ -13,12 +13,14 @@ struct PlotFlags {
   DbFlags db;
   std::string out;
   std::string metric = "train";
+  std::string by;
+  int64_t window = 20;
 };
 
 int RunPlot(PlotFlags& a) {
   auto metric = ParseMetric(a.metric);
   if (!metric.ok()) return Fail(metric.status().message());
-  auto store = OpenForSweep(&a.db, ResultsStore::Mode::kReadOnly);
+  auto store = OpenForSweeps(&a.db, ResultsStore::Mode::kReadOnly);
   if (!store.ok()) return Fail(store.status().message());
   auto rec = (*store)->GetSweep(a.db.sweep);
   if (!rec.ok() || !*rec) return Fail("cannot read sweep " + a.db.sweep);
@@ -26,6 +28,10 @@ int RunPlot(PlotFlags& a) {
   opt.out = a.out;
   opt.metric = *metric;
   opt.sweep = a.db.sweep;
+  opt.sweeps = a.db.sweeps;
+  opt.by = a.by;
+  opt.window = a.window;
+  opt.keys = KeysOf(**store, a.db.sweeps);
   opt.description = Description(**rec);
   opt.db = a.db.db;
   Status s = WritePlot(**store, opt);
@@ -43,8 +49,8 @@ int RunPlot(PlotFlags& a) {
 Command AddPlotCommand(CLI::App& app) {
   auto f = std::make_shared<PlotFlags>();
   auto* c = app.add_subcommand(
-      "plot", "Mean curves ± 95% CI, one line per λ, one panel per other grid value (gnuplot)");
-  AddDbFlags(c, &f->db, SweepOption::kRequired);
+      "plot", "Mean curves ± 95% CI, one line per value of --by (λ), one panel per other grid value (gnuplot)");
+  AddDbFlags(c, &f->db, SweepOption::kManyRequired);
   c->add_option("--out", f->out,
                 "figure file, FIG.png or FIG.svg; FIG.dat (data) and FIG.gp (gnuplot "
                 "script) are written beside it")
@@ -52,6 +58,14 @@ Command AddPlotCommand(CLI::App& app) {
   c->add_option("--metric", f->metric,
                 "train (train_return, every episode) | test (test_return where evaluated)")
       ->capture_default_str();
+  c->add_option("--by", f->by,
+                "one line per value of this key (default lambda): any grid or sampled key, or "
+                "sweep with several --sweep; by a sampled key, each cell's final return "
+                "against the key");
+  c->add_option("--last", f->window,
+                "by a sampled key: episodes at the end of each job to average")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   return {c, [f] { return RunPlot(*f); }};
 }
 

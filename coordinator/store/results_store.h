@@ -20,8 +20,8 @@ namespace dpw {
 
 // The schema version this build writes; an older file is migrated, a newer one refused.
 // Version 2 added the running coordinator's host, pid and heartbeat to `sweeps`; version 3
-// the table `checkpoints`.
-inline constexpr int kStoreSchemaVersion = 3;
+// the table `checkpoints`; version 5 every parameter as a column of the views.
+inline constexpr int kStoreSchemaVersion = 5;
 // A read-only open reads files of this version or newer (up to kStoreSchemaVersion).
 inline constexpr int kStoreSchemaOldestReadable = 1;
 // While it runs a sweep, a coordinator refreshes the sweep's heartbeat at least this often.
@@ -103,20 +103,27 @@ struct SweepActivity {
 
 // One parameter cell's final performance (DESIGN §8 view `cell_final`). Value type.
 struct CellResult {
-  std::map<std::string, ParamValue> cell;  // grid values
+  std::string sweep;
+  std::map<std::string, ParamValue> cell;    // grid (and sampled) values
+  std::map<std::string, ParamValue> params;  // every parameter of the cell's jobs
+  int64_t episodes = 0;                      // the cell's jobs' episodes (the most)
   int64_t seeds_done = 0;
   double mean = 0.0;    // mean over done jobs of the job's final performance
   double stddev = 0.0;  // sample standard deviation (0 when one seed)
   double ci95 = 0.0;    // 95% half-width, Student t with seeds_done − 1 d.o.f. (0 when one seed)
+  int64_t n_test = 0;      // done jobs with a test return
   double mean_test = 0.0;  // the same for the last test_return, NaN when no job has one
+  double stddev_test = 0.0;
   double ci95_test = 0.0;
 };
 
 // One long-format curve row of an export. Value type.
 struct ExportRow {
+  std::string sweep;
   std::string job_id;
   uint64_t seed = 0;
-  std::map<std::string, ParamValue> cell;
+  std::map<std::string, ParamValue> cell;    // grid (and sampled) values
+  std::map<std::string, ParamValue> params;  // every parameter of the job
   EpisodeStats stats;
 };
 
@@ -135,7 +142,9 @@ struct CurvePoint {
 
 // One parameter cell's mean curve over its done jobs. Value type.
 struct CellCurve {
-  std::map<std::string, ParamValue> cell;  // grid values
+  std::string sweep;
+  std::map<std::string, ParamValue> cell;    // grid (and sampled) values
+  std::map<std::string, ParamValue> params;  // every parameter of the cell's jobs
   double lambda = 0.0;                     // the cell's λ (grid value or fixed parameter)
   std::vector<CurvePoint> points;          // ascending episodes, only those with n ≥ 1
 };
@@ -151,9 +160,12 @@ struct ValueRule {
 
 // One done job's value under a ValueRule. Value type.
 struct JobValue {
-  std::map<std::string, ParamValue> cell;  // grid values
+  std::string sweep;
+  std::map<std::string, ParamValue> cell;    // grid (and sampled) values
+  std::map<std::string, ParamValue> params;  // every parameter of the job
   double lambda = 0.0;
   uint64_t seed = 0;
+  int64_t episodes = 0;
   double value = 0.0;  // NaN when the job has none (episode beyond it, no test there)
 };
 
@@ -265,8 +277,8 @@ class ResultsStore {
   // performance: per job the mean train_return of its last min(window, episodes) episodes.
   StatusOr<std::vector<CellResult>> CellResults(const std::string& sweep, int64_t window = 20);
   // Returns the mean curve of `metric` of every cell of `sweep` with a done job (cells in
-  // first-membership order), from the curve_stats view: the same numbers a user's
-  // sqlite3 shell gets. Empty when no job is done (or, for kTest, none has a test return).
+  // first-membership order), by the curve_stats view's SELECT: the same numbers a user's
+  // sqlite3 shell gets (the standard deviations from the view too). Empty when no job is done (or, for kTest, none has a test return).
   StatusOr<std::vector<CellCurve>> CellCurves(const std::string& sweep, Metric metric);
   // Returns one value per done job of `sweep` under `rule`, in membership order;
   // InvalidArgument for a rule out of range.

@@ -1,7 +1,10 @@
 #include "coordinator/store/schema.h"
 
+#include <algorithm>
 #include <cstdio>
 
+#include "common/job.h"
+#include "common/learner_params.h"
 #include "coordinator/store/results_store.h"
 #include "coordinator/store/student_t.h"
 
@@ -47,7 +50,7 @@ std::string FinalTestExpr() {
 // Each statistics view is an aggregate over sweep_jobs ⋈ jobs (⋈ curve) wrapped in a
 // projection adding the ci95 columns; SQLite flattens it, so "WHERE sweep = ..." searches
 // sweep_jobs by its index.
-std::string CurveStatsSelect() {
+std::string CurveStatsSelectV1() {
   const auto& cols = CellParamColumns();
   return "SELECT sweep, cell, episode, " + ColumnList(cols, "") + ", n, mean, stddev, " +
          Ci95Expr("n", "stddev") + " AS ci95, n_test, mean_test, " +
@@ -63,12 +66,34 @@ std::string CurveStatsSelect() {
          "GROUP BY sj.sweep, sj.cell, c.episode)";
 }
 
-std::string JobFinalSelect() {
+std::string JobFinalSelectV1() {
   return "SELECT j.id AS job_id, j.seed AS seed, j.episodes AS episodes, " + FinalMeanExpr("20") +
          " AS final_mean, " + FinalTestExpr() +
          " AS final_test, l.n_states AS n_states, l.n_actions AS n_actions, j.state AS state, "
          "j.cpu_seconds AS cpu_seconds FROM jobs AS j LEFT JOIN curve_rows AS l ON l.job = j.key "
          "AND l.episode = (SELECT MAX(le.episode) FROM curve_rows AS le WHERE le.job = j.key)";
+}
+
+// The cell_final view of schemas 1 to 4.
+std::string CellFinalSelectV1(const std::string& window) {
+  const std::string sweep;
+  const auto& cols = CellParamColumns();
+  return "SELECT sweep, cell, first_position, " + ColumnList(cols, "") +
+         ", seeds_done, mean, stddev, " + Ci95Expr("seeds_done", "stddev") +
+         " AS ci95, n_test, mean_test, " + Ci95Expr("n_test", "stddev_test") +
+         " AS ci95_test FROM (SELECT sweep, cell, MIN(position) AS first_position, " +
+         ColumnList(cols, "", "MIN") + ", COUNT(x) AS seeds_done, AVG(x) AS mean, " +
+         StddevExpr("x") + " AS stddev, COUNT(y) AS n_test, AVG(y) AS mean_test, " +
+         StddevExpr("y") +
+         " AS stddev_test FROM (SELECT sj.sweep AS sweep, sj.cell AS cell, sj.position AS "
+         "position, " +
+         ColumnList(cols, "j.") + ", CASE WHEN j.state = 'done' THEN " + FinalMeanExpr(window) +
+         " END AS x, CASE WHEN j.state = 'done' THEN " + FinalTestExpr() +
+         " END AS y FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id " +
+         (sweep.empty() ? std::string() : "WHERE sj.sweep = " + sweep + " ") +
+         // One row per member already: grouping keeps SQLite from flattening this
+         // subquery into the next, which would evaluate x and y once per use.
+         "GROUP BY sj.sweep, sj.job_id) GROUP BY sweep, cell)";
 }
 
 // Schema v1 (DESIGN §8). The names are a user contract: README queries use them.
@@ -165,11 +190,11 @@ Status CreateSchemaV1(const Db& db) {
     if (!(st = ins.value().BindDouble(2, StudentT95(df))).ok()) return st;
     if (!(st = ins.value().Run()).ok()) return st;
   }
-  st = db.Exec("CREATE VIEW curve_stats AS " + CurveStatsSelect() + ";");
+  st = db.Exec("CREATE VIEW curve_stats AS " + CurveStatsSelectV1() + ";");
   if (!st.ok()) return st;
-  st = db.Exec("CREATE VIEW job_final AS " + JobFinalSelect() + ";");
+  st = db.Exec("CREATE VIEW job_final AS " + JobFinalSelectV1() + ";");
   if (!st.ok()) return st;
-  return db.Exec("CREATE VIEW cell_final AS " + CellFinalSelect("20", "") + ";");
+  return db.Exec("CREATE VIEW cell_final AS " + CellFinalSelectV1("20") + ";");
 }
 
 // Schema v2: the coordinator running a sweep, for `status` (ResultsStore::ClaimSweep);
@@ -196,6 +221,65 @@ Status AddCheckpoints(const Db& db) {
       ");");
 }
 
+// Schema v4: the lifecycle commands' step (a placeholder in this branch; the real step
+// replaces it when the branches are merged).
+Status AddV4Placeholder(const Db&) { return Status::Ok(); }
+
+// SQL of parameter `name` of the job row aliased `r`: its jobs column where it has one,
+// else its value in the params JSON (an integer, real or text, NULL when the task has no
+// such parameter).
+std::string ParamExpr(const std::string& r, const std::string& name) {
+  const auto& cols = ParamColumns();
+  if (std::find(cols.begin(), cols.end(), name) != cols.end()) return r + "." + name;
+  return "json_extract(" + r + ".params, '$." + name + "')";
+}
+
+// ", <param of r> AS name, ..." for every ViewParamColumns().
+std::string ViewParams(const std::string& r) {
+  std::string s;
+  for (const auto& c : ViewParamColumns()) s += ", " + ParamExpr(r, c) + " AS " + c;
+  return s;
+}
+
+std::string CurveViewSelect() {
+  return "SELECT j.id AS job_id, r.episode AS episode, r.train_return AS train_return, "
+         "r.test_return AS test_return, r.steps AS steps, r.n_states AS n_states, r.n_actions AS "
+         "n_actions, j.task AS task, j.seed AS seed" +
+         ViewParams("j") + " FROM curve_rows AS r JOIN jobs AS j ON j.key = r.job";
+}
+
+std::string JobFinalSelect() {
+  return "SELECT j.id AS job_id, j.seed AS seed, j.episodes AS episodes, " + FinalMeanExpr("20") +
+         " AS final_mean, " + FinalTestExpr() +
+         " AS final_test, l.n_states AS n_states, l.n_actions AS n_actions, j.state AS state, "
+         "j.cpu_seconds AS cpu_seconds, j.task AS task" +
+         ViewParams("j") +
+         " FROM jobs AS j LEFT JOIN curve_rows AS l ON l.job = j.key "
+         "AND l.episode = (SELECT MAX(le.episode) FROM curve_rows AS le WHERE le.job = j.key)";
+}
+
+// Schema v5: the statistics views and `curve` carry every parameter of every task as a
+// column (and the task), `cell_final` and `curve_stats` the standard deviation of the test
+// returns too (`stddev_test`), and `cell_final` the cell's `episodes` and `params` JSON;
+// the t95 table is refilled from StudentT95 (the exact quantile).
+Status RecreateViewsV5(const Db& db) {
+  Status st = db.Exec(
+      "DROP VIEW IF EXISTS curve; DROP VIEW IF EXISTS curve_stats; "
+      "DROP VIEW IF EXISTS job_final; DROP VIEW IF EXISTS cell_final; DELETE FROM t95;");
+  if (!st.ok()) return st;
+  auto ins = db.Prepare("INSERT INTO t95(df, t) VALUES (?1, ?2)");
+  if (!ins.ok()) return ins.status();
+  for (int df = 1; df <= kT95MaxDf; ++df) {
+    if (!(st = ins.value().BindInt(1, df)).ok()) return st;
+    if (!(st = ins.value().BindDouble(2, StudentT95(df))).ok()) return st;
+    if (!(st = ins.value().Run()).ok()) return st;
+  }
+  if (!(st = db.Exec("CREATE VIEW curve AS " + CurveViewSelect() + ";")).ok()) return st;
+  if (!(st = db.Exec("CREATE VIEW curve_stats AS " + CurveStatsSelect("") + ";")).ok()) return st;
+  if (!(st = db.Exec("CREATE VIEW job_final AS " + JobFinalSelect() + ";")).ok()) return st;
+  return db.Exec("CREATE VIEW cell_final AS " + CellFinalSelect("20", "") + ";");
+}
+
 }  // namespace
 
 const std::vector<std::string>& ParamColumns() {
@@ -218,24 +302,75 @@ std::string FinalMeanExpr(const std::string& window) {
          window + ", j.episodes))";
 }
 
+const std::vector<std::pair<std::string, std::vector<std::string>>>& TaskParamColumns() {
+  // The env parameters of each task of envs/ in its schema's order (a test checks them
+  // against envs/' schemas).
+  static const std::vector<std::pair<std::string, std::vector<std::string>>> tasks = {
+      {"treasure_hunt",
+       {"variant", "room_size", "start_x", "start_y", "treasure_x", "treasure_y",
+        "treasure_radius", "treasure_reward", "hole_x", "hole_y", "hole_radius", "hole_reward",
+        "step_length", "step_reward", "noise_scale", "max_steps"}},
+      {"room3d",
+       {"room_size", "wall_height", "flag_radius", "flag_height", "robot_radius", "wall_margin",
+        "flag_distance", "eye_height", "fov_y", "width", "height", "max_turn", "max_forward",
+        "substep", "wall_reward", "flag_reward", "shaping", "shaping_side", "shaping_middle",
+        "max_steps", "min_area", "size_scale"}},
+  };
+  return tasks;
+}
+
+const std::vector<std::string>& ViewParamColumns() {
+  static const std::vector<std::string> cols = [] {
+    std::vector<std::string> c;
+    auto add = [&](const std::string& n) {
+      if (std::find(c.begin(), c.end(), n) == c.end()) c.push_back(n);
+    };
+    for (const auto& d : LearnerParamDefs()) add(d.name);
+    for (const auto& d : EvaluationParamDefs()) add(d.name);
+    for (const auto& [task, names] : TaskParamColumns())
+      for (const auto& n : names) add(n);
+    return c;
+  }();
+  return cols;
+}
+
+std::string CurveStatsSelect(const std::string& sweep) {
+  return "SELECT a.sweep AS sweep, a.cell AS cell, a.episode AS episode, a.n AS n, a.mean AS "
+         "mean, a.stddev AS stddev, " +
+         Ci95Expr("a.n", "a.stddev") +
+         " AS ci95, a.n_test AS n_test, a.mean_test AS mean_test, a.stddev_test AS stddev_test, " +
+         Ci95Expr("a.n_test", "a.stddev_test") + " AS ci95_test, r.task AS task" + ViewParams("r") +
+         " FROM (SELECT sj.sweep AS sweep, sj.cell AS cell, c.episode AS episode, MIN(j.key) AS "
+         "rep, COUNT(c.train_return) AS n, AVG(c.train_return) AS mean, " +
+         StddevExpr("c.train_return") +
+         " AS stddev, COUNT(c.test_return) AS n_test, AVG(c.test_return) AS mean_test, " +
+         StddevExpr("c.test_return") +
+         " AS stddev_test FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id "
+         "JOIN curve_rows AS c ON c.job = j.key WHERE j.state = 'done' " +
+         (sweep.empty() ? std::string() : "AND sj.sweep = " + sweep + " ") +
+         "GROUP BY sj.sweep, sj.cell, c.episode) AS a JOIN jobs AS r ON r.key = a.rep";
+}
+
 std::string CellFinalSelect(const std::string& window, const std::string& sweep) {
-  const auto& cols = CellParamColumns();
-  return "SELECT sweep, cell, first_position, " + ColumnList(cols, "") +
-         ", seeds_done, mean, stddev, " + Ci95Expr("seeds_done", "stddev") +
-         " AS ci95, n_test, mean_test, " + Ci95Expr("n_test", "stddev_test") +
-         " AS ci95_test FROM (SELECT sweep, cell, MIN(position) AS first_position, " +
-         ColumnList(cols, "", "MIN") + ", COUNT(x) AS seeds_done, AVG(x) AS mean, " +
+  return "SELECT a.sweep AS sweep, a.cell AS cell, a.first_position AS first_position, "
+         "a.seeds_done AS seeds_done, a.mean AS mean, a.stddev AS stddev, " +
+         Ci95Expr("a.seeds_done", "a.stddev") +
+         " AS ci95, a.n_test AS n_test, a.mean_test AS mean_test, a.stddev_test AS stddev_test, " +
+         Ci95Expr("a.n_test", "a.stddev_test") +
+         " AS ci95_test, r.task AS task, a.episodes AS episodes, r.params AS params" +
+         ViewParams("r") +
+         " FROM (SELECT sweep, cell, MIN(position) AS first_position, MIN(jkey) AS rep, "
+         "MAX(episodes) AS episodes, COUNT(x) AS seeds_done, AVG(x) AS mean, " +
          StddevExpr("x") + " AS stddev, COUNT(y) AS n_test, AVG(y) AS mean_test, " +
          StddevExpr("y") +
          " AS stddev_test FROM (SELECT sj.sweep AS sweep, sj.cell AS cell, sj.position AS "
-         "position, " +
-         ColumnList(cols, "j.") + ", CASE WHEN j.state = 'done' THEN " + FinalMeanExpr(window) +
-         " END AS x, CASE WHEN j.state = 'done' THEN " + FinalTestExpr() +
+         "position, j.key AS jkey, j.episodes AS episodes, CASE WHEN j.state = 'done' THEN " +
+         FinalMeanExpr(window) + " END AS x, CASE WHEN j.state = 'done' THEN " + FinalTestExpr() +
          " END AS y FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id " +
          (sweep.empty() ? std::string() : "WHERE sj.sweep = " + sweep + " ") +
          // One row per member already: grouping keeps SQLite from flattening this
          // subquery into the next, which would evaluate x and y once per use.
-         "GROUP BY sj.sweep, sj.job_id) GROUP BY sweep, cell)";
+         "GROUP BY sj.sweep, sj.job_id) GROUP BY sweep, cell) AS a JOIN jobs AS r ON r.key = a.rep";
 }
 
 const std::vector<MigrationStep>& SchemaMigrations() {
@@ -243,8 +378,10 @@ const std::vector<MigrationStep>& SchemaMigrations() {
       CreateSchemaV1,         // 0 → 1: a new DB
       AddCoordinatorColumns,  // 1 → 2
       AddCheckpoints,         // 2 → 3
+      AddV4Placeholder,       // 3 → 4
+      RecreateViewsV5,        // 4 → 5
   };
-  static_assert(kStoreSchemaVersion == 3, "add the migration step of the new version");
+  static_assert(kStoreSchemaVersion == 5, "add the migration step of the new version");
   return steps;
 }
 

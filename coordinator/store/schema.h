@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/status.h"
@@ -34,12 +35,26 @@ const std::vector<std::string>& CellParamColumns();
 // stored for the job row aliased `j` (NULL without rows); `window` is SQL text.
 std::string FinalMeanExpr(const std::string& window);
 
+// The env parameters of each task (name, then its parameters in its schema's order), as
+// the views carry them: the store knows no envs, so this list is kept here and a test
+// checks it against envs/' task schemas.
+const std::vector<std::pair<std::string, std::vector<std::string>>>& TaskParamColumns();
+// The parameter columns of the views (schema 5): the learner's and the evaluation's
+// parameters (common/), then every task's env parameters in TaskParamColumns() order, each
+// once. A job's value of a parameter its task lacks is NULL.
+const std::vector<std::string>& ViewParamColumns();
+
 // Returns the SELECT behind the cell_final view with the final-performance window given
 // as SQL text `window` (a literal such as "20", or a parameter such as "?2"), restricted
 // to the sweep `sweep` (SQL text, e.g. "?1") unless that is empty. Columns: sweep, cell,
-// first_position, the CellParamColumns(), seeds_done, mean, stddev, ci95, n_test,
-// mean_test, ci95_test. (SQLite 3.40 does not push a filter on the view's sweep through
-// its two aggregation levels, so a per-sweep query filters inside.)
+// first_position, seeds_done, mean, stddev, ci95, n_test, mean_test, stddev_test,
+// ci95_test, task, episodes (the most of the cell's jobs), params (JSON of every
+// parameter), then ViewParamColumns(). (SQLite 3.40 does not push a filter on the view's
+// sweep through its two aggregation levels, so a per-sweep query filters inside.)
 std::string CellFinalSelect(const std::string& window, const std::string& sweep);
+// Returns the SELECT behind the curve_stats view, restricted to the sweep `sweep` (SQL
+// text) unless that is empty. Columns: sweep, cell, episode, n, mean, stddev, ci95,
+// n_test, mean_test, stddev_test, ci95_test, task, then ViewParamColumns().
+std::string CurveStatsSelect(const std::string& sweep);
 
 }  // namespace dpw::store

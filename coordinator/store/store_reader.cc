@@ -15,7 +15,6 @@
 #include "coordinator/store/schema.h"
 #include "coordinator/store/sqlite_handle.h"
 #include "coordinator/store/store_impl.h"
-#include "coordinator/store/student_t.h"
 
 namespace dpw {
 
@@ -230,7 +229,8 @@ StatusOr<std::vector<CellResult>> ResultsStore::CellResults(const std::string& s
   // filtered inside (the view's outer filter would read every sweep's jobs): the same
   // expressions, so the same numbers as the view.
   const std::string sql =
-      "SELECT cell, seeds_done, mean, stddev, ci95, n_test, mean_test, ci95_test FROM (" +
+      "SELECT cell, seeds_done, mean, stddev, ci95, n_test, mean_test, ci95_test, params, "
+      "episodes, stddev_test FROM (" +
       store::CellFinalSelect("?2", "?1") + ") ORDER BY first_position";
   STORE_ASSIGN_OR_RETURN(s, m.db.Prepare(sql));
   STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
@@ -243,8 +243,15 @@ StatusOr<std::vector<CellResult>> ResultsStore::CellResults(const std::string& s
     CellResult r;
     STORE_ASSIGN_OR_RETURN(cell, ParseParamJson(s.Text(0), m.path + ": sweep " + sweep + ": cell"));
     r.cell = std::move(cell);
+    STORE_ASSIGN_OR_RETURN(params,
+                           ParseParamJson(s.Text(8), m.path + ": sweep " + sweep + ": params"));
+    r.params = std::move(params);
+    r.sweep = sweep;
+    r.episodes = s.Int(9);
     r.seeds_done = s.Int(1);
     const int64_t n_test = s.Int(5);
+    r.n_test = n_test;
+    r.stddev_test = s.IsNull(10) ? (n_test == 1 ? 0.0 : nan) : s.Double(10);
     r.mean = s.DoubleOrNan(2);
     r.stddev = s.IsNull(3) ? (r.seeds_done == 1 ? 0.0 : nan) : s.Double(3);
     r.ci95 = s.IsNull(4) ? (r.seeds_done == 1 ? 0.0 : nan) : s.Double(4);
@@ -259,22 +266,26 @@ StatusOr<std::vector<CellCurve>> ResultsStore::CellCurves(const std::string& swe
   Impl& m = *impl_;
   STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
   // The cells in first-membership order.
-  STORE_ASSIGN_OR_RETURN(order,
-                         m.db.Prepare("SELECT cell FROM sweep_jobs WHERE sweep = ?1 GROUP BY cell "
-                                      "ORDER BY MIN(position)"));
+  // The cells in first-membership order, with the parameters of their first job (SQLite
+  // takes a bare column from the row of the MIN).
+  STORE_ASSIGN_OR_RETURN(
+      order, m.db.Prepare("SELECT sj.cell, MIN(sj.position), j.params FROM sweep_jobs AS sj JOIN "
+                          "jobs AS j ON j.id = sj.job_id WHERE sj.sweep = ?1 GROUP BY sj.cell "
+                          "ORDER BY MIN(sj.position)"));
   STORE_RETURN_IF_ERROR(order.BindText(1, sweep));
-  std::unordered_map<std::string, size_t> rank;
+  std::unordered_map<std::string, std::pair<size_t, std::string>> rank;  // cell → (rank, params)
   for (;;) {
     STORE_ASSIGN_OR_RETURN(row, order.Step());
     if (!row) break;
-    rank.emplace(order.Text(0), rank.size());
+    rank.emplace(order.Text(0), std::make_pair(rank.size(), order.Text(2)));
   }
   const bool test = metric == Metric::kTest;
+  const std::string stats = "(" + store::CurveStatsSelect("?1") + ")";
   const std::string sql =
-      test ? "SELECT cell, episode, lambda, n_test, mean_test, NULL, ci95_test FROM "
-             "curve_stats WHERE sweep = ?1 AND n_test > 0 ORDER BY cell, episode"
-           : "SELECT cell, episode, lambda, n, mean, stddev, ci95 FROM curve_stats "
-             "WHERE sweep = ?1 ORDER BY cell, episode";
+      test ? "SELECT cell, episode, lambda, n_test, mean_test, stddev_test, ci95_test FROM " +
+                 stats + " WHERE n_test > 0 ORDER BY cell, episode"
+           : "SELECT cell, episode, lambda, n, mean, stddev, ci95 FROM " + stats +
+                 " ORDER BY cell, episode";
   STORE_ASSIGN_OR_RETURN(s, m.db.Prepare(sql));
   STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
   std::vector<std::pair<size_t, CellCurve>> found;
@@ -287,9 +298,15 @@ StatusOr<std::vector<CellCurve>> ResultsStore::CellCurves(const std::string& swe
       CellCurve c;
       STORE_ASSIGN_OR_RETURN(values, ParseParamJson(cell, m.path + ": sweep " + sweep + ": cell"));
       c.cell = std::move(values);
+      c.sweep = sweep;
       c.lambda = s.DoubleOrNan(2);
       auto it = rank.find(cell);
-      found.emplace_back(it == rank.end() ? rank.size() : it->second, std::move(c));
+      if (it != rank.end()) {
+        STORE_ASSIGN_OR_RETURN(params, ParseParamJson(it->second.second,
+                                                      m.path + ": sweep " + sweep + ": params"));
+        c.params = std::move(params);
+      }
+      found.emplace_back(it == rank.end() ? rank.size() : it->second.first, std::move(c));
       last_cell = std::move(cell);
     }
     CurvePoint p;
@@ -297,13 +314,7 @@ StatusOr<std::vector<CellCurve>> ResultsStore::CellCurves(const std::string& swe
     p.n = s.Int(3);
     p.mean = s.Double(4);
     p.ci95 = s.IsNull(6) ? 0.0 : s.Double(6);
-    if (!test) {
-      p.stddev = s.IsNull(5) ? 0.0 : s.Double(5);
-    } else if (p.n > 1) {  // the view has no stddev_test: undo its ci95_test
-      const double t =
-          p.n - 1 <= store::kT95MaxDf ? store::StudentT95(static_cast<int>(p.n - 1)) : store::kZ975;
-      p.stddev = p.ci95 * std::sqrt(static_cast<double>(p.n)) / t;
-    }
+    p.stddev = s.IsNull(5) ? 0.0 : s.Double(5);
     found.back().second.points.push_back(p);
   }
   std::stable_sort(found.begin(), found.end(),
@@ -346,14 +357,14 @@ StatusOr<std::vector<JobValue>> ResultsStore::JobValues(const std::string& sweep
         "LIMIT 1 OFFSET ?2 - 1))";
   }
   STORE_ASSIGN_OR_RETURN(
-      s, m.db.Prepare("SELECT sj.cell, j.lambda, j.seed, " + value +
+      s, m.db.Prepare("SELECT sj.cell, j.lambda, j.seed, " + value + ", j.params, j.episodes" +
                       " FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id "
                       "WHERE sj.sweep = ?1 AND j.state = 'done' ORDER BY sj.position"));
   STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
   STORE_RETURN_IF_ERROR(s.BindInt(2, rule.at_episode >= 0 ? rule.at_episode : rule.last));
   std::vector<JobValue> out;
-  std::string last_text;
-  std::map<std::string, ParamValue> last_cell;
+  std::string last_text, last_params_text;
+  std::map<std::string, ParamValue> last_cell, last_params;
   for (;;) {
     STORE_ASSIGN_OR_RETURN(row, s.Step());
     if (!row) break;
@@ -364,7 +375,17 @@ StatusOr<std::vector<JobValue>> ResultsStore::JobValues(const std::string& sweep
       last_cell = std::move(values);
       last_text = std::move(text);
     }
+    std::string params_text = s.Text(4);
+    if (out.empty() || params_text != last_params_text) {  // one parse per cell
+      STORE_ASSIGN_OR_RETURN(values,
+                             ParseParamJson(params_text, m.path + ": sweep " + sweep + ": params"));
+      last_params = std::move(values);
+      last_params_text = std::move(params_text);
+    }
+    v.sweep = sweep;
     v.cell = last_cell;
+    v.params = last_params;
+    v.episodes = s.Int(5);
     v.lambda = s.DoubleOrNan(1);
     v.seed = static_cast<uint64_t>(s.Int(2));
     v.value = s.DoubleOrNan(3);
@@ -379,11 +400,13 @@ Status ResultsStore::ExportCurves(const std::string& sweep,
   STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
   STORE_ASSIGN_OR_RETURN(
       s, m.db.Prepare("SELECT sj.job_id, j.seed, sj.cell, c.episode, c.train_return, "
-                      "c.test_return, c.steps, c.n_states, c.n_actions FROM sweep_jobs AS sj "
+                      "c.test_return, c.steps, c.n_states, c.n_actions, j.params FROM sweep_jobs AS sj "
                       "JOIN jobs AS j ON j.id = sj.job_id JOIN curve_rows AS c ON c.job = j.key "
                       "WHERE sj.sweep = ?1 AND j.state = 'done' ORDER BY sj.position, c.episode"));
   STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
   ExportRow r;
+  r.sweep = sweep;
+  std::string params_text;
   for (;;) {
     STORE_ASSIGN_OR_RETURN(more, s.Step());
     if (!more) break;
@@ -394,6 +417,13 @@ Status ResultsStore::ExportCurves(const std::string& sweep,
       STORE_ASSIGN_OR_RETURN(cell,
                              ParseParamJson(s.Text(2), m.path + ": job " + r.job_id + ": cell"));
       r.cell = std::move(cell);
+      std::string text = s.Text(9);
+      if (text != params_text) {  // one parse per cell: its jobs share their parameters
+        STORE_ASSIGN_OR_RETURN(params,
+                               ParseParamJson(text, m.path + ": job " + r.job_id + ": params"));
+        r.params = std::move(params);
+        params_text = std::move(text);
+      }
     }
     r.stats.episode = s.Int(3);
     r.stats.train_return = s.Double(4);

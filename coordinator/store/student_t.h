@@ -1,16 +1,25 @@
-// The two-sided 95% quantile of Student's t distribution, as stored in the t95 table.
+// Student's t distribution: the one source of its CDF and quantiles for the whole
+// coordinator — the DB's t95 table, the analysis statistics and their tests.
 #pragma once
 
 namespace dpw::store {
 
-// z = Φ⁻¹(0.975), used for d.o.f. beyond the t95 table.
+// z = Φ⁻¹(0.975), used by the views for d.o.f. beyond the t95 table.
 inline constexpr double kZ975 = 1.959963984540054;
 // The t95 table covers 1..kT95MaxDf degrees of freedom.
 inline constexpr int kT95MaxDf = 1000;
 
-// Returns t such that P(|T_df| <= t) = 0.95, for df >= 1: tabulated (17 digits) for
-// df <= 30, else the Cornish–Fisher expansion in z to four correction terms (error below
-// 3e-8 at df = 31, decreasing as df⁻⁵).
+// Returns P(T ≤ t) for Student's t with `df` > 0 degrees of freedom (regularized
+// incomplete beta by continued fraction; absolute error below 1e-13). NaN for df ≤ 0.
+double StudentTCdf(double t, double df);
+
+// Returns the t with StudentTCdf(t, df) = p, for 0 < p < 1 and df > 0 (Newton steps on
+// the CDF kept inside a shrinking bracket, to full double precision of the CDF). NaN
+// outside that domain.
+double StudentTQuantile(double p, double df);
+
+// Returns t such that P(|T_df| <= t) = 0.95 for df >= 1, i.e. StudentTQuantile(0.975,
+// df): the values of the t95 table; 0 for df < 1.
 double StudentT95(int df);
 
 }  // namespace dpw::store
