@@ -37,10 +37,12 @@ class CompareTest : public ::testing::Test {
     return s.ok() ? out : "error: " + s.message();
   }
 
-  StatusOr<std::vector<LambdaComparison>> Compare(const ValueRule& rule) {
+  StatusOr<std::vector<Comparison>> Compare(const ValueRule& rule) {
     auto v = store_->JobValues("synthetic", rule);
     if (!v.ok()) return v.status();
-    return CompareLambdas(*v);
+    auto set = CompareBy(*v, "lambda");
+    if (!set.ok()) return set.status();
+    return set->pairs;
   }
 
   TempDir dir_;
@@ -60,13 +62,13 @@ TEST_F(CompareTest, FindsAKnownDifferenceAndItsSign) {
   ASSERT_EQ(cmp->size(), 2u);  // one pair in each of init 1, init 5
   for (const auto& c : *cmp) {
     EXPECT_EQ(c.cell.count("lambda"), 0u);
-    EXPECT_EQ(c.lambda_a, 0.0);
-    EXPECT_EQ(c.lambda_b, 0.5);
+    EXPECT_EQ(c.value_a, ParamValue(0.0));
+    EXPECT_EQ(c.value_b, ParamValue(0.5));
     EXPECT_EQ(c.a.n, 10);
     EXPECT_NEAR(c.welch.diff, 100.0, 1e-9);
     EXPECT_NEAR(c.welch.df, 18.0, 1e-9);  // equal variances and sizes
     EXPECT_LT(c.welch.p, 1e-10);
-    EXPECT_EQ(c.better, 0.5);
+    EXPECT_EQ(c.better, 1);
     EXPECT_EQ(c.verdict.rfind("λ=0.5 better than λ=0 (diff +100 ± ", 0), 0u) << c.verdict;
     EXPECT_NE(c.verdict.find("p<0.001)"), std::string::npos) << c.verdict;
   }
@@ -83,9 +85,9 @@ TEST_F(CompareTest, TheBetterLambdaMayBeTheSmaller) {
   AddSyntheticSweep(*store_, sw);
   auto cmp = Compare(ValueRule{});
   ASSERT_TRUE(cmp.ok());
-  const LambdaComparison& c = (*cmp)[0];
+  const Comparison& c = (*cmp)[0];
   EXPECT_NEAR(c.welch.diff, -25.0, 1e-9);
-  EXPECT_EQ(c.better, 0.0);
+  EXPECT_EQ(c.better, -1);
   EXPECT_EQ(c.verdict.rfind("λ=0 better than λ=0.5 (diff +25 ± ", 0), 0u) << c.verdict;
 }
 
@@ -99,7 +101,7 @@ TEST_F(CompareTest, EqualDataIsNoDifference) {
   for (const auto& c : *cmp) {
     EXPECT_EQ(c.welch.diff, 0.0);
     EXPECT_NEAR(c.welch.p, 1.0, 1e-12);
-    EXPECT_TRUE(std::isnan(c.better));
+    EXPECT_EQ(c.better, 0);
     EXPECT_EQ(c.verdict.rfind("no significant difference (λ=0.5 − λ=0: +0 ± ", 0), 0u) << c.verdict;
   }
 }
@@ -115,7 +117,7 @@ TEST_F(CompareTest, OverlappingSamplesAreNotSignificant) {
   EXPECT_GT((*cmp)[0].welch.p, 0.05);
   EXPECT_LT((*cmp)[0].welch.ci95, 5.0);
   EXPECT_GT((*cmp)[0].welch.ci95, 0.5);
-  EXPECT_TRUE(std::isnan((*cmp)[0].better));
+  EXPECT_EQ((*cmp)[0].better, 0);
 }
 
 TEST_F(CompareTest, EveryPairOfEveryCell) {
@@ -125,10 +127,10 @@ TEST_F(CompareTest, EveryPairOfEveryCell) {
   auto cmp = Compare(ValueRule{});
   ASSERT_TRUE(cmp.ok());
   ASSERT_EQ(cmp->size(), 6u);
-  EXPECT_EQ((*cmp)[0].lambda_a, 0.0);
-  EXPECT_EQ((*cmp)[0].lambda_b, 0.25);
-  EXPECT_EQ((*cmp)[1].lambda_b, 0.5);
-  EXPECT_EQ((*cmp)[2].lambda_a, 0.25);
+  EXPECT_EQ((*cmp)[0].value_a, ParamValue(0.0));
+  EXPECT_EQ((*cmp)[0].value_b, ParamValue(0.25));
+  EXPECT_EQ((*cmp)[1].value_b, ParamValue(0.5));
+  EXPECT_EQ((*cmp)[2].value_a, ParamValue(0.25));
 }
 
 TEST_F(CompareTest, ValueRules) {
@@ -170,7 +172,10 @@ TEST_F(CompareTest, Errors) {
   SyntheticSweep one;
   one.lambdas = {0.5};
   AddSyntheticSweep(*store_, one);
-  EXPECT_NE(Run(ValueRule{}).find("no cell has two λ values"), std::string::npos);
+  // λ has one value: the error names the keys that vary.
+  EXPECT_EQ(Run(ValueRule{}),
+            "error: sweep 'synthetic': λ does not vary in sweep synthetic; compare by one of: "
+            "init");
   ValueRule test;
   test.metric = Metric::kTest;
   EXPECT_NE(Run(test).find("has no test returns"), std::string::npos);
@@ -217,7 +222,8 @@ TEST_F(CompareTest, Formats) {
   EXPECT_EQ(json["sweep"], "synthetic");
   EXPECT_EQ(json["last"], 20);
   ASSERT_EQ(json["pairs"].size(), 2u);
-  EXPECT_EQ(json["pairs"][1]["cell"]["init"], 5);
+  EXPECT_EQ(json["pairs"][1]["init"], 5);
+  EXPECT_EQ(json["by"], "lambda");
   EXPECT_EQ(json["pairs"][0]["better_lambda"], 0.5);
   EXPECT_GT(json["pairs"][0]["diff"].get<double>(), 0.0);
 }
@@ -252,14 +258,14 @@ TEST_F(CompareTest, TrendFindsAKnownRiseByCellAndLambda) {
   ASSERT_TRUE(early.ok() && late.ok());
   auto trends = CompareEarlyLate(*early, *late);
   ASSERT_TRUE(trends.ok()) << trends.status().message();
-  ASSERT_EQ(trends->size(), 4u);  // (init 1: λ 0, 0.5), (init 5: λ 0, 0.5)
-  EXPECT_EQ(std::get<int64_t>((*trends)[0].cell.at("init")), 1);
-  EXPECT_EQ((*trends)[0].lambda, 0.0);
-  EXPECT_EQ((*trends)[1].lambda, 0.5);
-  EXPECT_EQ(std::get<int64_t>((*trends)[2].cell.at("init")), 5);
-  for (const LearningTrend& t : *trends) {
+  ASSERT_EQ(trends->trends.size(), 4u);  // (init 1: λ 0, 0.5), (init 5: λ 0, 0.5)
+  EXPECT_EQ(std::get<int64_t>(trends->trends[0].cell.at("init")), 1);
+  EXPECT_EQ(trends->trends[0].value, ParamValue(0.0));
+  EXPECT_EQ(trends->trends[1].value, ParamValue(0.5));
+  EXPECT_EQ(std::get<int64_t>(trends->trends[2].cell.at("init")), 5);
+  for (const LearningTrend& t : trends->trends) {
     EXPECT_EQ(t.diff.n, 8);
-    if (t.lambda == 0.5) {
+    if (t.value == ParamValue(0.5)) {
       EXPECT_NEAR(t.late.mean - t.early.mean, t.diff.mean, 1e-9);
       EXPECT_NEAR(t.diff.mean, 30.0, 0.05);  // mean of episodes 30..39 − mean of 0..9
       EXPECT_LT(t.p, 1e-6);
@@ -302,6 +308,210 @@ TEST_F(CompareTest, TrendErrors) {
   EXPECT_NE(RunTrend(*store_, Metric::kTrain, 0).find("--window"), std::string::npos);
   std::vector<JobValue> a(1), b(2);
   EXPECT_FALSE(CompareEarlyLate(a, b).ok());
+}
+
+}  // namespace
+}  // namespace dpw
+
+namespace dpw {
+namespace {
+
+using store_test::AddGridSweep;
+using store_test::GridSweep;
+
+double Real(const std::map<std::string, ParamValue>& p, const std::string& k) {
+  return std::get<double>(p.at(k));
+}
+
+class CompareByTest : public CompareTest {
+ protected:
+  // α × variant, 10 seeds: α = 0.5 is 40 better than α = 0.1; the hole costs 5.
+  void AddAlphaSweep() {
+    GridSweep sw;
+    sw.name = "alpha";
+    sw.grid = {{"alpha", {0.1, 0.5}}, {"variant", {std::string("plain"), std::string("hole")}}};
+    sw.seeds = 10;
+    sw.value = [](const std::map<std::string, ParamValue>& p, int64_t seed, int64_t) {
+      return 100.0 * Real(p, "alpha") - (std::get<std::string>(p.at("variant")) == "hole" ? 5 : 0) +
+             Spread(seed);
+    };
+    AddGridSweep(*store_, sw);
+  }
+  // Sweeps a (λ 0, 0.5) and b (λ 0.5, 0.75; other seeds, 50 better), α fixed alike.
+  void AddTwoSweeps() {
+    GridSweep a, b;
+    a.name = "a";
+    a.grid = {{"lambda", {0.0, 0.5}}};
+    b.name = "b";
+    b.grid = {{"lambda", {0.5, 0.75}}};
+    a.seeds = b.seeds = 6;
+    b.first_seed = 100;
+    a.value = b.value = [](const std::map<std::string, ParamValue>& p, int64_t seed, int64_t) {
+      return (seed >= 100 ? 50.0 : 0.0) + 10.0 * Real(p, "lambda") + Spread(seed);
+    };
+    AddGridSweep(*store_, a);
+    AddGridSweep(*store_, b);
+  }
+  std::vector<JobValue> Values(const std::vector<std::string>& sweeps) {
+    std::vector<JobValue> all;
+    for (const auto& s : sweeps) {
+      auto v = store_->JobValues(s, ValueRule{});
+      EXPECT_TRUE(v.ok()) << v.status().message();
+      if (v.ok()) all.insert(all.end(), v->begin(), v->end());
+    }
+    return all;
+  }
+  std::string RunBy(const std::vector<std::string>& sweeps, const std::string& by,
+                    ReportFormat format) {
+    CompareOptions o;
+    o.sweeps = sweeps;
+    o.by = by;
+    char* buf = nullptr;
+    size_t size = 0;
+    FILE* f = open_memstream(&buf, &size);
+    Status s = WriteComparison(*store_, o, ValueRule{}, format, f);
+    std::fclose(f);
+    std::string out(buf, size);
+    free(buf);
+    return s.ok() ? out : "error: " + s.message();
+  }
+};
+
+TEST_F(CompareByTest, ByANonLambdaKeyComparesItsValuesWithinEachCell) {
+  AddAlphaSweep();
+  auto set = CompareBy(Values({"alpha"}), "alpha");
+  ASSERT_TRUE(set.ok()) << set.status().message();
+  EXPECT_EQ(set->cell_keys, (std::vector<std::string>{"variant"}));
+  ASSERT_EQ(set->pairs.size(), 2u);
+  for (const auto& c : set->pairs) {
+    EXPECT_EQ(c.value_a, ParamValue(0.1));
+    EXPECT_EQ(c.value_b, ParamValue(0.5));
+    EXPECT_NEAR(c.welch.diff, 40.0, 1e-9);
+    EXPECT_EQ(c.better, 1);
+    EXPECT_EQ(c.verdict.rfind("alpha=0.5 better than alpha=0.1 (diff +40 ± ", 0), 0u) << c.verdict;
+  }
+  EXPECT_EQ(set->pairs[0].cell.at("variant"), ParamValue(std::string("plain")));
+  EXPECT_EQ(set->pairs[1].cell.at("variant"), ParamValue(std::string("hole")));
+  // A choice key: its values in order of appearance.
+  auto by_variant = CompareBy(Values({"alpha"}), "variant");
+  ASSERT_TRUE(by_variant.ok());
+  ASSERT_EQ(by_variant->pairs.size(), 2u);
+  EXPECT_EQ(by_variant->pairs[0].value_a, ParamValue(std::string("plain")));
+  EXPECT_NEAR(by_variant->pairs[0].welch.diff, -5.0, 1e-9);
+  EXPECT_EQ(by_variant->pairs[0].verdict.rfind("variant=plain better than variant=hole", 0), 0u);
+
+  const std::string csv = RunBy({"alpha"}, "alpha", ReportFormat::kCsv);
+  EXPECT_EQ(csv.rfind("variant,alpha_a,alpha_b,n_a,n_b,mean_a,mean_b,sd_a,sd_b,diff,ci95,ci_low,"
+                      "ci_high,df,p,better_alpha,verdict\nplain,0.1,0.5,10,10,",
+                      0),
+            0u)
+      << csv;
+  const std::string table = RunBy({"alpha"}, "alpha", ReportFormat::kTable);
+  EXPECT_NE(table.find("Welch's t-test per pair of alpha values in each cell"), std::string::npos)
+      << table;
+  EXPECT_NE(table.find("variant  alpha_a  alpha_b  n_a  n_b  mean_a  mean_b  verdict"),
+            std::string::npos)
+      << table;
+}
+
+TEST_F(CompareByTest, AKeyThatDoesNotVaryOrIsUnknownListsTheKeysThatVary) {
+  AddAlphaSweep();
+  EXPECT_EQ(CompareBy(Values({"alpha"}), "lambda").status().message(),
+            "λ does not vary in sweep alpha; compare by one of: alpha, variant");
+  EXPECT_EQ(CompareBy(Values({"alpha"}), "gamma").status().message(),
+            "--by gamma: gamma does not vary in sweep alpha; compare by one of: alpha, variant");
+  EXPECT_EQ(CompareBy(Values({"alpha"}), "nope").status().message(),
+            "--by nope: no such key in sweep alpha; compare by one of: alpha, variant");
+  EXPECT_EQ(CompareBy(Values({"alpha"}), "sweep").status().code(), Status::Code::kInvalidArgument);
+  // The spec's key order, when given, orders the list.
+  SweepKeys keys;
+  keys.spec = {"variant", "alpha"};
+  EXPECT_EQ(CompareBy(Values({"alpha"}), "lambda", keys).status().message(),
+            "λ does not vary in sweep alpha; compare by one of: variant, alpha");
+  EXPECT_EQ(RunBy({"alpha"}, "lambda", ReportFormat::kTable),
+            "error: sweep 'alpha': λ does not vary in sweep alpha; compare by one of: alpha, "
+            "variant");
+}
+
+TEST_F(CompareByTest, BySweepPairsTheCellsOfEqualParameters) {
+  AddTwoSweeps();
+  auto set = CompareBy(Values({"a", "b"}), "sweep");
+  ASSERT_TRUE(set.ok()) << set.status().message();
+  EXPECT_EQ(set->cell_keys, (std::vector<std::string>{"lambda"}));
+  ASSERT_EQ(set->pairs.size(), 1u);  // λ = 0.5 is in both; 0 and 0.75 in one each
+  const Comparison& c = set->pairs[0];
+  EXPECT_EQ(c.cell.at("lambda"), ParamValue(0.5));
+  EXPECT_EQ(c.value_a, ParamValue(std::string("a")));
+  EXPECT_EQ(c.value_b, ParamValue(std::string("b")));
+  EXPECT_EQ(c.a.n, 6);
+  EXPECT_NEAR(c.welch.diff, 50.0, 1e-9);
+  EXPECT_EQ(c.verdict.rfind("sweep=b better than sweep=a (diff +50", 0), 0u) << c.verdict;
+  const std::string csv = RunBy({"a", "b"}, "sweep", ReportFormat::kCsv);
+  EXPECT_EQ(csv.rfind("lambda,sweep_a,sweep_b,n_a,n_b,", 0), 0u) << csv;
+  EXPECT_NE(csv.find("\n0.5,a,b,6,6,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",b,sweep=b better than sweep=a"), std::string::npos) << csv;
+  const auto json = nlohmann::json::parse(RunBy({"a", "b"}, "sweep", ReportFormat::kJson));
+  EXPECT_EQ(json["sweep"], nlohmann::json({"a", "b"}));
+  EXPECT_EQ(json["pairs"][0]["better_sweep"], "b");
+}
+
+TEST_F(CompareByTest, SeveralSweepsByAnotherKeyKeepTheSweepAsACellKey) {
+  AddTwoSweeps();
+  auto set = CompareBy(Values({"a", "b"}), "lambda");
+  ASSERT_TRUE(set.ok()) << set.status().message();
+  EXPECT_EQ(set->cell_keys, (std::vector<std::string>{"sweep"}));
+  ASSERT_EQ(set->pairs.size(), 2u);  // within a (0 vs 0.5), within b (0.5 vs 0.75)
+  EXPECT_EQ(set->pairs[0].cell.at("sweep"), ParamValue(std::string("a")));
+  EXPECT_EQ(set->pairs[0].value_a, ParamValue(0.0));
+  EXPECT_NEAR(set->pairs[0].welch.diff, 5.0, 1e-9);
+  EXPECT_EQ(set->pairs[1].cell.at("sweep"), ParamValue(std::string("b")));
+  EXPECT_EQ(set->pairs[1].value_b, ParamValue(0.75));
+  EXPECT_NEAR(set->pairs[1].welch.diff, 2.5, 1e-9);
+  const std::string table = RunBy({"a", "b"}, "lambda", ReportFormat::kTable);
+  EXPECT_EQ(table.rfind("sweeps a, b: ", 0), 0u) << table;
+  EXPECT_NE(table.find("\nsweep  lambda_a  lambda_b"), std::string::npos) << table;
+}
+
+TEST_F(CompareByTest, SweepsWhoseFixedValuesDifferHaveNoCellToPair) {
+  AddTwoSweeps();
+  GridSweep c;
+  c.name = "c";
+  c.grid = {{"lambda", {0.5}}};
+  c.fixed = {{"alpha", 0.3}};
+  AddGridSweep(*store_, c);
+  auto set = CompareBy(Values({"a", "c"}), "sweep");
+  ASSERT_FALSE(set.ok());
+  EXPECT_NE(set.status().message().find("no cell has two sweep values to compare"),
+            std::string::npos)
+      << set.status().message();
+}
+
+TEST_F(CompareByTest, TrendByAnotherKey) {
+  AddAlphaSweep();
+  ValueRule first, last;
+  first.last = last.last = 3;
+  first.from_start = true;
+  auto early = store_->JobValues("alpha", first);
+  auto late = store_->JobValues("alpha", last);
+  ASSERT_TRUE(early.ok() && late.ok());
+  auto trends = CompareEarlyLate(*early, *late, "alpha");
+  ASSERT_TRUE(trends.ok()) << trends.status().message();
+  EXPECT_EQ(trends->cell_keys, (std::vector<std::string>{"variant"}));
+  ASSERT_EQ(trends->trends.size(), 4u);
+  EXPECT_EQ(trends->trends[0].value, ParamValue(0.1));
+  EXPECT_EQ(trends->trends[1].value, ParamValue(0.5));
+  EXPECT_FALSE(CompareEarlyLate(*early, *late, "nope").ok());
+  CompareOptions o;
+  o.sweeps = {"alpha"};
+  o.by = "alpha";
+  char* buf = nullptr;
+  size_t size = 0;
+  FILE* f = open_memstream(&buf, &size);
+  ASSERT_TRUE(WriteTrend(*store_, o, Metric::kTrain, 3, ReportFormat::kCsv, f).ok());
+  std::fclose(f);
+  const std::string csv(buf, size);
+  free(buf);
+  EXPECT_EQ(csv.rfind("variant,alpha,n,early,late,", 0), 0u) << csv;
 }
 
 }  // namespace

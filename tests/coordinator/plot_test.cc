@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <regex>
 
+#include "coordinator/store/student_t.h"
 #include "tests/coordinator/synthetic_sweep.h"
 
 namespace dpw {
@@ -80,7 +81,7 @@ TEST(LayoutPlot, QuickstartGridIsVariantRowsByInitColumns) {
   EXPECT_EQ(layout.panels[0].title, "variant = plain, init = 1");
   EXPECT_EQ(layout.panels[1].title, "variant = plain, init = 5");
   EXPECT_EQ(layout.panels[7].title, "variant = hole_noise, init = 5");
-  EXPECT_EQ(layout.lambdas, (std::vector<double>{0.0, 0.25, 0.5}));
+  EXPECT_EQ(layout.values, (std::vector<ParamValue>{0.0, 0.25, 0.5}));
   for (const auto& p : layout.panels) {
     ASSERT_EQ(p.curves.size(), 3u);
     EXPECT_LT(curves[p.curves[0]].lambda, curves[p.curves[1]].lambda);
@@ -131,7 +132,7 @@ TEST_F(PlotTest, PngHasTheLayoutSizeAndFilesStayBeside) {
             std::string::npos);
   // Episode 19 of λ = 0.5, init 1: seeds give 285 + 1 + {0, 0.5, 1}: mean 286.5, sd 0.5,
   // ci95 = t95(2) · 0.5 / √3.
-  const double ci = 4.3026527297494639 * 0.5 / std::sqrt(3.0);
+  const double ci = store::StudentT95(2) * 0.5 / std::sqrt(3.0);
   std::smatch m;
   const std::regex row("\n19 286.5 ([0-9.e+-]+) ([0-9.e+-]+) 3\n");
   ASSERT_TRUE(std::regex_search(data, m, row)) << data;
@@ -253,6 +254,99 @@ TEST_F(PlotTest, AFailedRedrawKeepsThePreviousFigure) {
   EXPECT_FALSE(WritePlot(*store_, o).ok());
   EXPECT_EQ(ReadBytes(dir_.File("fig.png")), png);
   EXPECT_EQ(Files(dir_.File("")).size(), 6u);  // fig.{dat,gp,png}, the DB and its WAL files
+}
+
+}  // namespace
+}  // namespace dpw
+
+namespace dpw {
+namespace {
+
+using store_test::AddGridSweep;
+using store_test::GridSweep;
+
+// α × variant: train return 100·α + episode (+ 1 with the hole), the same for every seed.
+GridSweep AlphaSweep(std::vector<ParamValue> alphas = {0.1, 0.5}) {
+  GridSweep sw;
+  sw.name = "alpha";
+  sw.grid = {{"alpha", std::move(alphas)},
+             {"variant", {std::string("plain"), std::string("hole")}}};
+  sw.value = [](const std::map<std::string, ParamValue>& p, int64_t, int64_t e) {
+    return 100.0 * std::get<double>(p.at("alpha")) + static_cast<double>(e) +
+           (std::get<std::string>(p.at("variant")) == "hole" ? 1.0 : 0.0);
+  };
+  return sw;
+}
+
+TEST_F(PlotTest, ByAnyKeyDrawsALinePerValueAndPanelsForTheOthers) {
+  AddGridSweep(*store_, AlphaSweep());
+  PlotOptions o = Options("alpha.png", "alpha");
+  o.by = "alpha";
+  Status s = WritePlot(*store_, o);
+  ASSERT_TRUE(s.ok()) << s.message();
+  const std::string gp = ReadBytes(dir_.File("alpha.gp"));
+  EXPECT_EQ(Count(gp, "title 'alpha = 0.1'"), 2u) << gp;
+  EXPECT_EQ(Count(gp, "title 'alpha = 0.5'"), 2u);
+  EXPECT_NE(gp.find("set title 'variant = plain'"), std::string::npos);
+  EXPECT_NE(gp.find("set title 'variant = hole'"), std::string::npos);
+  const std::string data = ReadBytes(dir_.File("alpha.dat"));
+  EXPECT_NE(data.find("# block 0: variant = plain, alpha = 0.10000000000000001\n"), std::string::npos)
+      << data;
+  EXPECT_NE(data.find("\n9 59 59 59 3\n"), std::string::npos) << data;  // α 0.5, episode 9
+
+  // By default (λ) an α sweep still plots, one panel per α and variant.
+  o = Options("default.png", "alpha");
+  ASSERT_TRUE(WritePlot(*store_, o).ok());
+  EXPECT_EQ(Count(ReadBytes(dir_.File("default.gp")), "set title 'alpha = "), 4u);
+  // An explicit key that does not vary is an error naming those that do.
+  o = Options("gamma.png", "alpha");
+  o.by = "gamma";
+  s = WritePlot(*store_, o);
+  EXPECT_EQ(s.code(), Status::Code::kInvalidArgument);
+  EXPECT_EQ(s.message(), "--by gamma: gamma does not vary in sweep alpha; plot by one of: alpha, variant");
+}
+
+TEST_F(PlotTest, BySweepOverlaysSeveralSweeps) {
+  GridSweep a = AlphaSweep(), b = AlphaSweep();
+  b.name = "beta";
+  b.first_seed = 10;
+  AddGridSweep(*store_, a);
+  AddGridSweep(*store_, b);
+  PlotOptions o = Options("both.svg");
+  o.sweeps = {"alpha", "beta"};
+  o.by = "sweep";
+  Status s = WritePlot(*store_, o);
+  ASSERT_TRUE(s.ok()) << s.message();
+  const std::string gp = ReadBytes(dir_.File("both.gp"));
+  EXPECT_EQ(Count(gp, "title 'sweep = alpha'"), 4u);
+  EXPECT_EQ(Count(gp, "title 'sweep = beta'"), 4u);
+  EXPECT_NE(gp.find("set multiplot layout 2,2"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("alpha, beta: mean cumulated reward"), std::string::npos);
+}
+
+TEST_F(PlotTest, ByASampledKeyDrawsTheFinalReturnAgainstIt) {
+  AddGridSweep(*store_, AlphaSweep({0.4, 0.1, 0.2}));
+  PlotOptions o = Options("final.png", "alpha");
+  o.by = "alpha";
+  o.keys.sampled = {"alpha"};
+  o.window = 5;  // episodes 5..9: mean 7
+  Status s = WritePlot(*store_, o);
+  ASSERT_TRUE(s.ok()) << s.message();
+  const std::string data = ReadBytes(dir_.File("final.dat"));
+  // One block per variant, points by ascending α: 100·α + 7 (+ 1 with the hole), ci 0.
+  EXPECT_NE(data.find("# block 0: variant = plain\n0.10000000000000001 17 17 17 3\n"
+                      "0.20000000000000001 27 27 27 3\n0.40000000000000002 47 47 47 3\n"),
+            std::string::npos)
+      << data;
+  EXPECT_NE(data.find("# block 1: variant = hole\n0.10000000000000001 18 18 18 3\n"),
+            std::string::npos)
+      << data;
+  const std::string gp = ReadBytes(dir_.File("final.gp"));
+  EXPECT_EQ(Count(gp, "with yerrorbars"), 2u);
+  EXPECT_NE(gp.find("set xlabel 'alpha'"), std::string::npos);
+  EXPECT_NE(gp.find("final return (mean of each job's last 5 episodes) against alpha"),
+            std::string::npos);
+  EXPECT_EQ(ReadBytes(dir_.File("final.png")).substr(1, 3), "PNG");
 }
 
 }  // namespace

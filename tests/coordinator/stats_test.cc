@@ -50,13 +50,24 @@ TEST(StudentT, QuantileMatchesMpmathForNonIntegerDf) {
   EXPECT_TRUE(std::isnan(StudentTCdf(1.0, -1.0)));
 }
 
-TEST(StudentT, QuantileAgreesWithTheStoreTable) {
-  // Tabulated to 17 digits up to 30 d.o.f., then a Cornish–Fisher expansion documented to
-  // be within 3e-8 (at 31, shrinking with df).
+TEST(StudentT, TheStoreTableIsTheQuantileAndMatchesMpmath) {
+  // One source: the t95 table's values are StudentTQuantile's.
+  for (int df = 1; df <= 1000; df += 7)
+    EXPECT_EQ(store::StudentT95(df), StudentTQuantile(0.975, df)) << "df=" << df;
+  EXPECT_EQ(store::StudentT95(0), 0.0);
+  // t_{0.975, df} for df = 1..30 by mpmath (regularized incomplete beta, 30 digits).
+  constexpr double kMpmath[30] = {
+      12.706204736174705, 4.3026527297494639, 3.1824463052837096, 2.7764451051977944,
+      2.5705818356363155, 2.4469118511449700, 2.3646242515927853, 2.3060041352041667,
+      2.2621571627982055, 2.2281388519862747, 2.2009851600916399, 2.1788128296672289,
+      2.1603686564627925, 2.1447866879178038, 2.1314495455597757, 2.1199052992212547,
+      2.1098155778333171, 2.1009220402410385, 2.0930240544083098, 2.0859634472658648,
+      2.0796138447276804, 2.0738730679040262, 2.0686576104190487, 2.0638985616280258,
+      2.0595385527532977, 2.0555294386428732, 2.0518305164802856, 2.0484071417952452,
+      2.0452296421327043, 2.0422724563012383,
+  };
   for (int df = 1; df <= 30; ++df)
-    EXPECT_NEAR(StudentTQuantile(0.975, df), store::StudentT95(df), 1e-12) << "df=" << df;
-  for (int df = 31; df <= 1000; df += 13)
-    EXPECT_NEAR(StudentTQuantile(0.975, df), store::StudentT95(df), 3e-8) << "df=" << df;
+    EXPECT_NEAR(store::StudentT95(df), kMpmath[df - 1], 1e-12 * kMpmath[df - 1]) << "df=" << df;
 }
 
 TEST(StudentT, QuantileInvertsCdf) {

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <functional>
+#include <map>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -56,6 +58,57 @@ inline void AddSyntheticSweep(ResultsStore& store, const SyntheticSweep& sw) {
     ASSERT_TRUE(store.JobDone(j.id, 1, 0.01).ok());
   }
   ASSERT_TRUE(store.Flush().ok());
+}
+
+// A sweep over any grid of treasure_hunt keys (first key outermost, seeds innermost) with
+// `fixed` values, whose train_return is `value(params, seed, episode)`. Value type.
+struct GridSweep {
+  std::string name = "grid";
+  std::vector<std::pair<std::string, std::vector<ParamValue>>> grid;
+  std::map<std::string, ParamValue> fixed;
+  int64_t seeds = 3;
+  int64_t first_seed = 0;
+  int64_t episodes = 10;
+  std::function<double(const std::map<std::string, ParamValue>&, int64_t, int64_t)> value =
+      [](const std::map<std::string, ParamValue>&, int64_t seed, int64_t e) {
+        return static_cast<double>(e + seed);
+      };
+};
+
+// Stores `sw` in `store`, every job done; returns its jobs in membership order.
+inline std::vector<NewJob> AddGridSweep(ResultsStore& store, const GridSweep& sw) {
+  std::vector<std::map<std::string, ParamValue>> cells = {{}};
+  for (const auto& [key, values] : sw.grid) {
+    std::vector<std::map<std::string, ParamValue>> next;
+    for (const auto& c : cells)
+      for (const auto& v : values) {
+        auto n = c;
+        n[key] = v;
+        next.push_back(n);
+      }
+    cells = next;
+  }
+  std::vector<NewJob> jobs;
+  for (const auto& c : cells)
+    for (int64_t seed = sw.first_seed; seed < sw.first_seed + sw.seeds; ++seed)
+      jobs.push_back(MakeNewJob(c, seed, sw.episodes, sw.fixed));
+  EXPECT_TRUE(store.PutSweep(MakeSweep(sw.name, static_cast<int64_t>(jobs.size()))).ok());
+  EXPECT_TRUE(store.AddSweepJobs(sw.name, jobs).ok());
+  auto states = store.LoadSweepJobStates(sw.name);
+  EXPECT_TRUE(states.ok());
+  for (size_t k = 0; k < jobs.size(); ++k) {
+    const NewJob& j = jobs[k];
+    // A job shared with an earlier sweep is done already.
+    if (states.ok() && (*states)[k].state == JobState::kDone) continue;
+    std::vector<EpisodeStats> rows;
+    for (int64_t e = 0; e < sw.episodes; ++e)
+      rows.push_back(Ep(e, sw.value(j.job.params.values(), static_cast<int64_t>(j.job.seed), e)));
+    EXPECT_TRUE(store.JobAssigned(j.id, 1, "w").ok());
+    EXPECT_TRUE(store.AppendCurve(j.id, rows.data(), rows.size()).ok());
+    EXPECT_TRUE(store.JobDone(j.id, 1, 0.01).ok());
+  }
+  EXPECT_TRUE(store.Flush().ok());
+  return jobs;
 }
 
 }  // namespace dpw::store_test

@@ -11,6 +11,7 @@
 #include <iterator>
 #include <sstream>
 
+#include "envs/task_registry.h"
 #include "tests/integration/sweep_fixture.h"
 
 namespace dpw::testing {
@@ -30,6 +31,13 @@ std::string Slurp(const std::string& path) {
 }
 
 class SweepTest : public SweepFixture {};
+
+// Every parameter of a treasure_hunt job, comma-separated in the task schema's order.
+std::string TreasureHuntParams() {
+  std::string s;
+  for (const auto& d : JobParamDefs(*FindTask("treasure_hunt"))) s += (s.empty() ? "" : ",") + d.name;
+  return s;
+}
 
 TEST_F(SweepTest, TwoLocalWorkersCompleteIdenticalToRunOneAndRerunDoesNothing) {
   const std::string spec = WriteSpec(Spec("two", 4, 120, "[params]\nvariant = \"hole_noise\"\n"
@@ -173,19 +181,90 @@ TEST_F(SweepTest, ResultsAndExportCommands) {
   EXPECT_NE(table.out.find("seeds"), std::string::npos);
   auto csv = RunCoordinator({"results", "--format", "csv"});
   ASSERT_EQ(csv.exit_code, 0);
-  EXPECT_EQ(csv.out.rfind("init,lambda,seeds_done,final_mean,final_stddev,final_ci95\n", 0), 0u) << csv.out;
+  // The sweep, then every parameter in the task schema's order, then the numbers.
+  EXPECT_EQ(csv.out.rfind("sweep," + TreasureHuntParams() +
+                              ",seeds_done,final_window,final_mean,final_stddev,final_ci95,test_n,"
+                              "test_mean,test_stddev,test_ci95\n",
+                          0),
+            0u)
+      << csv.out;
   EXPECT_EQ(std::count(csv.out.begin(), csv.out.end(), '\n'), 7);  // header + 6 cells
   auto json = RunCoordinator({"results", "--format", "json"});
-  EXPECT_NE(json.out.find("\"seeds_done\": 3"), std::string::npos) << json.out;
+  EXPECT_NE(json.out.find("\"seeds_done\":3"), std::string::npos) << json.out;
+  // The table: the varied keys in the spec's order (lambda, then init) and the fixed ones.
+  EXPECT_NE(table.out.find("\nlambda  init  seeds  final return\n"), std::string::npos)
+      << table.out;
+  EXPECT_NE(table.out.find("\nfixed: C=1, lambda_action=0, alpha=0.15,"), std::string::npos)
+      << table.out;
   const std::string out = dir_ + "/curves.csv";
   auto ex = RunCoordinator({"export", "--sweep", "report", "--out", out});
   ASSERT_EQ(ex.exit_code, 0) << ex.err;
   const std::string text = Slurp(out);
-  EXPECT_EQ(text.rfind("job_id,seed,init,lambda,episode,train_return,test_return,steps,n_states,n_actions\n", 0), 0u);
+  EXPECT_EQ(text.rfind("sweep,job_id,seed," + TreasureHuntParams() +
+                           ",episode,train_return,test_return,steps,n_states,n_actions\n",
+                       0),
+            0u)
+      << text.substr(0, 300);
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1 + 18 * 50);
   auto exj = RunCoordinator({"export", "--sweep", "report", "--format", "json"});
   EXPECT_EQ(exj.exit_code, 0);
   EXPECT_NE(exj.out.find("\"train_return\""), std::string::npos);
+}
+
+TEST_F(SweepTest, AnyKeyAnalysisAcrossTwoSweeps) {
+  // An α × λ sweep, and a second sweep of α = 0.5 with other seeds.
+  const std::string a = WriteSpec(
+      "name = \"ab\"\ntask = \"treasure_hunt\"\nseeds = 3\nepisodes = 40\n"
+      "[grid]\nalpha = [0.05, 0.5]\nlambda = [0.0, 0.5]\n",
+      "a.toml");
+  const std::string b = WriteSpec(
+      "name = \"other\"\ntask = \"treasure_hunt\"\nseeds = [10, 11, 12]\nepisodes = 40\n"
+      "[params]\nalpha = 0.5\n[grid]\nlambda = [0.0, 0.5]\n",
+      "b.toml");
+  ASSERT_EQ(RunCoordinator({"sweep", a, "--local-workers", "2"}).exit_code, 0);
+  ASSERT_EQ(RunCoordinator({"sweep", b, "--local-workers", "2"}).exit_code, 0);
+
+  auto by_alpha = RunCoordinator({"compare", "--sweep", "ab", "--by", "alpha", "--format", "csv"});
+  ASSERT_EQ(by_alpha.exit_code, 0) << by_alpha.err;
+  EXPECT_EQ(by_alpha.out.rfind("lambda,alpha_a,alpha_b,n_a,n_b,", 0), 0u) << by_alpha.out;
+  EXPECT_NE(by_alpha.out.find("\n0,0.05,0.5,3,3,"), std::string::npos) << by_alpha.out;
+  EXPECT_NE(by_alpha.out.find("\n0.5,0.05,0.5,3,3,"), std::string::npos) << by_alpha.out;
+  EXPECT_EQ(std::count(by_alpha.out.begin(), by_alpha.out.end(), '\n'), 3);
+
+  auto no_lambda = RunCoordinator({"compare", "--sweep", "other", "--by", "gamma"});
+  EXPECT_EQ(no_lambda.exit_code, 2);
+  EXPECT_NE(no_lambda.err.find("gamma does not vary in sweep other; compare by one of: lambda"),
+            std::string::npos)
+      << no_lambda.err;
+
+  auto by_sweep = RunCoordinator(
+      {"compare", "--sweep", "ab", "--sweep", "other", "--by", "sweep", "--format", "json"});
+  ASSERT_EQ(by_sweep.exit_code, 0) << by_sweep.err;
+  // Cells of equal parameters: (α 0.5, λ 0) and (α 0.5, λ 0.5); α 0.05 has no partner.
+  size_t pairs = 0;
+  for (size_t at = by_sweep.out.find("\"verdict\""); at != std::string::npos;
+       at = by_sweep.out.find("\"verdict\"", at + 1))
+    ++pairs;
+  EXPECT_EQ(pairs, 2u) << by_sweep.out;
+  EXPECT_NE(by_sweep.out.find("\"sweep_a\":\"ab\""), std::string::npos) << by_sweep.out;
+  EXPECT_NE(by_sweep.out.find("\"sweep_b\":\"other\""), std::string::npos);
+  EXPECT_NE(by_sweep.out.find("\"alpha\":0.5,\"better_sweep\""), std::string::npos) << by_sweep.out;
+
+  const std::string fig = dir_ + "/alpha.png";
+  auto plot = RunCoordinator({"plot", "--sweep", "ab", "--by", "alpha", "--out", fig});
+  ASSERT_EQ(plot.exit_code, 0) << plot.err;
+  const std::string gp = Slurp(dir_ + "/alpha.gp");
+  EXPECT_NE(gp.find("title 'alpha = 0.05'"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("set title 'lambda = 0.5'"), std::string::npos) << gp;
+  EXPECT_GT(std::filesystem::file_size(fig), 1000u);
+
+  auto results = RunCoordinator({"results", "--sweep", "ab", "--sweep", "other", "--format", "csv"});
+  ASSERT_EQ(results.exit_code, 0) << results.err;
+  EXPECT_EQ(std::count(results.out.begin(), results.out.end(), '\n'), 1 + 4 + 2);
+  EXPECT_NE(results.out.find("\nother,1,0.5,"), std::string::npos) << results.out;
+  auto ex = RunCoordinator({"export", "--sweep", "ab", "--sweep", "other"});
+  ASSERT_EQ(ex.exit_code, 0) << ex.err;
+  EXPECT_EQ(std::count(ex.out.begin(), ex.out.end(), '\n'), 1 + 6 * 3 * 40);
 }
 
 TEST_F(SweepTest, BadSpecsAreRejectedBeforeAnythingIsWritten) {
