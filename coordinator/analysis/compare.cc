@@ -87,9 +87,10 @@ Keyed KeyJobs(const std::vector<JobValue>& values, const std::string& by, const 
     if (v.params.empty() && !k.maps.back().count("lambda") && !std::isnan(v.lambda))
       k.maps.back()["lambda"] = v.lambda;
   }
-  std::vector<const std::map<std::string, ParamValue>*> ptrs;
+  std::vector<const std::map<std::string, ParamValue>*> ptrs, cells;
   for (const auto& m : k.maps) ptrs.push_back(&m);
-  k.varied = VariedKeys(ptrs, keys.spec);
+  for (const auto& v : values) cells.push_back(&v.cell);
+  k.varied = VariedKeys(ptrs, cells, keys.spec);
   for (const auto& key : k.varied)
     if (key != by) k.cell_keys.push_back(key);
   return k;

@@ -48,6 +48,7 @@ std::map<std::string, ParamValue> WithSweep(const std::map<std::string, ParamVal
 }
 
 std::vector<std::string> VariedKeys(const std::vector<const std::map<std::string, ParamValue>*>& items,
+                                    const std::vector<const std::map<std::string, ParamValue>*>& cells,
                                     const std::vector<std::string>& order) {
   std::set<std::string> varied;
   if (!items.empty()) {
@@ -64,6 +65,44 @@ std::vector<std::string> VariedKeys(const std::vector<const std::map<std::string
         }
       }
     }
+  }
+  if (!cells.empty() && cells.size() == items.size()) {
+    // The base keys: the grid and sampled keys (and the sweep) that vary.
+    std::set<std::string> base;
+    for (const auto* c : cells)
+      for (const auto& [k, v] : *c)
+        if (varied.count(k)) base.insert(k);
+    if (varied.count(kSweepKey)) base.insert(kSweepKey);
+    auto text = [](const std::map<std::string, ParamValue>& m, const std::string& k) {
+      auto it = m.find(k);
+      if (it == m.end()) return std::string("\x01");
+      return std::string(std::holds_alternative<std::string>(it->second) ? "s" : "n") +
+             ParamValueToString(it->second);
+    };
+    std::set<std::string> kept = base;
+    base.erase(kSweepKey);
+    for (const auto& k : varied) {
+      if (kept.count(k)) continue;
+      // Per sweep: the value of `k` by the base values. Kept when it is constant within
+      // each sweep (a fixed value that differs between them) or not determined by the
+      // base values within one; dropped when it follows them (a default taken from a key).
+      std::map<std::string, std::map<std::vector<std::string>, std::string>> by_sweep;
+      std::map<std::string, std::set<std::string>> values;
+      bool undetermined = false;
+      for (const auto* m : items) {
+        const std::string sweep = text(*m, kSweepKey);
+        std::vector<std::string> key;
+        for (const auto& b : base) key.push_back(text(*m, b));
+        const std::string v = text(*m, k);
+        values[sweep].insert(v);
+        auto [it, fresh] = by_sweep[sweep].emplace(std::move(key), v);
+        undetermined |= !fresh && it->second != v;
+      }
+      const bool constant = std::all_of(values.begin(), values.end(),
+                                        [](const auto& sv) { return sv.second.size() == 1; });
+      if (constant || undetermined) kept.insert(k);
+    }
+    varied = kept;
   }
   std::vector<std::string> out;
   auto take = [&](const std::string& k) {

@@ -34,10 +34,16 @@ std::vector<std::string> OuterToInnerKeys(
 std::map<std::string, ParamValue> WithSweep(const std::map<std::string, ParamValue>& params,
                                             const std::string& sweep);
 
-// Returns the keys whose value is not the same in every one of `items` (a key missing
-// from some counts as varying), ordered: kSweepKey first, then the keys of `order` in
-// that order, then the rest outermost first (OuterToInnerKeys over `items`).
+// Returns the keys that vary among `items` (each job's or cell's parameters, with kSweepKey
+// across several sweeps): those whose value is not the same in every item (a key missing
+// from some counts as varying) and that are keys of `cells` (the items' grid and sampled
+// values, in step with `items`) or kSweepKey, or else constant within each sweep (a fixed
+// value that differs between sweeps) or not determined by those keys within a sweep
+// (lambda_action, following lambda, is not a key).
+// Without `cells` every key whose value is not the same counts. Ordered: kSweepKey first,
+// then the keys of `order` in that order, then the rest outermost first (OuterToInnerKeys).
 std::vector<std::string> VariedKeys(const std::vector<const std::map<std::string, ParamValue>*>& items,
+                                    const std::vector<const std::map<std::string, ParamValue>*>& cells,
                                     const std::vector<std::string>& order);
 
 // Returns `order`, then every other key of `items` by name.

@@ -346,10 +346,11 @@ StatusOr<std::vector<FinalPanel>> FinalPanels(ResultsStore& store,
   const bool several = sweeps.size() > 1;
   std::vector<std::map<std::string, ParamValue>> keyed;
   for (const auto& c : cells) keyed.push_back(several ? WithSweep(c.params, c.sweep) : c.params);
-  std::vector<const std::map<std::string, ParamValue>*> ptrs;
+  std::vector<const std::map<std::string, ParamValue>*> ptrs, grid;
   for (const auto& k : keyed) ptrs.push_back(&k);
+  for (const auto& c : cells) grid.push_back(&c.cell);
   std::vector<std::string> dims;
-  for (const auto& k : VariedKeys(ptrs, options.keys.spec))
+  for (const auto& k : VariedKeys(ptrs, grid, options.keys.spec))
     if (std::find(options.keys.sampled.begin(), options.keys.sampled.end(), k) ==
         options.keys.sampled.end())
       dims.push_back(k);
@@ -501,9 +502,10 @@ Status WritePlot(ResultsStore& store, const PlotOptions& options) {
     for (const auto& c : curves)
       keyed.push_back(several ? WithSweep(c.params.empty() ? c.cell : c.params, c.sweep)
                               : (c.params.empty() ? c.cell : c.params));
-    std::vector<const std::map<std::string, ParamValue>*> ptrs;
+    std::vector<const std::map<std::string, ParamValue>*> ptrs, grid;
     for (const auto& k : keyed) ptrs.push_back(&k);
-    const std::vector<std::string> varied = VariedKeys(ptrs, options.keys.spec);
+    for (const auto& c : curves) grid.push_back(&c.cell);
+    const std::vector<std::string> varied = VariedKeys(ptrs, grid, options.keys.spec);
     if (std::find(varied.begin(), varied.end(), by) == varied.end()) {
       std::string list;
       for (const auto& v : varied) list += (list.empty() ? "" : ", ") + v;

@@ -57,17 +57,18 @@ StatusOr<Table> ResultsTable(ResultsStore& store, const ReportOptions& options) 
   }
   const bool several = options.sweeps.size() > 1;
   std::vector<std::map<std::string, ParamValue>> keyed;
-  std::vector<const std::map<std::string, ParamValue>*> params, keyed_ptrs;
+  std::vector<const std::map<std::string, ParamValue>*> params, keyed_ptrs, grid;
   std::set<int64_t> episodes;
   bool any_test = false;
   for (const auto& c : cells) {
     keyed.push_back(several ? WithSweep(c.params, c.sweep) : c.params);
     params.push_back(&c.params);
+    grid.push_back(&c.cell);
     if (c.episodes > 0) episodes.insert(c.episodes);
     any_test |= c.n_test > 0;
   }
   for (const auto& k : keyed) keyed_ptrs.push_back(&k);
-  const std::vector<std::string> varied = VariedKeys(keyed_ptrs, options.keys.spec);
+  const std::vector<std::string> varied = VariedKeys(keyed_ptrs, grid, options.keys.spec);
   const std::vector<std::string> all = AllKeys(params, options.keys.params);
 
   using F = TableColumn::Forms;
@@ -81,6 +82,12 @@ StatusOr<Table> ResultsTable(ResultsStore& store, const ReportOptions& options) 
       if (std::find(varied.begin(), varied.end(), k) != varied.end()) continue;
       auto it = cells[0].params.find(k);
       if (it == cells[0].params.end()) continue;
+      // Only values the same in every cell (not those that follow a varied key).
+      const bool same = std::all_of(cells.begin(), cells.end(), [&](const CellResult& c) {
+        auto o = c.params.find(k);
+        return o != c.params.end() && o->second == it->second;
+      });
+      if (!same) continue;
       fixed += (fixed.empty() ? "" : ", ") + k + "=" + ParamValueToDisplayString(it->second);
     }
     if (!fixed.empty()) t.notes.push_back("fixed: " + fixed);

@@ -449,7 +449,7 @@ TEST_F(CompareByTest, BySweepPairsTheCellsOfEqualParameters) {
   const std::string csv = RunBy({"a", "b"}, "sweep", ReportFormat::kCsv);
   EXPECT_EQ(csv.rfind("lambda,sweep_a,sweep_b,n_a,n_b,", 0), 0u) << csv;
   EXPECT_NE(csv.find("\n0.5,a,b,6,6,"), std::string::npos) << csv;
-  EXPECT_NE(csv.find(",b,sweep=b better than sweep=a"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",b,\"sweep=b better than sweep=a"), std::string::npos) << csv;
   const auto json = nlohmann::json::parse(RunBy({"a", "b"}, "sweep", ReportFormat::kJson));
   EXPECT_EQ(json["sweep"], nlohmann::json({"a", "b"}));
   EXPECT_EQ(json["pairs"][0]["better_sweep"], "b");

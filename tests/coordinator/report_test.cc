@@ -142,14 +142,15 @@ TEST_F(ReportTest, ResultsHaveEveryParameterAndTheRealWindow) {
                         0),
             0u)
       << table;
-  EXPECT_NE(table.find("\nfixed: C=2, lambda_action=0, alpha=0.15, gamma=0.85, init=1, "),
+  EXPECT_NE(table.find("\nfixed: C=2, alpha=0.15, gamma=0.85, init=1, "),
             std::string::npos)
       << table;
   EXPECT_NE(table.find("variant=hole"), std::string::npos) << table;
   EXPECT_NE(table.find("\nlambda  seeds  final return\n0           3   8.00 ± "), std::string::npos)
       << table;
   const std::string both = Results({"hole", "plain"}, ReportFormat::kTable);
-  EXPECT_NE(both.find("\nsweep  C  lambda  init  variant  seeds"), std::string::npos) << both;
+  EXPECT_NE(both.find("\nsweep  C  init  variant  lambda  seeds"), std::string::npos) << both;
+  EXPECT_EQ(both.find("fixed: C="), std::string::npos) << both;
 }
 
 }  // namespace

@@ -49,7 +49,7 @@ TEST(StoreMigrationV3, VersionTwoDbGetsTheCheckpointsTableKeepingItsRows) {
     ASSERT_NE(rw, nullptr);
   }
   RawDb raw(path);
-  EXPECT_EQ(raw.One("PRAGMA user_version").num, 3);
+  EXPECT_EQ(raw.One("PRAGMA user_version").num, kStoreSchemaVersion);
   EXPECT_EQ(raw.One("SELECT count(*) FROM checkpoints").num, 0);
   EXPECT_EQ(raw.One("PRAGMA integrity_check").text, "ok");
 }
@@ -91,7 +91,7 @@ TEST(StoreMigrationV3, AVersionTwoDbWithJobsIsReadOnlyWithoutResumePointsThenMig
     ASSERT_TRUE(rw->Flush().ok());
   }
   RawDb raw(path);
-  EXPECT_EQ(raw.One("PRAGMA user_version").num, 3);
+  EXPECT_EQ(raw.One("PRAGMA user_version").num, kStoreSchemaVersion);
   EXPECT_EQ(RowsOf(raw, job.id), 4);
   EXPECT_EQ(raw.One("SELECT next_episode FROM checkpoints").num, 4);
 }

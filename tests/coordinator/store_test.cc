@@ -72,26 +72,27 @@ TEST(StoreSchema, NewFileGetsTablesViewsAndPragmas) {
           "error",    "digest"}));
   EXPECT_EQ(Columns(db, "sweep_jobs"),
             (std::vector<std::string>{"sweep", "job_id", "position", "cell"}));
+  // Schema 5: the views end with every parameter of every task.
+  auto with_params = [](std::vector<std::string> cols) {
+    for (const auto& p : store::ViewParamColumns()) cols.push_back(p);
+    return cols;
+  };
   EXPECT_EQ(Columns(db, "curve"),
-            (std::vector<std::string>{"job_id", "episode", "train_return", "test_return", "steps",
-                                      "n_states", "n_actions"}));
+            with_params({"job_id", "episode", "train_return", "test_return", "steps", "n_states",
+                         "n_actions", "task", "seed"}));
   EXPECT_EQ(Columns(db, "workers"),
             (std::vector<std::string>{"id", "host", "pid", "slots", "version", "jobs_done",
                                       "first_seen", "last_seen", "set_aside"}));
   EXPECT_EQ(Columns(db, "curve_stats"),
-            (std::vector<std::string>{
-                "sweep", "cell",   "episode", "lambda",     "lambda_action", "C",         "alpha",
-                "gamma", "init",   "q_init",  "state_rule", "variant",       "max_steps", "n",
-                "mean",  "stddev", "ci95",    "n_test",     "mean_test",     "ci95_test"}));
+            with_params({"sweep", "cell", "episode", "n", "mean", "stddev", "ci95", "n_test",
+                         "mean_test", "stddev_test", "ci95_test", "task"}));
   EXPECT_EQ(Columns(db, "job_final"),
-            (std::vector<std::string>{"job_id", "seed", "episodes", "final_mean", "final_test",
-                                      "n_states", "n_actions", "state", "cpu_seconds"}));
+            with_params({"job_id", "seed", "episodes", "final_mean", "final_test", "n_states",
+                         "n_actions", "state", "cpu_seconds", "task"}));
   EXPECT_EQ(Columns(db, "cell_final"),
-            (std::vector<std::string>{
-                "sweep",      "cell",    "first_position", "lambda",     "lambda_action",
-                "C",          "alpha",   "gamma",          "init",       "q_init",
-                "state_rule", "variant", "max_steps",      "seeds_done", "mean",
-                "stddev",     "ci95",    "n_test",         "mean_test",  "ci95_test"}));
+            with_params({"sweep", "cell", "first_position", "seeds_done", "mean", "stddev", "ci95",
+                         "n_test", "mean_test", "stddev_test", "ci95_test", "task", "episodes",
+                         "params"}));
   EXPECT_EQ(db.One("SELECT count(*), min(df), max(df) FROM t95").num, 1000);
   EXPECT_EQ(db.One("PRAGMA integrity_check").text, "ok");
   // Rows of an unknown job are refused; the connection enforces foreign keys as well.

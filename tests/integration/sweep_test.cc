@@ -194,7 +194,7 @@ TEST_F(SweepTest, ResultsAndExportCommands) {
   // The table: the varied keys in the spec's order (lambda, then init) and the fixed ones.
   EXPECT_NE(table.out.find("\nlambda  init  seeds  final return\n"), std::string::npos)
       << table.out;
-  EXPECT_NE(table.out.find("\nfixed: C=1, lambda_action=0, alpha=0.15,"), std::string::npos)
+  EXPECT_NE(table.out.find("\nfixed: C=1, alpha=0.15, gamma=0.85,"), std::string::npos)
       << table.out;
   const std::string out = dir_ + "/curves.csv";
   auto ex = RunCoordinator({"export", "--sweep", "report", "--out", out});
