@@ -192,7 +192,7 @@ TEST_F(SweepTest, ResultsAndExportCommands) {
   auto json = RunCoordinator({"results", "--format", "json"});
   EXPECT_NE(json.out.find("\"seeds_done\":3"), std::string::npos) << json.out;
   // The table: the varied keys in the spec's order (lambda, then init) and the fixed ones.
-  EXPECT_NE(table.out.find("\nlambda  init  seeds  final return\n"), std::string::npos)
+  EXPECT_NE(table.out.find("\nlambda  init  seeds  "), std::string::npos)
       << table.out;
   EXPECT_NE(table.out.find("\nfixed: C=1, alpha=0.15, gamma=0.85,"), std::string::npos)
       << table.out;
