@@ -49,8 +49,8 @@ StatusOr<std::vector<JobValue>> ReadValues(ResultsStore& store,
     if (values->empty()) return Status::NotFound("sweep '" + sweep + "' has no done jobs yet");
     for (auto& v : *values) all.push_back(std::move(v));
   }
-  const bool any = std::any_of(all.begin(), all.end(),
-                               [](const JobValue& v) { return !std::isnan(v.value); });
+  const bool any =
+      std::any_of(all.begin(), all.end(), [](const JobValue& v) { return !std::isnan(v.value); });
   const bool test = rule.metric == Metric::kTest;
   const std::string who = Quoted(sweeps);
   if (!any) {
@@ -103,11 +103,11 @@ std::string ByProblem(const Keyed& k, const std::string& by) {
   if (k.varied.empty()) return "nothing varies in " + where + ": there is no key to compare by";
   std::string list;
   for (const auto& v : k.varied) list += (list.empty() ? "" : ", ") + v;
-  const bool known = by == kSweepKey || std::any_of(k.maps.begin(), k.maps.end(), [&](const auto& m) {
-                       return m.count(by) > 0;
-                     });
+  const bool known = by == kSweepKey || std::any_of(k.maps.begin(), k.maps.end(),
+                                                    [&](const auto& m) { return m.count(by) > 0; });
   if (by == "lambda") return "λ does not vary in " + where + "; compare by one of: " + list;
-  if (known) return "--by " + by + ": " + by + " does not vary in " + where + "; compare by one of: " + list;
+  if (known)
+    return "--by " + by + ": " + by + " does not vary in " + where + "; compare by one of: " + list;
   return "--by " + by + ": no such key in " + where + "; compare by one of: " + list;
 }
 
@@ -135,7 +135,8 @@ struct Groups {
       by_value.emplace_back();
     }
     auto& values = by_value[i];
-    auto v = std::find_if(values.begin(), values.end(), [&](const auto& p) { return p.first == value; });
+    auto v =
+        std::find_if(values.begin(), values.end(), [&](const auto& p) { return p.first == value; });
     if (v == values.end()) {
       values.emplace_back(value, std::vector<T>{});
       return values.back().second;
@@ -266,11 +267,12 @@ StatusOr<ComparisonSet> CompareBy(const std::vector<JobValue>& values, const std
     }
   }
   if (set.pairs.empty()) {
-    std::string msg = "no cell has two " + (by == "lambda" ? std::string("λ") : by) +
-                      " values to compare";
+    std::string msg =
+        "no cell has two " + (by == "lambda" ? std::string("λ") : by) + " values to compare";
     if (k.sweeps.size() > 1 && by != kSweepKey)
-      msg += " (with several sweeps, sweep is one of the cell keys: compare --by sweep pairs "
-             "their cells of equal parameters)";
+      msg +=
+          " (with several sweeps, sweep is one of the cell keys: compare --by sweep pairs "
+          "their cells of equal parameters)";
     else if (by == kSweepKey)
       msg += " (no cell of one sweep has the parameters of a cell of another)";
     return Status::InvalidArgument(msg);
@@ -286,8 +288,8 @@ std::string DescribeValueRule(const ValueRule& rule, const std::vector<int64_t>&
     return rule.last == 1
                ? "last test return of each job"
                : "mean of each job's last " + std::to_string(rule.last) + " test returns";
-  const bool shorter = std::any_of(episodes.begin(), episodes.end(),
-                                   [&](int64_t e) { return e < rule.last; });
+  const bool shorter =
+      std::any_of(episodes.begin(), episodes.end(), [&](int64_t e) { return e < rule.last; });
   if (shorter && episodes.size() == 1)  // every job has fewer episodes than the window
     return "mean train return of each job's last " + std::to_string(episodes[0]) +
            " episodes (all of them)";
@@ -386,10 +388,9 @@ StatusOr<TrendSet> CompareEarlyLate(const std::vector<JobValue>& early,
         early[i].sweep != late[i].sweep)
       return Status::InvalidArgument("early and late values are not of the same jobs");
   const Keyed k = KeyJobs(early, by, keys);
-  const bool known = by == kSweepKey
-                         ? k.sweeps.size() > 1
-                         : std::any_of(k.maps.begin(), k.maps.end(),
-                                       [&](const auto& m) { return m.count(by) > 0; });
+  const bool known = by == kSweepKey ? k.sweeps.size() > 1
+                                     : std::any_of(k.maps.begin(), k.maps.end(),
+                                                   [&](const auto& m) { return m.count(by) > 0; });
   if (!known && !early.empty()) {
     std::string list;
     for (const auto& v : k.varied) list += (list.empty() ? "" : ", ") + v;
@@ -423,8 +424,8 @@ StatusOr<TrendSet> CompareEarlyLate(const std::vector<JobValue>& early,
   return set;
 }
 
-Status WriteTrend(ResultsStore& store, const CompareOptions& options, Metric metric,
-                  int64_t window, ReportFormat format, std::FILE* out) {
+Status WriteTrend(ResultsStore& store, const CompareOptions& options, Metric metric, int64_t window,
+                  ReportFormat format, std::FILE* out) {
   if (window < 1) return Status::InvalidArgument("--window: must be >= 1");
   ValueRule first, last;
   first.metric = last.metric = metric;

@@ -33,8 +33,8 @@ struct Comparison {
   ParamValue value_a, value_b;             // value_a before value_b (KeyLevels order)
   SampleSummary a, b;                      // the per-job values of each
   WelchResult welch;                       // of b − a
-  int better = 0;        // 1: value_b significantly better, -1: value_a, 0: neither
-  std::string verdict;   // one line, e.g. "λ=0.5 better than λ=0.25 (…)"
+  int better = 0;       // 1: value_b significantly better, -1: value_a, 0: neither
+  std::string verdict;  // one line, e.g. "λ=0.5 better than λ=0.25 (…)"
 };
 
 // The comparisons of one key. Value type.
@@ -110,8 +110,8 @@ StatusOr<TrendSet> CompareEarlyLate(const std::vector<JobValue>& early,
 // train, recorded test returns for test), tests late − early per cell × value of
 // options.by, and writes the result to `out` as a table, CSV or JSON. Errors name the
 // sweeps, as WriteComparison's.
-Status WriteTrend(ResultsStore& store, const CompareOptions& options, Metric metric,
-                  int64_t window, ReportFormat format, std::FILE* out);
+Status WriteTrend(ResultsStore& store, const CompareOptions& options, Metric metric, int64_t window,
+                  ReportFormat format, std::FILE* out);
 // The same for one sweep, by λ.
 Status WriteTrend(ResultsStore& store, const std::string& sweep, Metric metric, int64_t window,
                   ReportFormat format, std::FILE* out);

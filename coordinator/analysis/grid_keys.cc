@@ -47,9 +47,10 @@ std::map<std::string, ParamValue> WithSweep(const std::map<std::string, ParamVal
   return m;
 }
 
-std::vector<std::string> VariedKeys(const std::vector<const std::map<std::string, ParamValue>*>& items,
-                                    const std::vector<const std::map<std::string, ParamValue>*>& cells,
-                                    const std::vector<std::string>& order) {
+std::vector<std::string> VariedKeys(
+    const std::vector<const std::map<std::string, ParamValue>*>& items,
+    const std::vector<const std::map<std::string, ParamValue>*>& cells,
+    const std::vector<std::string>& order) {
   std::set<std::string> varied;
   if (!items.empty()) {
     std::set<std::string> keys;
@@ -139,8 +140,8 @@ std::vector<std::string> AllKeys(const std::vector<const std::map<std::string, P
   return out;
 }
 
-std::vector<ParamValue> KeyLevels(const std::vector<const std::map<std::string, ParamValue>*>& items,
-                                  const std::string& key) {
+std::vector<ParamValue> KeyLevels(
+    const std::vector<const std::map<std::string, ParamValue>*>& items, const std::string& key) {
   std::vector<ParamValue> levels;
   for (const auto* m : items) {
     auto it = m->find(key);
@@ -150,8 +151,9 @@ std::vector<ParamValue> KeyLevels(const std::vector<const std::map<std::string, 
   }
   const bool numbers = std::all_of(levels.begin(), levels.end(), IsNumber);
   if (numbers)
-    std::stable_sort(levels.begin(), levels.end(),
-                     [](const ParamValue& a, const ParamValue& b) { return AsDouble(a) < AsDouble(b); });
+    std::stable_sort(levels.begin(), levels.end(), [](const ParamValue& a, const ParamValue& b) {
+      return AsDouble(a) < AsDouble(b);
+    });
   return levels;
 }
 

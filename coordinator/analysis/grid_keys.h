@@ -42,9 +42,10 @@ std::map<std::string, ParamValue> WithSweep(const std::map<std::string, ParamVal
 // (lambda_action, following lambda, is not a key).
 // Without `cells` every key whose value is not the same counts. Ordered: kSweepKey first,
 // then the keys of `order` in that order, then the rest outermost first (OuterToInnerKeys).
-std::vector<std::string> VariedKeys(const std::vector<const std::map<std::string, ParamValue>*>& items,
-                                    const std::vector<const std::map<std::string, ParamValue>*>& cells,
-                                    const std::vector<std::string>& order);
+std::vector<std::string> VariedKeys(
+    const std::vector<const std::map<std::string, ParamValue>*>& items,
+    const std::vector<const std::map<std::string, ParamValue>*>& cells,
+    const std::vector<std::string>& order);
 
 // Returns `order`, then every other key of `items` by name.
 std::vector<std::string> AllKeys(const std::vector<const std::map<std::string, ParamValue>*>& items,
@@ -52,8 +53,8 @@ std::vector<std::string> AllKeys(const std::vector<const std::map<std::string, P
 
 // Returns the distinct values of `key` among `items` (those that have it): numbers
 // ascending, text in order of first appearance.
-std::vector<ParamValue> KeyLevels(const std::vector<const std::map<std::string, ParamValue>*>& items,
-                                  const std::string& key);
+std::vector<ParamValue> KeyLevels(
+    const std::vector<const std::map<std::string, ParamValue>*>& items, const std::string& key);
 
 // Returns `key` as reports name it: "λ" for lambda, the key itself otherwise.
 std::string KeyLabel(const std::string& key);

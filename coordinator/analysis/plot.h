@@ -2,8 +2,8 @@
 // one line per value of a key (`--by`, default λ; `sweep` across sweeps), one panel per
 // combination of the other varied keys, drawn by gnuplot from a generated script. By a
 // sampled key ([sample]) it draws each cell's final return ± 95% CI against the key
-// instead, one panel per combination of the grid keys. The data (FIG.dat) and the script (FIG.gp) stay beside the figure so
-// that a user can restyle it and rerun `gnuplot FIG.gp`.
+// instead, one panel per combination of the grid keys. The data (FIG.dat) and the script (FIG.gp)
+// stay beside the figure so that a user can restyle it and rerun `gnuplot FIG.gp`.
 #pragma once
 
 #include <string>
@@ -49,10 +49,10 @@ struct PlotLayout {
 ParamValue CurveValue(const CellCurve& c, const std::string& key);
 
 // Returns the layout of `curves` (cells in first-membership order, as CellCurves gives
-// them), a line per value of `by`: the cell keys other than `by` ordered outermost first by how rarely their value changes
-// from one cell to the next, panels in row-major order of those keys' values (in order
-// of first appearance); a full grid of two or more keys has the innermost key's values
-// as columns, else at most 4 panels are side by side and more fill a near-square grid.
+// them), a line per value of `by`: the cell keys other than `by` ordered outermost first by how
+// rarely their value changes from one cell to the next, panels in row-major order of those keys'
+// values (in order of first appearance); a full grid of two or more keys has the innermost key's
+// values as columns, else at most 4 panels are side by side and more fill a near-square grid.
 PlotLayout LayoutPlot(const std::vector<CellCurve>& curves, const std::string& by = "lambda");
 
 // The texts of a figure's files. Value type.
@@ -83,9 +83,9 @@ PlotFiles RenderFinalPlot(const std::vector<FinalPanel>& panels, const std::stri
                           const PlotOptions& options, const std::string& data_name,
                           const std::string& figure_name);
 
-// Draws options.sweeps (or options.sweep) of `store` into options.out (and its .dat and .gp beside it):
-// everything is written under temporary names and renamed into place only once gnuplot
-// has succeeded, so an error leaves no new file behind. Errors: InvalidArgument for an
+// Draws options.sweeps (or options.sweep) of `store` into options.out (and its .dat and .gp beside
+// it): everything is written under temporary names and renamed into place only once gnuplot has
+// succeeded, so an error leaves no new file behind. Errors: InvalidArgument for an
 // --out that is not .png or .svg or whose folder is missing; NotFound for a sweep with no
 // done jobs or (kTest) no test returns; IoError when gnuplot is not found (or a file
 // cannot be written); Internal when gnuplot fails (its last message in the error);

@@ -9,10 +9,9 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "coordinator/analysis/text_format.h"
 
@@ -74,8 +73,9 @@ StatusOr<Table> ResultsTable(ResultsStore& store, const ReportOptions& options) 
   using F = TableColumn::Forms;
   Table t;
   const std::string window = WindowText(options.window, episodes);
-  t.notes.push_back(SweepsText(options.sweeps) + ": final return = each job's mean train return over " +
-                    window + "; mean ± 95% CI (Student t) over the done seeds");
+  t.notes.push_back(SweepsText(options.sweeps) +
+                    ": final return = each job's mean train return over " + window +
+                    "; mean ± 95% CI (Student t) over the done seeds");
   if (!cells.empty()) {
     std::string fixed;
     for (const auto& k : all) {
@@ -238,7 +238,8 @@ Status WriteExport(ResultsStore& store, const ReportOptions& options, ReportForm
   auto begin = [&]() -> Status {
     for (const char* c : {"sweep", "job_id", "seed"}) t.columns.push_back({c});
     for (const auto& k : params) t.columns.push_back({k});
-    for (const char* c : {"episode", "train_return", "test_return", "steps", "n_states", "n_actions"})
+    for (const char* c :
+         {"episode", "train_return", "test_return", "steps", "n_states", "n_actions"})
       t.columns.push_back({c});
     w = std::make_unique<TableStreamWriter>(t, format, out);
     return w->Begin();

@@ -13,7 +13,6 @@
 
 namespace dpw {
 
-
 // What `results` and `export` report on. Value type.
 struct ReportOptions {
   std::vector<std::string> sweeps;  // one or more, rows in this order

@@ -160,8 +160,10 @@ Status TableStreamWriter::Row(const std::vector<TableValue>& row) {
 Status TableStreamWriter::End() {
   if (format_ == ReportFormat::kCsv) return Status::Ok();
   std::string tail = first_ ? "]" : "\n ]";
-  if (table_.rows_name.empty()) tail = first_ ? "]\n" : "\n]\n";
-  else tail += "\n}\n";
+  if (table_.rows_name.empty())
+    tail = first_ ? "]\n" : "\n]\n";
+  else
+    tail += "\n}\n";
   return WriteAll(out_, tail);
 }
 

@@ -37,9 +37,9 @@ struct TableColumn {
         decimals(decimals_) {}
   std::string name;
   Forms forms = Forms::kAll;
-  std::string heading;     // the text table's heading ("" = name)
-  bool right = false;      // the text table right-aligns it
-  int decimals = -1;       // the text table shows reals with this many decimals (-1: %.4g)
+  std::string heading;  // the text table's heading ("" = name)
+  bool right = false;   // the text table right-aligns it
+  int decimals = -1;    // the text table shows reals with this many decimals (-1: %.4g)
 };
 
 // A report as one value: lines before the rows (text table only), the columns and the

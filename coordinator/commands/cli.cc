@@ -18,8 +18,9 @@ void AddDbFlags(CLI::App* c, DbFlags* f, SweepOption sweep) {
   if (sweep == SweepOption::kManyOptional || sweep == SweepOption::kManyRequired) {
     const bool required = sweep == SweepOption::kManyRequired;
     auto* o = c->add_option("--sweep", f->sweeps,
-                            std::string(required ? "sweep name" : "sweep name (default: the newest "
-                                                                  "sweep in the DB)") +
+                            std::string(required ? "sweep name"
+                                                 : "sweep name (default: the newest "
+                                                   "sweep in the DB)") +
                                 "; repeat it to report on several sweeps together");
     if (required) o->required();
     o->check(CLI::Validator([](std::string& v) { return SweepNameProblem(v); }, "NAME"));

@@ -44,7 +44,9 @@ int RunExport(ExportFlags& a) {
 
 Command AddExportCommand(CLI::App& app) {
   auto f = std::make_shared<ExportFlags>();
-  auto* c = app.add_subcommand("export", "Every curve row of one or more sweeps in long format, with the sweep and every parameter");
+  auto* c = app.add_subcommand(
+      "export",
+      "Every curve row of one or more sweeps in long format, with the sweep and every parameter");
   AddDbFlags(c, &f->db, SweepOption::kManyRequired);
   c->add_option("--format", f->format, "csv | json (default csv)");
   c->add_option("--out", f->out, "output file (default: stdout)");

@@ -48,8 +48,9 @@ int RunPlot(PlotFlags& a) {
 
 Command AddPlotCommand(CLI::App& app) {
   auto f = std::make_shared<PlotFlags>();
-  auto* c = app.add_subcommand(
-      "plot", "Mean curves ± 95% CI, one line per value of --by (λ), one panel per other grid value (gnuplot)");
+  auto* c = app.add_subcommand("plot",
+                               "Mean curves ± 95% CI, one line per value of --by (λ), one panel "
+                               "per other grid value (gnuplot)");
   AddDbFlags(c, &f->db, SweepOption::kManyRequired);
   c->add_option("--out", f->out,
                 "figure file, FIG.png or FIG.svg; FIG.dat (data) and FIG.gp (gnuplot "
@@ -62,8 +63,7 @@ Command AddPlotCommand(CLI::App& app) {
                 "one line per value of this key (default lambda): any grid or sampled key, or "
                 "sweep with several --sweep; by a sampled key, each cell's final return "
                 "against the key");
-  c->add_option("--last", f->window,
-                "by a sampled key: episodes at the end of each job to average")
+  c->add_option("--last", f->window, "by a sampled key: episodes at the end of each job to average")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   return {c, [f] { return RunPlot(*f); }};

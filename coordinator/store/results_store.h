@@ -111,7 +111,7 @@ struct CellResult {
   double mean = 0.0;    // mean over done jobs of the job's final performance
   double stddev = 0.0;  // sample standard deviation (0 when one seed)
   double ci95 = 0.0;    // 95% half-width, Student t with seeds_done − 1 d.o.f. (0 when one seed)
-  int64_t n_test = 0;      // done jobs with a test return
+  int64_t n_test = 0;   // done jobs with a test return
   double mean_test = 0.0;  // the same for the last test_return, NaN when no job has one
   double stddev_test = 0.0;
   double ci95_test = 0.0;
@@ -278,7 +278,8 @@ class ResultsStore {
   StatusOr<std::vector<CellResult>> CellResults(const std::string& sweep, int64_t window = 20);
   // Returns the mean curve of `metric` of every cell of `sweep` with a done job (cells in
   // first-membership order), by the curve_stats view's SELECT: the same numbers a user's
-  // sqlite3 shell gets (the standard deviations from the view too). Empty when no job is done (or, for kTest, none has a test return).
+  // sqlite3 shell gets (the standard deviations from the view too). Empty when no job is done (or,
+  // for kTest, none has a test return).
   StatusOr<std::vector<CellCurve>> CellCurves(const std::string& sweep, Metric metric);
   // Returns one value per done job of `sweep` under `rule`, in membership order;
   // InvalidArgument for a rule out of range.

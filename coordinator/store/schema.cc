@@ -307,14 +307,14 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& TaskParamCo
   // against envs/' schemas).
   static const std::vector<std::pair<std::string, std::vector<std::string>>> tasks = {
       {"treasure_hunt",
-       {"variant", "room_size", "start_x", "start_y", "treasure_x", "treasure_y",
-        "treasure_radius", "treasure_reward", "hole_x", "hole_y", "hole_radius", "hole_reward",
-        "step_length", "step_reward", "noise_scale", "max_steps"}},
-      {"room3d",
-       {"room_size", "wall_height", "flag_radius", "flag_height", "robot_radius", "wall_margin",
-        "flag_distance", "eye_height", "fov_y", "width", "height", "max_turn", "max_forward",
-        "substep", "wall_reward", "flag_reward", "shaping", "shaping_side", "shaping_middle",
-        "max_steps", "min_area", "size_scale"}},
+       {"variant", "room_size", "start_x", "start_y", "treasure_x", "treasure_y", "treasure_radius",
+        "treasure_reward", "hole_x", "hole_y", "hole_radius", "hole_reward", "step_length",
+        "step_reward", "noise_scale", "max_steps"}},
+      {"room3d", {"room_size",   "wall_height",   "flag_radius",  "flag_height",    "robot_radius",
+                  "wall_margin", "flag_distance", "eye_height",   "fov_y",          "width",
+                  "height",      "max_turn",      "max_forward",  "substep",        "wall_reward",
+                  "flag_reward", "shaping",       "shaping_side", "shaping_middle", "max_steps",
+                  "min_area",    "size_scale"}},
   };
   return tasks;
 }

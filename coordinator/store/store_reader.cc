@@ -302,8 +302,8 @@ StatusOr<std::vector<CellCurve>> ResultsStore::CellCurves(const std::string& swe
       c.lambda = s.DoubleOrNan(2);
       auto it = rank.find(cell);
       if (it != rank.end()) {
-        STORE_ASSIGN_OR_RETURN(params, ParseParamJson(it->second.second,
-                                                      m.path + ": sweep " + sweep + ": params"));
+        STORE_ASSIGN_OR_RETURN(
+            params, ParseParamJson(it->second.second, m.path + ": sweep " + sweep + ": params"));
         c.params = std::move(params);
       }
       found.emplace_back(it == rank.end() ? rank.size() : it->second.first, std::move(c));
@@ -399,10 +399,11 @@ Status ResultsStore::ExportCurves(const std::string& sweep,
   Impl& m = *impl_;
   STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
   STORE_ASSIGN_OR_RETURN(
-      s, m.db.Prepare("SELECT sj.job_id, j.seed, sj.cell, c.episode, c.train_return, "
-                      "c.test_return, c.steps, c.n_states, c.n_actions, j.params FROM sweep_jobs AS sj "
-                      "JOIN jobs AS j ON j.id = sj.job_id JOIN curve_rows AS c ON c.job = j.key "
-                      "WHERE sj.sweep = ?1 AND j.state = 'done' ORDER BY sj.position, c.episode"));
+      s, m.db.Prepare(
+             "SELECT sj.job_id, j.seed, sj.cell, c.episode, c.train_return, "
+             "c.test_return, c.steps, c.n_states, c.n_actions, j.params FROM sweep_jobs AS sj "
+             "JOIN jobs AS j ON j.id = sj.job_id JOIN curve_rows AS c ON c.job = j.key "
+             "WHERE sj.sweep = ?1 AND j.state = 'done' ORDER BY sj.position, c.episode"));
   STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
   ExportRow r;
   r.sweep = sweep;

@@ -290,7 +290,8 @@ TEST_F(PlotTest, ByAnyKeyDrawsALinePerValueAndPanelsForTheOthers) {
   EXPECT_NE(gp.find("set title 'variant = plain'"), std::string::npos);
   EXPECT_NE(gp.find("set title 'variant = hole'"), std::string::npos);
   const std::string data = ReadBytes(dir_.File("alpha.dat"));
-  EXPECT_NE(data.find("# block 0: variant = plain, alpha = 0.10000000000000001\n"), std::string::npos)
+  EXPECT_NE(data.find("# block 0: variant = plain, alpha = 0.10000000000000001\n"),
+            std::string::npos)
       << data;
   EXPECT_NE(data.find("\n9 59 59 59 3\n"), std::string::npos) << data;  // α 0.5, episode 9
 
@@ -303,7 +304,8 @@ TEST_F(PlotTest, ByAnyKeyDrawsALinePerValueAndPanelsForTheOthers) {
   o.by = "gamma";
   s = WritePlot(*store_, o);
   EXPECT_EQ(s.code(), Status::Code::kInvalidArgument);
-  EXPECT_EQ(s.message(), "--by gamma: gamma does not vary in sweep alpha; plot by one of: alpha, variant");
+  EXPECT_EQ(s.message(),
+            "--by gamma: gamma does not vary in sweep alpha; plot by one of: alpha, variant");
 }
 
 TEST_F(PlotTest, BySweepOverlaysSeveralSweeps) {

@@ -142,8 +142,7 @@ TEST_F(ReportTest, ResultsHaveEveryParameterAndTheRealWindow) {
                         0),
             0u)
       << table;
-  EXPECT_NE(table.find("\nfixed: C=2, alpha=0.15, gamma=0.85, init=1, "),
-            std::string::npos)
+  EXPECT_NE(table.find("\nfixed: C=2, alpha=0.15, gamma=0.85, init=1, "), std::string::npos)
       << table;
   EXPECT_NE(table.find("variant=hole"), std::string::npos) << table;
   EXPECT_NE(table.find("\nlambda  seeds  final return\n0           3   8.00 ± "), std::string::npos)

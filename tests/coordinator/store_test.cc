@@ -77,9 +77,8 @@ TEST(StoreSchema, NewFileGetsTablesViewsAndPragmas) {
     for (const auto& p : store::ViewParamColumns()) cols.push_back(p);
     return cols;
   };
-  EXPECT_EQ(Columns(db, "curve"),
-            with_params({"job_id", "episode", "train_return", "test_return", "steps", "n_states",
-                         "n_actions", "task", "seed"}));
+  EXPECT_EQ(Columns(db, "curve"), with_params({"job_id", "episode", "train_return", "test_return",
+                                               "steps", "n_states", "n_actions", "task", "seed"}));
   EXPECT_EQ(Columns(db, "workers"),
             (std::vector<std::string>{"id", "host", "pid", "slots", "version", "jobs_done",
                                       "first_seen", "last_seen", "set_aside"}));

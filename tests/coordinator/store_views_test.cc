@@ -6,8 +6,8 @@
 #include <algorithm>
 
 #include "coordinator/store/schema.h"
-#include "coordinator/store/student_t.h"
 #include "coordinator/store/sqlite_handle.h"
+#include "coordinator/store/student_t.h"
 #include "tests/coordinator/store_test_util.h"
 
 namespace dpw {
@@ -113,7 +113,7 @@ TEST_F(StoreViewsV5, Room3dParametersAreColumnsOfEveryView) {
   ASSERT_EQ(stats.size(), 2u);
   EXPECT_EQ(stats[0][3].text, "on");
   EXPECT_EQ(stats[0][0].num, 3);
-  EXPECT_NEAR(stats[0][1].num, 10.0, 1e-12);            // 10·{0, 1, 2}
+  EXPECT_NEAR(stats[0][1].num, 10.0, 1e-12);  // 10·{0, 1, 2}
   EXPECT_NEAR(stats[0][2].num, Sd({0, 10, 20}), 1e-12);
   EXPECT_EQ(stats[0][4].num, 40);
 }

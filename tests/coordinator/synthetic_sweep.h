@@ -4,8 +4,8 @@
 
 #include <functional>
 #include <map>
-#include <utility>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tests/coordinator/store_test_util.h"

@@ -28,12 +28,17 @@ Table Sample() {
   using F = TableColumn::Forms;
   Table t;
   t.notes = {"sweep s: a note"};
-  t.columns = {{"variant"}, {"lambda"}, {"n", F::kAll, "", true}, {"mean", F::kAll, "", true, 2},
-               {"sd", F::kDataOnly}, {"shown", F::kTextOnly, "mean ± ci"}, {"verdict"}};
-  t.rows = {{std::string("plain"), 0.3333333333333333, int64_t{20}, 810.9012, 1.5,
-             std::string("810.90 ± 3"), std::string("λ=0.33 better, \"really\"")},
-            {std::string("hole"), 0.0, int64_t{3}, -67.75, std::nan(""), std::string("-"),
-             TableValue()}};
+  t.columns = {{"variant"},
+               {"lambda"},
+               {"n", F::kAll, "", true},
+               {"mean", F::kAll, "", true, 2},
+               {"sd", F::kDataOnly},
+               {"shown", F::kTextOnly, "mean ± ci"},
+               {"verdict"}};
+  t.rows = {
+      {std::string("plain"), 0.3333333333333333, int64_t{20}, 810.9012, 1.5,
+       std::string("810.90 ± 3"), std::string("λ=0.33 better, \"really\"")},
+      {std::string("hole"), 0.0, int64_t{3}, -67.75, std::nan(""), std::string("-"), TableValue()}};
   t.rows_name = "pairs";
   t.meta = {{"sweep", "s"}, {"last", 20}};
   return t;

@@ -1,8 +1,7 @@
 // The sweep service end to end: real coordinator and worker processes, real DDS on
 // loopback, a real SQLite file.
-#include <signal.h>
-
 #include <gtest/gtest.h>
+#include <signal.h>
 
 #include <algorithm>
 #include <chrono>
@@ -35,7 +34,8 @@ class SweepTest : public SweepFixture {};
 // Every parameter of a treasure_hunt job, comma-separated in the task schema's order.
 std::string TreasureHuntParams() {
   std::string s;
-  for (const auto& d : JobParamDefs(*FindTask("treasure_hunt"))) s += (s.empty() ? "" : ",") + d.name;
+  for (const auto& d : JobParamDefs(*FindTask("treasure_hunt")))
+    s += (s.empty() ? "" : ",") + d.name;
   return s;
 }
 
@@ -192,8 +192,7 @@ TEST_F(SweepTest, ResultsAndExportCommands) {
   auto json = RunCoordinator({"results", "--format", "json"});
   EXPECT_NE(json.out.find("\"seeds_done\":3"), std::string::npos) << json.out;
   // The table: the varied keys in the spec's order (lambda, then init) and the fixed ones.
-  EXPECT_NE(table.out.find("\nlambda  init  seeds  "), std::string::npos)
-      << table.out;
+  EXPECT_NE(table.out.find("\nlambda  init  seeds  "), std::string::npos) << table.out;
   EXPECT_NE(table.out.find("\nfixed: C=1, alpha=0.15, gamma=0.85,"), std::string::npos)
       << table.out;
   const std::string out = dir_ + "/curves.csv";
@@ -258,7 +257,8 @@ TEST_F(SweepTest, AnyKeyAnalysisAcrossTwoSweeps) {
   EXPECT_NE(gp.find("set title 'lambda = 0.5'"), std::string::npos) << gp;
   EXPECT_GT(std::filesystem::file_size(fig), 1000u);
 
-  auto results = RunCoordinator({"results", "--sweep", "ab", "--sweep", "other", "--format", "csv"});
+  auto results =
+      RunCoordinator({"results", "--sweep", "ab", "--sweep", "other", "--format", "csv"});
   ASSERT_EQ(results.exit_code, 0) << results.err;
   EXPECT_EQ(std::count(results.out.begin(), results.out.end(), '\n'), 1 + 4 + 2);
   EXPECT_NE(results.out.find("\nother,1,0.5,"), std::string::npos) << results.out;
