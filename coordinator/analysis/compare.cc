@@ -304,8 +304,15 @@ StatusOr<Table> ComparisonTable(ResultsStore& store, const CompareOptions& optio
   auto values = ReadValues(store, options.sweeps, rule);
   if (!values.ok()) return values.status();
   auto cmp = CompareBy(*values, options.by, options.keys);
-  if (!cmp.ok())
-    return Status::InvalidArgument(Quoted(options.sweeps) + ": " + cmp.status().message());
+  if (!cmp.ok()) {
+    const auto& sampled = options.keys.sampled;
+    const bool is_sampled = std::find(sampled.begin(), sampled.end(), options.by) != sampled.end();
+    return Status::InvalidArgument(
+        Quoted(options.sweeps) + ": " + cmp.status().message() +
+        (is_sampled ? "; " + options.by + " is sampled (each cell has its own value): plot --by " +
+                          options.by + " draws the final return against it"
+                    : ""));
+  }
   const std::string& by = cmp->by;
   const std::string desc = DescribeValueRule(rule, EpisodesOf(*values));
   Table t;

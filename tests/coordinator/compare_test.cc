@@ -486,6 +486,38 @@ TEST_F(CompareByTest, SweepsWhoseFixedValuesDifferHaveNoCellToPair) {
       << set.status().message();
 }
 
+TEST_F(CompareByTest, ASampledKeyHasNoPairsAndPointsToThePlot) {
+  // Sampled points: every cell has its own α (and γ), so no cell has two α values.
+  GridSweep sw;
+  sw.name = "sampled";
+  AddGridSweep(*store_, sw);  // one cell, to share the store
+  std::vector<NewJob> jobs;
+  for (int i = 0; i < 3; ++i)
+    for (int seed = 0; seed < 2; ++seed) {
+      std::map<std::string, ParamValue> cell = {{"alpha", 0.1 + 0.2 * i}, {"gamma", 0.5 + 0.1 * i}};
+      jobs.push_back(store_test::MakeNewJob(cell, seed, 5));
+    }
+  ASSERT_TRUE(store_->PutSweep(store_test::MakeSweep("points", 6)).ok());
+  ASSERT_TRUE(store_->AddSweepJobs("points", jobs).ok());
+  for (const auto& j : jobs) {
+    std::vector<EpisodeStats> rows;
+    for (int e = 0; e < 5; ++e) rows.push_back(store_test::Ep(e, e));
+    ASSERT_TRUE(store_->JobAssigned(j.id, 1, "w").ok());
+    ASSERT_TRUE(store_->AppendCurve(j.id, rows.data(), rows.size()).ok());
+    ASSERT_TRUE(store_->JobDone(j.id, 1, 0.1).ok());
+  }
+  ASSERT_TRUE(store_->Flush().ok());
+  CompareOptions o;
+  o.sweeps = {"points"};
+  o.by = "alpha";
+  o.keys.sampled = {"alpha", "gamma"};
+  auto t = ComparisonTable(*store_, o, ValueRule{});
+  ASSERT_FALSE(t.ok());
+  EXPECT_EQ(t.status().message(),
+            "sweep 'points': no cell has two alpha values to compare; alpha is sampled (each cell "
+            "has its own value): plot --by alpha draws the final return against it");
+}
+
 TEST_F(CompareByTest, TrendByAnotherKey) {
   AddAlphaSweep();
   ValueRule first, last;
