@@ -363,7 +363,8 @@ StatusOr<Table> ComparisonTable(ResultsStore& store, const CompareOptions& optio
             {"metric", rule.metric == Metric::kTest ? "test" : "train"},
             {"value", desc},
             {"test", "Welch two-sided t-test of mean(" + by + "_b) - mean(" + by + "_a)"},
-            {"alpha", kCompareAlpha}};
+            {"alpha", kCompareAlpha},
+            {"cell_keys", cmp->cell_keys}};
   if (rule.at_episode >= 0)
     t.meta["at_episode"] = rule.at_episode;
   else

@@ -124,7 +124,8 @@ StatusOr<Table> ResultsTable(ResultsStore& store, const ReportOptions& options) 
   t.rows_name = "cells";
   t.meta = {{"sweep", SweepsJson(options.sweeps)},
             {"window", options.window},
-            {"value", "each job's mean train return over " + window}};
+            {"value", "each job's mean train return over " + window},
+            {"varied", varied}};
   return t;
 }
 

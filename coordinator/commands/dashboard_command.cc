@@ -28,6 +28,7 @@ int RunDashboard(DashboardFlags& a) {
   if (auto store = ResultsStore::Open(a.db.db, ResultsStore::Mode::kReadOnly); !store.ok())
     return Fail(store.status().message());
   a.server.db = a.db.db;
+  a.server.keys_of = KeysOf;
   auto server = dashboard::Server::Start(a.server);
   if (!server.ok()) return Fail(server.status().message(), kExitFailedJobs);
   std::signal(SIGINT, OnDashboardSignal);

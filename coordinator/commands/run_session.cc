@@ -90,6 +90,7 @@ Status RunSession::StartDashboard() {
   if (run_.dashboard == nullptr || run_.dashboard->count() == 0) return Status::Ok();
   dashboard::ServerOptions o;
   o.db = db_.db;
+  o.keys_of = KeysOf;
   o.port = run_.dashboard_port.empty() ? 8765 : std::stoi(run_.dashboard_port);
   auto s = dashboard::Server::Start(o);
   if (!s.ok()) return s.status();

@@ -262,20 +262,23 @@ class ApiRoutes {
     return JsonReply(j);
   }
 
-  static Reply Cells(ResultsStore& store, const SweepRecord& rec, const Query& q) {
+  static Reply Cells(Api& api, ResultsStore& store, const SweepRecord& rec, const Query& q) {
     if (auto e = UnknownParameter(q, {"last"}); !e.empty()) return ErrorReply(400, e);
     int64_t last = 20;
     if (auto e = IntParam(q, "last", 1, 1000000000, &last); !e.empty()) return ErrorReply(400, e);
-    auto text = Capture(
-        [&](std::FILE* f) { return WriteResults(store, rec.name, ReportFormat::kJson, last, f); });
+    ReportOptions opt;
+    opt.sweeps = {rec.name};
+    opt.window = last;
+    opt.keys = api.Keys(store, rec.name);
+    auto text = Capture([&](std::FILE* f) { return WriteResults(store, opt, ReportFormat::kJson, f); });
     if (!text.ok()) return FromStatus(text.status());
     Reply r;
     r.body = std::move(text).value();
     return r;
   }
 
-  static Reply Compare(ResultsStore& store, const SweepRecord& rec, const Query& q) {
-    if (auto e = UnknownParameter(q, {"metric", "last", "at_episode"}); !e.empty())
+  static Reply Compare(Api& api, ResultsStore& store, const SweepRecord& rec, const Query& q) {
+    if (auto e = UnknownParameter(q, {"by", "metric", "last", "at_episode"}); !e.empty())
       return ErrorReply(400, e);
     ValueRule rule;
     if (auto e = MetricParam(q, &rule.metric); !e.empty()) return ErrorReply(400, e);
@@ -284,9 +287,12 @@ class ApiRoutes {
       return ErrorReply(400, e);
     if (auto e = IntParam(q, "at_episode", 0, 1000000000, &rule.at_episode); !e.empty())
       return ErrorReply(400, e);
-    auto text = Capture([&](std::FILE* f) {
-      return WriteComparison(store, rec.name, rule, ReportFormat::kJson, f);
-    });
+    CompareOptions opt;
+    opt.sweeps = {rec.name};
+    if (!Param(q, "by").empty()) opt.by = Param(q, "by");
+    opt.keys = api.Keys(store, rec.name);
+    auto text =
+        Capture([&](std::FILE* f) { return WriteComparison(store, opt, rule, ReportFormat::kJson, f); });
     if (!text.ok()) {
       // Nothing to compare (one value per cell, no done job) is an answer, not an error.
       if (text.status().code() == Status::Code::kInvalidArgument ||
@@ -364,9 +370,9 @@ Reply Api::Handle(const std::string& path, const Query& query) {
     if (!rec.ok()) return FromStatus(rec.status());
     if (!*rec) return ErrorReply(404, "no sweep named '" + seg[1] + "'");
     if (seg.size() == 2) return ApiRoutes::Sweep(store, **rec, query);
-    if (seg[2] == "cells") return ApiRoutes::Cells(store, **rec, query);
+    if (seg[2] == "cells") return ApiRoutes::Cells(*this, store, **rec, query);
     if (seg[2] == "curves") return ApiRoutes::Curves(*this, store, **rec, query);
-    if (seg[2] == "compare") return ApiRoutes::Compare(store, **rec, query);
+    if (seg[2] == "compare") return ApiRoutes::Compare(*this, store, **rec, query);
     if (seg[2] == "jobs") return ApiRoutes::Jobs(store, **rec, query);
     if (seg[2] == "workers") return ApiRoutes::Workers(store, **rec, query);
   }

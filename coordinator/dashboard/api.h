@@ -3,9 +3,14 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <string>
+#include <vector>
+
+#include "coordinator/analysis/grid_keys.h"
+#include "coordinator/store/results_store.h"
 
 namespace dpw::dashboard {
 
@@ -27,7 +32,12 @@ Reply ErrorReply(int status, const std::string& message);
 // cached per sweep and metric while the sweep's done and failed counts stay the same.
 class Api {
  public:
-  explicit Api(std::string db_path) : db_path_(std::move(db_path)) {}
+  // Returns the key orders of sweeps (from their specs and task schemas), as the CLI's
+  // reports take them, so that the API's tables are the CLI's.
+  using KeysOf = std::function<SweepKeys(ResultsStore&, const std::vector<std::string>&)>;
+
+  Api(std::string db_path, KeysOf keys_of)
+      : db_path_(std::move(db_path)), keys_of_(std::move(keys_of)) {}
   Api(const Api&) = delete;
   Api& operator=(const Api&) = delete;
 
@@ -46,7 +56,12 @@ class Api {
     std::chrono::steady_clock::time_point at;
     std::string body;
   };
+  SweepKeys Keys(ResultsStore& store, const std::string& sweep) const {
+    return keys_of_ ? keys_of_(store, {sweep}) : SweepKeys{};
+  }
+
   std::string db_path_;
+  KeysOf keys_of_;
   std::mutex mu_;
   std::map<std::string, CachedCurves> curves_;  // "sweep\nmetric" → answer
   friend class ApiRoutes;

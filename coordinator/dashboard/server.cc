@@ -73,7 +73,7 @@ struct Server::Impl {
   std::thread thread;
   int port = 0;
 
-  explicit Impl(ServerOptions o) : opt(std::move(o)), api(opt.db) {}
+  explicit Impl(ServerOptions o) : opt(std::move(o)), api(opt.db, opt.keys_of) {}
 
   // False (and a 401 sent) when a token is required and the request lacks it.
   bool Authorized(const httplib::Request& req, httplib::Response& res) {

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "common/status.h"
+#include "coordinator/dashboard/api.h"
 
 namespace dpw::dashboard {
 
@@ -18,6 +19,7 @@ struct ServerOptions {
   // Required on every request when not empty (?token=, a cookie set from it, or
   // "Authorization: Bearer"); Start() makes one when `bind` is not a loopback address.
   std::string token;
+  Api::KeysOf keys_of;  // the key orders of the CLI's reports (cli::KeysOf)
 };
 
 // Returns true for 127.0.0.0/8, ::1 and "localhost".

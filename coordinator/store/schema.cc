@@ -253,6 +253,8 @@ Status AddAttemptFailures(const Db& db) {
       "  at TEXT,"
       "  PRIMARY KEY (job, attempt)"
       ");");
+}
+
 // SQL of parameter `name` of the job row aliased `r`: its jobs column where it has one,
 // else its value in the params JSON (an integer, real or text, NULL when the task has no
 // such parameter).

@@ -170,10 +170,11 @@ function drawCurves(container, curves) {
   }
 }
 
+// The results table: the varied keys, then the numbers of `results --format json`.
 function cellsTable(cells) {
-  const keys = cells.cells.length ? Object.keys(cells.cells[0].cell) : [];
-  const any_test = cells.cells.some(c => "test_mean" in c);
-  const cols = keys.map(k => ({ title: k, key: "cell." + k, value: c => fmtValue(c.cell[k]) }));
+  const keys = (cells.varied || []).filter(k => k !== "sweep");
+  const any_test = cells.cells.some(c => c.test_n > 0);
+  const cols = keys.map(k => ({ title: k, key: "cell." + k, value: c => fmtValue(c[k]) }));
   cols.push({ title: "seeds", key: "seeds_done", num: true, value: c => c.seeds_done });
   cols.push({ title: "final mean", key: "final_mean", num: true, value: c => c.final_mean });
   cols.push({ title: "± 95% CI", key: "final_ci95", num: true, value: c => c.final_ci95 });
@@ -184,11 +185,13 @@ function cellsTable(cells) {
   return table("cells", cols, cells.cells);
 }
 
+// The comparison: the cell keys, the two values of `by`, and the numbers of
+// `compare --format json`.
 function compareTable(cmp, by) {
   const rows = cmp.pairs || [];
   if (!rows.length) return el("p", { class: "muted", id: "compare-note", text: cmp.note || "Nothing to compare yet." });
-  const keys = rows[0].cell ? Object.keys(rows[0].cell) : [];
-  const cols = keys.map(k => ({ title: k, key: "cell." + k, value: r => fmtValue(r.cell[k]) }));
+  const keys = cmp.cell_keys || [];
+  const cols = keys.map(k => ({ title: k, key: "cell." + k, value: r => fmtValue(r[k]) }));
   for (const k of ["a", "b"]) {
     cols.push({ title: by + " " + k, key: by + "_" + k, value: r => fmtValue(r[by + "_" + k]) });
   }
@@ -196,6 +199,7 @@ function compareTable(cmp, by) {
   cols.push({ title: "n b", key: "n_b", num: true, value: r => r.n_b });
   cols.push({ title: "mean a", key: "mean_a", num: true, value: r => r.mean_a });
   cols.push({ title: "mean b", key: "mean_b", num: true, value: r => r.mean_b });
+  cols.push({ title: "p", key: "p", num: true, value: r => r.p });
   cols.push({ title: "verdict", key: "verdict", value: r => r.verdict });
   return table("compare", cols, rows);
 }
@@ -334,22 +338,24 @@ async function sweepPage(main, name) {
   if (heavyDue) {
     sweepView.lastHeavy = performance.now();
     const base = "sweeps/" + encodeURIComponent(name);
-    const [curves, cells, cmp, failed, workers] = await Promise.all([
-      api(base + "/curves", { metric: sweepView.metric }),
-      api(base + "/cells"),
-      api(base + "/compare", { metric: sweepView.metric }),
+    const [curves, cells] = await Promise.all([
+      api(base + "/curves", { metric: sweepView.metric }), api(base + "/cells")]);
+    const keys = curves.cells.length ? varyingKeys(curves.cells) : (cells.varied || []);
+    if (sweepView.lineKey === null || !keys.includes(sweepView.lineKey))
+      sweepView.lineKey = keys.includes("lambda") ? "lambda" : (keys[0] || "lambda");
+    const [cmp, failed, workers] = await Promise.all([
+      api(base + "/compare", { metric: sweepView.metric, by: sweepView.lineKey }),
       api(base + "/jobs", { state: "failed", limit: 200 }),
       api(base + "/workers"),
     ]);
     document.getElementById("failed-box").replaceChildren(failedTable(failed));
     document.getElementById("workers-box").replaceChildren(workersTable(workers));
-    const keys = varyingKeys(curves.cells.length ? curves.cells : cells.cells);
     const sel = document.getElementById("line-key");
-    if (sweepView.lineKey === null) sweepView.lineKey = keys.includes("lambda") ? "lambda" : (keys[0] || "");
     sel.replaceChildren(...keys.map(k => el("option", { value: k, text: k })));
     sel.value = sweepView.lineKey;
     drawCurves(document.getElementById("curves"), curves);
     document.getElementById("cells-box").replaceChildren(cellsTable(cells));
+    document.getElementById("compare-key").textContent = cmp.by || sweepView.lineKey;
     document.getElementById("compare-box").replaceChildren(compareTable(cmp, cmp.by || "lambda"));
     // When the page was first complete, counted from navigation (bench/bench_dashboard.sh).
     if (!root.dataset.drawnMs) root.dataset.drawnMs = String(Math.round(performance.now()));
