@@ -6,7 +6,7 @@
 
 #include "common/job_id.h"
 #include "common/learner_params.h"
-#include "envs/room3d/room3d.h"
+#include "envs/room3d/room3d_config.h"
 #include "envs/treasure_hunt/treasure_hunt.h"
 #include "worker/byte_codec.h"
 #include "worker/learner/widening_schedule.h"
@@ -46,8 +46,8 @@ bool TaskDims(const std::string& task, int* obs, int* act) {
     *obs = TreasureHunt::kObsDim;
     *act = TreasureHunt::kActDim;
   } else if (task == "room3d") {
-    *obs = room3d::Room3d::kObsDim;
-    *act = room3d::Room3d::kActDim;
+    *obs = kRoom3dObsDim;
+    *act = kRoom3dActDim;
   } else {
     return false;
   }

@@ -41,6 +41,7 @@ class Room3d {
  public:
   static constexpr int kObsDim = FrameFeatures::kDim;
   static constexpr int kActDim = 2;
+  static_assert(kObsDim == kRoom3dObsDim && kActDim == kRoom3dActDim, "room3d_config.h");
   using Obs = Vec<kObsDim>;
   using Action = Vec<kActDim>;
 

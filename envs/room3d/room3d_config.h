@@ -11,6 +11,11 @@
 
 namespace dpw {
 
+// The env's observation (room3d::FrameFeatures) and action dimensions, for code that must
+// not load the renderer (checkpoints); room3d.h checks them against the env.
+inline constexpr int kRoom3dObsDim = 4;
+inline constexpr int kRoom3dActDim = 2;
+
 // Every value of DESIGN §4.2. Lengths in metres, angles in degrees. Value type.
 struct Room3dConfig {
   // Room and flag.
