@@ -17,3 +17,8 @@ dpw_test(run_one_checkpoint_test run_one_checkpoint_test.cc ../support/subproces
 target_compile_definitions(run_one_checkpoint_test PRIVATE DPW_WORKER_BIN="$<TARGET_FILE:dpw-worker>")
 add_dependencies(run_one_checkpoint_test dpw-worker)
 dpw_test(extreme_params_test extreme_params_test.cc LIBS dpw_worker)
+dpw_test(room3d_module_test room3d_module_test.cc LIBS dpw_worker)
+dpw_test(lazy_room3d_test lazy_room3d_test.cc ../support/subprocess.cc LIBS dpw_common)
+target_compile_definitions(lazy_room3d_test PRIVATE DPW_WORKER_BIN="$<TARGET_FILE:dpw-worker>"
+  DPW_ROOM3D_MODULE_FILE="$<TARGET_FILE:dpw_room3d_runner>")
+add_dependencies(lazy_room3d_test dpw-worker dpw_room3d_runner)
