@@ -49,7 +49,7 @@ Room3dModule Load() {
   }
   if (!h) {
     m.error = "room3d: cannot load the room3d module " + std::string(kModuleName) + ": " +
-              (why.empty() ? "not found (looked for " + tried + "; set $DPW_ROOM3D_MODULE)" : why);
+              (why.empty() ? "not found (looked for " + tried + "; $DPW_ROOM3D_MODULE names the file)" : why);
     return m;
   }
   auto abi = reinterpret_cast<decltype(&dpw_room3d_module_abi)>(dlsym(h, "dpw_room3d_module_abi"));
