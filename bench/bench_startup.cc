@@ -153,16 +153,15 @@ std::vector<Case> WorkerCases(const std::string& worker, const std::string& tag,
   std::vector<Case> c;
   c.emplace_back("dpw-worker --version" + tag, std::vector<std::string>{worker, "--version"});
   c.emplace_back("run-one, Treasure Hunt fig-1 job" + tag,
-                 std::vector<std::string>{worker, "run-one", "--task", "treasure_hunt",
-                                          "--variant", "plain", "--lambda", "0.5", "--init", "1",
-                                          "--seed", "1", "--episodes", "300", "-q"});
+                 std::vector<std::string>{worker, "run-one", "--task", "treasure_hunt", "--variant",
+                                          "plain", "--lambda", "0.5", "--init", "1", "--seed", "1",
+                                          "--episodes", "300", "-q"});
   c.emplace_back("idle worker, at \"serving\"" + tag,
-                 std::vector<std::string>{worker, "--loopback", "--domain",
-                                          std::to_string(domain)},
+                 std::vector<std::string>{worker, "--loopback", "--domain", std::to_string(domain)},
                  true);
   c.emplace_back("run-one, room3d 1-episode job" + tag,
-                 std::vector<std::string>{worker, "run-one", "--task", "room3d", "--lambda",
-                                          "0.5", "--seed", "1", "--episodes", "1", "-q"});
+                 std::vector<std::string>{worker, "run-one", "--task", "room3d", "--lambda", "0.5",
+                                          "--seed", "1", "--episodes", "1", "-q"});
   return c;
 }
 
@@ -218,9 +217,10 @@ int main(int argc, char** argv) {
   }
   const std::string load1 = LoadAverage();
 
-  std::printf("dpw-bench-startup: median of %d starts per case, interleaved; %ld cores, "
-              "load average %s (start) / %s (end)\n",
-              runs, sysconf(_SC_NPROCESSORS_ONLN), load0.c_str(), load1.c_str());
+  std::printf(
+      "dpw-bench-startup: median of %d starts per case, interleaved; %ld cores, "
+      "load average %s (start) / %s (end)\n",
+      runs, sysconf(_SC_NPROCESSORS_ONLN), load0.c_str(), load1.c_str());
   std::printf("worker: %s\n", worker.c_str());
   if (!baseline.empty()) std::printf("baseline: %s\n", baseline.c_str());
   std::printf("%-46s %9s %8s %9s %8s\n", "case", "wall ms", "x hello", "RSS MiB", "x hello");
@@ -243,7 +243,8 @@ int main(int argc, char** argv) {
     std::printf("\n");
     failed += c.failures > 0;
   }
-  std::printf("(idle worker: wall = start to its \"serving\" line, RSS = its VmRSS then; "
-              "others: wall = start to exit, RSS = peak)\n");
+  std::printf(
+      "(idle worker: wall = start to its \"serving\" line, RSS = its VmRSS then; "
+      "others: wall = start to exit, RSS = peak)\n");
   return failed > 0 ? 1 : 0;
 }

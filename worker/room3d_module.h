@@ -52,13 +52,12 @@ const char* dpw_room3d_module_abi();
 // *next receives the next episode index or the error (invalid config, renderer failure,
 // a resume checkpoint not of this job).
 void dpw_room3d_run_job(const dpw::Job* job, const dpw::RunJobOptions* opt,
-                        const dpw::EpisodeSink* sink, dpw::JobTotals* totals,
-                        dpw::JobSummary* sum, dpw::StatusOr<int64_t>* next);
+                        const dpw::EpisodeSink* sink, dpw::JobTotals* totals, dpw::JobSummary* sum,
+                        dpw::StatusOr<int64_t>* next);
 // Runs `dpw-worker render` for the room3d job `job`: trains, records one greedy test
 // episode, writes OUT.avi and OUT.png. Returns the exit code (0; 1 when a file cannot be
 // written; 2 for a job the env rejects) and, unless 0, the message in *error.
-int dpw_room3d_render(const dpw::Job* job, const dpw::Room3dRenderOptions* opt,
-                      std::string* error);
+int dpw_room3d_render(const dpw::Job* job, const dpw::Room3dRenderOptions* opt, std::string* error);
 
 }  // extern "C"
 

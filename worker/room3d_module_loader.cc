@@ -48,8 +48,10 @@ Room3dModule Load() {
     why = dlerror();
   }
   if (!h) {
-    m.error = "room3d: cannot load the room3d module " + std::string(kModuleName) + ": " +
-              (why.empty() ? "not found (looked for " + tried + "; $DPW_ROOM3D_MODULE names the file)" : why);
+    m.error =
+        "room3d: cannot load the room3d module " + std::string(kModuleName) + ": " +
+        (why.empty() ? "not found (looked for " + tried + "; $DPW_ROOM3D_MODULE names the file)"
+                     : why);
     return m;
   }
   auto abi = reinterpret_cast<decltype(&dpw_room3d_module_abi)>(dlsym(h, "dpw_room3d_module_abi"));

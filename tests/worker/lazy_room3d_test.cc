@@ -25,11 +25,10 @@ using testing::RunProcess;
 // The dynamic loader reports every object it maps (DT_NEEDED and dlopen) on stderr.
 const std::map<std::string, std::string> kLoaderTrace = {{"LD_DEBUG", "files"}};
 
-const std::vector<std::string> kTreasure = {"run-one", "--task", "treasure_hunt", "--lambda",
-                                            "0.5",     "--seed", "1",             "--episodes",
-                                            "300",     "-q"};
-const std::vector<std::string> kRoom3d = {"run-one", "--task", "room3d", "--lambda", "0.5",
-                                          "--seed",  "1",      "--episodes", "2", "-q"};
+const std::vector<std::string> kTreasure = {"run-one", "--task", "treasure_hunt", "--lambda", "0.5",
+                                            "--seed",  "1",      "--episodes",    "300",      "-q"};
+const std::vector<std::string> kRoom3d = {"run-one", "--task", "room3d",     "--lambda", "0.5",
+                                          "--seed",  "1",      "--episodes", "2",        "-q"};
 
 ProcessResult Worker(std::vector<std::string> args,
                      const std::map<std::string, std::string>& env = {},

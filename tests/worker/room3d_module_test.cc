@@ -54,9 +54,9 @@ uint64_t Digest(const Job& job) {
 //   dpw-worker run-one --task room3d --seed 11 --episodes 12 --lambda 0.5
 //     --eval-every 4 --eval-episodes 3   →   digest 35997044db292d49
 Job KnownRoom3dJob() {
-  auto job = MakeJob(Room3dSchema(),
-                     {{"lambda", 0.5}, {"eval_every", int64_t{4}}, {"eval_episodes", int64_t{3}}},
-                     11, 12);
+  auto job =
+      MakeJob(Room3dSchema(),
+              {{"lambda", 0.5}, {"eval_every", int64_t{4}}, {"eval_episodes", int64_t{3}}}, 11, 12);
   EXPECT_TRUE(job.ok()) << job.status().message();
   return *job;
 }
@@ -103,7 +103,8 @@ TEST(Room3dModule, ARoom3dCheckpointResumesThroughTheModule) {
   RunJobOptions opt;
   opt.policy = CheckpointPolicy{5, 0.0};
   opt.on_checkpoint = [&](std::vector<uint8_t> r, int64_t) { records.push_back(std::move(r)); };
-  auto whole = RunJob(job, [](const EpisodeStats&) {}, opt);
+  auto whole = RunJob(
+      job, [](const EpisodeStats&) {}, opt);
   ASSERT_TRUE(whole.ok()) << whole.status().message();
   EXPECT_EQ(whole->digest, kKnownRoom3dDigest);
   ASSERT_EQ(records.size(), 2u);  // at episodes 5 and 10
@@ -113,7 +114,8 @@ TEST(Room3dModule, ARoom3dCheckpointResumesThroughTheModule) {
   RunJobOptions resume;
   resume.resume = &*c;
   int64_t rows = 0;
-  auto rest = RunJob(job, [&](const EpisodeStats&) { ++rows; }, resume);
+  auto rest = RunJob(
+      job, [&](const EpisodeStats&) { ++rows; }, resume);
   ASSERT_TRUE(rest.ok()) << rest.status().message();
   EXPECT_EQ(rows, 2);
   EXPECT_EQ(rest->digest, kKnownRoom3dDigest);
@@ -127,7 +129,8 @@ TEST(Room3dModule, AnErrorInsideTheModuleIsTheJobsError) {
   RunJobOptions opt;
   opt.resume = &other;
   int64_t rows = 0;
-  auto s = RunJob(job, [&](const EpisodeStats&) { ++rows; }, opt);
+  auto s = RunJob(
+      job, [&](const EpisodeStats&) { ++rows; }, opt);
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.status().message().find("not of this job"), std::string::npos)
       << s.status().message();
