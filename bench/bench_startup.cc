@@ -1,8 +1,10 @@
 // dpw-bench-startup: what starting a process costs, against the floor of an empty program
 // linked with libddsc only. For each case, the median of N starts (interleaved: one start
 // of every case per round) of the wall time and the peak resident memory (wait4's
-// ru_maxrss), and their ratios to the floor:
+// ru_maxrss), with the CPU time (user + system, less disturbed by a loaded machine than
+// the wall time), and their ratios to the floor:
 //   hello                    bench/startup_hello.c
+//   hello + participant      bench/startup_hello_participant.c (for reference)
 //   dpw-worker --version
 //   run-one, Treasure Hunt   a Figure-1 job: plain, λ = 0.5, init 1, 300 episodes
 //   idle worker              `dpw-worker --loopback` until it logs "serving" (the time to
@@ -23,6 +25,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -41,6 +44,7 @@ using Clock = std::chrono::steady_clock;
 // One measured start. Value type.
 struct Sample {
   double wall_ms = 0.0;
+  double cpu_ms = 0.0;  // user + system, all threads
   double rss_mib = 0.0;
   bool ok = false;
 };
@@ -52,7 +56,7 @@ struct Case {
   std::string name;
   std::vector<std::string> argv;
   bool idle_server = false;
-  std::vector<double> wall, rss;  // the successful starts' samples
+  std::vector<double> wall, cpu, rss;  // the successful starts' samples
   int failures = 0;
 };
 
@@ -69,6 +73,23 @@ double VmRssMib(pid_t pid) {
   for (std::string line; std::getline(in, line);)
     if (line.rfind("VmRSS:", 0) == 0) return std::atof(line.c_str() + 6) / 1024.0;
   return 0.0;
+}
+
+// Returns the CPU time of every thread of the running `pid` so far, ms (schedstat: ns).
+double CpuMsSoFar(pid_t pid) {
+  const std::string dir = "/proc/" + std::to_string(pid) + "/task";
+  double ns = 0.0;
+  std::error_code ec;
+  for (const auto& t : std::filesystem::directory_iterator(dir, ec)) {
+    std::ifstream in(t.path() / "schedstat");
+    double on_cpu = 0.0;
+    if (in >> on_cpu) ns += on_cpu;
+  }
+  return ns / 1e6;
+}
+
+double Ms(const timeval& t) {
+  return 1e3 * static_cast<double>(t.tv_sec) + 1e-3 * static_cast<double>(t.tv_usec);
 }
 
 // Runs `argv` to its end (stdout and stderr to /dev/null).
@@ -88,6 +109,7 @@ Sample RunToEnd(const std::vector<std::string>& argv) {
   rusage ru{};
   if (wait4(pid, &status, 0, &ru) != pid) return s;
   s.wall_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  s.cpu_ms = Ms(ru.ru_utime) + Ms(ru.ru_stime);
   s.rss_mib = static_cast<double>(ru.ru_maxrss) / 1024.0;
   s.ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
   return s;
@@ -130,6 +152,7 @@ Sample RunUntilServing(const std::vector<std::string>& argv) {
   if (serving) {
     s.wall_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     s.rss_mib = VmRssMib(pid);
+    s.cpu_ms = CpuMsSoFar(pid);
     s.ok = s.rss_mib > 0.0;
   } else {
     std::fprintf(stderr, "bench: %s did not log \"serving\" within 30 s: %s\n", args[0],
@@ -169,7 +192,8 @@ std::vector<Case> WorkerCases(const std::string& worker, const std::string& tag,
 
 int main(int argc, char** argv) {
   int runs = 15;
-  std::string worker = DPW_WORKER_BIN, hello = DPW_HELLO_BIN, baseline;
+  std::string worker = DPW_WORKER_BIN, hello = DPW_HELLO_BIN, hello_dds = DPW_HELLO_DDS_BIN,
+              baseline;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const bool has = i + 1 < argc;
@@ -199,6 +223,9 @@ int main(int argc, char** argv) {
 
   std::vector<Case> cases;
   cases.emplace_back("libddsc-only hello", std::vector<std::string>{hello});
+  // For reference: what joining a DDS domain alone costs (an idle worker does that too).
+  cases.emplace_back("hello + one DDS participant",
+                     std::vector<std::string>{hello_dds, std::to_string(domain)});
   for (auto& c : WorkerCases(worker, "", domain)) cases.push_back(c);
   if (!baseline.empty())
     for (auto& c : WorkerCases(baseline, "  [baseline]", domain)) cases.push_back(c);
@@ -212,6 +239,7 @@ int main(int argc, char** argv) {
         continue;
       }
       c.wall.push_back(s.wall_ms);
+      c.cpu.push_back(s.cpu_ms);
       c.rss.push_back(s.rss_mib);
     }
   }
@@ -223,28 +251,32 @@ int main(int argc, char** argv) {
       runs, sysconf(_SC_NPROCESSORS_ONLN), load0.c_str(), load1.c_str());
   std::printf("worker: %s\n", worker.c_str());
   if (!baseline.empty()) std::printf("baseline: %s\n", baseline.c_str());
-  std::printf("%-46s %9s %8s %9s %8s\n", "case", "wall ms", "x hello", "RSS MiB", "x hello");
+  std::printf("%-40s %8s %7s %8s %7s %8s %7s\n", "case", "wall ms", "x hello", "CPU ms", "x hello",
+              "RSS MiB", "x hello");
   const Case& h = cases[0];
   if (h.wall.empty()) {
     std::fprintf(stderr, "error: %s never ran\n", hello.c_str());
     return 1;
   }
-  const double hw = dpw::bench::Median(h.wall), hr = dpw::bench::Median(h.rss);
+  const double hw = dpw::bench::Median(h.wall), hc = dpw::bench::Median(h.cpu),
+               hr = dpw::bench::Median(h.rss);
   int failed = 0;
   for (const Case& c : cases) {
     if (c.wall.empty()) {
-      std::printf("%-46s  failed every start\n", c.name.c_str());
+      std::printf("%-40s  failed every start\n", c.name.c_str());
       ++failed;
       continue;
     }
-    const double w = dpw::bench::Median(c.wall), m = dpw::bench::Median(c.rss);
-    std::printf("%-46s %9.1f %8.2f %9.1f %8.2f", c.name.c_str(), w, w / hw, m, m / hr);
+    const double w = dpw::bench::Median(c.wall), u = dpw::bench::Median(c.cpu),
+                 m = dpw::bench::Median(c.rss);
+    std::printf("%-40s %8.1f %7.2f %8.1f %7.2f %8.1f %7.2f", c.name.c_str(), w, w / hw, u,
+                hc > 0.0 ? u / hc : 0.0, m, m / hr);
     if (c.failures > 0) std::printf("   (%d of %d starts failed)", c.failures, runs);
     std::printf("\n");
     failed += c.failures > 0;
   }
   std::printf(
-      "(idle worker: wall = start to its \"serving\" line, RSS = its VmRSS then; "
-      "others: wall = start to exit, RSS = peak)\n");
+      "(idle worker: wall = start to its \"serving\" line, CPU and RSS = its CPU time and "
+      "VmRSS then; others: start to exit, RSS = peak)\n");
   return failed > 0 ? 1 : 0;
 }
