@@ -11,6 +11,15 @@
 #include "common/self_path.h"
 #include "worker/room3d_module.h"
 
+// Under -DDPW_SANITIZE=ON: the module's libOSMesa leaks a record per context (see
+// envs/room3d/renderer.cc); LSan reads its suppressions from the executable, which is
+// where this file is linked. Weak: renderer.cc defines the same for in-process renderers.
+#if defined(__SANITIZE_ADDRESS__)
+extern "C" __attribute__((weak)) const char* __lsan_default_suppressions() {
+  return "leak:libOSMesa.so\n";
+}
+#endif
+
 namespace dpw {
 namespace {
 

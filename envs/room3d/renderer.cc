@@ -14,9 +14,14 @@ namespace room3d {
 // current in a global list it never frees (a bounded leak inside libOSMesa, one per
 // context, none per frame). Every program that renders (tests, dpw-worker) suppresses
 // leaks whose stack is in libOSMesa only; every other leak is still reported. This file
-// is linked into each of them whenever it renders, so the hook lives here.
+// is linked into each program that renders in-process, so the hook lives here; dpw-worker
+// renders through the room3d module, and its loader (worker/room3d_module_loader.cc)
+// defines the same hook in the executable, where LSan looks for it. Weak: a program may
+// link both.
 #if defined(__SANITIZE_ADDRESS__)
-extern "C" const char* __lsan_default_suppressions() { return "leak:libOSMesa.so\n"; }
+extern "C" __attribute__((weak)) const char* __lsan_default_suppressions() {
+  return "leak:libOSMesa.so\n";
+}
 #endif
 
 struct RoomRenderer::Gl {
