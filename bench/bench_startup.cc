@@ -251,7 +251,7 @@ int main(int argc, char** argv) {
       runs, sysconf(_SC_NPROCESSORS_ONLN), load0.c_str(), load1.c_str());
   std::printf("worker: %s\n", worker.c_str());
   if (!baseline.empty()) std::printf("baseline: %s\n", baseline.c_str());
-  std::printf("%-40s %8s %7s %8s %7s %8s %7s\n", "case", "wall ms", "x hello", "CPU ms", "x hello",
+  std::printf("%-46s %8s %7s %8s %7s %8s %7s\n", "case", "wall ms", "x hello", "CPU ms", "x hello",
               "RSS MiB", "x hello");
   const Case& h = cases[0];
   if (h.wall.empty()) {
@@ -263,13 +263,13 @@ int main(int argc, char** argv) {
   int failed = 0;
   for (const Case& c : cases) {
     if (c.wall.empty()) {
-      std::printf("%-40s  failed every start\n", c.name.c_str());
+      std::printf("%-46s  failed every start\n", c.name.c_str());
       ++failed;
       continue;
     }
     const double w = dpw::bench::Median(c.wall), u = dpw::bench::Median(c.cpu),
                  m = dpw::bench::Median(c.rss);
-    std::printf("%-40s %8.1f %7.2f %8.1f %7.2f %8.1f %7.2f", c.name.c_str(), w, w / hw, u,
+    std::printf("%-46s %8.1f %7.2f %8.1f %7.2f %8.1f %7.2f", c.name.c_str(), w, w / hw, u,
                 hc > 0.0 ? u / hc : 0.0, m, m / hr);
     if (c.failures > 0) std::printf("   (%d of %d starts failed)", c.failures, runs);
     std::printf("\n");
