@@ -180,7 +180,8 @@ std::vector<Case> WorkerCases(const std::string& worker, const std::string& tag,
                                           "plain", "--lambda", "0.5", "--init", "1", "--seed", "1",
                                           "--episodes", "300", "-q"});
   c.emplace_back("idle worker, at \"serving\"" + tag,
-                 std::vector<std::string>{worker, "--loopback", "--domain", std::to_string(domain)},
+                 std::vector<std::string>{worker, "--loopback", "--domain", std::to_string(domain),
+                                          "--service", "bench-startup-" + std::to_string(getpid())},
                  true);
   c.emplace_back("run-one, room3d 1-episode job" + tag,
                  std::vector<std::string>{worker, "run-one", "--task", "room3d", "--lambda", "0.5",

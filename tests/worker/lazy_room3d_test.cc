@@ -63,7 +63,9 @@ TEST(LazyRoom3d, ARoom3dRunOneLoadsTheModuleAndTheRenderer) {
 
 TEST(LazyRoom3d, AnIdleWorkerNeverMapsTheRenderer) {
   const int domain = 1 + static_cast<int>(::getpid() % 200);
-  ChildProcess w({DPW_WORKER_BIN, "--loopback", "--domain", std::to_string(domain)});
+  // A service of its own too: no coordinator of a concurrent test takes it for a worker.
+  ChildProcess w({DPW_WORKER_BIN, "--loopback", "--domain", std::to_string(domain), "--service",
+                  "lazy-room3d-test-" + std::to_string(::getpid())});
   ASSERT_TRUE(w.WaitForStderr("serving", std::chrono::seconds(30)));
   std::ifstream in("/proc/" + std::to_string(w.pid()) + "/maps");
   std::stringstream maps;
