@@ -64,9 +64,16 @@ def verdict(label: str, value_a, value_b, a: _stats.Summary, b: _stats.Summary,
     return f"{head} (diff {_signed(w.diff if b_better else -w.diff)} ± {ci}, {_p_text(w.p)})"
 
 
-def _sort_key(v):
-    # Numbers before strings; within each, ascending (std::map's order for one type).
-    return (1, v, 0.0) if isinstance(v, str) else (0, "", v)
+def _levels(values: List[Any]) -> List[Any]:
+    """The CLI's order of a key's values (KeyLevels): first appearance in membership
+    order, sorted ascending when every value is a number."""
+    levels: List[Any] = []
+    for v in values:
+        if v not in levels:
+            levels.append(v)
+    if all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in levels):
+        levels.sort()
+    return levels
 
 
 def compare(values: List[Tuple[Dict[str, Any], Dict[str, Any], float]], by: str) -> List[Pair]:
@@ -74,6 +81,12 @@ def compare(values: List[Tuple[Dict[str, Any], Dict[str, Any], float]], by: str)
     params, value) per done job in membership order; jobs without a value or without `by`
     are left out. Empty when no group has two values of `by`."""
     groups: List[Tuple[Dict[str, Any], Dict[Any, List[float]], List[Dict[str, Any]]]] = []
+    seen: List[Any] = []
+    for cell, params, value in values:
+        kv = params.get(by, cell.get(by))
+        if kv is not None and not (isinstance(kv, float) and math.isnan(kv)):
+            seen.append(kv)
+    rank = {repr(v): i for i, v in enumerate(_levels(seen))}
     for cell, params, value in values:
         key_value = params.get(by, cell.get(by))
         if value is None or key_value is None or (isinstance(value, float) and math.isnan(value)):
@@ -92,7 +105,7 @@ def compare(values: List[Tuple[Dict[str, Any], Dict[str, Any], float]], by: str)
     label = label_of(by)
     out = []
     for key, by_value, members in groups:
-        ordered = sorted(by_value, key=_sort_key)
+        ordered = sorted(by_value, key=lambda v: rank[repr(v)])
         for i, va in enumerate(ordered):
             for vb in ordered[i + 1:]:
                 a = _stats.summarize(by_value[va])

@@ -101,6 +101,8 @@ COMPARISONS = [
     ("r3", ["--metric", "test"], {"metric": "test"}),
     ("one", [], {}),
     ("mix", [], {}),
+    ("th", ["--by", "init"], {"by": "init"}),
+    ("r3", ["--by", "shaping"], {"by": "shaping"}),
 ]
 
 state = {}
@@ -260,14 +262,16 @@ class ReaderChecks:
         for (sweep, last), cli in state["results"].items():
             got = self.rows(self.db.cells(sweep, last=last))
             self.assertEqual(len(got), len(cli["cells"]), sweep)
+            varied = [k for k in cli["varied"] if k != "sweep"]
             for g, c in zip(got, cli["cells"]):
-                for k, v in c["cell"].items():
+                cell = {k: c[k] for k in varied}
+                for k, v in cell.items():
                     self.assertEqual(g[k], v, f"{sweep} cell {k}")
                 self.assertEqual(g["seeds_done"], c["seeds_done"])
                 for k in ("final_mean", "final_stddev", "final_ci95", "test_mean",
                           "test_ci95"):
                     if k in c:
-                        self.assertClose(g[k], c[k], f"{sweep} last={last} {c['cell']} {k}")
+                        self.assertClose(g[k], c[k], f"{sweep} last={last} {cell} {k}")
                 self.assertEqual(g["sweep"], sweep)
         mix = self.rows(self.db.cells("mix"))
         self.assertEqual([(r["lambda"], r["n_jobs"], r["seeds_done"]) for r in mix],
@@ -283,12 +287,14 @@ class ReaderChecks:
             got = self.rows(self.db.compare(sweep, **kwargs))
             what = f"compare {sweep} {kwargs}"
             self.assertEqual(len(got), len(cli["pairs"]), what)
+            by = cli["by"]
             for g, c in zip(got, cli["pairs"]):
-                for k, v in c["cell"].items():
+                cell = {k: c[k] for k in cli["cell_keys"]}
+                for k, v in cell.items():
                     self.assertEqual(g[k], v, f"{what}: cell {k}")
-                for k in ("lambda_a", "lambda_b", "n_a", "n_b", "mean_a", "mean_b", "sd_a",
-                          "sd_b", "diff", "ci95", "df", "p", "better_lambda"):
-                    self.assertClose(g[k], c[k], f"{what} {c['cell']} {k}")
+                for k in (by + "_a", by + "_b", "n_a", "n_b", "mean_a", "mean_b", "sd_a",
+                          "sd_b", "diff", "ci95", "df", "p", "better_" + by):
+                    self.assertClose(g[k], c[k], f"{what} {cell} {k}")
                 self.assertEqual(g["verdict"], c["verdict"], what)
                 self.assertEqual(g["sweep"], sweep)
         verdicts = [r["verdict"] for r in self.rows(self.db.compare("one"))]
@@ -313,7 +319,7 @@ class ReaderChecks:
         self.assertNotIn("lambda_action", by_lambda[0])
         shaping = self.rows(self.db.compare("r3", by="shaping"))
         self.assertEqual([(r["lambda"], r["shaping_a"], r["shaping_b"]) for r in shaping],
-                         [(0.0, "off", "on"), (0.5, "off", "on")])
+                         [(0.0, "on", "off"), (0.5, "on", "off")])  # the spec's order, as the CLI
         self.assertEqual(len(self.rows(self.db.compare(["th", "r3", "one"]))), 6 + 2 + 1)
 
     def test_curves_long_equal_export(self):
