@@ -18,7 +18,7 @@ option(DPW_BUILD_BENCH "Build the benchmark programs" ON)
 option(DPW_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; scripts/fuzz.sh)" OFF)
 
 # Warnings for our own targets only (generated DDS code is compiled with the same flags
-# and is warning-clean). No -ffast-math anywhere: curves must be bit-identical (DESIGN §6).
+# and is warning-clean). No -ffast-math anywhere: curves must be bit-identical (docs/design.md §6).
 add_compile_options(-Wall -Wextra -ffp-contract=off)
 if(DPW_WERROR)
   add_compile_options(-Werror)

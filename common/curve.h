@@ -7,7 +7,7 @@
 
 namespace dpw {
 
-// The statistics of one learning episode (DESIGN §3 outputs). Value type.
+// The statistics of one learning episode (docs/design.md §3 outputs). Value type.
 struct EpisodeStats {
   int64_t episode = 0;         // 0-based
   double train_return = 0.0;   // sum of rewards, shaping included

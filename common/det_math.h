@@ -1,7 +1,7 @@
 // Elementary functions with the same result bits on every host: plain IEEE-754 double
 // arithmetic in a fixed order (the build forbids FMA contraction), no libm. For values
 // that enter a job's curve, where libm's choice of code path per CPU could change the
-// last bit (DESIGN §6).
+// last bit (docs/design.md §6).
 #pragma once
 
 namespace dpw {

@@ -1,4 +1,4 @@
-// Parameters of the DPW Q-learner (DESIGN §3), their definitions and defaults.
+// Parameters of the DPW Q-learner (docs/design.md §3), their definitions and defaults.
 #pragma once
 
 #include <cstdint>
@@ -8,7 +8,7 @@
 
 namespace dpw {
 
-// Which count bounds state widening (DESIGN §3 step 4).
+// Which count bounds state widening (docs/design.md §3 step 4).
 enum class StateRule {
   kGlobal,   // ceil(C n(s,a)^λ) > |S|: Algorithm 2 as written
   kPerPair,  // ceil(C n(s,a)^λ) > states already added from (s,a): the MCTS form

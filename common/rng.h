@@ -1,4 +1,4 @@
-// Random number streams with a specified sequence on every platform (DESIGN §6).
+// Random number streams with a specified sequence on every platform (docs/design.md §6).
 #pragma once
 
 #include <array>

@@ -1,4 +1,4 @@
-// The environment interface (DESIGN §4). Environments are concrete types used as
+// The environment interface (docs/design.md §4). Environments are concrete types used as
 // template arguments by the job runner (no virtual call per step). An environment type E
 // provides:
 //

@@ -97,7 +97,7 @@ StatusOr<dds_entity_t> Check(const std::string& what, dds_entity_t e) {
   return e;
 }
 
-// The QoS of each topic (DESIGN §7). Readers and writers use the same.
+// The QoS of each topic (docs/design.md §7). Readers and writers use the same.
 void SetTopicQos(dds_entity_t topic, const Domain& d, dds_qos_t* q) {
   // Reliable everywhere; a full keep-all writer blocks up to 1 s before a timeout.
   dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));

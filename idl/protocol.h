@@ -1,4 +1,4 @@
-// The DDS protocol beside its IDL (DESIGN §7): topic names, the QoS of each topic, the
+// The DDS protocol beside its IDL (docs/design.md §7): topic names, the QoS of each topic, the
 // participant set-up, and an RAII handle for DDS entities. Shared by both roles' DDS
 // edges; no conversion to or from the project's own types lives here.
 #pragma once

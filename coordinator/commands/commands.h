@@ -1,4 +1,4 @@
-// The dpw-coordinator commands, one file each (DESIGN: docs/design.md §1): sweep, resume,
+// The dpw-coordinator commands, one file each (docs/design.md §1): sweep, resume,
 // status, results, export, plot, compare, dashboard, security, and the lifecycle:
 // list, show, delete, note, tag.
 #pragma once

@@ -1,4 +1,4 @@
-# store: the SQLite results DB (DESIGN §8) — all of the project's SQL.
+# store: the SQLite results DB (docs/design.md §8) — all of the project's SQL.
 add_library(dpw_store
   results_store.cc
   store_curves.cc

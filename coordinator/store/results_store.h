@@ -1,4 +1,4 @@
-// The SQLite results store (DESIGN §8): the only place that knows SQL. The coordinator
+// The SQLite results store (docs/design.md §8): the only place that knows SQL. The coordinator
 // is the single writer (one connection, WAL, synchronous=NORMAL, batched transactions);
 // status/results/export and users' sqlite3 shells read concurrently.
 #pragma once
@@ -148,7 +148,7 @@ struct SweepActivity {
   int64_t done_this_run = 0;  // the sweep's jobs finished since its latest claim
 };
 
-// One parameter cell's final performance (DESIGN §8 view `cell_final`). Value type.
+// One parameter cell's final performance (docs/design.md §8 view `cell_final`). Value type.
 struct CellResult {
   std::string sweep;
   std::map<std::string, ParamValue> cell;    // grid (and sampled) values

@@ -96,7 +96,7 @@ std::string CellFinalSelectV1(const std::string& window) {
          "GROUP BY sj.sweep, sj.job_id) GROUP BY sweep, cell)";
 }
 
-// Schema v1 (DESIGN §8). The names are a user contract: README queries use them.
+// Schema v1 (docs/design.md §8). The names are a user contract: README queries use them.
 const char kSchemaV1[] = R"sql(
 CREATE TABLE sweeps(
   name TEXT PRIMARY KEY NOT NULL,

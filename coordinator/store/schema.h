@@ -1,5 +1,5 @@
 // The results DB schema: the DDL of each version, the migration steps between versions
-// and the SQL of the statistics views (DESIGN §8). Internal to the results store.
+// and the SQL of the statistics views (docs/design.md §8). Internal to the results store.
 #pragma once
 
 #include <functional>

@@ -1,4 +1,4 @@
-// The room3d environment (paper §3.2, DESIGN §4.2): the robot turns and moves in a room
+// The room3d environment (paper §3.2, docs/design.md §4.2): the robot turns and moves in a room
 // rendered with OSMesa, and observes only the features of its camera image. Satisfies the
 // interface of envs/env.h.
 #pragma once

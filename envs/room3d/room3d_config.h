@@ -1,4 +1,4 @@
-// The 3-D room task `room3d` (paper §3.2, DESIGN §4.2): every value as a parameter, and
+// The 3-D room task `room3d` (paper §3.2, docs/design.md §4.2): every value as a parameter, and
 // the task's schema. Pure (no GL, no OpenCV): the coordinator validates room3d specs with
 // this alone and never links the renderer.
 #pragma once
@@ -16,7 +16,7 @@ namespace dpw {
 inline constexpr int kRoom3dObsDim = 4;
 inline constexpr int kRoom3dActDim = 2;
 
-// Every value of DESIGN §4.2. Lengths in metres, angles in degrees. Value type.
+// Every value of docs/design.md §4.2. Lengths in metres, angles in degrees. Value type.
 struct Room3dConfig {
   // Room and flag.
   double room_size = 10.0;  // the floor is [0, room_size]²
@@ -54,7 +54,7 @@ struct Room3dConfig {
   Status Validate() const;
 };
 
-// Largest image the task accepts (DESIGN §4.2: any size up to 320 × 240).
+// Largest image the task accepts (docs/design.md §4.2: any size up to 320 × 240).
 inline constexpr int64_t kRoom3dMaxWidth = 320;
 inline constexpr int64_t kRoom3dMaxHeight = 240;
 

@@ -1,4 +1,4 @@
-// Treasure Hunt (paper §3.1, DESIGN §4.1): a continuous 2-D room, a treasure in the far
+// Treasure Hunt (paper §3.1, docs/design.md §4.1): a continuous 2-D room, a treasure in the far
 // corner, optionally a hole in the middle and noise on the position.
 #pragma once
 
@@ -14,7 +14,7 @@
 
 namespace dpw {
 
-// Every value of DESIGN §4.1 as a parameter. Value type.
+// Every value of docs/design.md §4.1 as a parameter. Value type.
 struct TreasureHuntConfig {
   bool noise = false;            // variants noise, hole_noise
   bool hole = false;             // variants hole, hole_noise

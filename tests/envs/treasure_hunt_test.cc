@@ -1,4 +1,4 @@
-// Treasure Hunt (DESIGN §4.1): walls, treasure, hole, noise, step cap.
+// Treasure Hunt (docs/design.md §4.1): walls, treasure, hole, noise, step cap.
 #include "envs/treasure_hunt/treasure_hunt.h"
 
 #include <gtest/gtest.h>

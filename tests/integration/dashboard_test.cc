@@ -130,10 +130,11 @@ bool WaitFor(F&& pred, seconds timeout) {
 }
 
 TEST_F(DashboardTest, LiveSweepInTheBrowserMatchesTheCli) {
-  // 100 slow jobs (λ = 0 with one state and action never reaches the treasure: every
-  // episode runs to the 20 000-step cap) then 100 fast ones, on one worker.
+  // 60 slow jobs (λ = 0 with one state and action never reaches the treasure: every
+  // episode runs to the 20 000-step cap; ~8 M steps, 0.1–0.3 s a job) then 60 fast ones, on
+  // one worker: the sweep outlasts two page loads.
   const std::string spec = WriteSpec(
-      "name = \"live\"\ntask = \"treasure_hunt\"\nseeds = 100\nepisodes = 100\n"
+      "name = \"live\"\ntask = \"treasure_hunt\"\nseeds = 60\nepisodes = 400\n"
       "[params]\nmax_steps = 20000\n[grid]\nlambda = [0.0, 0.5]\n");
   auto coord = Coordinator({"sweep", spec, "--local-workers", "1", "--dashboard", "0"});
   ASSERT_TRUE(coord->WaitForStdout("\n", seconds(60))) << coord->output().err;
@@ -153,7 +154,7 @@ TEST_F(DashboardTest, LiveSweepInTheBrowserMatchesTheCli) {
 
   const std::string dom1 = DumpDom(url + "sweep/live");
   EXPECT_EQ(ById(dom1, "sweep-name"), "live");
-  EXPECT_EQ(Count(dom1, "count-total"), 200);
+  EXPECT_EQ(Count(dom1, "count-total"), 120);
   const int64_t d1 = Count(dom1, "count-done");
   ASSERT_GE(d1, 1) << dom1;
   EXPECT_EQ(ById(dom1, "live"), "live") << "the page polls while the sweep runs";
@@ -203,7 +204,7 @@ TEST_F(DashboardTest, LiveSweepInTheBrowserMatchesTheCli) {
 
   const std::string base = "http://" + du.host + ":" + std::to_string(du.port) + "/";
   const std::string dom = DumpDom(base + "sweep/live?token=s3cret");
-  EXPECT_EQ(Count(dom, "count-done"), 200) << dom;
+  EXPECT_EQ(Count(dom, "count-done"), 120) << dom;
   EXPECT_EQ(ById(dom, "live"), "") << "quiet once the sweep is over";
   auto results = RunCoordinator({"results", "--sweep", "live", "--format", "json"});
   ASSERT_EQ(results.exit_code, 0) << results.err;

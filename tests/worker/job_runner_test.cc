@@ -1,4 +1,4 @@
-// Determinism (DESIGN §6) and the paper's qualitative behaviour on Treasure Hunt.
+// Determinism (docs/design.md §6) and the paper's qualitative behaviour on Treasure Hunt.
 #include "worker/job_runner.h"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Q-learning with double progressive widening: the paper's Algorithm 2 (DESIGN §3).
+// Q-learning with double progressive widening: the paper's Algorithm 2 (docs/design.md §3).
 // Pure: knows no environment and no DDS; observations and actions are points of boxes.
 #pragma once
 

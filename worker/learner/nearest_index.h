@@ -1,4 +1,4 @@
-// Exact Euclidean nearest neighbour over a growing set of points (DESIGN §3 step 5).
+// Exact Euclidean nearest neighbour over a growing set of points (docs/design.md §3 step 5).
 #pragma once
 
 #include <algorithm>

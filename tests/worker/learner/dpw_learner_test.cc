@@ -1,4 +1,4 @@
-// Every rule of DESIGN §3 on hand-checkable cases.
+// Every rule of docs/design.md §3 on hand-checkable cases.
 #include "worker/learner/dpw_learner.h"
 
 #include <gtest/gtest.h>
