@@ -167,6 +167,12 @@ bool CoordinatorEdge::FromItsWorker(dds_entity_t reader, const dds_sample_info_t
   auto it = assignees_.find(worker_id);
   const std::string origin = origins_.Of(reader, info.publication_handle);
   if (it != assignees_.end() && !origin.empty() && origin == it->second.participant) return true;
+  // A worker that has just left: its last reports (an interrupted job's status, taken in
+  // the same wake-up as its departure) still come from the participant it was bound to.
+  if (it == assignees_.end() && !origin.empty()) {
+    auto gone = departed_.find(worker_id);
+    if (gone != departed_.end() && gone->second == origin) return true;
+  }
   // 1, 2, 4, 8, …: an attack is visible in the log without flooding it.
   ++dropped_;
   if (dropped_ & (dropped_ - 1)) return false;
@@ -197,6 +203,8 @@ Status CoordinatorEdge::Wait(double timeout_s, EdgeEvents* ev) {
           ev->workers_lost.push_back(s.worker_id);  // key fields are valid in invalid samples
           dds_waitset_detach(waitset_.get(), known->second.writer);
           if (!known->second.matched) --unmatched_;
+          if (departed_.size() >= kMaxDeparted) departed_.clear();
+          departed_[known->first] = known->second.participant;
           assignees_.erase(known);
           return;
         }
@@ -207,6 +215,7 @@ Status CoordinatorEdge::Wait(double timeout_s, EdgeEvents* ev) {
           FromItsWorker(status_r_.get(), info, s.worker_id, "worker announcement");
           return;
         }
+        departed_.erase(s.worker_id);  // back (or new): bound by its assignee again
         auto to = AssigneeOf(s.worker_id);
         if (!to.ok()) {  // a worker this coordinator cannot address: not used
           if (refused_.size() < 1024 && refused_.insert(s.worker_id).second)

@@ -121,6 +121,9 @@ class CoordinatorEdge {
   dds::Entity control_w_, status_r_, chunk_r_, end_r_;
   dds::Entity waitset_, c_status_, c_chunk_, c_end_;
   std::map<std::string, Assignee> assignees_;  // by worker id; erased when it is lost
+  // Lost workers' participants, by worker id: their late reports are still theirs.
+  static constexpr size_t kMaxDeparted = 4096;
+  std::map<std::string, std::string> departed_;
   size_t unmatched_ = 0;                       // assignees not matched yet
   std::vector<dds_entity_t> unflushed_;        // writers with assignments not yet sent
   std::set<std::string> refused_;              // workers with ids that cannot be addressed

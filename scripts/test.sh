@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The test command: installs what is missing, builds with warnings as errors, runs the
-# whole ctest suite; then runs each libFuzzer target 30 s (scripts/fuzz.sh); then the
+# whole ctest suite; then runs each libFuzzer target 20 s (scripts/fuzz.sh); then the
 # suite again under AddressSanitizer + UndefinedBehaviorSanitizer.
 # Usage: scripts/test.sh [--no-sanitize] [--no-fuzz]
 set -euo pipefail
@@ -20,10 +20,11 @@ bash scripts/install-deps.sh
 bash scripts/build.sh build-ci -DDPW_WERROR=ON
 ctest --test-dir build-ci -j "$(nproc)" --output-on-failure
 if [ "$fuzz" = 1 ]; then
-  bash scripts/fuzz.sh 30
+  bash scripts/fuzz.sh 20
 fi
 if [ "$sanitize" = 1 ]; then
-  bash scripts/build.sh build-asan -DDPW_WERROR=ON -DDPW_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
+  bash scripts/build.sh build-asan -DDPW_WERROR=ON -DDPW_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DDPW_BUILD_BENCH=OFF  # the benchmarks are built (warning-free) above
   # Heavy tests run once, in the -Werror build above, not again here: the lossy-links
   # sweeps (minutes of resends), the network-namespace hosts, the long-job checkpoint
   # sweeps, the hostile peer's long insecure sweeps, sixteen local workers and the

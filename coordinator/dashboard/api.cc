@@ -225,6 +225,21 @@ class ApiRoutes {
     j["finished_at"] = (*d)->finished_at;
     j["digest"] = (*d)->digest;
     j["sweeps"] = (*d)->sweeps;
+    // Every attempt: the failed ones from the history, then the current or last one.
+    auto failures = store.AttemptFailures(id);
+    if (!failures.ok()) return FromStatus(failures.status());
+    json attempts = json::array();
+    for (const auto& f : *failures)
+      attempts.push_back({{"attempt", f.attempt}, {"worker", f.worker}, {"outcome", "failed"},
+                          {"error", f.error}, {"at", f.at}});
+    const JobListing& sum = (*d)->summary;
+    if (sum.attempts > 0 && (failures->empty() || failures->back().attempt < sum.attempts))
+      attempts.push_back({{"attempt", sum.attempts},
+                          {"worker", sum.worker},
+                          {"outcome", JobStateName(sum.state)},
+                          {"error", sum.state == JobState::kFailed ? sum.error : ""},
+                          {"at", (*d)->finished_at.empty() ? (*d)->assigned_at : (*d)->finished_at}});
+    j["attempt_history"] = attempts;
     json episode = json::array(), train = json::array(), test = json::array(),
          n_states = json::array(), n_actions = json::array();
     for (const auto& e : *curve) {

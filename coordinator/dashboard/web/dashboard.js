@@ -265,6 +265,14 @@ async function jobPage(main, id) {
       [i ? ", " : "", el("a", { href: "/sweep/" + encodeURIComponent(n), text: n })])),
     el("h2", { text: "Curve" }),
     el("div", { class: "panel" }, canvas),
+    el("h2", { text: "Attempts" }),
+    table("attempts", [
+      { title: "attempt", key: "attempt", num: true, value: a => a.attempt },
+      { title: "worker", key: "worker", value: a => a.worker || "–" },
+      { title: "outcome", key: "outcome", value: a => a.outcome },
+      { title: "error", key: "error", value: a => a.error },
+      { title: "at", key: "at", value: a => (a.at || "").replace("T", " ").slice(0, 19) },
+    ], j.attempt_history),
     el("h2", { text: "Parameters" }),
     table("params", [{ title: "parameter", key: "name", value: r => r.k },
                      { title: "value", key: "value", value: r => fmtValue(r.v) }], params));
