@@ -6,6 +6,7 @@
 #   2. ingest: one-step episodes, 20 jobs × 50 000 episodes → curve points/s into the store
 #   3. scheduling efficiency on fig1.toml with a subset of seeds: Σ job CPU ÷ (cores × wall)
 # Usage: bench/bench_sweep.sh [BUILD_DIR] [--runs N] [--fig1-seeds S]
+#   (DPW_BENCH_SWEEP_ARGS="--insecure" measures sweeps without DDS Security)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=build
@@ -36,7 +37,9 @@ run_sweep() {
   rm -f "$work"/db*
   local t0 t1
   t0=$(date +%s.%N)
-  "$coord" sweep "$1" --db "$work/db" --local-workers "${2:-2}" --quiet --domain 77 >/dev/null
+  # shellcheck disable=SC2086  # DPW_BENCH_SWEEP_ARGS: extra options, e.g. --insecure
+  "$coord" sweep "$1" --db "$work/db" --local-workers "${2:-2}" --quiet --domain 77 \
+    ${DPW_BENCH_SWEEP_ARGS:-} >/dev/null
   t1=$(date +%s.%N)
   awk -v a="$t0" -v b="$t1" 'BEGIN { print b - a }'
 }
