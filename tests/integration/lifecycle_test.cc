@@ -140,7 +140,10 @@ TEST_F(LifecycleTest, UnknownCommandsGetASuggestionAndBareCommandsTheUsage) {
 }
 
 TEST_F(LifecycleTest, StatusWatchFollowsARunningSweepAndExitsWhenItEnds) {
-  const std::string spec = WriteSpec(Spec("watched", 10, 6000, "0.0, 0.5"));
+  // λ = 0 jobs run every episode to the step cap (~1 s each): the sweep outlasts the
+  // checks below on a fast idle machine too.
+  const std::string spec =
+      WriteSpec(Spec("watched", 10, 6000, "0.0, 0.5") + "[params]\nmax_steps = 10000\n");
   auto c = Coordinator({"sweep", spec, "--local-workers", "2"});
   ASSERT_TRUE(c->WaitForStderr("jobs done: 2", seconds(60)));
   // The store commits within 100 ms of a job's end: read until a done job is seen.
