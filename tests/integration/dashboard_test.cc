@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -130,12 +131,13 @@ bool WaitFor(F&& pred, seconds timeout) {
 }
 
 TEST_F(DashboardTest, LiveSweepInTheBrowserMatchesTheCli) {
-  // 60 slow jobs (λ = 0 with one state and action never reaches the treasure: every
-  // episode runs to the 20 000-step cap; ~8 M steps, 0.1–0.3 s a job) then 60 fast ones, on
-  // one worker: the sweep outlasts two page loads.
+  // 600 jobs on one worker: 300 fast ones (λ = 0.5), then 300 slow ones (λ = 0 with one
+  // state and action never reaches the treasure: every episode runs to the 20 000-step
+  // cap): the sweep outlasts two page loads on any machine; it is interrupted once they
+  // are done and both cells have done jobs.
   const std::string spec = WriteSpec(
-      "name = \"live\"\ntask = \"treasure_hunt\"\nseeds = 60\nepisodes = 400\n"
-      "[params]\nmax_steps = 20000\n[grid]\nlambda = [0.0, 0.5]\n");
+      "name = \"live\"\ntask = \"treasure_hunt\"\nseeds = 300\nepisodes = 400\n"
+      "[params]\nmax_steps = 20000\n[grid]\nlambda = [0.5, 0.0]\n");
   auto coord = Coordinator({"sweep", spec, "--local-workers", "1", "--dashboard", "0"});
   ASSERT_TRUE(coord->WaitForStdout("\n", seconds(60))) << coord->output().err;
   const std::string out = coord->output().out;
@@ -154,7 +156,7 @@ TEST_F(DashboardTest, LiveSweepInTheBrowserMatchesTheCli) {
 
   const std::string dom1 = DumpDom(url + "sweep/live");
   EXPECT_EQ(ById(dom1, "sweep-name"), "live");
-  EXPECT_EQ(Count(dom1, "count-total"), 120);
+  EXPECT_EQ(Count(dom1, "count-total"), 600);
   const int64_t d1 = Count(dom1, "count-done");
   ASSERT_GE(d1, 1) << dom1;
   EXPECT_EQ(ById(dom1, "live"), "live") << "the page polls while the sweep runs";
@@ -178,8 +180,12 @@ TEST_F(DashboardTest, LiveSweepInTheBrowserMatchesTheCli) {
   ASSERT_TRUE(file);
   EXPECT_EQ(file->status, 404);
 
-  auto finished = coord->Wait(seconds(240));
-  ASSERT_EQ(finished.exit_code, 0) << finished.err;
+  // Interrupted once both cells have a few done jobs: the sweep ends (exit 130), its DB
+  // consistent.
+  ASSERT_TRUE(WaitFor([&] { return done() >= 303; }, seconds(120)));
+  coord->Signal(SIGINT);
+  auto finished = coord->Wait(seconds(60));
+  ASSERT_EQ(finished.exit_code, 130) << finished.err;
   EXPECT_EQ(finished.out.find("dashboard: ", 1), std::string::npos) << "the URL is printed once";
 
   // The DB afterwards, served by `dashboard` with a token.
@@ -204,7 +210,11 @@ TEST_F(DashboardTest, LiveSweepInTheBrowserMatchesTheCli) {
 
   const std::string base = "http://" + du.host + ":" + std::to_string(du.port) + "/";
   const std::string dom = DumpDom(base + "sweep/live?token=s3cret");
-  EXPECT_EQ(Count(dom, "count-done"), 120) << dom;
+  auto status = RunCoordinator({"status", "--sweep", "live", "--format", "json"});
+  ASSERT_EQ(status.exit_code, 0) << status.err;
+  const int64_t done_in_db = nlohmann::json::parse(status.out)["jobs"]["done"].get<int64_t>();
+  EXPECT_GT(done_in_db, d1);
+  EXPECT_EQ(Count(dom, "count-done"), done_in_db) << dom;
   EXPECT_EQ(ById(dom, "live"), "") << "quiet once the sweep is over";
   auto results = RunCoordinator({"results", "--sweep", "live", "--format", "json"});
   ASSERT_EQ(results.exit_code, 0) << results.err;
