@@ -16,15 +16,26 @@ for a in "$@"; do
   esac
 done
 start=$(date +%s)
+stage_start=$start
+stage() {  # prints how long the stage that just ended took
+  local now; now=$(date +%s)
+  echo "test.sh: $1 took $(( now - stage_start )) s"
+  stage_start=$now
+}
 bash scripts/install-deps.sh
+stage "install-deps"
 bash scripts/build.sh build-ci -DDPW_WERROR=ON
+stage "the -Werror build"
 ctest --test-dir build-ci -j "$(nproc)" --output-on-failure
+stage "the suite"
 if [ "$fuzz" = 1 ]; then
   bash scripts/fuzz.sh 20
+  stage "fuzzing"
 fi
 if [ "$sanitize" = 1 ]; then
   bash scripts/build.sh build-asan -DDPW_WERROR=ON -DDPW_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DDPW_BUILD_BENCH=OFF  # the benchmarks are built (warning-free) above
+  stage "the sanitizer build"
   # Heavy tests run once, in the -Werror build above, not again here: the lossy-links
   # sweeps (minutes of resends), the network-namespace hosts, the long-job checkpoint
   # sweeps, the hostile peer's long insecure sweeps, sixteen local workers and the
@@ -34,5 +45,6 @@ if [ "$sanitize" = 1 ]; then
   heavy+='|^slurm_sweep$|^python_reader_install$'  # Slurm daemons and real jobs; pip in a venv
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
     ctest --test-dir build-asan -j "$(nproc)" --output-on-failure -E "$heavy"
+  stage "the sanitizer suite"
 fi
 echo "test.sh: all tests passed in $(( $(date +%s) - start )) s"
