@@ -38,7 +38,7 @@ if(DPW_FUZZ)
   endif()
   # Coverage instrumentation and sanitizers everywhere; the fuzz targets add libFuzzer.
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
-                      -fno-sanitize-recover=all -g)
+                      -fno-sanitize-recover=all -gline-tables-only)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -20,7 +20,8 @@ if [ ! -f "$dir/CMakeCache.txt" ]; then
   command -v ccache >/dev/null &&
     launcher=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
   CC=clang CXX=clang++ cmake -S . -B "$dir" "${gen[@]}" "${launcher[@]}" \
-    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDPW_FUZZ=ON -DDPW_BUILD_TESTS=OFF -DDPW_BUILD_BENCH=OFF \
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only" \
+    "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only" -DDPW_FUZZ=ON -DDPW_BUILD_TESTS=OFF -DDPW_BUILD_BENCH=OFF \
     >/dev/null
 fi
 cmake --build "$dir" -j "$(nproc)" --target fuzz_targets

@@ -33,7 +33,10 @@ if [ "$fuzz" = 1 ]; then
   stage "fuzzing"
 fi
 if [ "$sanitize" = 1 ]; then
+  # -O1 with line tables only: the sanitizers' usual setting, and a third of the compile
+  # time of -O2 -g under ASan (stack traces still name file and line).
   bash scripts/build.sh build-asan -DDPW_WERROR=ON -DDPW_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
     -DDPW_BUILD_BENCH=OFF  # the benchmarks are built (warning-free) above
   stage "the sanitizer build"
   # Heavy tests run once, in the -Werror build above, not again here: the lossy-links
