@@ -46,6 +46,10 @@ if [ "$sanitize" = 1 ]; then
   heavy='^(lossy_links_test|netns_test|checkpoint_service_test|dashboard_test)\.'
   heavy+='|^hostile_peer_test\.HostilePeerTest\.(AnInsecure|TwoSweeps)|SixteenLocalWorkers'
   heavy+='|^slurm_sweep$|^python_reader_install$'  # Slurm daemons and real jobs; pip in a venv
+  # Orchestrations of the commands whose code the unit tests and the sweeps left in run
+  # under the sanitizers already: the Python reader, the small reproduction, the lifecycle
+  # and grow/retry scenarios.
+  heavy+='|^python_reader$|^reproduce_small$|^(lifecycle_test|grow_retry_test)\.'
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
     ctest --test-dir build-asan -j "$(nproc)" --output-on-failure -E "$heavy"
   stage "the sanitizer suite"
