@@ -9,14 +9,30 @@ Status DdsError(const std::string& what, dds_return_t rc) {
   return Status::IoError(what + ": " + dds_strretcode(rc));
 }
 
-std::string LoopbackConfig(int max_participants) {
+namespace {
+
+// The <Discovery> section of `role` with unicast peers `peers`: a hub takes a participant
+// index up to `max_participants`, a worker none (its ports are ephemeral, so no one finds
+// it but by its own announcements); both announce to indices 0..max_participants of
+// every peer.
+std::string UnicastDiscovery(int max_participants, Role role, const std::vector<std::string>& peers) {
+  std::string xml = "<Discovery><LeaseDuration>3 s</LeaseDuration><ParticipantIndex>";
+  xml += role == Role::kHub ? "auto" : "none";
+  xml += "</ParticipantIndex><MaxAutoParticipantIndex>" + std::to_string(max_participants) +
+         "</MaxAutoParticipantIndex><Peers>";
+  for (const auto& p : peers) xml += "<Peer address=\"" + p + "\"/>";
+  return xml + "</Peers></Discovery>";
+}
+
+constexpr const char* kInternal =
+    "<Internal><Watermarks><WhcHigh>64 MB</WhcHigh></Watermarks></Internal>";
+
+}  // namespace
+
+std::string LoopbackConfig(int max_participants, Role role) {
   return "<CycloneDDS><Domain Id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\"/>"
-         "</Interfaces><AllowMulticast>false</AllowMulticast></General><Discovery>"
-         "<LeaseDuration>3 s</LeaseDuration><ParticipantIndex>auto</ParticipantIndex>"
-         "<MaxAutoParticipantIndex>" +
-         std::to_string(max_participants) +
-         "</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery>"
-         "<Internal><Watermarks><WhcHigh>64 MB</WhcHigh></Watermarks></Internal>"
+         "</Interfaces><AllowMulticast>false</AllowMulticast></General>" +
+         UnicastDiscovery(max_participants, role, {"127.0.0.1"}) + kInternal +
          "</Domain></CycloneDDS>";
 }
 
@@ -45,7 +61,7 @@ bool LooksLikeAddress(const std::string& s) {
 }  // namespace
 
 StatusOr<std::string> InterfaceConfig(const std::string& iface, int max_participants,
-                                      const std::vector<std::string>& peers) {
+                                      const std::vector<std::string>& peers, Role role) {
   if (!PlainToken(iface))
     return Status::InvalidArgument(
         "--interface: '" + iface +
@@ -58,19 +74,20 @@ StatusOr<std::string> InterfaceConfig(const std::string& iface, int max_particip
       return Status::InvalidArgument("--peer: '" + p + "' is not an address or host name");
   std::string xml = "<CycloneDDS><Domain Id=\"any\"><General><Interfaces><NetworkInterface ";
   xml += (LooksLikeAddress(iface) ? "address=\"" : "name=\"") + iface + "\"/></Interfaces>";
-  xml += peers.empty() ? "<AllowMulticast>true</AllowMulticast>"
-                       : "<AllowMulticast>false</AllowMulticast>";
-  xml += "</General><Discovery><LeaseDuration>3 s</LeaseDuration>";
   if (!peers.empty()) {
-    xml += "<ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>" +
-           std::to_string(max_participants) + "</MaxAutoParticipantIndex><Peers>";
-    for (const auto& p : peers) xml += "<Peer address=\"" + p + "\"/>";
-    xml += "</Peers>";
+    xml += "<AllowMulticast>false</AllowMulticast></General>" +
+           UnicastDiscovery(max_participants, role, peers);
+  } else if (role == Role::kHub) {
+    xml += "<AllowMulticast>true</AllowMulticast></General>"
+           "<Discovery><LeaseDuration>3 s</LeaseDuration></Discovery>";
+  } else {
+    // Announcements by multicast, heard by hubs alone: a worker joins no multicast group.
+    xml += "<AllowMulticast>spdp</AllowMulticast><MulticastRecvNetworkInterfaceAddresses>none"
+           "</MulticastRecvNetworkInterfaceAddresses></General>"
+           "<Discovery><ParticipantIndex>none</ParticipantIndex>"
+           "<LeaseDuration>3 s</LeaseDuration></Discovery>";
   }
-  xml +=
-      "</Discovery><Internal><Watermarks><WhcHigh>64 MB</WhcHigh></Watermarks></Internal>"
-      "</Domain></CycloneDDS>";
-  return xml;
+  return xml + kInternal + "</Domain></CycloneDDS>";
 }
 
 std::string ConfigWith(const std::string& config, const std::string& fragment) {

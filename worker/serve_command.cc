@@ -21,7 +21,7 @@ struct ServeArgs {
   std::string interface;
   std::vector<std::string> peers;
   bool loopback = false;
-  int max_participants = 64;
+  int max_participants = dds::kHubParticipants;
   bool quiet = false, verbose = false;
   std::string security;      // the worker's bundle
   std::string security_xml;  // its Cyclone <Security> section
@@ -101,7 +101,8 @@ void AddServeOptions(CLI::App& app) {
       ->needs(iface);
   iface->excludes(loopback)->excludes(app.get_option("--dds-config"));
   app.add_option("--max-participants", a.max_participants,
-                 "with --loopback or --peer: DDS processes per host to discover")
+                 "with --loopback or --peer: the highest DDS participant index of a "
+                 "coordinator (or other non-worker DDS process) on a host; workers take none")
       ->capture_default_str()->check(CLI::Range(2, 1000));
   app.add_option("--chunk-interval", a.opt.chunk_interval_s,
                  "seconds between a running job's curve chunks")
@@ -141,14 +142,14 @@ int ServeMain() {
     return 2;
   }
   if (!a.interface.empty()) {
-    auto xml = dds::InterfaceConfig(a.interface, a.max_participants, a.peers);
+    auto xml = dds::InterfaceConfig(a.interface, a.max_participants, a.peers, dds::Role::kWorker);
     if (!xml.ok()) {
       std::fprintf(stderr, "error: %s\n", xml.status().message().c_str());
       return 2;
     }
     a.opt.dds.config = *xml;
   } else {
-    a.opt.dds.config = a.loopback ? dds::LoopbackConfig(a.max_participants) : a.dds_config;
+    a.opt.dds.config = a.loopback ? dds::LoopbackConfig(a.max_participants, dds::Role::kWorker) : a.dds_config;
   }
   if (!a.security_xml.empty()) a.opt.dds.config = dds::ConfigWith(a.opt.dds.config, a.security_xml);
   std::signal(SIGTERM, OnSignal);

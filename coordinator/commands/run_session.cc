@@ -180,15 +180,19 @@ StatusOr<SweepRunOptions> RunSession::Options(const SweepSpec& spec) {
                                    : "local-" + std::to_string(getpid());
   opt.dds.partition = dds::PartitionOf(opt.service);
   opt.dds.domain = a.domain;
+  // The coordinator is a hub of the discovery, its local workers are workers: they find
+  // the hubs and the hubs them, never one another (dds::Role).
   if (!a.interface.empty()) {
-    auto xml = dds::InterfaceConfig(a.interface, std::max(64, opt.local_workers + 16), a.peers);
+    auto xml = dds::InterfaceConfig(a.interface, dds::kHubParticipants, a.peers);
     if (!xml.ok()) return xml.status();
-    opt.dds.config = opt.worker_dds_config = *xml;
+    opt.dds.config = *xml;
+    opt.worker_dds_config =
+        *dds::InterfaceConfig(a.interface, dds::kHubParticipants, a.peers, dds::Role::kWorker);
   } else if (!a.dds_config.empty()) {
     opt.dds.config = opt.worker_dds_config = a.dds_config;
   } else if (!a.network && !user_uri) {
-    // Room for the local workers, the coordinator and a few readers (status, tests).
-    opt.dds.config = opt.worker_dds_config = dds::LoopbackConfig(opt.local_workers + 16);
+    opt.dds.config = dds::LoopbackConfig(dds::kHubParticipants);
+    opt.worker_dds_config = dds::LoopbackConfig(dds::kHubParticipants, dds::Role::kWorker);
   }
   opt.scheduler.max_attempts = spec.max_attempts;
   opt.scheduler.job_timeout_s = spec.job_timeout_s;
