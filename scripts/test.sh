@@ -40,7 +40,7 @@ if [ "$sanitize" = 1 ]; then
   # sweeps (minutes of resends), the network-namespace hosts, the long-job checkpoint
   # sweeps, the hostile peer's long insecure sweeps, sixteen local workers and the
   # browser (headless Chromium).
-  heavy='^(lossy_links_test|netns_test|checkpoint_service_test|dashboard_test)\.'
+  heavy='^(lossy_links_test|netns_test|checkpoint_service_test|dashboard_test|many_workers_test)\.'
   heavy+='|^hostile_peer_test\.HostilePeerTest\.(AnInsecure|TwoSweeps)|SixteenLocalWorkers'
   heavy+='|^slurm_sweep$|^python_reader_install$'  # Slurm daemons and real jobs; pip in a venv
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \

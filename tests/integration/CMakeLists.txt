@@ -24,6 +24,11 @@ dpw_test(netns_test netns_test.cc LIBS dpw_sweep_fixture)
 target_compile_definitions(netns_test PRIVATE DPW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(netns_test dpw-coordinator dpw-worker)
 
+# Hundreds of one-slot workers, on loopback and over 8 namespace hosts (heavy: not under
+# the sanitizers, scripts/test.sh).
+dpw_test(many_workers_test many_workers_test.cc LIBS dpw_sweep_fixture SQLite::SQLite3)
+add_dependencies(many_workers_test dpw-coordinator dpw-worker)
+
 # The three DDS edges in one process: per-worker assignment partitions.
 dpw_test(assignment_routing_test assignment_routing_test.cc LIBS dpw_coordinator dpw_worker_service dpw_envs)
 
