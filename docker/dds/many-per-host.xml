@@ -1,9 +1,11 @@
-<!-- dpwsweep DDS template: many DDS processes per host — e.g. dozens of one-slot
-     workers (one-slot dpw-worker processes, compose's scale worker=N) — with unicast
-     discovery. Cyclone finds about 10 processes per host by default; with ParticipantIndex
-     auto each process takes a free index and discovery probes up to
-     MaxAutoParticipantIndex on every peer, so set it to at least the processes per host.
-     (Multicast discovery has no such limit: with lan-multicast.xml you need none of this.)
+<!-- dpwsweep DDS template: many WORKER processes per host — e.g. dozens or hundreds of
+     one-slot dpw-worker processes (compose's scale worker=N) — with unicast discovery.
+     For workers only: each takes no participant index (ephemeral ports) and announces
+     itself to the coordinators' indices 0..MaxAutoParticipantIndex on every peer, so a
+     coordinator learns of every worker and answers it, while no worker ever learns of
+     another (discovery and its security handshakes grow with the workers, not with their
+     square). The coordinator uses unicast-peers.xml, or the interface and peer options,
+     which give it an index. This is what `dpw-worker --interface eth0 --peer …` does.
      Replace the peer list with your hosts; 127.0.0.1 alone keeps it on one machine. -->
 <CycloneDDS>
   <Domain Id="any">
@@ -12,8 +14,9 @@
       <AllowMulticast>false</AllowMulticast>
     </General>
     <Discovery>
-      <ParticipantIndex>auto</ParticipantIndex>
-      <MaxAutoParticipantIndex>200</MaxAutoParticipantIndex>
+      <ParticipantIndex>none</ParticipantIndex>
+      <!-- the coordinators (and other non-worker DDS processes) per host: 0..16 -->
+      <MaxAutoParticipantIndex>16</MaxAutoParticipantIndex>
       <Peers>
         <Peer address="10.0.0.1"/>
         <Peer address="10.0.0.2"/>

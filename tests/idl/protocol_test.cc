@@ -87,6 +87,30 @@ TEST(LoopbackConfigTest, KeepsTrafficOnLoopback) {
   EXPECT_GT(TryDomain(214, c), 0);
 }
 
+TEST(LoopbackConfigTest, AWorkerTakesNoIndexAndAnnouncesItselfToTheHubIndices) {
+  const std::string hub = LoopbackConfig(kHubParticipants);
+  EXPECT_TRUE(Has(hub, "<ParticipantIndex>auto</ParticipantIndex>")) << hub;
+  const std::string w = LoopbackConfig(kHubParticipants, Role::kWorker);
+  EXPECT_TRUE(Has(w, "<ParticipantIndex>none</ParticipantIndex>")) << w;
+  EXPECT_TRUE(Has(w, "<MaxAutoParticipantIndex>16</MaxAutoParticipantIndex>")) << w;
+  EXPECT_TRUE(Has(w, "<Peer address=\"127.0.0.1\"/>")) << w;
+  EXPECT_GT(TryDomain(216, w), 0);
+}
+
+TEST(InterfaceConfigTest, AWorkersConfigIsAcceptedWithPeersAndWithMulticast) {
+  auto uc = InterfaceConfig("lo", 16, {"127.0.0.1"}, Role::kWorker);
+  ASSERT_TRUE(uc.ok());
+  EXPECT_TRUE(Has(*uc, "<ParticipantIndex>none</ParticipantIndex>")) << *uc;
+  EXPECT_TRUE(Has(*uc, "<AllowMulticast>false</AllowMulticast>")) << *uc;
+  EXPECT_GT(TryDomain(217, *uc), 0);
+  // Multicast: announcements sent by multicast, none received, data by unicast.
+  auto mc = InterfaceConfig("lo", 16, {}, Role::kWorker);
+  ASSERT_TRUE(mc.ok());
+  EXPECT_TRUE(Has(*mc, "<AllowMulticast>spdp</AllowMulticast>")) << *mc;
+  EXPECT_TRUE(Has(*mc, "<MulticastRecvNetworkInterfaceAddresses>none")) << *mc;
+  EXPECT_GT(TryDomain(218, *mc), 0);
+}
+
 TEST(ConfigWithTest, AppendsTheFragmentToTheConfigOrTheEnvironmentsAndCycloneMergesThem) {
   const char* saved = std::getenv("CYCLONEDDS_URI");
   const std::string keep = saved ? saved : "";
