@@ -15,7 +15,8 @@ namespace {
 // index up to `max_participants`, a worker none (its ports are ephemeral, so no one finds
 // it but by its own announcements); both announce to indices 0..max_participants of
 // every peer.
-std::string UnicastDiscovery(int max_participants, Role role, const std::vector<std::string>& peers) {
+std::string UnicastDiscovery(int max_participants, Role role,
+                             const std::vector<std::string>& peers) {
   std::string xml = "<Discovery><LeaseDuration>3 s</LeaseDuration><ParticipantIndex>";
   xml += role == Role::kHub ? "auto" : "none";
   xml += "</ParticipantIndex><MaxAutoParticipantIndex>" + std::to_string(max_participants) +
@@ -78,14 +79,16 @@ StatusOr<std::string> InterfaceConfig(const std::string& iface, int max_particip
     xml += "<AllowMulticast>false</AllowMulticast></General>" +
            UnicastDiscovery(max_participants, role, peers);
   } else if (role == Role::kHub) {
-    xml += "<AllowMulticast>true</AllowMulticast></General>"
-           "<Discovery><LeaseDuration>3 s</LeaseDuration></Discovery>";
+    xml +=
+        "<AllowMulticast>true</AllowMulticast></General>"
+        "<Discovery><LeaseDuration>3 s</LeaseDuration></Discovery>";
   } else {
     // Announcements by multicast, heard by hubs alone: a worker joins no multicast group.
-    xml += "<AllowMulticast>spdp</AllowMulticast><MulticastRecvNetworkInterfaceAddresses>none"
-           "</MulticastRecvNetworkInterfaceAddresses></General>"
-           "<Discovery><ParticipantIndex>none</ParticipantIndex>"
-           "<LeaseDuration>3 s</LeaseDuration></Discovery>";
+    xml +=
+        "<AllowMulticast>spdp</AllowMulticast><MulticastRecvNetworkInterfaceAddresses>none"
+        "</MulticastRecvNetworkInterfaceAddresses></General>"
+        "<Discovery><ParticipantIndex>none</ParticipantIndex>"
+        "<LeaseDuration>3 s</LeaseDuration></Discovery>";
   }
   return xml + kInternal + "</Domain></CycloneDDS>";
 }

@@ -103,7 +103,8 @@ void AddServeOptions(CLI::App& app) {
   app.add_option("--max-participants", a.max_participants,
                  "with --loopback or --peer: the highest DDS participant index of a "
                  "coordinator (or other non-worker DDS process) on a host; workers take none")
-      ->capture_default_str()->check(CLI::Range(2, 1000));
+      ->capture_default_str()
+      ->check(CLI::Range(2, 1000));
   app.add_option("--chunk-interval", a.opt.chunk_interval_s,
                  "seconds between a running job's curve chunks")
       ->capture_default_str()->check(CLI::PositiveNumber);
@@ -149,7 +150,8 @@ int ServeMain() {
     }
     a.opt.dds.config = *xml;
   } else {
-    a.opt.dds.config = a.loopback ? dds::LoopbackConfig(a.max_participants, dds::Role::kWorker) : a.dds_config;
+    a.opt.dds.config =
+        a.loopback ? dds::LoopbackConfig(a.max_participants, dds::Role::kWorker) : a.dds_config;
   }
   if (!a.security_xml.empty()) a.opt.dds.config = dds::ConfigWith(a.opt.dds.config, a.security_xml);
   std::signal(SIGTERM, OnSignal);

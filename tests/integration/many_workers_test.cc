@@ -57,9 +57,8 @@ int WorkersSeen(const std::string& db) {
 class DiscoveryProbe {
  public:
   explicit DiscoveryProbe(int domain)
-      : domain_(dds_create_domain(domain, dds::LoopbackConfig(dds::kHubParticipants,
-                                                              dds::Role::kWorker)
-                                              .c_str())),
+      : domain_(dds_create_domain(
+            domain, dds::LoopbackConfig(dds::kHubParticipants, dds::Role::kWorker).c_str())),
         participant_(dds_create_participant(domain, nullptr, nullptr)),
         reader_(dds_create_reader(participant_.get(), DDS_BUILTIN_TOPIC_DCPSPARTICIPANT, nullptr,
                                   nullptr)) {}
@@ -107,11 +106,12 @@ class ManyWorkersTest : public SweepFixture {
     for (int i = 1; i <= 8; ++i) {
       const std::string h = base + "h" + std::to_string(i), port = "p" + std::to_string(i);
       cmds.push_back({"netns", "add", h});
-      cmds.push_back({"-n", br, "link", "add", port, "type", "veth", "peer", "name", "eth0",
-                      "netns", h});
+      cmds.push_back(
+          {"-n", br, "link", "add", port, "type", "veth", "peer", "name", "eth0", "netns", h});
       cmds.push_back({"-n", br, "link", "set", port, "master", "br0", "up"});
       cmds.push_back({"-n", h, "link", "set", "lo", "up"});
-      cmds.push_back({"-n", h, "addr", "add", "10.0.0." + std::to_string(i) + "/24", "dev", "eth0"});
+      cmds.push_back(
+          {"-n", h, "addr", "add", "10.0.0." + std::to_string(i) + "/24", "dev", "eth0"});
       cmds.push_back({"-n", h, "link", "set", "eth0", "up"});
       hosts_.push_back(h);
     }
@@ -134,7 +134,8 @@ class ManyWorkersTest : public SweepFixture {
       if (worker) args.push_back("--loopback");
     } else {
       args.insert(args.end(), {"--interface", "eth0"});
-      for (int i = 1; i <= 8; ++i) args.insert(args.end(), {"--peer", "10.0.0." + std::to_string(i)});
+      for (int i = 1; i <= 8; ++i)
+        args.insert(args.end(), {"--peer", "10.0.0." + std::to_string(i)});
       args.insert(args.begin(), {ip_, "netns", "exec", hosts_[h % hosts_.size()], bin});
       return args;
     }
@@ -149,8 +150,8 @@ class ManyWorkersTest : public SweepFixture {
   std::unique_ptr<ChildProcess> StartCoordinator(const std::string& spec, const std::string& db) {
     return std::make_unique<ChildProcess>(
         On(0, DPW_COORDINATOR_BIN,
-           {"sweep", spec, "--db", db, "--local-workers", "0", "--service", service_,
-            "--domain", std::to_string(domain_), "--insecure", "--quiet"},
+           {"sweep", spec, "--db", db, "--local-workers", "0", "--service", service_, "--domain",
+            std::to_string(domain_), "--insecure", "--quiet"},
            false),
         OwnConfig());
   }
@@ -161,12 +162,12 @@ class ManyWorkersTest : public SweepFixture {
     const int n = WorkerCount();
     const auto t0 = Clock::now();
     for (int i = 0; i < n; ++i)
-      workers_.push_back(std::make_unique<ChildProcess>(
-          On(i, DPW_WORKER_BIN,
-             {"--slots", "1", "--quiet", "--service", service_, "--domain",
-              std::to_string(domain_)},
-             true),
-          OwnConfig()));
+      workers_.push_back(
+          std::make_unique<ChildProcess>(On(i, DPW_WORKER_BIN,
+                                            {"--slots", "1", "--quiet", "--service", service_,
+                                             "--domain", std::to_string(domain_)},
+                                            true),
+                                         OwnConfig()));
     std::unique_ptr<DiscoveryProbe> probe;
     if (hosts_.empty()) {
       probe = std::make_unique<DiscoveryProbe>(domain_);
@@ -199,9 +200,9 @@ class ManyWorkersTest : public SweepFixture {
     c->Signal(SIGTERM);
     c->Wait(seconds(30));
     // 2. Tiny jobs, ten per worker, every curve checked.
-    const std::string spec = WriteSpec("name = \"tiny\"\ntask = \"treasure_hunt\"\nseeds = " +
-                                       std::to_string(10 * n) +
-                                       "\nepisodes = 1\n[params]\nlambda = 0.5\n");
+    const std::string spec =
+        WriteSpec("name = \"tiny\"\ntask = \"treasure_hunt\"\nseeds = " + std::to_string(10 * n) +
+                  "\nepisodes = 1\n[params]\nlambda = 0.5\n");
     const auto t1 = Clock::now();
     const ProcessResult r = StartCoordinator(spec, db_)->Wait(seconds(120));
     ASSERT_FALSE(r.timed_out) << "the sweep did not finish: " << r.err;
