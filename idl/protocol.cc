@@ -17,8 +17,11 @@ namespace {
 // every peer.
 std::string UnicastDiscovery(int max_participants, Role role,
                              const std::vector<std::string>& peers) {
-  std::string xml = "<Discovery><LeaseDuration>3 s</LeaseDuration><ParticipantIndex>";
-  xml += role == Role::kHub ? "auto" : "none";
+  std::string xml = "<Discovery><LeaseDuration>3 s</LeaseDuration>";
+  // A worker announces itself every second (the 3 s lease alone gives 2.4 s), so that a
+  // coordinator started after it finds it within about a second.
+  xml += role == Role::kHub ? "<ParticipantIndex>auto"
+                            : "<SPDPInterval>1 s</SPDPInterval><ParticipantIndex>none";
   xml += "</ParticipantIndex><MaxAutoParticipantIndex>" + std::to_string(max_participants) +
          "</MaxAutoParticipantIndex><Peers>";
   for (const auto& p : peers) xml += "<Peer address=\"" + p + "\"/>";

@@ -15,6 +15,8 @@
     </General>
     <Discovery>
       <ParticipantIndex>none</ParticipantIndex>
+      <!-- announce every second: a coordinator started later finds the worker at once -->
+      <SPDPInterval>1 s</SPDPInterval>
       <!-- the coordinators (and other non-worker DDS processes) per host: 0..16 -->
       <MaxAutoParticipantIndex>16</MaxAutoParticipantIndex>
       <Peers>
