@@ -90,7 +90,7 @@ StatusOr<std::string> InterfaceConfig(const std::string& iface, int max_particip
     xml +=
         "<AllowMulticast>spdp</AllowMulticast><MulticastRecvNetworkInterfaceAddresses>none"
         "</MulticastRecvNetworkInterfaceAddresses></General>"
-        "<Discovery><ParticipantIndex>none</ParticipantIndex>"
+        "<Discovery><SPDPInterval>1 s</SPDPInterval><ParticipantIndex>none</ParticipantIndex>"
         "<LeaseDuration>3 s</LeaseDuration></Discovery>";
   }
   return xml + kInternal + "</Domain></CycloneDDS>";
