@@ -96,6 +96,11 @@ class SweepRunner::Loop {
     out.total = scheduler_.counts().total();
     if (scheduler_.finished()) return Finish(out, t0_, false);
     if (Status st = Start(); !st.ok()) return st;
+    {
+      const SchedulerCounts c = scheduler_.counts();
+      spdlog::info("sweep {}: assigning {} job(s) ({} of {} done, {} failed)", sweep_,
+                   c.pending, c.done, c.total(), c.failed);
+    }
 
     auto last_tick = Clock::now();
     Heartbeat heartbeat(opt_.heartbeat);

@@ -1,0 +1,138 @@
+#!/usr/bin/env bash
+# dpw-bench-bigspec: how the coordinator copes with big specs. For each size N a spec of
+# 100 cells (lambda × alpha, 10 × 10) × N/100 seeds of one-episode Treasure Hunt jobs
+# (max_steps 10) runs with `sweep --local-workers 2` on a fresh DB; the table gives:
+#   start   seconds from launch to the log line "sweep NAME: assigning …" (first assignment)
+#   rss     the coordinator's peak resident memory (MB, from wait4)
+#   db0     DB + WAL size (MB) when assignment starts (before any result)
+#   done    jobs done when SIGINT came (--run-for seconds after the start)
+#   exit    seconds from SIGINT to the coordinator's exit
+#   status, results, list   wall seconds of each command on that DB afterwards
+#   total   the total `status` prints (must be N: the progress line stays truthful)
+# Usage: bench/bench_bigspec.sh [BUILD_DIR] [--sizes 10000,100000,1000000] [--runs N]
+#                               [--run-for S] [--timeout S]
+#   (DPW_BENCH_SWEEP_ARGS="--insecure" measures sweeps without DDS Security)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=build
+sizes=10000,100000,1000000
+runs=1
+run_for=2
+timeout=300
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --sizes) sizes=$2; shift 2 ;;
+    --runs) runs=$2; shift 2 ;;
+    --run-for) run_for=$2; shift 2 ;;
+    --timeout) timeout=$2; shift 2 ;;
+    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
+    -*) echo "error: unknown option $1 (see --help)" >&2; exit 2 ;;
+    *) build=$1; shift ;;
+  esac
+done
+coord=$build/coordinator/dpw-coordinator
+[ -x "$coord" ] || { echo "error: $coord not built (bash scripts/build.sh $build)" >&2; exit 2; }
+command -v python3 >/dev/null || { echo "error: python3 is needed" >&2; exit 2; }
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+unset CYCLONEDDS_URI  # loopback only: dpwsweep's own configuration, a private partition
+
+echo "# dpw-bench-bigspec on $(nproc) cores, $runs run(s) per size (median), load: $(uptime | sed 's/.*load average: //')"
+# shellcheck disable=SC2086  # DPW_BENCH_SWEEP_ARGS: extra options, e.g. --insecure
+python3 - "$coord" "$work" "$sizes" "$runs" "$run_for" "$timeout" ${DPW_BENCH_SWEEP_ARGS:-} <<'PY'
+import os, re, signal, statistics, subprocess, sys, threading, time
+
+coord, work, sizes, runs, run_for, timeout = sys.argv[1:7]
+extra = sys.argv[7:]
+sizes = [int(s) for s in sizes.split(",")]
+runs, run_for, timeout = int(runs), float(run_for), float(timeout)
+CELLS = 100
+
+def spec(n):
+    seeds = max(1, n // CELLS)
+    lam = ", ".join(str(0.05 * i) for i in range(10))
+    alpha = ", ".join(str(0.05 + 0.05 * i) for i in range(10))
+    path = os.path.join(work, "big%d.toml" % n)
+    with open(path, "w") as f:
+        f.write('name = "big-%d"\ntask = "treasure_hunt"\nseeds = %d\nepisodes = 1\n'
+                '[params]\nmax_steps = 10\n[grid]\nlambda = [%s]\nalpha = [%s]\n'
+                % (n, seeds, lam, alpha))
+    return path, seeds * CELLS
+
+def db_size(db):
+    return sum(os.path.getsize(db + s) for s in ("", "-wal") if os.path.exists(db + s))
+
+def timed(args):
+    t0 = time.monotonic()
+    p = subprocess.run(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    return time.monotonic() - t0, p
+
+def one(n):
+    path, n = spec(n)
+    db = os.path.join(work, "db%d" % n)
+    for s in ("", "-wal", "-shm"):
+        if os.path.exists(db + s): os.remove(db + s)
+    t0 = time.monotonic()
+    p = subprocess.Popen([coord, "sweep", path, "--db", db, "--local-workers", "2"] + extra,
+                         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    r = {"n": n}
+    started = threading.Event()
+    lines = []
+    def read():
+        for line in p.stderr:
+            lines.append(line)
+            if " assigning " in line and "start" not in r:
+                r["start"] = time.monotonic() - t0
+                r["db0"] = db_size(db) / 1e6
+                started.set()
+        started.set()
+    th = threading.Thread(target=read, daemon=True)
+    th.start()
+    if not started.wait(timeout) or "start" not in r:
+        p.kill()
+        os.wait4(p.pid, 0)
+        sys.stderr.write("".join(lines[-5:]))
+        r["error"] = "no assignment within %g s" % timeout
+        return r
+    time.sleep(run_for)
+    t1 = time.monotonic()
+    p.send_signal(signal.SIGINT)
+    _, status, usage = os.wait4(p.pid, 0)
+    r["exit"] = time.monotonic() - t1
+    p.returncode = status
+    th.join(5)
+    r["rss"] = usage.ru_maxrss / 1024.0
+    m = [re.search(r"interrupted: (\d+) of (\d+) jobs done", l) for l in lines]
+    m = [x for x in m if x]
+    r["done"] = int(m[-1].group(1)) if m else -1
+    for cmd in ("status", "results", "list"):
+        args = [coord, cmd, "--db", db] + (["--sweep", "big-%d" % n] if cmd != "list" else [])
+        w, q = timed(args)
+        r[cmd] = w
+        if q.returncode != 0:
+            r["error"] = "%s failed: %s" % (cmd, q.stderr.strip()[:200])
+        if cmd == "status":
+            t = re.search(r"jobs: (\d+) total", q.stdout)
+            r["total"] = int(t.group(1)) if t else -1
+            r["status_line"] = q.stdout.strip().splitlines()[0] if q.stdout.strip() else ""
+    for s in ("", "-wal", "-shm"):
+        if os.path.exists(db + s): os.remove(db + s)
+    return r
+
+cols = ["start", "rss", "db0", "done", "exit", "status", "results", "list", "total"]
+print("%9s " % "jobs" + " ".join("%8s" % c for c in cols))
+for n in sizes:
+    rs = [one(n) for _ in range(runs)]
+    bad = [x for x in rs if "error" in x]
+    if bad:
+        print("%9d error: %s" % (n, bad[0]["error"]))
+        continue
+    med = {c: statistics.median(x[c] for x in rs) for c in cols}
+    fmt = {"start": "%8.2f", "rss": "%8.0f", "db0": "%8.1f", "done": "%8d", "exit": "%8.2f",
+           "status": "%8.2f", "results": "%8.2f", "list": "%8.2f", "total": "%8d"}
+    print("%9d " % rs[0]["n"] + " ".join(fmt[c] % med[c] for c in cols), flush=True)
+    if runs > 1:
+        print("          runs: start %s, rss %s" % (
+            " ".join("%.2f" % x["start"] for x in rs), " ".join("%.0f" % x["rss"] for x in rs)))
+    print("          status: %s" % rs[0]["status_line"][:150], flush=True)
+PY
