@@ -18,6 +18,7 @@ add_library(dpw_common
   spec_description.cc
   spec_diff.cc
   sweep_sample.cc
+  sweep_expansion.cc
   sweep_spec.cc
   toml_limits.cc
 )

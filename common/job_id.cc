@@ -1,6 +1,7 @@
 #include "common/job_id.h"
 
 #include <cstdint>
+#include <cstdio>
 
 namespace dpw {
 namespace {
@@ -33,7 +34,42 @@ void AppendLine(const std::string& key, const std::string& value, std::string* o
   *out += '\n';
 }
 
+using U128 = unsigned __int128;
+const U128 kFnvOffset = (U128{0x6c62272e07bb0142} << 64) | U128{0x62b821756295c58d};
+const U128 kFnvPrime = (U128{1} << 88) | U128{0x13b};
+
+// Returns the FNV-1a state `h` advanced over `data`.
+U128 FnvUpdate(U128 h, std::string_view data) {
+  for (const char ch : data) {
+    h ^= static_cast<unsigned char>(ch);
+    h *= kFnvPrime;
+  }
+  return h;
+}
+
+// Returns `h` as 32 lowercase hex digits.
+std::string Hex(U128 h) {
+  std::string hex(32, '0');
+  for (int i = 31; i >= 0; --i, h >>= 4) hex[i] = kHexLower[static_cast<unsigned>(h & 0xf)];
+  return hex;
+}
+
 }  // namespace
+
+CellJobIds::CellJobIds(const Job& job) {
+  std::string head;
+  AppendLine("task", Escape(job.task), &head);
+  after_task_ = FnvUpdate(kFnvOffset, head);
+  AppendLine("episodes", std::to_string(job.episodes), &tail_);
+  for (const auto& [name, value] : job.params.values())
+    AppendLine(Escape(name), Escape(ParamValueToString(value)), &tail_);
+}
+
+std::string CellJobIds::Id(uint64_t seed) const {
+  char line[32];
+  const int n = std::snprintf(line, sizeof line, "seed=%llu\n", static_cast<unsigned long long>(seed));
+  return Hex(FnvUpdate(FnvUpdate(after_task_, std::string_view(line, static_cast<size_t>(n))), tail_));
+}
 
 std::string CanonicalJobEncoding(const Job& job) {
   std::string out;
@@ -47,18 +83,6 @@ std::string CanonicalJobEncoding(const Job& job) {
 
 std::string JobId(const Job& job) { return Fnv1a128Hex(CanonicalJobEncoding(job)); }
 
-std::string Fnv1a128Hex(std::string_view data) {
-  using U128 = unsigned __int128;
-  const U128 kOffset = (U128{0x6c62272e07bb0142} << 64) | U128{0x62b821756295c58d};
-  const U128 kPrime = (U128{1} << 88) | U128{0x13b};
-  U128 h = kOffset;
-  for (const char ch : data) {
-    h ^= static_cast<unsigned char>(ch);
-    h *= kPrime;
-  }
-  std::string hex(32, '0');
-  for (int i = 31; i >= 0; --i, h >>= 4) hex[i] = kHexLower[static_cast<unsigned>(h & 0xf)];
-  return hex;
-}
+std::string Fnv1a128Hex(std::string_view data) { return Hex(FnvUpdate(kFnvOffset, data)); }
 
 }  // namespace dpw

@@ -13,6 +13,7 @@
 // most significant first. Changing the encoding changes every id: treat it as frozen.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -25,6 +26,20 @@ std::string CanonicalJobEncoding(const Job& job);
 
 // Returns the id of `job`: Fnv1a128Hex(CanonicalJobEncoding(job)).
 std::string JobId(const Job& job);
+
+// Computes the ids of jobs that differ only in their seed (one cell of a sweep) without
+// encoding the parameters again for each: the parameter lines are encoded once. Value type.
+class CellJobIds {
+ public:
+  // Prepares the ids of `job` with any seed (its own seed is ignored).
+  explicit CellJobIds(const Job& job);
+  // Returns JobId of the job with seed `seed`.
+  std::string Id(uint64_t seed) const;
+
+ private:
+  unsigned __int128 after_task_;  // the hash state after the line "task=…"
+  std::string tail_;              // "episodes=…" and the parameter lines
+};
 
 // Returns the FNV-1a 128-bit hash of `data` (offset basis
 // 0x6c62272e07bb014262b821756295c58d, prime 2^88 + 0x13b) as 32 lowercase hex digits.

@@ -524,41 +524,12 @@ std::map<std::string, ParamValue> CellAt(
   return cell;
 }
 
-// Advances `index` to the next cell in row-major order (last key fastest); false after
-// the last cell.
-bool NextCell(const std::vector<std::pair<std::string, std::vector<ParamValue>>>& grid,
-              std::vector<size_t>* index) {
-  for (size_t k = grid.size(); k-- > 0;) {
-    if (++(*index)[k] < grid[k].second.size()) return true;
-    (*index)[k] = 0;
-  }
-  return false;
-}
-
 // Returns the job of `spec`'s cell `cell` with seed seeds[0].
 StatusOr<Job> CellJob(const SweepSpec& spec, const TaskSchema& schema,
                       const std::map<std::string, ParamValue>& cell) {
   std::map<std::string, ParamValue> given = spec.params;
   for (const auto& [name, value] : cell) given[name] = value;
   return MakeJob(schema, given, static_cast<int64_t>(spec.seeds.front()), spec.episodes);
-}
-
-// Returns ok iff `spec` has seeds, no empty grid list and at most kMaxSweepJobs jobs (true
-// of every spec ParseSweepSpec returns).
-Status CheckExpandable(const SweepSpec& spec) {
-  if (spec.seeds.empty()) return Invalid("seeds", std::string("must be ") + kSeedsRule);
-  for (const auto& [name, values] : spec.grid)
-    if (values.empty()) return Invalid("grid." + name, "must be a non-empty list");
-  if (!spec.sample.empty() && spec.samples < 1)
-    return Invalid("sample.samples",
-                   "must be an integer in [1, " + std::to_string(kMaxSweepJobs) + "]");
-  for (const auto& p : spec.sample)
-    if (p.dist == SampledParam::Dist::kChoice && p.choices.empty())
-      return Invalid("sample." + p.key + ".choice", "must be a non-empty list");
-  if (spec.JobCount() > kMaxSweepJobs)
-    return Invalid("grid", std::to_string(spec.JobCount()) + " jobs exceed the limit of " +
-                               std::to_string(kMaxSweepJobs));
-  return Status::Ok();
 }
 
 // Fills *spec from `root`, validating everything.
@@ -629,47 +600,6 @@ StatusOr<SweepSpec> LoadSweepSpec(const std::string& path, const TaskLookup& fin
   text << in.rdbuf();
   if (in.bad()) return Status::IoError("cannot read sweep spec '" + path + "'");
   return ParseSweepSpec(text.str(), find_task, known_tasks);
-}
-
-StatusOr<std::vector<SweepJob>> ExpandSweep(const SweepSpec& spec, const TaskLookup& find_task) {
-  const TaskSchema* schema = find_task ? find_task(spec.task) : nullptr;
-  if (!schema) return Invalid("task", "unknown task " + Quote(spec.task));
-  Status s = CheckExpandable(spec);
-  if (!s.ok()) return s;
-  const std::vector<std::vector<ParamValue>> points = SamplePoints(spec);
-  const size_t n_points = spec.sample.empty() ? 1 : points.size();
-  std::vector<SweepJob> jobs;
-  jobs.reserve(spec.JobCount());
-  std::vector<size_t> index(spec.grid.size(), 0);
-  do {
-    const std::map<std::string, ParamValue> grid_cell = CellAt(spec.grid, index);
-    for (size_t p = 0; p < n_points; ++p) {
-      std::map<std::string, ParamValue> cell = grid_cell;
-      for (size_t k = 0; k < spec.sample.size(); ++k) cell[spec.sample[k].key] = points[p][k];
-      auto job = CellJob(spec, *schema, cell);
-      if (!job.ok()) {
-        if (spec.sample.empty()) return job.status();
-        std::string point;  // the point's values, the first ~200 characters of them
-        for (size_t k = 0; k < spec.sample.size(); ++k) {
-          if (point.size() > 200) {
-            point += " …";
-            break;
-          }
-          point +=
-              (k ? " " : "") + spec.sample[k].key + "=" + ParamValueToDisplayString(points[p][k]);
-        }
-        return Status::InvalidArgument("sample point " + std::to_string(p) + " (" + point +
-                                       "): " + job.status().message());
-      }
-      for (const uint64_t seed : spec.seeds) {
-        SweepJob sj{"", *job, cell};
-        sj.job.seed = seed;
-        sj.id = JobId(sj.job);
-        jobs.push_back(std::move(sj));
-      }
-    }
-  } while (NextCell(spec.grid, &index));
-  return jobs;
 }
 
 }  // namespace dpw

@@ -1,0 +1,139 @@
+#include "common/sweep_expansion.h"
+
+#include <utility>
+
+#include "common/quote.h"
+#include "common/sweep_sample.h"
+
+namespace dpw {
+namespace {
+
+Status Invalid(const std::string& path, const std::string& why) {
+  return Status::InvalidArgument(path + ": " + why);
+}
+
+// Returns ok iff `spec` has seeds, no empty grid list and at most kMaxSweepJobs jobs (true
+// of every spec ParseSweepSpec returns).
+Status CheckExpandable(const SweepSpec& spec) {
+  if (spec.seeds.empty())
+    return Invalid("seeds", "must be a positive count or a non-empty list of distinct integers >= 0");
+  for (const auto& [name, values] : spec.grid)
+    if (values.empty()) return Invalid("grid." + name, "must be a non-empty list");
+  if (!spec.sample.empty() && spec.samples < 1)
+    return Invalid("sample.samples",
+                   "must be an integer in [1, " + std::to_string(kMaxSweepJobs) + "]");
+  for (const auto& p : spec.sample)
+    if (p.dist == SampledParam::Dist::kChoice && p.choices.empty())
+      return Invalid("sample." + p.key + ".choice", "must be a non-empty list");
+  if (spec.JobCount() > kMaxSweepJobs)
+    return Invalid("grid", std::to_string(spec.JobCount()) + " jobs exceed the limit of " +
+                               std::to_string(kMaxSweepJobs));
+  return Status::Ok();
+}
+
+}  // namespace
+
+StatusOr<SweepExpansion> SweepExpansion::Make(const SweepSpec& spec, const TaskLookup& find_task) {
+  const TaskSchema* schema = find_task ? find_task(spec.task) : nullptr;
+  if (!schema) return Invalid("task", "unknown task " + Quote(spec.task));
+  if (Status s = CheckExpandable(spec); !s.ok()) return s;
+  SweepExpansion e;
+  e.schema_ = schema;
+  e.params_ = spec.params;
+  e.grid_ = spec.grid;
+  for (const auto& p : spec.sample) e.sample_keys_.push_back(p.key);
+  e.points_ = SamplePoints(spec);
+  if (spec.sample.empty()) e.points_.assign(1, {});
+  e.seeds_ = spec.seeds;
+  e.episodes_ = spec.episodes;
+  e.cells_ = e.points_.size();
+  for (const auto& [name, values] : e.grid_) e.cells_ *= values.size();
+  // Every cell's job, made once here, so that a bad cell fails before anything is written.
+  for (uint64_t c = 0; c < e.cells_; ++c) {
+    auto job = MakeJob(*schema, [&] {
+      std::map<std::string, ParamValue> given = e.params_;
+      for (auto& [name, value] : e.Cell(c)) given[name] = std::move(value);
+      return given;
+    }(), static_cast<int64_t>(e.seeds_.front()), e.episodes_);
+    if (job.ok()) continue;
+    if (spec.sample.empty()) return job.status();
+    const uint64_t p = c % e.points_.size();
+    std::string point;  // the point's values, the first ~200 characters of them
+    for (size_t k = 0; k < spec.sample.size(); ++k) {
+      if (point.size() > 200) {
+        point += " …";
+        break;
+      }
+      point +=
+          (k ? " " : "") + spec.sample[k].key + "=" + ParamValueToDisplayString(e.points_[p][k]);
+    }
+    return Status::InvalidArgument("sample point " + std::to_string(p) + " (" + point +
+                                   "): " + job.status().message());
+  }
+  return e;
+}
+
+std::map<std::string, ParamValue> SweepExpansion::Cell(uint64_t c) const {
+  std::map<std::string, ParamValue> cell;
+  const uint64_t n_points = points_.size();
+  const std::vector<ParamValue>& point = points_[c % n_points];
+  uint64_t g = c / n_points;
+  for (size_t k = grid_.size(); k-- > 0;) {  // the last key fastest
+    const uint64_t n = grid_[k].second.size();
+    cell[grid_[k].first] = grid_[k].second[g % n];
+    g /= n;
+  }
+  for (size_t k = 0; k < sample_keys_.size(); ++k) cell[sample_keys_[k]] = point[k];
+  return cell;
+}
+
+void SweepExpansion::Load(uint64_t c) const {
+  if (cache_->cell == c) return;
+  std::map<std::string, ParamValue> given = params_;
+  for (auto& [name, value] : Cell(c)) given[name] = std::move(value);
+  // Checked in Make: cannot fail.
+  cache_->job = MakeJob(*schema_, given, static_cast<int64_t>(seeds_.front()), episodes_).value();
+  cache_->ids.emplace(cache_->job);
+  cache_->cell = c;
+}
+
+const Job& SweepExpansion::CellJob(uint64_t c) const {
+  Load(c);
+  return cache_->job;
+}
+
+const CellJobIds& SweepExpansion::CellIds(uint64_t c) const {
+  Load(c);
+  return *cache_->ids;
+}
+
+Job SweepExpansion::JobAt(uint64_t i) const {
+  Job job = CellJob(i / seeds_.size());
+  job.seed = SeedOf(i);
+  return job;
+}
+
+std::string SweepExpansion::IdAt(uint64_t i) const {
+  return CellIds(i / seeds_.size()).Id(SeedOf(i));
+}
+
+StatusOr<std::vector<SweepJob>> ExpandSweep(const SweepSpec& spec, const TaskLookup& find_task) {
+  auto e = SweepExpansion::Make(spec, find_task);
+  if (!e.ok()) return e.status();
+  std::vector<SweepJob> jobs;
+  jobs.reserve(e->size());
+  for (uint64_t c = 0; c < e->cells(); ++c) {
+    const std::map<std::string, ParamValue> cell = e->Cell(c);
+    const Job& job = e->CellJob(c);
+    const CellJobIds& ids = e->CellIds(c);
+    for (uint64_t s = 0; s < e->seeds(); ++s) {
+      SweepJob sj{"", job, cell};
+      sj.job.seed = spec.seeds[s];
+      sj.id = ids.Id(sj.job.seed);
+      jobs.push_back(std::move(sj));
+    }
+  }
+  return jobs;
+}
+
+}  // namespace dpw
