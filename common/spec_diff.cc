@@ -217,6 +217,17 @@ GrowthPlan PlanGrowth(const std::vector<std::string>& stored_ids,
   return plan;
 }
 
+GrowthPlan PlanGrowth(const std::vector<std::string>& stored_ids, const SweepExpansion& new_jobs) {
+  GrowthPlan plan;
+  const SweepJobIndex fresh(new_jobs);
+  const std::unordered_set<std::string> stored(stored_ids.begin(), stored_ids.end());
+  for (const auto& id : stored)
+    if (!fresh.Find(id)) ++plan.missing;
+  for (uint64_t i = 0; i < new_jobs.size(); ++i)
+    if (!stored.count(new_jobs.IdAt(i))) plan.added.push_back(i);
+  return plan;
+}
+
 std::string GrowthRefusal(const std::string& name, size_t missing,
                           const std::vector<SpecChange>& changes) {
   std::vector<SpecChange> defining;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "common/sweep_expansion.h"
 #include "common/sweep_spec.h"
 
 namespace dpw {
@@ -40,6 +41,10 @@ struct GrowthPlan {
 // among the new jobs' ids. A sweep may take the new spec iff missing == 0.
 GrowthPlan PlanGrowth(const std::vector<std::string>& stored_ids,
                       const std::vector<SweepJob>& new_jobs);
+
+// The same for the jobs of an expansion (`added` holds their indexes), with the stored
+// ids held once in a sorted index rather than a set of strings.
+GrowthPlan PlanGrowth(const std::vector<std::string>& stored_ids, const SweepExpansion& new_jobs);
 
 // Returns the refusal of a spec for sweep `name` that would change or drop `missing` of
 // its jobs: "sweep NAME already exists and this spec would change N of its jobs:

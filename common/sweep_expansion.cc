@@ -1,5 +1,6 @@
 #include "common/sweep_expansion.h"
 
+#include <algorithm>
 #include <utility>
 
 #include "common/quote.h"
@@ -7,6 +8,19 @@
 
 namespace dpw {
 namespace {
+
+// Parses 16 hex digits at `p` into `*out`; false unless every one is a lowercase hex digit.
+bool ParseHex64(const char* p, uint64_t* out) {
+  uint64_t v = 0;
+  for (int i = 0; i < 16; ++i) {
+    const char ch = p[i];
+    const int d = ch >= '0' && ch <= '9' ? ch - '0' : ch >= 'a' && ch <= 'f' ? ch - 'a' + 10 : -1;
+    if (d < 0) return false;
+    v = (v << 4) | static_cast<uint64_t>(d);
+  }
+  *out = v;
+  return true;
+}
 
 Status Invalid(const std::string& path, const std::string& why) {
   return Status::InvalidArgument(path + ": " + why);
@@ -115,6 +129,34 @@ Job SweepExpansion::JobAt(uint64_t i) const {
 
 std::string SweepExpansion::IdAt(uint64_t i) const {
   return CellIds(i / seeds_.size()).Id(SeedOf(i));
+}
+
+SweepJobIndex::SweepJobIndex(const SweepExpansion& jobs) {
+  entries_.reserve(jobs.size());
+  for (uint64_t c = 0; c < jobs.cells(); ++c) {
+    const CellJobIds& ids = jobs.CellIds(c);
+    for (uint64_t i = c * jobs.seeds(); i < (c + 1) * jobs.seeds(); ++i) {
+      const std::string id = ids.Id(jobs.SeedOf(i));
+      Entry e{0, 0, i};
+      ParseHex64(id.data(), &e.hi);
+      ParseHex64(id.data() + 16, &e.lo);
+      entries_.push_back(e);
+    }
+  }
+  std::sort(entries_.begin(), entries_.end(), [](const Entry& a, const Entry& b) {
+    return a.hi != b.hi ? a.hi < b.hi : a.lo < b.lo;
+  });
+}
+
+std::optional<uint64_t> SweepJobIndex::Find(const std::string& id) const {
+  Entry key{0, 0, 0};
+  if (id.size() != 32 || !ParseHex64(id.data(), &key.hi) || !ParseHex64(id.data() + 16, &key.lo))
+    return std::nullopt;
+  auto it = std::lower_bound(entries_.begin(), entries_.end(), key, [](const Entry& a, const Entry& b) {
+    return a.hi != b.hi ? a.hi < b.hi : a.lo < b.lo;
+  });
+  if (it == entries_.end() || it->hi != key.hi || it->lo != key.lo) return std::nullopt;
+  return it->index;
 }
 
 StatusOr<std::vector<SweepJob>> ExpandSweep(const SweepSpec& spec, const TaskLookup& find_task) {

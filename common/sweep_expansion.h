@@ -69,4 +69,24 @@ class SweepExpansion {
   std::unique_ptr<Cached> cache_ = std::make_unique<Cached>();
 };
 
+// The jobs of an expansion by id: 24 bytes per job (the id's 128 bits and the index),
+// sorted. Value type.
+class SweepJobIndex {
+ public:
+  // Returns the index of every job of `jobs`.
+  explicit SweepJobIndex(const SweepExpansion& jobs);
+  // Returns the index in the expansion of the job with id `id` (32 hex digits), or
+  // std::nullopt when it is not a job of the expansion.
+  std::optional<uint64_t> Find(const std::string& id) const;
+  // Returns the number of jobs.
+  size_t size() const { return entries_.size(); }
+
+ private:
+  struct Entry {
+    uint64_t hi, lo;
+    uint64_t index;
+  };
+  std::vector<Entry> entries_;
+};
+
 }  // namespace dpw

@@ -4,12 +4,14 @@
 
 #include <chrono>
 #include <map>
+#include <optional>
 #include <thread>
 #include <unordered_map>
 
 #include <spdlog/spdlog.h>
 
 #include "common/heartbeat.h"
+#include "common/job_id.h"
 #include "common/rng.h"
 #include "coordinator/dds_edge.h"
 #include "coordinator/local_workers.h"
@@ -72,24 +74,31 @@ class SweepRunner::Loop {
     return Status::Ok();
   }
 
-  StatusOr<SweepOutcome> Go(const std::atomic<bool>& stop, std::unordered_map<std::string, Job>* given) {
+  StatusOr<SweepOutcome> Go(const std::atomic<bool>& stop, const SweepExpansion* given) {
     if (given) {
-      auto states = store_.LoadSweepJobStates(sweep_);
-      if (!states.ok()) return states.status();
-      for (auto& j : *states) {
-        auto it = given->find(j.id);
-        if (it == given->end()) return Status::Internal("job " + j.id + " of the store is not in the spec");
-        scheduler_.AddJob(j.id, it->second.episodes, PhaseOf(j.state), j.attempts, j.failures,
-                          j.resume_at, j.resume_digest);
-        if (j.state != JobState::kDone && j.state != JobState::kFailed) jobs_[j.id] = std::move(it->second);
-      }
+      expansion_ = given;
+      index_.emplace(*given);
+      Status visited = store_.VisitSweepJobStates(sweep_, [&](const StoredJob& j) -> Status {
+        const auto i = index_->Find(j.id);
+        const bool open = j.state != JobState::kDone && j.state != JobState::kFailed;
+        if (!i && open) {  // added by a later spec whose text was not stored (a crash)
+          auto job = RebuildFromStore(j.id);
+          if (!job.ok()) return job.status();
+          loaded_[j.id] = std::move(job).value();
+        }
+        scheduler_.AddJob(j.id, i ? given->CellJob(*i / given->seeds()).episodes
+                                  : open ? loaded_.at(j.id).episodes : 1,
+                          PhaseOf(j.state), j.attempts, j.failures, j.resume_at, j.resume_digest);
+        return Status::Ok();
+      });
+      if (!visited.ok()) return visited;
     } else {
       auto jobs = store_.LoadSweepJobs(sweep_, FindTask);
       if (!jobs.ok()) return jobs.status();
       for (auto& j : *jobs) {
         scheduler_.AddJob(j.id, j.job.episodes, PhaseOf(j.state), j.attempts, j.failures,
                           j.resume_at, j.resume_digest);
-        if (j.state != JobState::kDone && j.state != JobState::kFailed) jobs_[j.id] = std::move(j.job);
+        if (j.state != JobState::kDone && j.state != JobState::kFailed) loaded_[j.id] = std::move(j.job);
       }
     }
     SweepOutcome out;
@@ -166,7 +175,9 @@ class SweepRunner::Loop {
   // Sends assignment `a`, with the job's stored checkpoint when it starts from one (read
   // from the store only then: records are not held in memory).
   Status Send(const Assignment& a) {
-    const Job& job = jobs_.at(a.job_id);
+    auto found = JobFor(a.job_id);
+    if (!found.ok()) return found.status();
+    const Job& job = *found;
     if (a.first_episode <= 0) return edge_->Assign(a.job_id, a.attempt, a.worker_id, job);
     auto c = store_.LoadCheckpoint(a.job_id);
     if (!c.ok()) return c.status();
@@ -174,6 +185,30 @@ class SweepRunner::Loop {
       return Status::Internal("job " + a.job_id + ": the checkpoint at episode " +
                               std::to_string(a.first_episode) + " is not in the store");
     return edge_->Assign(a.job_id, a.attempt, a.worker_id, job, &(*c)->record);
+  }
+
+  // Returns the job `id`: from the expansion, else as rebuilt from the store.
+  StatusOr<Job> JobFor(const std::string& id) const {
+    if (auto it = loaded_.find(id); it != loaded_.end()) return it->second;
+    if (index_) {
+      if (const auto i = index_->Find(id)) return expansion_->JobAt(*i);
+    }
+    return Status::Internal("job " + id + " of sweep " + sweep_ + " is not known");
+  }
+
+  // Returns job `id` as the store holds it, checked against its id.
+  StatusOr<Job> RebuildFromStore(const std::string& id) {
+    auto d = store_.GetJob(id);
+    if (!d.ok()) return d.status();
+    if (!*d) return Status::NotFound("job " + id + ": not stored");
+    const TaskSchema* schema = FindTask((*d)->task);
+    if (!schema) return Status::InvalidArgument("job " + id + ": unknown task '" + (*d)->task + "'");
+    auto job = MakeJob(*schema, (*d)->params, static_cast<int64_t>((*d)->summary.seed), (*d)->episodes);
+    if (!job.ok()) return Status::Corruption("job " + id + ": stored job: " + job.status().message());
+    if (JobId(*job) != id)
+      return Status::Corruption("job " + id + ": its stored parameters give another id (" +
+                                JobId(*job) + "); did task '" + (*d)->task + "' change?");
+    return job;
   }
 
   // Interrupted: asks every outstanding attempt to stop and takes events for up to
@@ -224,7 +259,7 @@ class SweepRunner::Loop {
         ++done_this_run_;
         ++unrecorded_done_[e.worker_id];
         job_cpu_seconds_ += e.cpu_seconds;
-        jobs_.erase(e.job_id);
+        loaded_.erase(e.job_id);
         spdlog::debug("job {} done by {}; jobs done: {}", e.job_id, e.worker_id,
                       scheduler_.counts().done);
         return store_.JobDone(e.job_id, e.digest, e.cpu_seconds);
@@ -234,7 +269,7 @@ class SweepRunner::Loop {
         return store_.JobRetry(e.job_id, e.failures, e.error, e.keep_below);
       case SchedulerEvent::Kind::kFailed:
         spdlog::error("job {} failed for good after {} attempts: {}", e.job_id, e.failures, e.error);
-        jobs_.erase(e.job_id);
+        loaded_.erase(e.job_id);
         return store_.JobFailed(e.job_id, e.failures, e.error, e.keep_below);
       case SchedulerEvent::Kind::kRequeued:
         spdlog::debug("job {} attempt {} requeued: {}", e.job_id, e.attempt, e.error);
@@ -417,7 +452,9 @@ class SweepRunner::Loop {
   ProgressReporter progress_;
   std::unique_ptr<CoordinatorEdge> edge_;
   LocalWorkers local_;
-  std::unordered_map<std::string, Job> jobs_;  // unfinished jobs, for assignment
+  const SweepExpansion* expansion_ = nullptr;  // the spec's jobs, computed when sent
+  std::optional<SweepJobIndex> index_;         // … found by id
+  std::unordered_map<std::string, Job> loaded_;  // unfinished jobs rebuilt from the store
   std::unordered_map<std::string, double> seen_;  // live workers → last recorded
   std::unordered_map<std::string, int64_t> unrecorded_done_;  // worker → jobs done, not yet stored
   int64_t episodes_ = 0;
@@ -440,7 +477,7 @@ void SweepRunner::Close() { loop_->Close(); }
 Status SweepRunner::Start() { return loop_->Start(); }
 
 StatusOr<SweepOutcome> SweepRunner::Run(const std::atomic<bool>& stop,
-                                        std::unordered_map<std::string, Job>* jobs) {
+                                        const SweepExpansion* jobs) {
   return loop_->Go(stop, jobs);
 }
 

@@ -8,6 +8,7 @@
 #include <string>
 #include <unordered_map>
 
+#include "common/sweep_expansion.h"
 #include "coordinator/scheduler.h"
 #include "coordinator/store/results_store.h"
 #include "idl/protocol.h"
@@ -53,11 +54,11 @@ class SweepRunner {
   Status Start();
   // Runs every unfinished job of the sweep (already in the store) until all are done or
   // failed, or `stop` becomes true (then it stops assigning, flushes the store and
-  // returns with interrupted set). `jobs`, when given, holds the sweep's jobs by id (the
-  // caller's expansion), else they are rebuilt from the store. Errors of the store or
-  // DDS end the run with that status.
-  StatusOr<SweepOutcome> Run(const std::atomic<bool>& stop,
-                             std::unordered_map<std::string, Job>* jobs = nullptr);
+  // returns with interrupted set). `jobs`, when given, is the expansion of the sweep's
+  // spec: each job is computed from it when it is sent (a member of the sweep that is
+  // not in it is rebuilt from the store); without it every job is rebuilt from the store.
+  // Errors of the store or DDS end the run with that status.
+  StatusOr<SweepOutcome> Run(const std::atomic<bool>& stop, const SweepExpansion* jobs = nullptr);
   // Waits for the local workers to exit (they were told to at the end of Run; SIGTERM
   // after a grace period) and leaves the DDS domain. Touches neither the store nor the
   // caller's state, so a caller may report from the store on another thread meanwhile.

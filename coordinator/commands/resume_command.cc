@@ -5,6 +5,7 @@
 #include <string>
 
 #include "common/logging.h"
+#include "common/sweep_expansion.h"
 #include "common/sweep_spec.h"
 #include "coordinator/commands/commands.h"
 #include "coordinator/commands/run_session.h"
@@ -38,8 +39,12 @@ int RunResume(ResumeFlags& a) {
   }
   if (Status s = session.StartDashboard(); !s.ok()) return Fail(s.message(), kExitFailedJobs);
   session.WarnIfInsecure(run_options->dds.domain);
+  // The jobs come from the stored spec's expansion, each computed when sent (a member
+  // the stored spec lacks is rebuilt from its row).
+  auto jobs = SweepExpansion::Make(*spec, FindTask);
+  if (!jobs.ok()) return Fail("stored spec of sweep " + sweep + ": " + jobs.status().message());
   SweepRunner runner(**store, sweep, *run_options);
-  return session.RunAndReport(runner, **store, sweep, *run_options, nullptr);
+  return session.RunAndReport(runner, **store, sweep, *run_options, &*jobs);
 }
 
 }  // namespace

@@ -272,7 +272,7 @@ int RunSession::Report(ResultsStore& store, const std::string& sweep,
 // the DDS domain is left (both take a while and need no CPU of this process's reporting).
 int RunSession::RunAndReport(SweepRunner& runner, ResultsStore& store, const std::string& sweep,
                              const SweepRunOptions& options,
-                             std::unordered_map<std::string, Job>* jobs) {
+                             const SweepExpansion* jobs) {
   const StatusOr<SweepOutcome> out = runner.Run(g_stop, jobs);
   std::thread closer([this, &runner] {
     runner.Close();

@@ -62,7 +62,7 @@ class RunSession {
   // Runs `runner` until done or interrupted, then prints the outcome from `store` while
   // the workers exit; returns the exit code.
   int RunAndReport(SweepRunner& runner, ResultsStore& store, const std::string& sweep,
-                   const SweepRunOptions& options, std::unordered_map<std::string, Job>* jobs);
+                   const SweepRunOptions& options, const SweepExpansion* jobs);
 
  private:
   Status SetUpSecurity(bool user_uri, SweepRunOptions* opt);

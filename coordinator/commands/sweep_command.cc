@@ -3,11 +3,11 @@
 
 #include <memory>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include "common/logging.h"
 #include "common/spec_diff.h"
+#include "common/sweep_expansion.h"
 #include "common/sweep_sample.h"
 #include "common/sweep_spec.h"
 #include "coordinator/commands/commands.h"
@@ -27,12 +27,13 @@ struct SweepFlags {
 // keep every job the sweep has (more seeds, grid values or samples; or text that defines
 // no job), logging what changed; else InvalidArgument with the exact difference.
 Status CheckGrowth(ResultsStore& store, const SweepRecord& before, const SweepSpec& spec,
-                   const std::vector<SweepJob>& jobs) {
-  auto stored = store.LoadSweepJobStates(before.name);
-  if (!stored.ok()) return stored.status();
+                   const SweepExpansion& jobs) {
   std::vector<std::string> ids;
-  ids.reserve(stored->size());
-  for (const auto& j : *stored) ids.push_back(j.id);
+  Status visited = store.VisitSweepJobStates(before.name, [&](const StoredJob& j) {
+    ids.push_back(j.id);
+    return Status::Ok();
+  });
+  if (!visited.ok()) return visited;
   const GrowthPlan plan = PlanGrowth(ids, jobs);
   auto old = ParseSweepSpec(before.spec, FindTask, TaskNames());
   const std::vector<SpecChange> changes =
@@ -51,7 +52,8 @@ int RunSweep(const SweepFlags& a) {
   SetUpLogging("dpw-coordinator", a.db.quiet, a.db.verbose);
   auto spec = LoadSweepSpec(a.spec_path, FindTask, TaskNames());
   if (!spec.ok()) return Fail(a.spec_path + ": " + spec.status().message());
-  auto jobs = ExpandSweep(*spec, FindTask);
+  // The jobs are computed from their index whenever needed: nothing per job is held.
+  auto jobs = SweepExpansion::Make(*spec, FindTask);
   if (!jobs.ok()) return Fail(a.spec_path + ": " + jobs.status().message());
   RunSession session(a.db, a.run);
   auto run_options = session.Options(*spec);  // checked, like the spec, before anything is written
@@ -83,29 +85,16 @@ int RunSweep(const SweepFlags& a) {
   if (!(*before && (*before)->state == "done")) {
     if (Status s = runner.Start(); !s.ok()) return Fail(s.message(), kExitFailedJobs);
   }
-  std::unordered_map<std::string, Job> by_id;
-  std::vector<SweepJob> expanded = std::move(jobs).value();
-  const size_t n_jobs = expanded.size();
-  {
-    // Freed before the run: freeing these maps after it, in a heap the run has
-    // fragmented, costs ~0.1 s of an otherwise idle machine.
-    std::vector<NewJob> nj;
-    nj.reserve(n_jobs);
-    for (auto& j : expanded) nj.push_back({std::move(j.id), std::move(j.job), std::move(j.cell)});
-    std::vector<SweepJob>().swap(expanded);
-    if (Status s = (*store)->AddSweepJobs(spec->name, nj); !s.ok())
+  if (Status s = (*store)->AddSweepJobs(spec->name, *jobs); !s.ok())
+    return Fail(s.message(), kExitFailedJobs);
+  if (grows) {
+    if (Status s = (*store)->UpdateSweepSpec(spec->name, spec->source, rec.n_jobs); !s.ok())
       return Fail(s.message(), kExitFailedJobs);
-    if (grows) {
-      if (Status s = (*store)->UpdateSweepSpec(spec->name, spec->source, rec.n_jobs); !s.ok())
-        return Fail(s.message(), kExitFailedJobs);
-    }
-    if (a.run.retry_failed) {
-      auto n = (*store)->RetryFailedJobs(spec->name);
-      if (!n.ok()) return Fail(n.status().message(), kExitFailedJobs);
-      if (*n > 0) spdlog::info("sweep {}: {} failed job(s) get fresh attempts", spec->name, *n);
-    }
-    by_id.reserve(n_jobs);
-    for (auto& j : nj) by_id.emplace(std::move(j.id), std::move(j.job));
+  }
+  if (a.run.retry_failed) {
+    auto n = (*store)->RetryFailedJobs(spec->name);
+    if (!n.ok()) return Fail(n.status().message(), kExitFailedJobs);
+    if (*n > 0) spdlog::info("sweep {}: {} failed job(s) get fresh attempts", spec->name, *n);
   }
   std::string points;
   if (!spec->sample.empty()) {
@@ -113,10 +102,9 @@ int RunSweep(const SweepFlags& a) {
     points = ", " + std::to_string(distinct) + " distinct sample point(s) of " +
              std::to_string(spec->samples) + " drawn (" + spec->sampler + ")";
   }
-  spdlog::info("sweep {}: {} jobs ({} cells × {} seeds{}) in {}", spec->name, n_jobs,
-               n_jobs / std::max<size_t>(1, spec->seeds.size()), spec->seeds.size(), points,
-               a.db.db);
-  return session.RunAndReport(runner, **store, spec->name, *run_options, &by_id);
+  spdlog::info("sweep {}: {} jobs ({} cells × {} seeds{}) in {}", spec->name, jobs->size(),
+               jobs->cells(), jobs->seeds(), points, a.db.db);
+  return session.RunAndReport(runner, **store, spec->name, *run_options, &*jobs);
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include "common/job.h"
 #include "common/param.h"
 #include "common/status.h"
+#include "common/sweep_expansion.h"
 
 namespace dpw {
 
@@ -292,6 +293,9 @@ class ResultsStore {
   // Adds `jobs` to sweep `sweep`: a job already stored (same id, from any sweep) keeps its
   // state and rows; only the membership is added. Idempotent.
   Status AddSweepJobs(const std::string& sweep, const std::vector<NewJob>& jobs);
+  // Adds every job of `jobs` (a spec's expansion) to sweep `sweep` as the overload above
+  // does, in one transaction, encoding each cell's parameters once.
+  Status AddSweepJobs(const std::string& sweep, const SweepExpansion& jobs);
   // --- the lifecycle (schema 4; each its own committed transaction) ---
 
   // Sets (replaces) sweep `name`'s note; "" clears it. NotFound for an unknown sweep.
@@ -316,6 +320,11 @@ class ResultsStore {
   // Returns the id, state, attempts, failures and error of every job of `sweep`, in
   // membership order, without rebuilding the jobs (`job` is left empty).
   StatusOr<std::vector<StoredJob>> LoadSweepJobStates(const std::string& sweep);
+  // Calls `visit` with the id, state, attempts, failures, error and resume point of every
+  // job of `sweep` (`job` left empty) in membership order, one at a time (nothing is held
+  // per job); stops at the first error `visit` returns, and returns it.
+  Status VisitSweepJobStates(const std::string& sweep,
+                             const std::function<Status(const StoredJob&)>& visit);
 
   // --- the hot path: buffered in one open transaction, committed by Flush() or when
   // MaybeFlush() finds it older than 100 ms or over 5 000 statements ---

@@ -109,6 +109,8 @@ struct ResultsStore::Impl {
   Status RecordFailure(const std::string& id, int64_t failures, const std::string& error);
   // Returns NotFound unless sweep `name` exists.
   Status RequireSweep(const std::string& name);
+  // Returns the position the next new member of sweep `sweep` takes.
+  StatusOr<int64_t> NextPosition(const std::string& sweep);
   // Returns the tags of sweep `name` (of every sweep when empty), sorted, by sweep; none
   // before schema 4.
   StatusOr<std::map<std::string, std::vector<std::string>>> TagsOf(const std::string& name);

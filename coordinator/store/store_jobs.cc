@@ -1,4 +1,6 @@
 // ResultsStore: jobs one at a time or listed, for the dashboard's pages.
+#include <cstdlib>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -43,6 +45,35 @@ StatusOr<std::vector<JobListing>> ResultsStore::ListJobs(const std::string& swee
     out.push_back(std::move(j));
   }
   return out;
+}
+
+Status ResultsStore::VisitSweepJobStates(const std::string& sweep,
+                                         const std::function<Status(const StoredJob&)>& visit) {
+  Impl& m = *impl_;
+  STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
+  STORE_ASSIGN_OR_RETURN(
+      s, m.db.Prepare(std::string("SELECT j.id, j.state, j.attempts, j.failures, "
+                                  "COALESCE(j.error, ''), ") +
+                      (m.version >= 3 ? "c.next_episode, c.digest_state" : "NULL, NULL") +
+                      " FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id " +
+                      (m.version >= 3 ? "LEFT JOIN checkpoints AS c ON c.job = j.key " : "") +
+                      "WHERE sj.sweep = ?1 ORDER BY sj.position"));
+  STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
+  StoredJob sj;
+  for (;;) {
+    STORE_ASSIGN_OR_RETURN(row, s.Step());
+    if (!row) break;
+    sj.id = s.Text(0);
+    if (!store::ParseJobState(s.Text(1), &sj.state))
+      return Status::Corruption(m.path + ": job " + sj.id + ": unknown state '" + s.Text(1) + "'");
+    sj.attempts = s.Int(2);
+    sj.failures = s.Int(3);
+    sj.error = s.Text(4);
+    sj.resume_at = s.IsNull(5) ? 0 : s.Int(5);
+    sj.resume_digest = s.IsNull(6) ? 0 : std::strtoull(s.Text(6).c_str(), nullptr, 16);
+    STORE_RETURN_IF_ERROR(visit(sj));
+  }
+  return Status::Ok();
 }
 
 StatusOr<std::optional<JobDetail>> ResultsStore::GetJob(const std::string& id) {

@@ -111,32 +111,81 @@ Status ResultsStore::ClaimSweep(const std::string& name) {
   return Status::Ok();
 }
 
+namespace {
+
+// The statements that add a job row (unless its id is stored) and a membership (unless
+// the job is a member already).
+struct JobInserts {
+  Stmt job, member;
+};
+
+StatusOr<JobInserts> PrepareJobInserts(const Db& db) {
+  const auto& cols = store::ParamColumns();
+  std::string sql = "INSERT INTO jobs(id, task, seed, episodes, params";
+  std::string values = "VALUES (?1, ?2, ?3, ?4, ?5";
+  for (size_t k = 0; k < cols.size(); ++k) {
+    sql += ", " + cols[k];
+    values += ", ?" + std::to_string(6 + k);
+  }
+  sql += ") " + values + ") ON CONFLICT(id) DO NOTHING";
+  STORE_ASSIGN_OR_RETURN(job, db.Prepare(sql));
+  STORE_ASSIGN_OR_RETURN(
+      member, db.Prepare("INSERT INTO sweep_jobs(sweep, job_id, position, cell) VALUES "
+                         "(?1, ?2, ?3, ?4) ON CONFLICT(sweep, job_id) DO NOTHING"));
+  return JobInserts{std::move(job), std::move(member)};
+}
+
+// What the jobs of one cell share: task, episodes, parameters (the seed aside), cell.
+struct CellRow {
+  const Job& job;
+  const std::string& params_json;
+  const std::string& cell_json;
+};
+
+// Inserts job `id` with seed `seed` of cell `c` into sweep `sweep` at `*position`
+// (advanced when the membership is new).
+Status InsertJob(const Db& db, JobInserts& ins, const std::string& sweep, const CellRow& c,
+                 const std::string& id, uint64_t seed, int64_t* position) {
+  const auto& cols = store::ParamColumns();
+  STORE_RETURN_IF_ERROR(ins.job.BindText(1, id));
+  STORE_RETURN_IF_ERROR(ins.job.BindText(2, c.job.task));
+  STORE_RETURN_IF_ERROR(ins.job.BindInt(3, static_cast<int64_t>(seed)));
+  STORE_RETURN_IF_ERROR(ins.job.BindInt(4, c.job.episodes));
+  STORE_RETURN_IF_ERROR(ins.job.BindText(5, c.params_json));
+  const auto& values = c.job.params.values();
+  for (size_t k = 0; k < cols.size(); ++k) {
+    const int idx = static_cast<int>(6 + k);
+    auto it = values.find(cols[k]);
+    STORE_RETURN_IF_ERROR(it == values.end() ? ins.job.BindNull(idx)
+                                             : BindParam(ins.job, idx, it->second));
+  }
+  STORE_RETURN_IF_ERROR(ins.job.Run());
+  STORE_RETURN_IF_ERROR(ins.member.BindText(1, sweep));
+  STORE_RETURN_IF_ERROR(ins.member.BindText(2, id));
+  STORE_RETURN_IF_ERROR(ins.member.BindInt(3, *position));
+  STORE_RETURN_IF_ERROR(ins.member.BindText(4, c.cell_json));
+  STORE_RETURN_IF_ERROR(ins.member.Run());
+  if (sqlite3_changes(db.get()) == 1) ++*position;
+  return Status::Ok();
+}
+
+}  // namespace
+
+StatusOr<int64_t> ResultsStore::Impl::NextPosition(const std::string& sweep) {
+  STORE_ASSIGN_OR_RETURN(
+      q, db.Prepare("SELECT COALESCE(MAX(position) + 1, 0) FROM sweep_jobs WHERE sweep = ?1"));
+  STORE_RETURN_IF_ERROR(q.BindText(1, sweep));
+  STORE_ASSIGN_OR_RETURN(row, q.Step());
+  if (!row) return Status::Internal(path + ": no next position");
+  return q.Int(0);
+}
+
 Status ResultsStore::AddSweepJobs(const std::string& sweep, const std::vector<NewJob>& jobs) {
   Impl& m = *impl_;
   return m.InTransaction([&]() -> Status {
     STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
-    int64_t position = 0;
-    {
-      STORE_ASSIGN_OR_RETURN(
-          q,
-          m.db.Prepare("SELECT COALESCE(MAX(position) + 1, 0) FROM sweep_jobs WHERE sweep = ?1"));
-      STORE_RETURN_IF_ERROR(q.BindText(1, sweep));
-      STORE_ASSIGN_OR_RETURN(row, q.Step());
-      if (!row) return Status::Internal(m.path + ": no next position");
-      position = q.Int(0);
-    }
-    const auto& cols = store::ParamColumns();
-    std::string sql = "INSERT INTO jobs(id, task, seed, episodes, params";
-    std::string values = "VALUES (?1, ?2, ?3, ?4, ?5";
-    for (size_t k = 0; k < cols.size(); ++k) {
-      sql += ", " + cols[k];
-      values += ", ?" + std::to_string(6 + k);
-    }
-    sql += ") " + values + ") ON CONFLICT(id) DO NOTHING";
-    STORE_ASSIGN_OR_RETURN(ins_job, m.db.Prepare(sql));
-    STORE_ASSIGN_OR_RETURN(
-        ins_member, m.db.Prepare("INSERT INTO sweep_jobs(sweep, job_id, position, cell) VALUES "
-                                 "(?1, ?2, ?3, ?4) ON CONFLICT(sweep, job_id) DO NOTHING"));
+    STORE_ASSIGN_OR_RETURN(position, m.NextPosition(sweep));
+    STORE_ASSIGN_OR_RETURN(ins, PrepareJobInserts(m.db));
     for (const NewJob& nj : jobs) {
       const std::string id = JobId(nj.job);
       if (nj.id != id)
@@ -144,25 +193,29 @@ Status ResultsStore::AddSweepJobs(const std::string& sweep, const std::vector<Ne
                                        id + ")");
       STORE_ASSIGN_OR_RETURN(params, CanonicalJson(nj.job.params.values()));
       STORE_ASSIGN_OR_RETURN(cell, CanonicalJson(nj.cell));
-      STORE_RETURN_IF_ERROR(ins_job.BindText(1, id));
-      STORE_RETURN_IF_ERROR(ins_job.BindText(2, nj.job.task));
-      STORE_RETURN_IF_ERROR(ins_job.BindInt(3, static_cast<int64_t>(nj.job.seed)));
-      STORE_RETURN_IF_ERROR(ins_job.BindInt(4, nj.job.episodes));
-      STORE_RETURN_IF_ERROR(ins_job.BindText(5, params));
-      const auto& values = nj.job.params.values();
-      for (size_t k = 0; k < cols.size(); ++k) {
-        const int idx = static_cast<int>(6 + k);
-        auto it = values.find(cols[k]);
-        STORE_RETURN_IF_ERROR(it == values.end() ? ins_job.BindNull(idx)
-                                                 : BindParam(ins_job, idx, it->second));
+      STORE_RETURN_IF_ERROR(
+          InsertJob(m.db, ins, sweep, CellRow{nj.job, params, cell}, id, nj.job.seed, &position));
+    }
+    return Status::Ok();
+  });
+}
+
+Status ResultsStore::AddSweepJobs(const std::string& sweep, const SweepExpansion& jobs) {
+  Impl& m = *impl_;
+  return m.InTransaction([&]() -> Status {
+    STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
+    STORE_ASSIGN_OR_RETURN(position, m.NextPosition(sweep));
+    STORE_ASSIGN_OR_RETURN(ins, PrepareJobInserts(m.db));
+    for (uint64_t c = 0; c < jobs.cells(); ++c) {
+      const Job& job = jobs.CellJob(c);
+      const CellJobIds& ids = jobs.CellIds(c);
+      STORE_ASSIGN_OR_RETURN(params, CanonicalJson(job.params.values()));
+      STORE_ASSIGN_OR_RETURN(cell, CanonicalJson(jobs.Cell(c)));
+      const CellRow row{job, params, cell};
+      for (uint64_t i = c * jobs.seeds(); i < (c + 1) * jobs.seeds(); ++i) {
+        const uint64_t seed = jobs.SeedOf(i);
+        STORE_RETURN_IF_ERROR(InsertJob(m.db, ins, sweep, row, ids.Id(seed), seed, &position));
       }
-      STORE_RETURN_IF_ERROR(ins_job.Run());
-      STORE_RETURN_IF_ERROR(ins_member.BindText(1, sweep));
-      STORE_RETURN_IF_ERROR(ins_member.BindText(2, id));
-      STORE_RETURN_IF_ERROR(ins_member.BindInt(3, position));
-      STORE_RETURN_IF_ERROR(ins_member.BindText(4, cell));
-      STORE_RETURN_IF_ERROR(ins_member.Run());
-      if (sqlite3_changes(m.db.get()) == 1) ++position;
     }
     return Status::Ok();
   });

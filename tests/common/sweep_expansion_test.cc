@@ -137,6 +137,27 @@ variant = "hole_noise"
   }
 }
 
+TEST(SweepExpansionTest, IndexFindsEveryJobByIdAndNothingElse) {
+  const SweepSpec spec = MustParse(R"(name = "g"
+task = "treasure_hunt"
+seeds = 5
+episodes = 3
+[grid]
+lambda = [0.0, 0.5]
+variant = ["plain", "hole", "noise"]
+)");
+  auto e = SweepExpansion::Make(spec, FindTask);
+  ASSERT_TRUE(e.ok());
+  const SweepJobIndex index(*e);
+  ASSERT_EQ(index.size(), 30u);
+  for (uint64_t i = 0; i < e->size(); ++i) EXPECT_EQ(index.Find(e->IdAt(i)), i);
+  Job other = e->JobAt(0);
+  other.seed = 5;  // not a seed of the spec
+  EXPECT_EQ(index.Find(JobId(other)), std::nullopt);
+  EXPECT_EQ(index.Find("not an id"), std::nullopt);
+  EXPECT_EQ(index.Find(std::string(32, 'G')), std::nullopt);
+}
+
 TEST(SweepExpansionTest, UnknownTaskFails) {
   SweepSpec spec = MustParse(R"(name = "n"
 task = "treasure_hunt"
