@@ -67,8 +67,10 @@ CellJobIds::CellJobIds(const Job& job) {
 
 std::string CellJobIds::Id(uint64_t seed) const {
   char line[32];
-  const int n = std::snprintf(line, sizeof line, "seed=%llu\n", static_cast<unsigned long long>(seed));
-  return Hex(FnvUpdate(FnvUpdate(after_task_, std::string_view(line, static_cast<size_t>(n))), tail_));
+  const int n =
+      std::snprintf(line, sizeof line, "seed=%llu\n", static_cast<unsigned long long>(seed));
+  return Hex(
+      FnvUpdate(FnvUpdate(after_task_, std::string_view(line, static_cast<size_t>(n))), tail_));
 }
 
 std::string CanonicalJobEncoding(const Job& job) {

@@ -30,7 +30,8 @@ Status Invalid(const std::string& path, const std::string& why) {
 // of every spec ParseSweepSpec returns).
 Status CheckExpandable(const SweepSpec& spec) {
   if (spec.seeds.empty())
-    return Invalid("seeds", "must be a positive count or a non-empty list of distinct integers >= 0");
+    return Invalid("seeds",
+                   "must be a positive count or a non-empty list of distinct integers >= 0");
   for (const auto& [name, values] : spec.grid)
     if (values.empty()) return Invalid("grid." + name, "must be a non-empty list");
   if (!spec.sample.empty() && spec.samples < 1)
@@ -64,11 +65,14 @@ StatusOr<SweepExpansion> SweepExpansion::Make(const SweepSpec& spec, const TaskL
   for (const auto& [name, values] : e.grid_) e.cells_ *= values.size();
   // Every cell's job, made once here, so that a bad cell fails before anything is written.
   for (uint64_t c = 0; c < e.cells_; ++c) {
-    auto job = MakeJob(*schema, [&] {
-      std::map<std::string, ParamValue> given = e.params_;
-      for (auto& [name, value] : e.Cell(c)) given[name] = std::move(value);
-      return given;
-    }(), static_cast<int64_t>(e.seeds_.front()), e.episodes_);
+    auto job = MakeJob(
+        *schema,
+        [&] {
+          std::map<std::string, ParamValue> given = e.params_;
+          for (auto& [name, value] : e.Cell(c)) given[name] = std::move(value);
+          return given;
+        }(),
+        static_cast<int64_t>(e.seeds_.front()), e.episodes_);
     if (job.ok()) continue;
     if (spec.sample.empty()) return job.status();
     const uint64_t p = c % e.points_.size();
@@ -152,9 +156,9 @@ std::optional<uint64_t> SweepJobIndex::Find(const std::string& id) const {
   Entry key{0, 0, 0};
   if (id.size() != 32 || !ParseHex64(id.data(), &key.hi) || !ParseHex64(id.data() + 16, &key.lo))
     return std::nullopt;
-  auto it = std::lower_bound(entries_.begin(), entries_.end(), key, [](const Entry& a, const Entry& b) {
-    return a.hi != b.hi ? a.hi < b.hi : a.lo < b.lo;
-  });
+  auto it = std::lower_bound(
+      entries_.begin(), entries_.end(), key,
+      [](const Entry& a, const Entry& b) { return a.hi != b.hi ? a.hi < b.hi : a.lo < b.lo; });
   if (it == entries_.end() || it->hi != key.hi || it->lo != key.lo) return std::nullopt;
   return it->index;
 }

@@ -1,5 +1,6 @@
 #include "coordinator/sweep_runner.h"
 
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -8,15 +9,13 @@
 #include <thread>
 #include <unordered_map>
 
-#include <spdlog/spdlog.h>
-
+#include "common/attempt_report.h"
 #include "common/heartbeat.h"
 #include "common/job_id.h"
 #include "common/rng.h"
 #include "coordinator/dds_edge.h"
 #include "coordinator/local_workers.h"
 #include "coordinator/progress.h"
-#include "common/attempt_report.h"
 #include "envs/task_registry.h"
 
 namespace dpw {
@@ -86,8 +85,10 @@ class SweepRunner::Loop {
           if (!job.ok()) return job.status();
           loaded_[j.id] = std::move(job).value();
         }
-        scheduler_.AddJob(j.id, i ? given->CellJob(*i / given->seeds()).episodes
-                                  : open ? loaded_.at(j.id).episodes : 1,
+        scheduler_.AddJob(j.id,
+                          i      ? given->CellJob(*i / given->seeds()).episodes
+                          : open ? loaded_.at(j.id).episodes
+                                 : 1,
                           PhaseOf(j.state), j.attempts, j.failures, j.resume_at, j.resume_digest);
         return Status::Ok();
       });
@@ -98,7 +99,8 @@ class SweepRunner::Loop {
       for (auto& j : *jobs) {
         scheduler_.AddJob(j.id, j.job.episodes, PhaseOf(j.state), j.attempts, j.failures,
                           j.resume_at, j.resume_digest);
-        if (j.state != JobState::kDone && j.state != JobState::kFailed) loaded_[j.id] = std::move(j.job);
+        if (j.state != JobState::kDone && j.state != JobState::kFailed)
+          loaded_[j.id] = std::move(j.job);
       }
     }
     SweepOutcome out;
@@ -202,9 +204,12 @@ class SweepRunner::Loop {
     if (!d.ok()) return d.status();
     if (!*d) return Status::NotFound("job " + id + ": not stored");
     const TaskSchema* schema = FindTask((*d)->task);
-    if (!schema) return Status::InvalidArgument("job " + id + ": unknown task '" + (*d)->task + "'");
-    auto job = MakeJob(*schema, (*d)->params, static_cast<int64_t>((*d)->summary.seed), (*d)->episodes);
-    if (!job.ok()) return Status::Corruption("job " + id + ": stored job: " + job.status().message());
+    if (!schema)
+      return Status::InvalidArgument("job " + id + ": unknown task '" + (*d)->task + "'");
+    auto job =
+        MakeJob(*schema, (*d)->params, static_cast<int64_t>((*d)->summary.seed), (*d)->episodes);
+    if (!job.ok())
+      return Status::Corruption("job " + id + ": stored job: " + job.status().message());
     if (JobId(*job) != id)
       return Status::Corruption("job " + id + ": its stored parameters give another id (" +
                                 JobId(*job) + "); did task '" + (*d)->task + "' change?");
@@ -452,9 +457,9 @@ class SweepRunner::Loop {
   ProgressReporter progress_;
   std::unique_ptr<CoordinatorEdge> edge_;
   LocalWorkers local_;
-  const SweepExpansion* expansion_ = nullptr;  // the spec's jobs, computed when sent
-  std::optional<SweepJobIndex> index_;         // … found by id
-  std::unordered_map<std::string, Job> loaded_;  // unfinished jobs rebuilt from the store
+  const SweepExpansion* expansion_ = nullptr;     // the spec's jobs, computed when sent
+  std::optional<SweepJobIndex> index_;            // … found by id
+  std::unordered_map<std::string, Job> loaded_;   // unfinished jobs rebuilt from the store
   std::unordered_map<std::string, double> seen_;  // live workers → last recorded
   std::unordered_map<std::string, int64_t> unrecorded_done_;  // worker → jobs done, not yet stored
   int64_t episodes_ = 0;
@@ -476,8 +481,7 @@ void SweepRunner::Close() { loop_->Close(); }
 
 Status SweepRunner::Start() { return loop_->Start(); }
 
-StatusOr<SweepOutcome> SweepRunner::Run(const std::atomic<bool>& stop,
-                                        const SweepExpansion* jobs) {
+StatusOr<SweepOutcome> SweepRunner::Run(const std::atomic<bool>& stop, const SweepExpansion* jobs) {
   return loop_->Go(stop, jobs);
 }
 

@@ -271,8 +271,7 @@ int RunSession::Report(ResultsStore& store, const std::string& sweep,
 // Runs the sweep, then reports its outcome from the store while the workers exit and
 // the DDS domain is left (both take a while and need no CPU of this process's reporting).
 int RunSession::RunAndReport(SweepRunner& runner, ResultsStore& store, const std::string& sweep,
-                             const SweepRunOptions& options,
-                             const SweepExpansion* jobs) {
+                             const SweepRunOptions& options, const SweepExpansion* jobs) {
   const StatusOr<SweepOutcome> out = runner.Run(g_stop, jobs);
   std::thread closer([this, &runner] {
     runner.Close();

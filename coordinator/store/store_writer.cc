@@ -129,9 +129,9 @@ StatusOr<JobInserts> PrepareJobInserts(const Db& db) {
   }
   sql += ") " + values + ") ON CONFLICT(id) DO NOTHING";
   STORE_ASSIGN_OR_RETURN(job, db.Prepare(sql));
-  STORE_ASSIGN_OR_RETURN(
-      member, db.Prepare("INSERT INTO sweep_jobs(sweep, job_id, position, cell) VALUES "
-                         "(?1, ?2, ?3, ?4) ON CONFLICT(sweep, job_id) DO NOTHING"));
+  STORE_ASSIGN_OR_RETURN(member,
+                         db.Prepare("INSERT INTO sweep_jobs(sweep, job_id, position, cell) VALUES "
+                                    "(?1, ?2, ?3, ?4) ON CONFLICT(sweep, job_id) DO NOTHING"));
   return JobInserts{std::move(job), std::move(member)};
 }
 
