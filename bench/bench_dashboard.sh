@@ -74,8 +74,9 @@ printf 'results per cell: %.0f ms (median of 5)\n' \
 printf 'page drawn in headless Chromium: %s ms from navigation (median of %d; runs: %s)\n' \
   "$(printf '%s\n' "${drawn[@]}" | median)" "$runs" "${drawn[*]}"
 
-# Pollers: each client does what an open sweep page does — the sweep's summary every
-# second, its curves, cells and comparison every fifth second.
+# Pollers: each client asks what an open sweep page asks (coordinator/dashboard/web/
+# dashboard.js) — the sweep's summary every second; every fifth second its curves, cells,
+# comparison by lambda, failed jobs and workers — each on a connection of its own.
 cat > "$tmp/poll.py" <<'EOF'
 import sys, threading, time, urllib.request
 base, sweep, n = sys.argv[1], sys.argv[2], int(sys.argv[3])
@@ -85,7 +86,9 @@ def client(k):
     while not stop.is_set():
         paths = ["api/sweeps/" + sweep]
         if i % 5 == 0:
-            paths += ["api/sweeps/%s/%s" % (sweep, p) for p in ("curves", "cells", "compare")]
+            paths += ["api/sweeps/%s/%s" % (sweep, p) for p in (
+                "curves?metric=train", "cells", "compare?metric=train&by=lambda",
+                "jobs?state=failed&limit=200", "workers")]
         for p in paths:
             try:
                 urllib.request.urlopen(base + p, timeout=10).read()

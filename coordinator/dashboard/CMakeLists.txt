@@ -28,6 +28,7 @@ add_custom_command(
 add_library(dpw_dashboard
   api.cc
   assets.cc
+  reply_cache.cc
   server.cc
   ${CMAKE_CURRENT_BINARY_DIR}/dashboard_assets.cc
 )

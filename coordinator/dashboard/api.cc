@@ -30,10 +30,6 @@ Reply ErrorReply(int status, const std::string& message) {
 
 namespace {
 
-// A running sweep's curves are recomputed at most this often, whatever the number of
-// clients polling them.
-constexpr double kCurvesMinAgeS = 2.0;
-
 Reply JsonReply(const json& j) {
   Reply r;
   r.body = j.dump() + "\n";
@@ -257,13 +253,17 @@ class ApiRoutes {
     return JsonReply(j);
   }
 
-  static Reply Sweeps(Api& api, ResultsStore& store, const Query& q) {
+  // Sets `*clock` when a sweep is marked running (its `running` flag then depends on
+  // whether its coordinator's process lives).
+  static Reply Sweeps(Api& api, ResultsStore& store, const Query& q, bool* clock) {
     if (auto e = UnknownParameter(q, {}); !e.empty()) return ErrorReply(400, e);
     auto all = store.ListSweeps();
     if (!all.ok()) return FromStatus(all.status());
     json arr = json::array();
-    for (const auto& rec : *all) arr.push_back(SweepSummary(store, rec));
-    (void)api;
+    for (const auto& rec : *all) {
+      if (rec.state == "running") *clock = true;
+      arr.push_back(SweepSummary(store, rec));
+    }
     return JsonReply({{"db", api.db_path()}, {"sweeps", arr}});
   }
 
@@ -321,29 +321,10 @@ class ApiRoutes {
     return r;
   }
 
-  static Reply Curves(Api& api, ResultsStore& store, const SweepRecord& rec, const Query& q) {
+  static Reply Curves(ResultsStore& store, const SweepRecord& rec, const Query& q) {
     if (auto e = UnknownParameter(q, {"metric"}); !e.empty()) return ErrorReply(400, e);
     Metric metric = Metric::kTrain;
     if (auto e = MetricParam(q, &metric); !e.empty()) return ErrorReply(400, e);
-    auto p = store.Progress(rec.name);
-    if (!p.ok()) return FromStatus(p.status());
-    const std::string key = rec.name + "\n" + (metric == Metric::kTest ? "test" : "train");
-    const auto now = std::chrono::steady_clock::now();
-    {
-      std::lock_guard<std::mutex> lock(api.mu_);
-      auto it = api.curves_.find(key);
-      if (it != api.curves_.end()) {
-        const bool same = it->second.done == p->done && it->second.failed == p->failed &&
-                          it->second.state == rec.state;
-        const bool fresh =
-            std::chrono::duration<double>(now - it->second.at).count() < kCurvesMinAgeS;
-        if (same || fresh) {
-          Reply r;
-          r.body = it->second.body;
-          return r;
-        }
-      }
-    }
     auto curves = store.MeanCurves(rec.name, metric);
     if (!curves.ok()) return FromStatus(curves.status());
     json cells = json::array();
@@ -367,32 +348,127 @@ class ApiRoutes {
                    {"cells", cells}})
                  .dump() +
              "\n";
-    std::lock_guard<std::mutex> lock(api.mu_);
-    api.curves_[key] = {p->done, p->failed, rec.state, now, r.body};
     return r;
   }
 };
 
+Api::Api(std::string db_path, KeysOf keys_of, std::function<ReplyCache::Clock::time_point()> now)
+    : db_path_(std::move(db_path)),
+      keys_of_(std::move(keys_of)),
+      cache_(Probe{[this] { return DataVersion(); },
+                   [this](const std::string& sweep) { return Counts(sweep); }},
+             std::move(now)) {}
+
+std::optional<int64_t> Api::DataVersion() {
+  std::lock_guard<std::mutex> lock(probe_mu_);
+  if (!probe_store_) {
+    auto opened = ResultsStore::Open(db_path_, ResultsStore::Mode::kReadOnly);
+    if (!opened.ok()) return std::nullopt;
+    probe_store_ = std::move(opened).value();
+  }
+  auto v = probe_store_->DataVersion();
+  if (!v.ok()) {
+    probe_store_.reset();  // opened again next time
+    return std::nullopt;
+  }
+  return *v;
+}
+
+std::optional<DoneCounts> Api::Counts(const std::string& sweep) {
+  std::lock_guard<std::mutex> lock(probe_mu_);
+  const auto now = std::chrono::steady_clock::now();
+  if (counts_.empty() || now - counts_at_ >= std::chrono::seconds(1)) {
+    counts_.clear();
+    auto opened = ResultsStore::Open(db_path_, ResultsStore::Mode::kReadOnly);
+    if (!opened.ok()) return std::nullopt;
+    auto all = (*opened)->ProgressOfAll();
+    if (!all.ok()) return std::nullopt;
+    for (const auto& [name, p] : *all) counts_[name] = {p.done, p.failed};
+    counts_at_ = now;
+  }
+  auto it = counts_.find(sweep);
+  if (it == counts_.end()) return std::nullopt;
+  return it->second;
+}
+
+namespace {
+
+// The cache key of a request: its path and every query parameter, unambiguously.
+std::string CacheKey(const std::string& path, const Query& query) {
+  std::string key = path;
+  for (const auto& [k, v] : query) {
+    key += '\0';
+    key += k;
+    key += '\0';
+    key += v;
+  }
+  return key;
+}
+
+}  // namespace
+
 Reply Api::Handle(const std::string& path, const Query& query) {
+  return cache_.Get(CacheKey(path, query), [&] { return Compute(path, query); });
+}
+
+Computed Api::Compute(const std::string& path, const Query& query) {
+  Computed c;
   const std::vector<std::string> seg = Segments(path);
-  if (seg.empty()) return ErrorReply(404, "no such route: " + path);
+  if (seg.empty()) {
+    c.reply = ErrorReply(404, "no such route: " + path);
+    return c;
+  }
   auto opened = ResultsStore::Open(db_path_, ResultsStore::Mode::kReadOnly);
-  if (!opened.ok()) return FromStatus(opened.status());
+  if (!opened.ok()) {
+    c.reply = FromStatus(opened.status());
+    return c;
+  }
   ResultsStore& store = **opened;
-  if (seg[0] == "sweeps" && seg.size() == 1) return ApiRoutes::Sweeps(*this, store, query);
+  if (seg[0] == "sweeps" && seg.size() == 1) {
+    c.reply = ApiRoutes::Sweeps(*this, store, query, &c.fresh.clock);
+    return c;
+  }
   if (seg[0] == "sweeps" && seg.size() <= 3) {
     auto rec = store.GetSweep(seg[1]);
-    if (!rec.ok()) return FromStatus(rec.status());
-    if (!*rec) return ErrorReply(404, "no sweep named '" + seg[1] + "'");
-    if (seg.size() == 2) return ApiRoutes::Sweep(store, **rec, query);
-    if (seg[2] == "cells") return ApiRoutes::Cells(*this, store, **rec, query);
-    if (seg[2] == "curves") return ApiRoutes::Curves(*this, store, **rec, query);
-    if (seg[2] == "compare") return ApiRoutes::Compare(*this, store, **rec, query);
-    if (seg[2] == "jobs") return ApiRoutes::Jobs(store, **rec, query);
-    if (seg[2] == "workers") return ApiRoutes::Workers(store, **rec, query);
+    if (!rec.ok()) {
+      c.reply = FromStatus(rec.status());
+      return c;
+    }
+    if (!*rec) {
+      c.reply = ErrorReply(404, "no sweep named '" + seg[1] + "'");
+      return c;
+    }
+    const SweepRecord& r = **rec;
+    if (seg.size() == 2) {
+      c.fresh.clock = true;  // ages, rates and the ETA
+      c.reply = ApiRoutes::Sweep(store, r, query);
+      return c;
+    }
+    const std::string& what = seg[2];
+    if (what == "cells" || what == "curves" || what == "compare") {
+      c.fresh.table = true;
+      c.fresh.sweep = r.name;
+      c.reply = what == "cells"    ? ApiRoutes::Cells(*this, store, r, query)
+                : what == "curves" ? ApiRoutes::Curves(store, r, query)
+                                   : ApiRoutes::Compare(*this, store, r, query);
+      return c;
+    }
+    if (what == "jobs") {
+      c.reply = ApiRoutes::Jobs(store, r, query);
+      return c;
+    }
+    if (what == "workers") {
+      c.fresh.clock = true;  // last reports' ages, whether the coordinator lives
+      c.reply = ApiRoutes::Workers(store, r, query);
+      return c;
+    }
   }
-  if (seg[0] == "jobs" && seg.size() == 2) return ApiRoutes::Job(store, seg[1], query);
-  return ErrorReply(404, "no such route: " + path);
+  if (seg[0] == "jobs" && seg.size() == 2) {
+    c.reply = ApiRoutes::Job(store, seg[1], query);
+    return c;
+  }
+  c.reply = ErrorReply(404, "no such route: " + path);
+  return c;
 }
 
 }  // namespace dpw::dashboard

@@ -2,14 +2,17 @@
 // DB opened read-only for each request. Pure of HTTP: the server passes path and query.
 #pragma once
 
-#include <chrono>
 #include <functional>
+#include <chrono>
 #include <map>
+#include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "coordinator/analysis/grid_keys.h"
+#include "coordinator/dashboard/reply_cache.h"
 #include "coordinator/store/results_store.h"
 
 namespace dpw::dashboard {
@@ -17,53 +20,53 @@ namespace dpw::dashboard {
 // A request's query parameters (name → value; a repeated name keeps every value).
 using Query = std::multimap<std::string, std::string>;
 
-// An answer. Value type.
-struct Reply {
-  int status = 200;
-  std::string content_type = "application/json";
-  std::string body;
-};
-
 // Returns {"error": message} with HTTP status `status`.
 Reply ErrorReply(int status, const std::string& message);
 
 // The API over the DB at `db_path`. Thread-safe: the server calls Handle() from several
-// threads; each call opens its own read-only connection. Curves, the costly answer, are
-// cached per sweep and metric while the sweep's done and failed counts stay the same.
+// threads. Answers come from one ReplyCache shared by every client (per route and query;
+// docs/dashboard.md, "Freshness"); each computation opens its own read-only connection.
 class Api {
  public:
   // Returns the key orders of sweeps (from their specs and task schemas), as the CLI's
   // reports take them, so that the API's tables are the CLI's.
   using KeysOf = std::function<SweepKeys(ResultsStore&, const std::vector<std::string>&)>;
 
-  Api(std::string db_path, KeysOf keys_of)
-      : db_path_(std::move(db_path)), keys_of_(std::move(keys_of)) {}
+  // `now` is the cache's clock (tests pass their own).
+  Api(std::string db_path, KeysOf keys_of,
+      std::function<ReplyCache::Clock::time_point()> now = ReplyCache::Clock::now);
   Api(const Api&) = delete;
   Api& operator=(const Api&) = delete;
 
   // Returns the answer to GET `path` (starting "/api/") with `query`: 200 with JSON, 404
   // for an unknown route, sweep or job, 400 naming a query parameter it does not
-  // understand or a value out of range, 500 with the store's error.
+  // understand or a value out of range, 500 with the store's error; from the shared cache.
   Reply Handle(const std::string& path, const Query& query);
+  // Computes the answer afresh, with what its freshness depends on (no cache).
+  Computed Compute(const std::string& path, const Query& query);
+
+  // The cache's count of computations (for tests and benchmarks).
+  int64_t computations() const { return cache_.computations(); }
 
   // The DB's path.
   const std::string& db_path() const { return db_path_; }
 
  private:
-  struct CachedCurves {
-    int64_t done = -1, failed = -1;
-    std::string state;
-    std::chrono::steady_clock::time_point at;
-    std::string body;
-  };
   SweepKeys Keys(ResultsStore& store, const std::string& sweep) const {
     return keys_of_ ? keys_of_(store, {sweep}) : SweepKeys{};
   }
 
   std::string db_path_;
   KeysOf keys_of_;
-  std::mutex mu_;
-  std::map<std::string, CachedCurves> curves_;  // "sweep\nmetric" → answer
+  // The cache's view of the DB: one read-only connection kept open (with no transaction
+  // between calls) for PRAGMA data_version, and the job counts read at most once a second.
+  std::optional<int64_t> DataVersion();
+  std::optional<DoneCounts> Counts(const std::string& sweep);
+  std::mutex probe_mu_;
+  std::unique_ptr<ResultsStore> probe_store_;
+  std::chrono::steady_clock::time_point counts_at_;
+  std::map<std::string, DoneCounts> counts_;
+  ReplyCache cache_;
   friend class ApiRoutes;
 };
 

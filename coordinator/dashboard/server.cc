@@ -2,7 +2,12 @@
 
 #include <httplib.h>
 #include <sys/random.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <thread>
 #include <utility>
@@ -14,6 +19,25 @@ namespace dpw::dashboard {
 namespace {
 
 constexpr char kTokenCookie[] = "dpw_token";
+// Threads serving connections: enough for many open pages holding keep-alive connections
+// (an idle one waits in poll(), costing nothing); answers are computed once for all of
+// them (ReplyCache).
+constexpr size_t kServerThreads = 32;
+// How much nicer than the process the serving threads run: on a busy machine the sweep
+// they share it with (in the same process, or another) comes first.
+constexpr int kServerNice = 10;
+
+// Lowers the calling thread's priority by kServerNice, once per thread (Linux: the nice
+// value is a thread's own; the threads it starts inherit it).
+void YieldToTheSweep() {
+  thread_local bool lowered = false;
+  if (lowered) return;
+  lowered = true;
+  const auto tid = static_cast<id_t>(syscall(SYS_gettid));
+  errno = 0;
+  const int nice = getpriority(PRIO_PROCESS, tid);
+  if (errno == 0) (void)setpriority(PRIO_PROCESS, tid, std::min(19, nice + kServerNice));
+}
 
 // Returns the token a request carries (query, bearer header or cookie), "" when none.
 std::string RequestToken(const httplib::Request& req) {
@@ -77,6 +101,7 @@ struct Server::Impl {
 
   // False (and a 401 sent) when a token is required and the request lacks it.
   bool Authorized(const httplib::Request& req, httplib::Response& res) {
+    YieldToTheSweep();
     if (opt.token.empty()) return true;
     if (SameToken(RequestToken(req), opt.token)) {
       if (req.has_param("token"))
@@ -136,6 +161,7 @@ StatusOr<std::unique_ptr<Server>> Server::Start(ServerOptions opt) {
   auto impl = std::make_unique<Impl>(std::move(opt));
   Impl& m = *impl;
   m.Routes();
+  m.http.new_task_queue = [] { return new httplib::ThreadPool(kServerThreads); };
   // A client that stops reading or writing frees its thread after this long.
   m.http.set_read_timeout(5, 0);
   m.http.set_write_timeout(5, 0);
@@ -147,7 +173,10 @@ StatusOr<std::unique_ptr<Server>> Server::Start(ServerOptions opt) {
     return Status::IoError("dashboard: cannot listen on " + m.opt.bind + ":" +
                            std::to_string(m.opt.port) +
                            " (in use, or not an address of this host)");
-  m.thread = std::thread([&m] { m.http.listen_after_bind(); });
+  m.thread = std::thread([&m] {
+    YieldToTheSweep();  // before listening: the serving threads it starts inherit it
+    m.http.listen_after_bind();
+  });
   return std::unique_ptr<Server>(new Server(std::move(impl)));
 }
 

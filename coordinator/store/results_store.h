@@ -410,6 +410,9 @@ class ResultsStore {
   // order of summation), computed in one pass over the done jobs' rows in key order:
   // ~10× faster on a large sweep than the view's GROUP BY.
   StatusOr<std::vector<CellCurve>> MeanCurves(const std::string& sweep, Metric metric);
+  // Returns SQLite's data_version of this connection: it changes whenever another
+  // connection has committed to the DB since the last call (the dashboard's cache).
+  StatusOr<int64_t> DataVersion();
   // Returns one value per done job of `sweep` under `rule`, in membership order;
   // InvalidArgument for a rule out of range.
   StatusOr<std::vector<JobValue>> JobValues(const std::string& sweep, const ValueRule& rule);

@@ -30,9 +30,47 @@ struct Sums {
   }
 };
 
+// The t95 factor by degrees of freedom, each computed once (the quantile takes Newton
+// steps on the incomplete beta function: per point it was a tenth of the whole pass).
+class T95Memo {
+ public:
+  double operator()(int64_t df) {
+    if (df > store::kT95MaxDf) return store::kZ975;
+    const size_t i = static_cast<size_t>(df);
+    if (i >= t_.size()) t_.resize(i + 1, -1.0);
+    if (t_[i] < 0) t_[i] = store::StudentT95(static_cast<int>(df));
+    return t_[i];
+  }
+
+ private:
+  std::vector<double> t_;
+};
+
+// Holds a read transaction open for its life when the connection has none, so that every
+// statement of one MeanCurves reads the same snapshot and takes the file's locks once.
+class ReadSnapshot {
+ public:
+  explicit ReadSnapshot(const store::Db& db) : db_(db) {}
+  ~ReadSnapshot() {
+    if (began_) (void)db_.Exec("COMMIT");
+  }
+  ReadSnapshot(const ReadSnapshot&) = delete;
+  ReadSnapshot& operator=(const ReadSnapshot&) = delete;
+  Status Begin() {
+    if (!db_.autocommit()) return Status::Ok();
+    STORE_RETURN_IF_ERROR(db_.Exec("BEGIN"));
+    began_ = true;
+    return Status::Ok();
+  }
+
+ private:
+  const store::Db& db_;
+  bool began_ = false;
+};
+
 // Returns the point of `s` as curve_stats computes it: stddev by Σx² − (Σx)²/n, exactly
 // 0 when every value is equal; ci95 the Student t half-width (0 for one value).
-CurvePoint PointOf(int64_t episode, const Sums& s) {
+CurvePoint PointOf(int64_t episode, const Sums& s, T95Memo& t95) {
   CurvePoint p;
   p.episode = episode;
   p.n = s.n;
@@ -42,9 +80,7 @@ CurvePoint PointOf(int64_t episode, const Sums& s) {
     p.stddev = std::sqrt(std::max(0.0, (s.sum2 - s.sum * s.sum / n) / (n - 1)));
   }
   if (s.n > 1) {
-    const double t =
-        s.n - 1 <= store::kT95MaxDf ? store::StudentT95(static_cast<int>(s.n - 1)) : store::kZ975;
-    p.ci95 = t * p.stddev / std::sqrt(static_cast<double>(s.n));
+    p.ci95 = t95(s.n - 1) * p.stddev / std::sqrt(static_cast<double>(s.n));
   }
   return p;
 }
@@ -54,6 +90,9 @@ CurvePoint PointOf(int64_t episode, const Sums& s) {
 StatusOr<std::vector<CellCurve>> ResultsStore::MeanCurves(const std::string& sweep, Metric metric) {
   Impl& m = *impl_;
   STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
+  // One read transaction (short: ~0.1 s on 1.2 M rows) instead of one per statement.
+  ReadSnapshot snapshot(m.db);
+  STORE_RETURN_IF_ERROR(snapshot.Begin());
   // The cells in first-membership order, with their λ.
   STORE_ASSIGN_OR_RETURN(
       cells_q, m.db.Prepare("SELECT sj.cell, MIN(sj.position), MIN(j.lambda) FROM sweep_jobs AS sj "
@@ -107,9 +146,11 @@ StatusOr<std::vector<CellCurve>> ResultsStore::MeanCurves(const std::string& swe
     }
   }
   std::vector<CellCurve> out;
+  T95Memo t95;
   for (size_t c = 0; c < cells.size(); ++c) {
     for (size_t e = 0; e < sums[c].size(); ++e)
-      if (sums[c][e].n > 0) cells[c].points.push_back(PointOf(static_cast<int64_t>(e), sums[c][e]));
+      if (sums[c][e].n > 0)
+        cells[c].points.push_back(PointOf(static_cast<int64_t>(e), sums[c][e], t95));
     if (!cells[c].points.empty()) out.push_back(std::move(cells[c]));
   }
   return out;

@@ -180,6 +180,10 @@ StatusOr<int64_t> ResultsStore::CheckpointCount(const std::string& sweep) {
 
 // --- queries ---
 
+StatusOr<int64_t> ResultsStore::DataVersion() {
+  return impl_->db.QueryInt("PRAGMA data_version");
+}
+
 StatusOr<SweepProgress> ResultsStore::Progress(const std::string& sweep) {
   Impl& m = *impl_;
   STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));

@@ -1,0 +1,104 @@
+#include "coordinator/dashboard/reply_cache.h"
+
+#include <algorithm>
+#include <exception>
+#include <utility>
+#include <vector>
+
+namespace dpw::dashboard {
+
+int64_t ReplyCache::computations() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return computations_;
+}
+
+int64_t ReplyCache::waiting() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return waiting_;
+}
+
+bool ReplyCache::StillValid(const Entry& e, const std::optional<int64_t>& version_now,
+                            std::optional<DoneCounts>* counts_now) const {
+  if (!e.reply || e.fresh.clock) return false;
+  if (e.data_version && version_now && *e.data_version == *version_now) return true;
+  if (!e.fresh.table || !e.counts) return false;
+  if (!*counts_now) *counts_now = probe_.counts ? probe_.counts(e.fresh.sweep) : std::nullopt;
+  return *counts_now && **counts_now == *e.counts;
+}
+
+Reply ReplyCache::Get(const std::string& key, const std::function<Computed()>& compute) {
+  std::unique_lock<std::mutex> lock(mu_);
+  for (;;) {
+    Entry& e = entries_[key];
+    if (!e.busy && e.reply && now_() - e.checked_at < (e.fresh.table ? kTableAge : kSummaryAge))
+      return *e.reply;
+    if (!e.busy) break;
+    ++waiting_;
+    done_.wait(lock);
+    --waiting_;
+  }
+  // This call checks the entry and, when it must, computes it; the others wait.
+  Entry& e = entries_[key];  // references into an unordered_map survive rehashing
+  e.busy = true;
+  const Entry old = e;
+  lock.unlock();
+
+  std::optional<int64_t> version = probe_.data_version ? probe_.data_version() : std::nullopt;
+  std::optional<DoneCounts> counts;
+  std::shared_ptr<const Reply> answer;
+  Freshness fresh;
+  bool keep = false;
+  if (old.reply && StillValid(old, version, &counts)) {
+    answer = old.reply;
+    keep = true;
+  } else {
+    // The counts are read before computing, so that a job ending meanwhile makes the
+    // next check recompute.
+    Computed c;
+    try {
+      if (!counts && probe_.counts && !old.fresh.sweep.empty())
+        counts = probe_.counts(old.fresh.sweep);
+      c = compute();
+    } catch (const std::exception& ex) {
+      c.reply = {500, "application/json", std::string("{\"error\": \"internal error\"}\n")};
+    }
+    fresh = c.fresh;
+    if (fresh.table && fresh.sweep != old.fresh.sweep) counts.reset();  // not the sweep read
+    answer = std::make_shared<const Reply>(std::move(c.reply));
+  }
+
+  lock.lock();
+  Entry& f = entries_[key];
+  f.busy = false;
+  if (keep) {
+    f.checked_at = now_();
+    f.data_version = version;
+    if (counts) f.counts = counts;
+  } else {
+    ++computations_;
+    // A server error (a damaged or busy DB) is served to the calls waiting now and for
+    // kSummaryAge, then computed again.
+    if (answer->status >= 500) fresh = Freshness{false, true, ""};
+    f.reply = answer;
+    f.fresh = fresh;
+    f.data_version = version;
+    f.counts = counts;
+    f.checked_at = now_();
+  }
+  EvictLocked();
+  lock.unlock();
+  done_.notify_all();
+  return *answer;
+}
+
+void ReplyCache::EvictLocked() {
+  if (entries_.size() <= kMaxEntries) return;
+  std::vector<std::pair<Clock::time_point, std::string>> idle;
+  for (const auto& [k, e] : entries_)
+    if (!e.busy) idle.emplace_back(e.checked_at, k);
+  std::sort(idle.begin(), idle.end());
+  for (size_t i = 0; i < idle.size() && entries_.size() > kMaxEntries / 2; ++i)
+    entries_.erase(idle[i].second);
+}
+
+}  // namespace dpw::dashboard

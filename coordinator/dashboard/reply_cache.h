@@ -1,0 +1,111 @@
+// The dashboard's shared answer cache: one answer per route and query for every client,
+// recomputed at most once a second (summaries) or once every 5 s (tables) while the DB
+// changes, kept while it does not; concurrent requests for an answer being computed wait
+// for it (single flight). Pure of HTTP and SQL: the DB is seen through a Probe.
+#pragma once
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <unordered_map>
+
+namespace dpw::dashboard {
+
+// An answer. Value type.
+struct Reply {
+  int status = 200;
+  std::string content_type = "application/json";
+  std::string body;
+};
+
+// What decides how long an answer stays valid; its route fills it in. Value type.
+struct Freshness {
+  // A table (results, comparison, curves: kTableAge) rather than a summary (kSummaryAge).
+  bool table = false;
+  // It depends on more than the DB's contents (ages from now, whether a coordinator's
+  // process is alive): recomputed once its age is reached, whatever the DB.
+  bool clock = false;
+  // For a table: the sweep whose done and failed job counts it is a function of.
+  std::string sweep;
+};
+
+// The done and failed job counts of a sweep. Value type.
+struct DoneCounts {
+  int64_t done = -1, failed = -1;
+  bool operator==(const DoneCounts& o) const { return done == o.done && failed == o.failed; }
+};
+
+// How the cache sees the DB. Each returns nullopt when it cannot tell (then the answer is
+// recomputed).
+struct Probe {
+  // A number that changes whenever the DB's contents may have changed.
+  std::function<std::optional<int64_t>()> data_version;
+  // The counts of a sweep.
+  std::function<std::optional<DoneCounts>(const std::string& sweep)> counts;
+};
+
+// An answer computed by a route, with what its freshness depends on. Value type.
+struct Computed {
+  Reply reply;
+  Freshness fresh;
+};
+
+// The cache. Thread-safe.
+class ReplyCache {
+ public:
+  using Clock = std::chrono::steady_clock;
+  // A summary is served for this long before the DB is looked at again.
+  static constexpr std::chrono::milliseconds kSummaryAge{1000};
+  // A table likewise; then it is kept while its sweep's done and failed counts are the
+  // same.
+  static constexpr std::chrono::milliseconds kTableAge{5000};
+  // Beyond this many answers, the least recently checked ones are dropped.
+  static constexpr size_t kMaxEntries = 256;
+
+  explicit ReplyCache(Probe probe, std::function<Clock::time_point()> now = Clock::now)
+      : probe_(std::move(probe)), now_(std::move(now)) {}
+  ReplyCache(const ReplyCache&) = delete;
+  ReplyCache& operator=(const ReplyCache&) = delete;
+
+  // Returns the answer for `key`: the cached one while it is valid (a summary younger
+  // than kSummaryAge, a table younger than kTableAge; older, one whose DB data version,
+  // or for a table its sweep's counts, are unchanged and that does not depend on the
+  // clock), else `compute()`'s (a 5xx one is kept kSummaryAge only). While one call
+  // computes or checks `key`, the others for `key` wait for its answer.
+  Reply Get(const std::string& key, const std::function<Computed()>& compute);
+
+  // The number of times Get() has called a `compute` (for tests and benchmarks).
+  int64_t computations() const;
+  // The number of calls now waiting for another's answer (for tests).
+  int64_t waiting() const;
+
+ private:
+  struct Entry {
+    std::shared_ptr<const Reply> reply;
+    Freshness fresh;
+    std::optional<int64_t> data_version;  // when it was computed
+    std::optional<DoneCounts> counts;     // of fresh.sweep, read before it was computed
+    Clock::time_point checked_at;         // computed, or last found still valid
+    bool busy = false;                    // a call is computing or checking it
+  };
+  // True when `e` (older than its age) is still valid, given the DB's version now and
+  // the sweep's counts now (`*counts_now` is read only when needed).
+  bool StillValid(const Entry& e, const std::optional<int64_t>& version_now,
+                  std::optional<DoneCounts>* counts_now) const;
+  void EvictLocked();
+
+  Probe probe_;
+  std::function<Clock::time_point()> now_;
+  mutable std::mutex mu_;
+  std::condition_variable done_;
+  std::unordered_map<std::string, Entry> entries_;
+  int64_t computations_ = 0;
+  int64_t waiting_ = 0;
+};
+
+}  // namespace dpw::dashboard

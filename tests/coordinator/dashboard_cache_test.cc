@@ -1,0 +1,154 @@
+// ReplyCache: how long answers are kept (summaries, tables, answers that depend on the
+// clock, server errors), single flight under concurrent identical requests, eviction.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "coordinator/dashboard/reply_cache.h"
+
+namespace dpw::dashboard {
+namespace {
+
+using std::chrono::milliseconds;
+
+// A fake DB and clock the cache sees through its Probe.
+struct World {
+  ReplyCache::Clock::time_point t{};
+  int64_t version = 1;
+  DoneCounts counts{0, 0};
+  int count_reads = 0;
+  ReplyCache cache{Probe{[this] { return std::optional<int64_t>(version); },
+                         [this](const std::string& sweep) -> std::optional<DoneCounts> {
+                           ++count_reads;
+                           if (sweep != "s") return std::nullopt;
+                           return counts;
+                         }},
+                   [this] { return t; }};
+  int computed = 0;
+  // Gets `key`, computing "answer N" (N counts the computations) with `fresh`.
+  std::string Get(const std::string& key, Freshness fresh = {}, int status = 200) {
+    return cache
+        .Get(key,
+             [&] {
+               Computed c;
+               c.reply.status = status;
+               c.reply.body = "answer " + std::to_string(++computed);
+               c.fresh = fresh;
+               return c;
+             })
+        .body;
+  }
+};
+
+Freshness Table() { return Freshness{true, false, "s"}; }
+Freshness ClockBound() { return Freshness{false, true, ""}; }
+
+TEST(DashboardCacheTest, SummaryKeptASecondThenWhileTheDbIsUnchanged) {
+  World w;
+  EXPECT_EQ(w.Get("a"), "answer 1");
+  w.version = 2;
+  w.t += milliseconds(999);
+  EXPECT_EQ(w.Get("a"), "answer 1") << "younger than a second: not even the DB is looked at";
+  w.t += milliseconds(1);
+  EXPECT_EQ(w.Get("a"), "answer 2") << "a second old and the DB changed";
+  w.t += milliseconds(5000);
+  EXPECT_EQ(w.Get("a"), "answer 2") << "the DB did not change since";
+  EXPECT_EQ(w.Get("b"), "answer 3") << "another key, another answer";
+  EXPECT_EQ(w.cache.computations(), 3);
+}
+
+TEST(DashboardCacheTest, ClockBoundAnswersLastASecondWhateverTheDb) {
+  World w;
+  EXPECT_EQ(w.Get("a", ClockBound()), "answer 1");
+  w.t += milliseconds(500);
+  EXPECT_EQ(w.Get("a", ClockBound()), "answer 1");
+  w.t += milliseconds(500);
+  EXPECT_EQ(w.Get("a", ClockBound()), "answer 2") << "unchanged DB, but ages and liveness move";
+}
+
+TEST(DashboardCacheTest, TablesLastFiveSecondsThenWhileTheCountsAreTheSame) {
+  World w;
+  EXPECT_EQ(w.Get("t", Table()), "answer 1");
+  w.version = 2;
+  w.counts = {3, 0};
+  w.t += milliseconds(4999);
+  EXPECT_EQ(w.Get("t", Table()), "answer 1") << "younger than 5 s, however the counts moved";
+  w.t += milliseconds(1);
+  // The first answer was computed before its sweep was known: no counts to compare.
+  EXPECT_EQ(w.Get("t", Table()), "answer 2");
+  w.version = 3;  // rows of running jobs arrive; no job ends
+  w.t += milliseconds(5000);
+  EXPECT_EQ(w.Get("t", Table()), "answer 2") << "the DB changed but not the sweep's counts";
+  w.counts = {4, 0};
+  w.version = 4;
+  w.t += milliseconds(2000);
+  EXPECT_EQ(w.Get("t", Table()), "answer 2") << "a job ended, but the answer was checked 2 s ago";
+  w.t += milliseconds(3000);
+  EXPECT_EQ(w.Get("t", Table()), "answer 3") << "a job ended";
+  w.counts = {4, 1};
+  w.t += milliseconds(5000);
+  w.version = 5;
+  EXPECT_EQ(w.Get("t", Table()), "answer 4") << "a job failed";
+  w.t += milliseconds(60000);
+  EXPECT_EQ(w.Get("t", Table()), "answer 4") << "the sweep is over: kept while the DB is the same";
+}
+
+TEST(DashboardCacheTest, ServerErrorsAreKeptASecondOnly) {
+  World w;
+  EXPECT_EQ(w.Get("e", {}, 500), "answer 1");
+  w.t += milliseconds(999);
+  EXPECT_EQ(w.Get("e", {}, 500), "answer 1");
+  w.t += milliseconds(1);
+  EXPECT_EQ(w.Get("e", {}, 200), "answer 2") << "computed again though the DB is the same";
+}
+
+TEST(DashboardCacheTest, ConcurrentIdenticalRequestsComputeOnce) {
+  World w;
+  std::atomic<bool> release{false}, entered{false};
+  std::atomic<int> computed{0};
+  auto slow = [&] {
+    computed++;
+    entered = true;
+    while (!release) std::this_thread::yield();
+    Computed c;
+    c.reply.body = "slow";
+    return c;
+  };
+  constexpr int kClients = 20;
+  std::vector<std::string> got(kClients);
+  std::vector<std::thread> threads;
+  threads.emplace_back([&] { got[0] = w.cache.Get("k", slow).body; });
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (!entered && std::chrono::steady_clock::now() < deadline) std::this_thread::yield();
+  ASSERT_TRUE(entered);
+  for (int i = 1; i < kClients; ++i)
+    threads.emplace_back([&, i] { got[static_cast<size_t>(i)] = w.cache.Get("k", slow).body; });
+  while (w.cache.waiting() < kClients - 1 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::yield();
+  EXPECT_EQ(w.cache.waiting(), kClients - 1);
+  release = true;
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(computed.load(), 1);
+  for (const auto& g : got) EXPECT_EQ(g, "slow");
+  EXPECT_EQ(w.cache.waiting(), 0);
+}
+
+TEST(DashboardCacheTest, ManyKeysEvictTheLeastRecentlyChecked) {
+  World w;
+  EXPECT_EQ(w.Get("first"), "answer 1");
+  for (size_t i = 0; i < ReplyCache::kMaxEntries; ++i) {
+    w.t += milliseconds(1);
+    w.Get("k" + std::to_string(i));
+  }
+  w.t += milliseconds(1);
+  const int before = w.computed;
+  w.Get("first");
+  EXPECT_EQ(w.computed, before + 1) << "the oldest answer was dropped";
+}
+
+}  // namespace
+}  // namespace dpw::dashboard
