@@ -38,15 +38,19 @@ start_dashboard() {
   url=$(grep -o "http://[^ ]*" "$tmp/dash.out")
 }
 
-echo "bench_dashboard: building the fig1 DB ($seeds seeds)"
+echo "bench_dashboard: building the fig1 DB ($seeds seeds); load: $(cut -d' ' -f1-3 /proc/loadavg)"
 "$coord" sweep "$tmp/fig1.toml" --db "$tmp/fig1.db" -q > /dev/null
 rows=$(sqlite3 "$tmp/fig1.db" "SELECT count(*) FROM curve_rows")
 echo "  $(sqlite3 "$tmp/fig1.db" "SELECT count(*) FROM jobs") jobs, $rows curve rows"
 
-first=()
+# The server's CPU time (user + system, all its threads) in ms, from /proc (10 ms ticks).
+server_cpu_ms() { awk -v t="$(getconf CLK_TCK)" '{print ($14 + $15) * 1000 / t}' "/proc/$dash_pid/stat"; }
+first=() first_cpu=()
 for _ in $(seq "$runs"); do
   start_dashboard "$tmp/fig1.db"
+  c0=$(server_cpu_ms)
   first+=("$(curl -s -o /dev/null -w '%{time_total}' "${url}api/sweeps/$sweep/curves")")
+  first_cpu+=("$(awk -v a="$c0" -v b="$(server_cpu_ms)" 'BEGIN {print b - a}')")
   kill "$dash_pid"; wait "$dash_pid" 2>/dev/null || true
 done
 start_dashboard "$tmp/fig1.db"
@@ -65,8 +69,9 @@ for _ in $(seq "$runs"); do
   drawn+=("$(grep -o 'data-drawn-ms="[0-9]*"' "$tmp/dom.html" | grep -o '[0-9]*' || echo nan)")
 done
 kill "$dash_pid"; wait "$dash_pid" 2>/dev/null || true
-printf 'curve data, first answer of a fresh server: %.0f ms (median of %d)\n' \
-  "$(printf '%s\n' "${first[@]}" | median | awk '{print $1 * 1000}')" "$runs"
+printf 'curve data, first answer of a fresh server: %.0f ms (median of %d; server CPU %s ms)\n' \
+  "$(printf '%s\n' "${first[@]}" | median | awk '{print $1 * 1000}')" "$runs" \
+  "$(printf '%s\n' "${first_cpu[@]}" | median)"
 printf 'curve data, cached answer: %.1f ms (median of 10)\n' \
   "$(printf '%s\n' "${cached[@]}" | median | awk '{print $1 * 1000}')"
 printf 'results per cell: %.0f ms (median of 5)\n' \

@@ -1,8 +1,11 @@
 // ResultsStore::MeanCurves: every cell's mean curve in one pass over its done jobs' rows,
-// in key order (the curve_stats view's numbers without its GROUP BY over every row).
+// in key order (the curve_stats view's numbers without its GROUP BY over every row), read
+// in parallel ranges where there are cores to spare.
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <thread>
 #include <unordered_map>
 #include <utility>
 #include <vector>
@@ -62,6 +65,8 @@ class ReadSnapshot {
     began_ = true;
     return Status::Ok();
   }
+  // True when it opened the transaction (none was open on the connection).
+  bool began() const { return began_; }
 
  private:
   const store::Db& db_;
@@ -84,6 +89,67 @@ CurvePoint PointOf(int64_t episode, const Sums& s, T95Memo& t95) {
   }
   return p;
 }
+
+// The done jobs to read: (key, cell index), in key order.
+using JobCells = std::vector<std::pair<int64_t, size_t>>;
+// Per cell, per episode.
+using CellSums = std::vector<std::vector<Sums>>;
+
+// Adds the rows of `metric` of jobs [begin, end) of `jobs` to `*sums`, read through `db`.
+Status ScanRows(const store::Db& db, const JobCells& jobs, size_t begin, size_t end, Metric metric,
+                CellSums* sums) {
+  const bool test = metric == Metric::kTest;
+  STORE_ASSIGN_OR_RETURN(
+      rows_q, db.Prepare(test ? "SELECT episode, test_return FROM curve_rows WHERE job = ?1 "
+                                "AND test_return IS NOT NULL"
+                              : "SELECT episode, train_return FROM curve_rows WHERE job = ?1"));
+  for (size_t j = begin; j < end; ++j) {
+    STORE_RETURN_IF_ERROR(rows_q.BindInt(1, jobs[j].first));
+    store::ResetOnExit reset(rows_q);
+    std::vector<Sums>& s = (*sums)[jobs[j].second];
+    for (;;) {
+      STORE_ASSIGN_OR_RETURN(row, rows_q.Step());
+      if (!row) break;
+      const int64_t e = rows_q.Int(0);
+      if (e < 0) continue;
+      if (static_cast<size_t>(e) >= s.size()) s.resize(static_cast<size_t>(e) + 1);
+      s[static_cast<size_t>(e)].Add(rows_q.Double(1));
+    }
+  }
+  return Status::Ok();
+}
+
+// Like ScanRows, on a read-only connection of its own to the file at `path`.
+Status ScanRowsApart(const std::string& path, const JobCells& jobs, size_t begin, size_t end,
+                     Metric metric, CellSums* sums) {
+  STORE_ASSIGN_OR_RETURN(db, store::Db::Open(path, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX));
+  if (const int rc = sqlite3_busy_timeout(db.get(), store::kBusyTimeoutMs); rc != SQLITE_OK)
+    return db.Error(rc, "busy_timeout");
+  ReadSnapshot snapshot(db);
+  STORE_RETURN_IF_ERROR(snapshot.Begin());
+  return ScanRows(db, jobs, begin, end, metric, sums);
+}
+
+// Adds `from` into `into`: the same statistics as one pass, summed in another order.
+void Merge(const CellSums& from, CellSums* into) {
+  for (size_t c = 0; c < from.size(); ++c) {
+    std::vector<Sums>& to = (*into)[c];
+    if (from[c].size() > to.size()) to.resize(from[c].size());
+    for (size_t e = 0; e < from[c].size(); ++e) {
+      const Sums& f = from[c][e];
+      Sums& t = to[e];
+      t.n += f.n;
+      t.sum += f.sum;
+      t.sum2 += f.sum2;
+      t.min = std::min(t.min, f.min);
+      t.max = std::max(t.max, f.max);
+    }
+  }
+}
+
+// Jobs per thread below which the rows are read in the calling thread only.
+constexpr size_t kMinJobsPerThread = 256;
+constexpr size_t kMaxThreads = 4;
 
 }  // namespace
 
@@ -126,25 +192,28 @@ StatusOr<std::vector<CellCurve>> ResultsStore::MeanCurves(const std::string& swe
     auto it = index.find(jobs_q.Text(1));
     if (it != index.end()) jobs.emplace_back(jobs_q.Int(0), it->second);
   }
-  const bool test = metric == Metric::kTest;
-  STORE_ASSIGN_OR_RETURN(
-      rows_q, m.db.Prepare(test ? "SELECT episode, test_return FROM curve_rows WHERE job = ?1 "
-                                  "AND test_return IS NOT NULL"
-                                : "SELECT episode, train_return FROM curve_rows WHERE job = ?1"));
-  std::vector<std::vector<Sums>> sums(cells.size());
-  for (const auto& [key, cell] : jobs) {
-    STORE_RETURN_IF_ERROR(rows_q.BindInt(1, key));
-    store::ResetOnExit reset(rows_q);
-    std::vector<Sums>& s = sums[cell];
-    for (;;) {
-      STORE_ASSIGN_OR_RETURN(row, rows_q.Step());
-      if (!row) break;
-      const int64_t e = rows_q.Int(0);
-      if (e < 0) continue;
-      if (static_cast<size_t>(e) >= s.size()) s.resize(static_cast<size_t>(e) + 1);
-      s[static_cast<size_t>(e)].Add(rows_q.Double(1));
-    }
-  }
+  // The rows, 1.2 M on a 4 000-job sweep, are most of the cost (SQLite's ~0.1 µs a row):
+  // with cores to spare, contiguous ranges of jobs are read on connections of their own in
+  // parallel. Their snapshots may be later than this one's, which only matters for a done
+  // job rerun meanwhile (its rows are replaced): the next answer is right again.
+  const bool file = !m.snapshot && snapshot.began() && !m.path.empty() && m.path != ":memory:";
+  size_t threads = file ? std::min<size_t>({std::max(1u, std::thread::hardware_concurrency()),
+                                            kMaxThreads, jobs.size() / kMinJobsPerThread})
+                        : 1;
+  threads = std::max<size_t>(threads, 1);
+  std::vector<CellSums> part(threads, CellSums(cells.size()));
+  std::vector<Status> status(threads);
+  std::vector<std::thread> helpers;
+  const auto bound = [&](size_t t) { return jobs.size() * t / threads; };
+  for (size_t t = 1; t < threads; ++t)
+    helpers.emplace_back([&, t] {
+      status[t] = ScanRowsApart(m.path, jobs, bound(t), bound(t + 1), metric, &part[t]);
+    });
+  status[0] = ScanRows(m.db, jobs, 0, bound(1), metric, &part[0]);
+  for (auto& h : helpers) h.join();
+  for (const Status& st : status) STORE_RETURN_IF_ERROR(st);
+  CellSums& sums = part[0];
+  for (size_t t = 1; t < threads; ++t) Merge(part[t], &sums);
   std::vector<CellCurve> out;
   T95Memo t95;
   for (size_t c = 0; c < cells.size(); ++c) {

@@ -57,6 +57,23 @@ TEST(StoreCurvesTest, MeanCurvesEqualTheViewForTrainAndTest) {
   ExpectSameCurves(*store, sw.name, Metric::kTest);
 }
 
+TEST(StoreCurvesTest, ParallelRangesEqualTheView) {
+  // Enough done jobs (520) for MeanCurves to read them in two or more ranges on their own
+  // connections wherever the machine has two cores or more.
+  TempDir dir;
+  auto store = OpenFresh(dir);
+  ASSERT_TRUE(store);
+  SyntheticSweep sw;
+  sw.seeds = 130;
+  sw.eval_every = 5;
+  sw.value = [](double lambda, int64_t init, int64_t seed, int64_t e) {
+    return std::cos(0.7 * e + 3.0 * seed) * 50 + lambda * e * init;
+  };
+  AddSyntheticSweep(*store, sw);
+  ExpectSameCurves(*store, sw.name, Metric::kTrain);
+  ExpectSameCurves(*store, sw.name, Metric::kTest);
+}
+
 TEST(StoreCurvesTest, OneSeedEqualValuesAndUnfinishedJobs) {
   TempDir dir;
   auto store = OpenFresh(dir);
