@@ -123,7 +123,7 @@ for r in $(seq "$runs"); do
     t1=$(date +%s.%N)
     if [ -n "$poller" ]; then exec 9>&-; wait "$poller" || true; rm -f "$tmp/fifo.$r"; fi
     wall=$(awk -v a="$t0" -v b="$t1" 'BEGIN {print b - a}')
-    echo "  fig1 sweep $mode $clients pollers: $wall s"
+    echo "  fig1 sweep $mode $clients pollers: $wall s (load $(cut -d" " -f1 /proc/loadavg))"
     if [ "$mode" = with ]; then with+=("$wall"); else without+=("$wall"); fi
   done
 done
