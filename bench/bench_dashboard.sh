@@ -58,6 +58,8 @@ cached=()
 for _ in $(seq 10); do
   cached+=("$(curl -s -o /dev/null -w '%{time_total}' "${url}api/sweeps/$sweep/curves")")
 done
+# The results table: computed for the first request, then the shared answer.
+cells_first=$(curl -s -o /dev/null -w '%{time_total}' "${url}api/sweeps/$sweep/cells")
 cells=()
 for _ in $(seq 5); do
   cells+=("$(curl -s -o /dev/null -w '%{time_total}' "${url}api/sweeps/$sweep/cells")")
@@ -74,7 +76,8 @@ printf 'curve data, first answer of a fresh server: %.0f ms (median of %d; serve
   "$(printf '%s\n' "${first_cpu[@]}" | median)"
 printf 'curve data, cached answer: %.1f ms (median of 10)\n' \
   "$(printf '%s\n' "${cached[@]}" | median | awk '{print $1 * 1000}')"
-printf 'results per cell: %.0f ms (median of 5)\n' \
+printf 'results per cell: %.0f ms computed, %.1f ms cached (median of 5)\n' \
+  "$(awk -v a="$cells_first" 'BEGIN {print a * 1000}')" \
   "$(printf '%s\n' "${cells[@]}" | median | awk '{print $1 * 1000}')"
 printf 'page drawn in headless Chromium: %s ms from navigation (median of %d; runs: %s)\n' \
   "$(printf '%s\n' "${drawn[@]}" | median)" "$runs" "${drawn[*]}"
@@ -107,7 +110,7 @@ sys.stdin.read()
 stop.set()
 EOF
 port=$(( 20000 + RANDOM % 20000 ))
-with=() without=()
+with=() without=() with_cpu=() without_cpu=()
 for r in $(seq "$runs"); do
   for mode in without with; do
     rm -f "$tmp/run.db"*
@@ -119,15 +122,30 @@ for r in $(seq "$runs"); do
       exec 9> "$tmp/fifo.$r"
     fi
     t0=$(date +%s.%N)
-    "$coord" sweep "$tmp/fig1.toml" --db "$tmp/run.db" --dashboard "$port" -q > /dev/null
+    # CPU seconds of the sweep: the coordinator (with its dashboard) and its local workers.
+    TIMEFORMAT='%U %S'
+    { time "$coord" sweep "$tmp/fig1.toml" --db "$tmp/run.db" --dashboard "$port" -q \
+        > /dev/null 2> "$tmp/sweep.err"; } 2> "$tmp/cpu"
     t1=$(date +%s.%N)
-    if [ -n "$poller" ]; then exec 9>&-; wait "$poller" || true; rm -f "$tmp/fifo.$r"; fi
+    client_cpu=""
+    if [ -n "$poller" ]; then
+      client_cpu=", the pollers' own CPU $(awk -v t="$(getconf CLK_TCK)" \
+        '{printf "%.1f s", ($14 + $15) / t}' "/proc/$poller/stat")"
+      exec 9>&-; wait "$poller" || true; rm -f "$tmp/fifo.$r"
+    fi
     wall=$(awk -v a="$t0" -v b="$t1" 'BEGIN {print b - a}')
-    echo "  fig1 sweep $mode $clients pollers: $wall s (load $(cut -d" " -f1 /proc/loadavg))"
-    if [ "$mode" = with ]; then with+=("$wall"); else without+=("$wall"); fi
+    cpu=$(awk '{print $1 + $2}' "$tmp/cpu")
+    echo "  fig1 sweep $mode $clients pollers: $wall s, CPU $cpu s$client_cpu" \
+      "(load $(cut -d" " -f1 /proc/loadavg))"
+    if [ "$mode" = with ]; then with+=("$wall"); with_cpu+=("$cpu"); else
+      without+=("$wall"); without_cpu+=("$cpu"); fi
   done
 done
 w=$(printf '%s\n' "${with[@]}" | median)
 wo=$(printf '%s\n' "${without[@]}" | median)
 printf 'fig1 sweep: %.2f s without pollers, %.2f s with %d (medians of %d): %+.1f %%\n' \
   "$wo" "$w" "$clients" "$runs" "$(awk -v a="$w" -v b="$wo" 'BEGIN {print (a / b - 1) * 100}')"
+cw=$(printf '%s\n' "${with_cpu[@]}" | median)
+cwo=$(printf '%s\n' "${without_cpu[@]}" | median)
+printf 'fig1 sweep CPU (coordinator with its dashboard, and workers): %.1f s without, %.1f s with: %+.1f %%\n' \
+  "$cwo" "$cw" "$(awk -v a="$cw" -v b="$cwo" 'BEGIN {print (a / b - 1) * 100}')"
