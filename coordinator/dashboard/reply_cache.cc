@@ -59,7 +59,7 @@ Reply ReplyCache::Get(const std::string& key, const std::function<Computed()>& c
       if (!counts && probe_.counts && !old.fresh.sweep.empty())
         counts = probe_.counts(old.fresh.sweep);
       c = compute();
-    } catch (const std::exception& ex) {
+    } catch (const std::exception&) {
       c.reply = {500, "application/json", std::string("{\"error\": \"internal error\"}\n")};
     }
     fresh = c.fresh;
