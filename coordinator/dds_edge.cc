@@ -139,7 +139,14 @@ Status CoordinatorEdge::Assign(const std::string& job_id, int64_t attempt,
   const dds_entity_t w = (*to)->writer;
   if (std::find(unflushed_.begin(), unflushed_.end(), w) == unflushed_.end())
     unflushed_.push_back(w);
-  return dds::Write(w, &a, /*one_shot=*/true, DDS_SECS(10), nullptr, /*flush=*/false);
+  // Delivery is confirmed by the worker's acknowledgement, and the scheduler resends or
+  // reassigns what stays unacknowledged: a write that cannot complete in time (the
+  // worker's reader too slow or gone, the writer's history full) is not the sweep's end.
+  if (Status st = dds::Write(w, &a, /*one_shot=*/true, DDS_SECS(10), nullptr, /*flush=*/false);
+      !st.ok())
+    spdlog::warn("job {} to worker {}: {}; resent or reassigned unless acknowledged", job_id,
+                 worker_id, st.message());
+  return Status::Ok();
 }
 
 void CoordinatorEdge::FlushAssignments() {

@@ -69,7 +69,9 @@ class CoordinatorEdge {
 
   // Writes attempt `attempt` of `job` (id `job_id`) for `worker_id`, continuing from
   // `checkpoint` (a record; nullptr or empty: from episode 0); it leaves at the next
-  // FlushAssignments.
+  // FlushAssignments. A write that times out is logged, not returned: the scheduler's
+  // acknowledgement deadline resends or reassigns it. Errors: identifiers or values too
+  // long for the protocol, the worker's writer not created.
   Status Assign(const std::string& job_id, int64_t attempt, const std::string& worker_id,
                 const Job& job, const std::vector<uint8_t>* checkpoint = nullptr);
   // Sets the checkpoint policy every assignment carries: every `seconds` (0: none).
