@@ -26,7 +26,13 @@ add_dependencies(netns_test dpw-coordinator dpw-worker)
 
 # Hundreds of one-slot workers, on loopback and over 8 namespace hosts (heavy: not under
 # the sanitizers, scripts/test.sh).
-dpw_test(many_workers_test many_workers_test.cc LIBS dpw_sweep_fixture SQLite::SQLite3)
+# Each runs alone (RUN_SERIAL): 256 processes beside another test's on 2 cores (CI) took the
+# loopback sweep past its deadline.
+add_executable(many_workers_test many_workers_test.cc)
+target_link_libraries(many_workers_test PRIVATE dpw_sweep_fixture SQLite::SQLite3 GTest::gtest_main
+                                                GTest::gmock)
+gtest_discover_tests(many_workers_test TEST_PREFIX "many_workers_test." DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 add_dependencies(many_workers_test dpw-coordinator dpw-worker)
 
 # The three DDS edges in one process: per-worker assignment partitions.

@@ -182,7 +182,7 @@ class ManyWorkersTest : public SweepFixture {
         "hold.toml");
     const std::string hold_db = dir_ + "/hold.db";
     auto c = StartCoordinator(hold, hold_db);
-    const auto deadline = Clock::now() + seconds(90);
+    const auto deadline = Clock::now() + seconds(180);
     int seen = -1;
     while (Clock::now() < deadline && (seen = WorkersSeen(hold_db)) < n) {
       ASSERT_EQ(kill(c->pid(), 0), 0) << "the coordinator exited: " << c->Wait(seconds(1)).err;
@@ -204,7 +204,7 @@ class ManyWorkersTest : public SweepFixture {
         WriteSpec("name = \"tiny\"\ntask = \"treasure_hunt\"\nseeds = " + std::to_string(10 * n) +
                   "\nepisodes = 1\n[params]\nlambda = 0.5\n");
     const auto t1 = Clock::now();
-    const ProcessResult r = StartCoordinator(spec, db_)->Wait(seconds(120));
+    const ProcessResult r = StartCoordinator(spec, db_)->Wait(seconds(300));
     ASSERT_FALSE(r.timed_out) << "the sweep did not finish: " << r.err;
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const double sweep_s = std::chrono::duration<double>(Clock::now() - t1).count();
