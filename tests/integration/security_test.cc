@@ -242,7 +242,9 @@ TEST_F(SecurityTest, OutsidersMatchNothingAndAWorkerIdentityIsConfined) {
   for (ChildProcess* p : {&plain, &foreign, &insider})
     ASSERT_TRUE(p->WaitForStderr("ready", seconds(30)));
 
-  const std::string spec = WriteSpec(Spec("outsiders", 4, 300));
+  // Long enough (240 jobs) for the insider's handshake with the coordinator to complete
+  // while the sweep runs, on a loaded machine too (24 jobs ended before it in CI).
+  const std::string spec = WriteSpec(Spec("outsiders", 40, 1000));
   const ProcessResult r =
       RunCoordinator({"sweep", spec, "--security", pki + "/coordinator", "--local-workers", "2"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
