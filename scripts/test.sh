@@ -50,8 +50,10 @@ if [ "$sanitize" = 1 ]; then
   # under the sanitizers already: the Python reader, the small reproduction, the lifecycle
   # and grow/retry scenarios.
   heavy+='|^python_reader$|^reproduce_small$|^(lifecycle_test|grow_retry_test)\.'
+  # A failed test runs once more (its output stays in the log): LeakSanitizer's own tracer
+  # crashed once at a room3d render's exit ("Tracer caught signal 11", llvmpipe threads).
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-    ctest --test-dir build-asan -j "$(nproc)" --output-on-failure -E "$heavy"
+    ctest --test-dir build-asan -j "$(nproc)" --output-on-failure -E "$heavy" --repeat until-pass:2
   stage "the sanitizer suite"
 fi
 echo "test.sh: all tests passed in $(( $(date +%s) - start )) s"
