@@ -5,7 +5,8 @@
 // Then it prints, one line each: `entity TOPIC reader|writer PARTITION ok|refused`,
 // `matched N` (the distinct endpoints of other participants its readers and writers
 // matched, checked every 20 ms) and `samples N` (samples received from other
-// participants). "ready" on stderr once every entity was tried.
+// participants). "ready" on stderr once every entity was tried, "first match" once one of
+// its endpoints matched another participant's.
 //
 // Usage: security_probe DOMAIN SERVICE [BUNDLE]   (BUNDLE: a security bundle to use)
 #include <csignal>
@@ -107,7 +108,13 @@ int main(int argc, char** argv) {
   std::set<std::pair<size_t, dds_instance_handle_t>> matched_foreign;
   std::map<dds_instance_handle_t, bool> foreign_writer;  // by publication handle
   dpw::dds::Entity ws_set(dds_create_waitset(d.participant.get()));
+  bool said_first_match = false;
   while (!g_stop) {
+    if (!said_first_match && !matched_foreign.empty()) {
+      std::fprintf(stderr, "first match\n");
+      std::fflush(stderr);
+      said_first_match = true;
+    }
     dds_waitset_wait(ws_set.get(), nullptr, 0, DDS_MSECS(20));  // the write period
     for (size_t i = 0; i < probes.size(); ++i) {
       Probe& p = probes[i];

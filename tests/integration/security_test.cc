@@ -242,12 +242,19 @@ TEST_F(SecurityTest, OutsidersMatchNothingAndAWorkerIdentityIsConfined) {
   for (ChildProcess* p : {&plain, &foreign, &insider})
     ASSERT_TRUE(p->WaitForStderr("ready", seconds(30)));
 
-  // Long enough (240 jobs) for the insider's handshake with the coordinator to complete
-  // while the sweep runs, on a loaded machine too (24 jobs ended before it in CI).
-  const std::string spec = WriteSpec(Spec("outsiders", 40, 1000));
-  const ProcessResult r =
-      RunCoordinator({"sweep", spec, "--security", pki + "/coordinator", "--local-workers", "2"});
+  // The sweep waits for a worker until the insider's handshake with the coordinator has
+  // completed and one of its endpoints matched (on a loaded machine that takes seconds).
+  const std::string spec = WriteSpec(Spec("outsiders", 4, 200));
+  std::unique_ptr<ChildProcess> coord =
+      Coordinator({"sweep", spec, "--security", pki + "/coordinator", "--local-workers", "0"});
+  ASSERT_TRUE(insider.WaitForStderr("first match", seconds(120))) << insider.output().err;
+  ChildProcess worker({DPW_WORKER_BIN, "--slots", "2", "--service", service_, "--domain", domain,
+                       "--security", pki + "/worker-local"},
+                      Env());
+  const ProcessResult r = coord->Wait(seconds(180));
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  worker.Signal(SIGTERM);
+  EXPECT_EQ(worker.Wait(seconds(30)).exit_code, 0);
   ExpectCompleteAndIdentical(spec);
 
   const std::string part = dds::PartitionOf(service_);
