@@ -14,6 +14,7 @@ endif()
 option(DPW_WERROR "Treat compiler warnings as errors (CI)" OFF)
 option(DPW_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DPW_BUILD_TESTS "Build the gtest suite" ON)
+option(DPW_HEAVY_TESTS "Build the heavy tests too (namespace hosts, lossy links, many workers, browser, Slurm, Python)" ON)
 option(DPW_BUILD_BENCH "Build the benchmark programs" ON)
 option(DPW_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; scripts/fuzz.sh)" OFF)
 
@@ -31,6 +32,17 @@ if(DPW_SANITIZE)
   endif()
   add_link_options(-fsanitize=address,undefined)
 endif()
+
+# dpw_cold_sources(FILES...): code off every hot path (the commands' parsing, printing and
+# orchestration, the analysis of finished DBs). Under the sanitizers it is compiled
+# unoptimised, in half the time of -O1 with ASan; the code a sweep runs (learner, envs,
+# store, DDS edges, runner) keeps the build's level, and with it the suite's speed.
+function(dpw_cold_sources)
+  if(DPW_SANITIZE)
+    set_source_files_properties(${ARGN} DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+                                PROPERTIES COMPILE_OPTIONS -O0)
+  endif()
+endfunction()
 
 if(DPW_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

@@ -33,23 +33,22 @@ if [ "$fuzz" = 1 ]; then
   stage "fuzzing"
 fi
 if [ "$sanitize" = 1 ]; then
-  # -O1 with line tables only: the sanitizers' usual setting, and a third of the compile
-  # time of -O2 -g under ASan (stack traces still name file and line).
-  bash scripts/build.sh build-asan -DDPW_WERROR=ON -DDPW_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
-    -DDPW_BUILD_BENCH=OFF  # the benchmarks are built (warning-free) above
+  # clang, the code under test at -O1 with line tables only (the sanitizers' usual setting;
+  # stack traces still name file and line), the tests' own code at -O0: under ASan clang
+  # compiles in two thirds of GCC's time, and -O0 in a fifth of -O1's. The heavy tests,
+  # which run once in the build above, are not built here (-DDPW_HEAVY_TESTS=OFF): the
+  # lossy-links sweeps, the network-namespace hosts, the long-job checkpoint sweeps, many
+  # workers, the browser, Slurm, the Python reader, the small reproduction, the lifecycle
+  # and grow/retry scenarios (the CLI's code they drive runs under the sanitizers through
+  # the unit tests and sweep_test).
+  CC=clang CXX=clang++ bash scripts/build.sh build-asan -DDPW_WERROR=ON -DDPW_SANITIZE=ON \
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDPW_HEAVY_TESTS=OFF -DDPW_BUILD_BENCH=OFF \
+    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" \
+    "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG"
   stage "the sanitizer build"
-  # Heavy tests run once, in the -Werror build above, not again here: the lossy-links
-  # sweeps (minutes of resends), the network-namespace hosts, the long-job checkpoint
-  # sweeps, the hostile peer's long insecure sweeps, sixteen local workers and the
-  # browser (headless Chromium).
-  heavy='^(lossy_links_test|netns_test|checkpoint_service_test|dashboard_test|many_workers_test)\.'
-  heavy+='|^hostile_peer_test\.HostilePeerTest\.(AnInsecure|TwoSweeps)|SixteenLocalWorkers'
-  heavy+='|^slurm_sweep$|^python_reader_install$'  # Slurm daemons and real jobs; pip in a venv
-  # Orchestrations of the commands whose code the unit tests and the sweeps left in run
-  # under the sanitizers already: the Python reader, the small reproduction, the lifecycle
-  # and grow/retry scenarios.
-  heavy+='|^python_reader$|^reproduce_small$|^(lifecycle_test|grow_retry_test)\.'
+  # Within executables that are built here: the hostile peer's long insecure sweeps and
+  # sixteen local workers run once, above.
+  heavy='^hostile_peer_test\.HostilePeerTest\.(AnInsecure|TwoSweeps)|SixteenLocalWorkers'
   # A failed test runs once more (its output stays in the log): LeakSanitizer's own tracer
   # crashed once at a room3d render's exit ("Tracer caught signal 11", llvmpipe threads).
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \

@@ -33,6 +33,7 @@ add_library(dpw_worker
   room3d_module_loader.cc
   run_one_command.cc
 )
+dpw_cold_sources(job_options.cc render_command.cc run_one_command.cc serve_command.cc main.cc)
 # Whatever links dpw_worker can run room3d jobs: build the module with it.
 add_dependencies(dpw_worker dpw_room3d_runner)
 target_compile_definitions(dpw_worker PRIVATE

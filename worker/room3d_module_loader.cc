@@ -8,13 +8,14 @@
 #include <string>
 #include <vector>
 
+#include "common/sanitizer.h"
 #include "common/self_path.h"
 #include "worker/room3d_module.h"
 
 // Under -DDPW_SANITIZE=ON: the module's libOSMesa leaks a record per context (see
 // envs/room3d/renderer.cc); LSan reads its suppressions from the executable, which is
 // where this file is linked. Weak: renderer.cc defines the same for in-process renderers.
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(DPW_ADDRESS_SANITIZER)
 extern "C" __attribute__((weak)) const char* __lsan_default_suppressions() {
   return "leak:libOSMesa.so\n";
 }

@@ -32,6 +32,7 @@ add_library(dpw_dashboard
   server.cc
   ${CMAKE_CURRENT_BINARY_DIR}/dashboard_assets.cc
 )
+dpw_cold_sources(api.cc server.cc)
 target_include_directories(dpw_dashboard PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dpw_dashboard PUBLIC dpw_analysis dpw_store dpw_common
                       PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)

@@ -7,6 +7,8 @@
 #include <mutex>
 #include <string>
 
+#include "common/sanitizer.h"
+
 namespace dpw {
 namespace room3d {
 
@@ -18,7 +20,7 @@ namespace room3d {
 // renders through the room3d module, and its loader (worker/room3d_module_loader.cc)
 // defines the same hook in the executable, where LSan looks for it. Weak: a program may
 // link both.
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(DPW_ADDRESS_SANITIZER)
 extern "C" __attribute__((weak)) const char* __lsan_default_suppressions() {
   return "leak:libOSMesa.so\n";
 }
