@@ -4,7 +4,9 @@
 #   1. per-job overhead: 10 000 one-episode jobs, 2 local workers → jobs/s; the same
 #      with 16 local workers (every assignment must reach its one worker only)
 #   2. ingest: one-step episodes, 20 jobs × 50 000 episodes → curve points/s into the store
-#   3. scheduling efficiency on fig1.toml with a subset of seeds: Σ job CPU ÷ (cores × wall)
+#   3. scheduling efficiency on fig1.toml with a subset of seeds: Σ job CPU ÷ (cores × wall),
+#      (a) the coordinator and 2 local workers sharing the cores, (b) pinned: the
+#      coordinator on CPU 0 and one one-slot worker on CPU 1 (taskset), Σ job CPU ÷ wall
 # Usage: bench/bench_sweep.sh [BUILD_DIR] [--runs N] [--fig1-seeds S]
 #   (DPW_BENCH_SWEEP_ARGS="--insecure" measures sweeps without DDS Security)
 set -euo pipefail
@@ -21,6 +23,7 @@ while [ $# -gt 0 ]; do
   esac
 done
 coord=$build/coordinator/dpw-coordinator
+worker=$build/worker/dpw-worker
 [ -x "$coord" ] || { echo "error: $coord not built (bash scripts/build.sh $build)" >&2; exit 2; }
 cores=$(nproc)
 work=$(mktemp -d)
@@ -112,3 +115,32 @@ printf 'scheduling efficiency: fig1.toml with %d seeds (%d jobs): %.3f (runs: %s
 # Where each run's cores × wall went: the jobs' CPU as the workers report it, every other
 # CPU second of the coordinator and its workers (store, DDS, start-up), and idle time.
 printf '  run %s\n' "${splits[@]}"
+
+# (b) pinned: one core for the coordinator, one for a worker with one slot. The worker runs
+# on its own (started first, stopped after the sweep), so the sweep is secure with a bundle
+# made here unless DPW_BENCH_SWEEP_ARGS says --insecure.
+if [ "$cores" -lt 2 ] || ! command -v taskset >/dev/null; then
+  echo "pinned efficiency: skipped (needs 2 cores and taskset)"
+  exit 0
+fi
+case " ${DPW_BENCH_SWEEP_ARGS:-} " in
+  *" --insecure "*) csec=(--insecure --service bench-pinned); wsec=(--service bench-pinned) ;;
+  *) "$coord" security create "$work/pki" --worker local >/dev/null
+     csec=(--security "$work/pki/coordinator"); wsec=(--security "$work/pki/worker-local") ;;
+esac
+effs=()
+for i in $(seq "$runs"); do
+  rm -f "$work"/db*
+  taskset -c 1 "$worker" --loopback --slots 1 --domain 77 "${wsec[@]}" 2>"$work/worker.log" &
+  wpid=$!
+  t0=$(date +%s.%N)
+  taskset -c 0 "$coord" sweep "$work/fig1.toml" --db "$work/db" --local-workers 0 --quiet \
+    --domain 77 "${csec[@]}" >/dev/null
+  t1=$(date +%s.%N)
+  kill -TERM "$wpid"
+  wait "$wpid" || true
+  cpu=$(sqlite3 "$work/db" "SELECT SUM(cpu_seconds) FROM jobs WHERE state = 'done'")
+  effs+=("$(awk -v c="$cpu" -v a="$t0" -v b="$t1" 'BEGIN { print c / (b - a) }')")
+done
+printf 'pinned efficiency (coordinator on CPU 0, one worker on CPU 1): fig1.toml with %d seeds: %.3f (runs: %s)\n' \
+  "$fig1_seeds" "$(printf '%s\n' "${effs[@]}" | median)" "$(printf '%.3f ' "${effs[@]}")"
