@@ -196,6 +196,10 @@ StatusOr<Db> OpenReadOnly(const std::string& path, bool immutable) {
   Db db = std::move(opened).value();
   if (const int rc = sqlite3_busy_timeout(db.get(), kBusyTimeoutMs); rc != SQLITE_OK)
     return db.Error(rc, "busy_timeout");
+  // Readers (reports, the dashboard) map the file instead of copying every page they
+  // scan through read(2), and keep 64 MiB of pages as the writer does.
+  if (Status st = db.Exec("PRAGMA mmap_size = 268435456; PRAGMA cache_size = -65536"); !st.ok())
+    return st;
   return db;
 }
 
