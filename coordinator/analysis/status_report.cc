@@ -128,13 +128,18 @@ StatusReport BuildStatusReport(const SweepRecord& sweep, const SweepProgress& p,
 StatusOr<StatusReport> ReadStatusReport(ResultsStore& store, const SweepRecord& sweep) {
   auto p = store.Progress(sweep.name);
   if (!p.ok()) return p.status();
+  return ReadStatusReportWith(store, sweep, *p);
+}
+
+StatusOr<StatusReport> ReadStatusReportWith(ResultsStore& store, const SweepRecord& sweep,
+                                            const SweepProgress& progress) {
   auto a = store.Activity(sweep.name, kWorkerLiveWindowS);
   if (!a.ok()) return a.status();
   auto w = store.SweepWorkers(sweep.name, kWorkerLiveWindowS);
   if (!w.ok()) return w.status();
   auto held = store.CheckpointCount(sweep.name);
   if (!held.ok()) return held.status();
-  StatusReport r = BuildStatusReport(sweep, *p, *a, *w, *held,
+  StatusReport r = BuildStatusReport(sweep, progress, *a, *w, *held,
                                      CoordinatorGoneState(sweep, ThisHost(), PidAlive));
   r.snapshot = store.snapshot();
   return r;

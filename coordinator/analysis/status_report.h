@@ -76,6 +76,10 @@ StatusReport BuildStatusReport(const SweepRecord& sweep, const SweepProgress& pr
 
 // Reads `sweep`'s report from `store`.
 StatusOr<StatusReport> ReadStatusReport(ResultsStore& store, const SweepRecord& sweep);
+// Reads `sweep`'s report from `store`, with `progress` (read by the caller) for its job
+// counts, stored curve rows and CPU time.
+StatusOr<StatusReport> ReadStatusReportWith(ResultsStore& store, const SweepRecord& sweep,
+                                            const SweepProgress& progress);
 
 // Returns the report as the lines `status` prints.
 std::string StatusText(const StatusReport& r);

@@ -267,10 +267,13 @@ class ApiRoutes {
     return JsonReply({{"db", api.db_path()}, {"sweeps", arr}});
   }
 
-  static Reply Sweep(ResultsStore& store, const SweepRecord& rec, const Query& q) {
+  static Reply Sweep(Api& api, ResultsStore& store, const SweepRecord& rec, const Query& q) {
     if (auto e = UnknownParameter(q, {}); !e.empty()) return ErrorReply(400, e);
-    // Exactly `status --format json`, with the description.
-    auto r = ReadStatusReport(store, rec);
+    // `status --format json`, with the description (while the sweep runs, its stored
+    // curve rows and CPU time up to kStoredRowsAge old).
+    auto p = api.SummaryProgress(store, rec);
+    if (!p.ok()) return FromStatus(p.status());
+    auto r = ReadStatusReportWith(store, rec, *p);
     if (!r.ok()) return FromStatus(r.status());
     json j = json::parse(StatusJson(*r, -1));
     j["description"] = SpecDescription(rec.spec);
@@ -355,9 +358,38 @@ class ApiRoutes {
 Api::Api(std::string db_path, KeysOf keys_of, std::function<ReplyCache::Clock::time_point()> now)
     : db_path_(std::move(db_path)),
       keys_of_(std::move(keys_of)),
+      now_(now),
       cache_(Probe{[this] { return DataVersion(); },
                    [this](const std::string& sweep) { return Counts(sweep); }},
              std::move(now)) {}
+
+StatusOr<SweepProgress> Api::SummaryProgress(ResultsStore& store, const SweepRecord& rec) {
+  const auto now = now_();
+  std::optional<SweepProgress> last;
+  if (rec.state == "running") {
+    std::lock_guard<std::mutex> lock(progress_mu_);
+    auto it = full_progress_.find(rec.name);
+    if (it != full_progress_.end() && now - it->second.at < kStoredRowsAge)
+      last = it->second.progress;
+  }
+  if (!last) {
+    auto full = store.Progress(rec.name);
+    if (!full.ok()) return full.status();
+    std::lock_guard<std::mutex> lock(progress_mu_);
+    if (rec.state == "running")
+      full_progress_[rec.name] = {*full, now};
+    else
+      full_progress_.erase(rec.name);
+    return *full;
+  }
+  auto all = store.ProgressOfAll();
+  if (!all.ok()) return all.status();
+  auto it = all->find(rec.name);
+  SweepProgress p = it == all->end() ? SweepProgress{} : it->second;
+  p.episodes_stored = last->episodes_stored;
+  p.cpu_seconds = last->cpu_seconds;
+  return p;
+}
 
 std::optional<int64_t> Api::DataVersion() {
   std::lock_guard<std::mutex> lock(probe_mu_);
@@ -441,7 +473,7 @@ Computed Api::Compute(const std::string& path, const Query& query) {
     const SweepRecord& r = **rec;
     if (seg.size() == 2) {
       c.fresh.clock = true;  // ages, rates and the ETA
-      c.reply = ApiRoutes::Sweep(store, r, query);
+      c.reply = ApiRoutes::Sweep(*this, store, r, query);
       return c;
     }
     const std::string& what = seg[2];
@@ -458,6 +490,7 @@ Computed Api::Compute(const std::string& path, const Query& query) {
       return c;
     }
     if (what == "workers") {
+      c.fresh.table = true;  // what the page asks for with the tables
       c.fresh.clock = true;  // last reports' ages, whether the coordinator lives
       c.reply = ApiRoutes::Workers(store, r, query);
       return c;

@@ -45,6 +45,9 @@ class Api {
   // Computes the answer afresh, with what its freshness depends on (no cache).
   Computed Compute(const std::string& path, const Query& query);
 
+  // How old the stored curve rows and CPU time in a running sweep's summary may be.
+  static constexpr std::chrono::milliseconds kStoredRowsAge{5000};
+
   // The cache's count of computations (for tests and benchmarks).
   int64_t computations() const { return cache_.computations(); }
 
@@ -66,6 +69,18 @@ class Api {
   std::unique_ptr<ResultsStore> probe_store_;
   std::chrono::steady_clock::time_point counts_at_;
   std::map<std::string, DoneCounts> counts_;
+  // The progress of `rec` for its summary: all of it (ResultsStore::Progress, which looks
+  // up the last curve row of every job) unless the sweep runs and it was read less than
+  // kStoredRowsAge ago; then the job counts read now (ProgressOfAll) with the stored
+  // rows and CPU time of that last reading.
+  StatusOr<SweepProgress> SummaryProgress(ResultsStore& store, const SweepRecord& rec);
+  struct FullProgress {
+    SweepProgress progress;
+    ReplyCache::Clock::time_point at;
+  };
+  std::function<ReplyCache::Clock::time_point()> now_;
+  std::mutex progress_mu_;
+  std::map<std::string, FullProgress> full_progress_;
   ReplyCache cache_;
   friend class ApiRoutes;
 };

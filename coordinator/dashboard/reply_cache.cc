@@ -17,6 +17,11 @@ int64_t ReplyCache::waiting() const {
   return waiting_;
 }
 
+ReplyCache::Clock::duration ReplyCache::Age(const Entry& e) {
+  if (!e.fresh.table) return kSummaryAge;
+  return std::max<Clock::duration>(kTableAge, e.cost * kCostFactor);
+}
+
 bool ReplyCache::StillValid(const Entry& e, const std::optional<int64_t>& version_now,
                             std::optional<DoneCounts>* counts_now) const {
   if (!e.reply || e.fresh.clock) return false;
@@ -30,8 +35,7 @@ Reply ReplyCache::Get(const std::string& key, const std::function<Computed()>& c
   std::unique_lock<std::mutex> lock(mu_);
   for (;;) {
     Entry& e = entries_[key];
-    if (!e.busy && e.reply && now_() - e.checked_at < (e.fresh.table ? kTableAge : kSummaryAge))
-      return *e.reply;
+    if (!e.busy && e.reply && now_() - e.checked_at < Age(e)) return *e.reply;
     if (!e.busy) break;
     ++waiting_;
     done_.wait(lock);
@@ -47,6 +51,7 @@ Reply ReplyCache::Get(const std::string& key, const std::function<Computed()>& c
   std::optional<DoneCounts> counts;
   std::shared_ptr<const Reply> answer;
   Freshness fresh;
+  Clock::duration cost{};
   bool keep = false;
   if (old.reply && StillValid(old, version, &counts)) {
     answer = old.reply;
@@ -58,7 +63,9 @@ Reply ReplyCache::Get(const std::string& key, const std::function<Computed()>& c
     try {
       if (!counts && probe_.counts && !old.fresh.sweep.empty())
         counts = probe_.counts(old.fresh.sweep);
+      const Clock::time_point started = now_();
       c = compute();
+      cost = now_() - started;
     } catch (const std::exception&) {
       c.reply = {500, "application/json", std::string("{\"error\": \"internal error\"}\n")};
     }
@@ -83,6 +90,7 @@ Reply ReplyCache::Get(const std::string& key, const std::function<Computed()>& c
     f.fresh = fresh;
     f.data_version = version;
     f.counts = counts;
+    f.cost = cost;
     f.checked_at = now_();
   }
   EvictLocked();

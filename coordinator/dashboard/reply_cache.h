@@ -1,7 +1,8 @@
 // The dashboard's shared answer cache: one answer per route and query for every client,
-// recomputed at most once a second (summaries) or once every 5 s (tables) while the DB
-// changes, kept while it does not; concurrent requests for an answer being computed wait
-// for it (single flight). Pure of HTTP and SQL: the DB is seen through a Probe.
+// recomputed at most once a second (summaries) or once every 5 s, or kCostFactor times
+// as long as it took to compute if longer (tables), while the DB changes, kept while it
+// does not; concurrent requests for an answer being computed wait for it (single
+// flight). Pure of HTTP and SQL: the DB is seen through a Probe.
 #pragma once
 
 #include <chrono>
@@ -25,7 +26,8 @@ struct Reply {
 
 // What decides how long an answer stays valid; its route fills it in. Value type.
 struct Freshness {
-  // A table (results, comparison, curves: kTableAge) rather than a summary (kSummaryAge).
+  // A table (results, comparison, curves; also the workers: kTableAge, or kCostFactor
+  // times its computing time if longer) rather than a summary (kSummaryAge).
   bool table = false;
   // It depends on more than the DB's contents (ages from now, whether a coordinator's
   // process is alive): recomputed once its age is reached, whatever the DB.
@@ -64,6 +66,10 @@ class ReplyCache {
   // A table likewise; then it is kept while its sweep's done and failed counts are the
   // same.
   static constexpr std::chrono::milliseconds kTableAge{5000};
+  // A table that took d to compute is served for at least this many times d (so that
+  // recomputing one costs at most 1/kCostFactor of a core however big the sweep, and
+  // less often on a busy machine, where computing takes longer).
+  static constexpr int kCostFactor = 50;
   // Beyond this many answers, the least recently checked ones are dropped.
   static constexpr size_t kMaxEntries = 256;
 
@@ -73,7 +79,8 @@ class ReplyCache {
   ReplyCache& operator=(const ReplyCache&) = delete;
 
   // Returns the answer for `key`: the cached one while it is valid (a summary younger
-  // than kSummaryAge, a table younger than kTableAge; older, one whose DB data version,
+  // than kSummaryAge, a table younger than kTableAge and than kCostFactor times the time
+  // its computation took (by the cache's clock); older, one whose DB data version,
   // or for a table its sweep's counts, are unchanged and that does not depend on the
   // clock), else `compute()`'s (a 5xx one is kept kSummaryAge only). While one call
   // computes or checks `key`, the others for `key` wait for its answer.
@@ -91,12 +98,15 @@ class ReplyCache {
     std::optional<int64_t> data_version;  // when it was computed
     std::optional<DoneCounts> counts;     // of fresh.sweep, read before it was computed
     Clock::time_point checked_at;         // computed, or last found still valid
+    Clock::duration cost{};               // how long its computation took
     bool busy = false;                    // a call is computing or checking it
   };
   // True when `e` (older than its age) is still valid, given the DB's version now and
   // the sweep's counts now (`*counts_now` is read only when needed).
   bool StillValid(const Entry& e, const std::optional<int64_t>& version_now,
                   std::optional<DoneCounts>* counts_now) const;
+  // How long after `checked_at` `e` is served without looking at the DB.
+  static Clock::duration Age(const Entry& e);
   void EvictLocked();
 
   Probe probe_;

@@ -120,5 +120,63 @@ TEST(DashboardApiTest, OneComputationForAllClientsUntilTheDbChanges) {
   EXPECT_EQ(api.computations(), before + 2);
 }
 
+// Finishes `job` of sweep "r": `episodes` curve rows, then done.
+void FinishJob(ResultsStore& store, const std::string& job, int64_t episodes) {
+  std::vector<EpisodeStats> rows;
+  for (int64_t e = 0; e < episodes; ++e) rows.push_back(store_test::Ep(e, 1.0, NAN));
+  ASSERT_TRUE(store.JobAssigned(job, 1, "w").ok());
+  ASSERT_TRUE(store.AppendCurve(job, rows.data(), rows.size()).ok());
+  ASSERT_TRUE(store.JobDone(job, 1, 0.5).ok());
+  ASSERT_TRUE(store.Flush().ok());
+}
+
+TEST(DashboardApiTest, ARunningSweepsSummaryCountsJobsEverySecondAndRowsEveryFive) {
+  TempDir dir;
+  const std::string path = dir.File("r.db");
+  auto store = OpenFresh(path);
+  ASSERT_TRUE(store);
+  SyntheticSweep r;
+  r.name = "r";
+  r.done = false;
+  AddSyntheticSweep(*store, r);
+  ASSERT_TRUE(store->SetSweepState("r", "running").ok());
+  ASSERT_TRUE(store->Flush().ok());
+  auto jobs = store->ListJobs("r", JobState::kPending, 100);
+  ASSERT_TRUE(jobs.ok() && jobs->size() == 12u);
+  ReplyCache::Clock::time_point t{};
+  Api api(path, nullptr, [&t] { return t; });
+  auto summary = [&] {
+    const Reply rep = api.Handle("/api/sweeps/r", {});
+    EXPECT_EQ(rep.status, 200) << rep.body;
+    return json::parse(rep.body);
+  };
+  json s = summary();
+  EXPECT_EQ(s["jobs"]["done"], 0);
+  EXPECT_EQ(s["jobs"]["pending"], 12);
+  EXPECT_EQ(s["curve_rows"], 0);
+  FinishJob(*store, (*jobs)[0].id, 20);
+  t += std::chrono::seconds(1);
+  s = summary();
+  EXPECT_EQ(s["jobs"]["done"], 1) << "the job counts: read every second";
+  EXPECT_EQ(s["jobs"]["pending"], 11);
+  EXPECT_EQ(s["curve_rows"], 0) << "the stored rows: read 1 s ago";
+  EXPECT_EQ(s["cpu_seconds"], 0.0);
+  t += std::chrono::seconds(3);
+  EXPECT_EQ(summary()["curve_rows"], 0) << "read 4 s ago";
+  t += std::chrono::seconds(1);
+  s = summary();
+  EXPECT_EQ(s["curve_rows"], 20) << "5 s after they were read";
+  EXPECT_EQ(s["cpu_seconds"], 0.5);
+  // A sweep that does not run is read whole every time.
+  FinishJob(*store, (*jobs)[1].id, 20);
+  ASSERT_TRUE(store->SetSweepState("r", "done").ok());
+  ASSERT_TRUE(store->Flush().ok());
+  t += std::chrono::seconds(1);
+  s = summary();
+  EXPECT_EQ(s["jobs"]["done"], 2);
+  EXPECT_EQ(s["curve_rows"], 40);
+  EXPECT_EQ(s["cpu_seconds"], 1.0);
+}
+
 }  // namespace
 }  // namespace dpw::dashboard

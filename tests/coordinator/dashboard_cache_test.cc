@@ -1,5 +1,5 @@
-// ReplyCache: how long answers are kept (summaries, tables, answers that depend on the
-// clock, server errors), single flight under concurrent identical requests, eviction.
+// ReplyCache: how long answers are kept (summaries, tables, costly tables, answers that
+// depend on the clock, server errors), single flight under concurrent identical requests, eviction.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -29,11 +29,14 @@ struct World {
                          }},
                    [this] { return t; }};
   int computed = 0;
+  // How long a computation takes by the fake clock.
+  milliseconds compute_time{0};
   // Gets `key`, computing "answer N" (N counts the computations) with `fresh`.
   std::string Get(const std::string& key, Freshness fresh = {}, int status = 200) {
     return cache
         .Get(key,
              [&] {
+               t += compute_time;
                Computed c;
                c.reply.status = status;
                c.reply.body = "answer " + std::to_string(++computed);
@@ -95,6 +98,48 @@ TEST(DashboardCacheTest, TablesLastFiveSecondsThenWhileTheCountsAreTheSame) {
   EXPECT_EQ(w.Get("t", Table()), "answer 4") << "a job failed";
   w.t += milliseconds(60000);
   EXPECT_EQ(w.Get("t", Table()), "answer 4") << "the sweep is over: kept while the DB is the same";
+}
+
+TEST(DashboardCacheTest, ACostlyTableIsKeptFiftyTimesAsLongAsItTookToCompute) {
+  static_assert(ReplyCache::kCostFactor == 50);
+  World w;
+  w.compute_time = milliseconds(200);  // 50 × 200 ms = 10 s
+  EXPECT_EQ(w.Get("t", Table()), "answer 1");
+  w.counts = {1, 0};
+  w.version = 2;
+  w.t += milliseconds(9999);
+  EXPECT_EQ(w.Get("t", Table()), "answer 1") << "younger than 50 times its 200 ms";
+  w.t += milliseconds(1);
+  EXPECT_EQ(w.Get("t", Table()), "answer 2");
+  w.compute_time = milliseconds(20);  // 50 × 20 ms = 1 s: the table's 5 s rule
+  w.counts = {2, 0};
+  w.version = 3;
+  w.t += milliseconds(9999);
+  EXPECT_EQ(w.Get("t", Table()), "answer 2") << "its own computation took 200 ms";
+  w.t += milliseconds(1);
+  EXPECT_EQ(w.Get("t", Table()), "answer 3");
+  w.counts = {3, 0};
+  w.version = 4;
+  w.t += milliseconds(4999);
+  EXPECT_EQ(w.Get("t", Table()), "answer 3");
+  w.t += milliseconds(1);
+  EXPECT_EQ(w.Get("t", Table()), "answer 4") << "5 s, the least age of a table";
+}
+
+TEST(DashboardCacheTest, ACostlySummaryIsStillKeptASecondOnly) {
+  World w;
+  w.compute_time = milliseconds(400);
+  EXPECT_EQ(w.Get("s"), "answer 1");
+  w.version = 2;
+  w.t += milliseconds(1000);
+  EXPECT_EQ(w.Get("s"), "answer 2") << "live progress: once a second, whatever it costs";
+  w.t += milliseconds(1000);
+  w.compute_time = milliseconds(0);
+  EXPECT_EQ(w.Get("c", Freshness{true, true, ""}), "answer 3");
+  w.t += milliseconds(4999);
+  EXPECT_EQ(w.Get("c", Freshness{true, true, ""}), "answer 3") << "the workers: a table's age";
+  w.t += milliseconds(1);
+  EXPECT_EQ(w.Get("c", Freshness{true, true, ""}), "answer 4") << "then its clock moved";
 }
 
 TEST(DashboardCacheTest, ServerErrorsAreKeptASecondOnly) {
