@@ -440,7 +440,8 @@ std::string CacheKey(const std::string& path, const Query& query) {
 }  // namespace
 
 Reply Api::Handle(const std::string& path, const Query& query) {
-  return cache_.Get(CacheKey(path, query), [&] { return Compute(path, query); });
+  // By value: a table's refresh may run on the cache's thread after this returns.
+  return cache_.Get(CacheKey(path, query), [this, path, query] { return Compute(path, query); });
 }
 
 Computed Api::Compute(const std::string& path, const Query& query) {

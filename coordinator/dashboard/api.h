@@ -9,6 +9,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "coordinator/analysis/grid_keys.h"
@@ -47,6 +48,12 @@ class Api {
 
   // How old the stored curve rows and CPU time in a running sweep's summary may be.
   static constexpr std::chrono::milliseconds kStoredRowsAge{5000};
+
+  // Tables past their age are refreshed on a thread of the cache's own that runs
+  // `on_start` first (ReplyCache::RefreshTablesInBackground). Call before serving.
+  void RefreshTablesInBackground(std::function<void()> on_start) {
+    cache_.RefreshTablesInBackground(std::move(on_start));
+  }
 
   // The cache's count of computations (for tests and benchmarks).
   int64_t computations() const { return cache_.computations(); }

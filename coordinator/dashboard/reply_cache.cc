@@ -31,11 +31,48 @@ bool ReplyCache::StillValid(const Entry& e, const std::optional<int64_t>& versio
   return *counts_now && **counts_now == *e.counts;
 }
 
+ReplyCache::~ReplyCache() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    stop_ = true;
+  }
+  queued_.notify_all();
+  if (refresher_.joinable()) refresher_.join();
+}
+
+void ReplyCache::RefreshTablesInBackground(std::function<void()> on_start) {
+  std::lock_guard<std::mutex> lock(mu_);
+  on_refresher_start_ = std::move(on_start);
+  background_ = true;
+}
+
+void ReplyCache::WaitForRefreshes() {
+  std::unique_lock<std::mutex> lock(mu_);
+  done_.wait(lock, [this] { return refreshes_ == 0; });
+}
+
+void ReplyCache::RefreshLoop() {
+  if (on_refresher_start_) on_refresher_start_();
+  std::unique_lock<std::mutex> lock(mu_);
+  for (;;) {
+    queued_.wait(lock, [this] { return stop_ || !queue_.empty(); });
+    if (stop_) return;
+    Refresh r = std::move(queue_.front());
+    queue_.pop_front();
+    const Entry old = entries_[r.key];
+    lock.unlock();
+    Update(r.key, old, r.compute);
+    lock.lock();
+    --refreshes_;
+    done_.notify_all();
+  }
+}
+
 Reply ReplyCache::Get(const std::string& key, const std::function<Computed()>& compute) {
   std::unique_lock<std::mutex> lock(mu_);
   for (;;) {
     Entry& e = entries_[key];
-    if (!e.busy && e.reply && now_() - e.checked_at < Age(e)) return *e.reply;
+    if (e.reply && (e.refreshing || (!e.busy && now_() - e.checked_at < Age(e)))) return *e.reply;
     if (!e.busy) break;
     ++waiting_;
     done_.wait(lock);
@@ -45,8 +82,22 @@ Reply ReplyCache::Get(const std::string& key, const std::function<Computed()>& c
   Entry& e = entries_[key];  // references into an unordered_map survive rehashing
   e.busy = true;
   const Entry old = e;
+  if (background_ && old.reply && old.fresh.table && old.reply->status < 500) {
+    // The refreshing thread checks it; meanwhile every call gets the answer it had.
+    e.refreshing = true;
+    queue_.push_back({key, compute});
+    ++refreshes_;
+    if (!refresher_.joinable()) refresher_ = std::thread([this] { RefreshLoop(); });
+    lock.unlock();
+    queued_.notify_one();
+    return *old.reply;
+  }
   lock.unlock();
+  return *Update(key, old, compute);
+}
 
+std::shared_ptr<const Reply> ReplyCache::Update(const std::string& key, const Entry& old,
+                                                const std::function<Computed()>& compute) {
   std::optional<int64_t> version = probe_.data_version ? probe_.data_version() : std::nullopt;
   std::optional<DoneCounts> counts;
   std::shared_ptr<const Reply> answer;
@@ -74,9 +125,10 @@ Reply ReplyCache::Get(const std::string& key, const std::function<Computed()>& c
     answer = std::make_shared<const Reply>(std::move(c.reply));
   }
 
-  lock.lock();
+  std::unique_lock<std::mutex> lock(mu_);
   Entry& f = entries_[key];
   f.busy = false;
+  f.refreshing = false;
   if (keep) {
     f.checked_at = now_();
     f.data_version = version;
@@ -96,7 +148,7 @@ Reply ReplyCache::Get(const std::string& key, const std::function<Computed()>& c
   EvictLocked();
   lock.unlock();
   done_.notify_all();
-  return *answer;
+  return answer;
 }
 
 void ReplyCache::EvictLocked() {

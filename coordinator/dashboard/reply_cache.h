@@ -8,11 +8,13 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 #include <unordered_map>
 
 namespace dpw::dashboard {
@@ -77,13 +79,25 @@ class ReplyCache {
       : probe_(std::move(probe)), now_(std::move(now)) {}
   ReplyCache(const ReplyCache&) = delete;
   ReplyCache& operator=(const ReplyCache&) = delete;
+  // Joins the refreshing thread (a refresh under way completes first).
+  ~ReplyCache();
+
+  // From now on a table past its age is refreshed on a thread of the cache's own, which
+  // runs `on_start` first (the server lowers its priority there), while every call gets
+  // the answer it replaces until it is done. Call before the first Get().
+  void RefreshTablesInBackground(std::function<void()> on_start);
+  // Blocks until no refresh is queued or under way (for tests).
+  void WaitForRefreshes();
 
   // Returns the answer for `key`: the cached one while it is valid (a summary younger
   // than kSummaryAge, a table younger than kTableAge and than kCostFactor times the time
   // its computation took (by the cache's clock); older, one whose DB data version,
   // or for a table its sweep's counts, are unchanged and that does not depend on the
   // clock), else `compute()`'s (a 5xx one is kept kSummaryAge only). While one call
-  // computes or checks `key`, the others for `key` wait for its answer.
+  // computes or checks `key`, the others for `key` wait for its answer; with
+  // RefreshTablesInBackground(), a table that has an answer is checked and computed on
+  // the refreshing thread (a copy of `compute`), and every call gets the old answer
+  // until then.
   Reply Get(const std::string& key, const std::function<Computed()>& compute);
 
   // The number of times Get() has called a `compute` (for tests and benchmarks).
@@ -100,7 +114,17 @@ class ReplyCache {
     Clock::time_point checked_at;         // computed, or last found still valid
     Clock::duration cost{};               // how long its computation took
     bool busy = false;                    // a call is computing or checking it
+    bool refreshing = false;              // busy on the refreshing thread
   };
+  struct Refresh {
+    std::string key;
+    std::function<Computed()> compute;
+  };
+  // Checks `old` (entries_[key] before it was marked busy) and, when it must, computes
+  // it again; stores and returns the answer, and wakes the waiting calls.
+  std::shared_ptr<const Reply> Update(const std::string& key, const Entry& old,
+                                      const std::function<Computed()>& compute);
+  void RefreshLoop();
   // True when `e` (older than its age) is still valid, given the DB's version now and
   // the sweep's counts now (`*counts_now` is read only when needed).
   bool StillValid(const Entry& e, const std::optional<int64_t>& version_now,
@@ -116,6 +140,13 @@ class ReplyCache {
   std::unordered_map<std::string, Entry> entries_;
   int64_t computations_ = 0;
   int64_t waiting_ = 0;
+  std::function<void()> on_refresher_start_;  // set: tables are refreshed in the background
+  bool background_ = false;
+  std::deque<Refresh> queue_;
+  int64_t refreshes_ = 0;  // queued or under way
+  bool stop_ = false;
+  std::condition_variable queued_;
+  std::thread refresher_;
 };
 
 }  // namespace dpw::dashboard

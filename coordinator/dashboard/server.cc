@@ -1,6 +1,8 @@
 #include "coordinator/dashboard/server.h"
 
 #include <httplib.h>
+#include <pthread.h>
+#include <sched.h>
 #include <sys/random.h>
 #include <sys/resource.h>
 #include <sys/syscall.h>
@@ -37,6 +39,14 @@ void YieldToTheSweep() {
   errno = 0;
   const int nice = getpriority(PRIO_PROCESS, tid);
   if (errno == 0) (void)setpriority(PRIO_PROCESS, tid, std::min(19, nice + kServerNice));
+}
+
+// Makes the calling thread run only when a core would otherwise idle (SCHED_IDLE): the
+// tables' refreshes, which can wait, never take CPU from the sweep.
+void RunWhenIdle() {
+  sched_param p{};
+  p.sched_priority = 0;
+  (void)pthread_setschedparam(pthread_self(), SCHED_IDLE, &p);
 }
 
 // Returns the token a request carries (query, bearer header or cookie), "" when none.
@@ -97,7 +107,9 @@ struct Server::Impl {
   std::thread thread;
   int port = 0;
 
-  explicit Impl(ServerOptions o) : opt(std::move(o)), api(opt.db, opt.keys_of) {}
+  explicit Impl(ServerOptions o) : opt(std::move(o)), api(opt.db, opt.keys_of) {
+    api.RefreshTablesInBackground(RunWhenIdle);
+  }
 
   // False (and a 401 sent) when a token is required and the request lacks it.
   bool Authorized(const httplib::Request& req, httplib::Response& res) {

@@ -142,6 +142,46 @@ TEST(DashboardCacheTest, ACostlySummaryIsStillKeptASecondOnly) {
   EXPECT_EQ(w.Get("c", Freshness{true, true, ""}), "answer 4") << "then its clock moved";
 }
 
+TEST(DashboardCacheTest, InTheBackgroundAStaleTableIsServedUntilItsRefreshIsDone) {
+  World w;
+  std::atomic<int> threads_started{0};
+  w.cache.RefreshTablesInBackground([&] { threads_started++; });
+  std::atomic<bool> release{true}, entered{false};
+  auto table = [&](const std::string& body) {
+    return [&, body] {
+      entered = true;
+      while (!release) std::this_thread::yield();
+      Computed c;
+      c.reply.body = body;
+      c.fresh = Table();
+      return c;
+    };
+  };
+  EXPECT_EQ(w.cache.Get("t", table("1")).body, "1") << "no answer yet: computed in the call";
+  EXPECT_EQ(threads_started.load(), 0);
+  w.counts = {1, 0};
+  w.version = 2;
+  w.t += milliseconds(5000);
+  release = false;
+  entered = false;
+  EXPECT_EQ(w.cache.Get("t", table("2")).body, "1") << "past its age: refreshed elsewhere";
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (!entered && std::chrono::steady_clock::now() < deadline) std::this_thread::yield();
+  ASSERT_TRUE(entered);
+  EXPECT_EQ(w.cache.Get("t", table("3")).body, "1") << "while it is refreshed, no call waits";
+  EXPECT_EQ(w.cache.waiting(), 0);
+  release = true;
+  w.cache.WaitForRefreshes();
+  EXPECT_EQ(w.cache.Get("t", table("4")).body, "2");
+  EXPECT_EQ(threads_started.load(), 1);
+  EXPECT_EQ(w.cache.computations(), 2);
+  // A summary is computed in the call, as before.
+  EXPECT_EQ(w.Get("s"), "answer 1");
+  w.version = 3;
+  w.t += milliseconds(1000);
+  EXPECT_EQ(w.Get("s"), "answer 2");
+}
+
 TEST(DashboardCacheTest, ServerErrorsAreKeptASecondOnly) {
   World w;
   EXPECT_EQ(w.Get("e", {}, 500), "answer 1");
