@@ -2,8 +2,8 @@
 // DB opened read-only for each request. Pure of HTTP: the server passes path and query.
 #pragma once
 
-#include <functional>
 #include <chrono>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -50,9 +50,10 @@ class Api {
   static constexpr std::chrono::milliseconds kStoredRowsAge{5000};
 
   // Tables past their age are refreshed on a thread of the cache's own that runs
-  // `on_start` first (ReplyCache::RefreshTablesInBackground). Call before serving.
-  void RefreshTablesInBackground(std::function<void()> on_start) {
-    cache_.RefreshTablesInBackground(std::move(on_start));
+  // `on_start` first, holding `owner` (ReplyCache::RefreshTablesInBackground). Call
+  // before serving.
+  void RefreshTablesInBackground(std::function<void()> on_start, std::weak_ptr<void> owner) {
+    cache_.RefreshTablesInBackground(std::move(on_start), std::move(owner));
   }
 
   // The cache's count of computations (for tests and benchmarks).

@@ -37,12 +37,22 @@ ReplyCache::~ReplyCache() {
     stop_ = true;
   }
   queued_.notify_all();
-  if (refresher_.joinable()) refresher_.join();
+  if (!refresher_.joinable()) return;
+  if (refresher_.get_id() == std::this_thread::get_id()) {
+    // The refresher let go of the last hold on the owner: it ends without touching this.
+    *gone_ = true;
+    refresher_.detach();
+  } else {
+    refresher_.join();
+  }
 }
 
-void ReplyCache::RefreshTablesInBackground(std::function<void()> on_start) {
+void ReplyCache::RefreshTablesInBackground(std::function<void()> on_start,
+                                           std::weak_ptr<void> owner) {
   std::lock_guard<std::mutex> lock(mu_);
   on_refresher_start_ = std::move(on_start);
+  owner_ = std::move(owner);
+  has_owner_ = !owner_.expired();
   background_ = true;
 }
 
@@ -53,10 +63,14 @@ void ReplyCache::WaitForRefreshes() {
 
 void ReplyCache::RefreshLoop() {
   if (on_refresher_start_) on_refresher_start_();
+  const std::shared_ptr<std::atomic<bool>> gone = gone_;
   std::unique_lock<std::mutex> lock(mu_);
   for (;;) {
     queued_.wait(lock, [this] { return stop_ || !queue_.empty(); });
     if (stop_) return;
+    // Held while refreshing: a starved refresh delays no one's destruction of the owner.
+    std::shared_ptr<void> hold;
+    if (has_owner_ && !(hold = owner_.lock())) return;
     Refresh r = std::move(queue_.front());
     queue_.pop_front();
     const Entry old = entries_[r.key];
@@ -64,7 +78,12 @@ void ReplyCache::RefreshLoop() {
     Update(r.key, old, r.compute);
     lock.lock();
     --refreshes_;
+    lock.unlock();
     done_.notify_all();
+    r.compute = nullptr;
+    hold.reset();  // may destroy the owner, and this cache with it
+    if (*gone) return;
+    lock.lock();
   }
 }
 

@@ -5,6 +5,7 @@
 // flight). Pure of HTTP and SQL: the DB is seen through a Probe.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -84,8 +85,11 @@ class ReplyCache {
 
   // From now on a table past its age is refreshed on a thread of the cache's own, which
   // runs `on_start` first (the server lowers its priority there), while every call gets
-  // the answer it replaces until it is done. Call before the first Get().
-  void RefreshTablesInBackground(std::function<void()> on_start);
+  // the answer it replaces until it is done. A refresh holds `owner` (when given: what
+  // owns this cache), so that destroying the owner never waits for a refresh that its
+  // priority starves: the refresh completes first, then the owner goes. Call before
+  // the first Get().
+  void RefreshTablesInBackground(std::function<void()> on_start, std::weak_ptr<void> owner = {});
   // Blocks until no refresh is queued or under way (for tests).
   void WaitForRefreshes();
 
@@ -140,7 +144,11 @@ class ReplyCache {
   std::unordered_map<std::string, Entry> entries_;
   int64_t computations_ = 0;
   int64_t waiting_ = 0;
-  std::function<void()> on_refresher_start_;  // set: tables are refreshed in the background
+  std::function<void()> on_refresher_start_;
+  std::weak_ptr<void> owner_;
+  bool has_owner_ = false;
+  // Set when the refresher destroyed this cache (then it touches nothing of it).
+  std::shared_ptr<std::atomic<bool>> gone_ = std::make_shared<std::atomic<bool>>(false);
   bool background_ = false;
   std::deque<Refresh> queue_;
   int64_t refreshes_ = 0;  // queued or under way

@@ -107,9 +107,7 @@ struct Server::Impl {
   std::thread thread;
   int port = 0;
 
-  explicit Impl(ServerOptions o) : opt(std::move(o)), api(opt.db, opt.keys_of) {
-    api.RefreshTablesInBackground(RunWhenIdle);
-  }
+  explicit Impl(ServerOptions o) : opt(std::move(o)), api(opt.db, opt.keys_of) {}
 
   // False (and a 401 sent) when a token is required and the request lacks it.
   bool Authorized(const httplib::Request& req, httplib::Response& res) {
@@ -160,7 +158,7 @@ struct Server::Impl {
   }
 };
 
-Server::Server(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Server::Server(std::shared_ptr<Impl> impl) : impl_(std::move(impl)) {}
 
 Server::~Server() { Stop(); }
 
@@ -170,8 +168,9 @@ StatusOr<std::unique_ptr<Server>> Server::Start(ServerOptions opt) {
     if (!t.ok()) return t.status();
     opt.token = *t;
   }
-  auto impl = std::make_unique<Impl>(std::move(opt));
+  auto impl = std::make_shared<Impl>(std::move(opt));
   Impl& m = *impl;
+  m.api.RefreshTablesInBackground(RunWhenIdle, impl);
   m.Routes();
   m.http.new_task_queue = [] { return new httplib::ThreadPool(kServerThreads); };
   // A client that stops reading or writing frees its thread after this long.

@@ -47,8 +47,9 @@ class Server {
 
  private:
   struct Impl;
-  explicit Server(std::unique_ptr<Impl> impl);
-  std::unique_ptr<Impl> impl_;
+  explicit Server(std::shared_ptr<Impl> impl);
+  // Shared with a table refresh under way (it lets go when done; see ReplyCache).
+  std::shared_ptr<Impl> impl_;
 };
 
 }  // namespace dpw::dashboard

@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
@@ -180,6 +181,42 @@ TEST(DashboardCacheTest, InTheBackgroundAStaleTableIsServedUntilItsRefreshIsDone
   w.version = 3;
   w.t += milliseconds(1000);
   EXPECT_EQ(w.Get("s"), "answer 2");
+}
+
+TEST(DashboardCacheTest, DroppingTheOwnerNeverWaitsForARefresh) {
+  std::atomic<bool> destroyed{false}, release{true}, entered{false};
+  struct Owner {
+    std::atomic<bool>* destroyed = nullptr;
+    World w;
+    ~Owner() { *destroyed = true; }
+  };
+  auto owner = std::make_shared<Owner>();
+  owner->destroyed = &destroyed;
+  owner->w.cache.RefreshTablesInBackground(nullptr, owner);
+  auto table = [&](const std::string& body) {
+    return [&, body] {
+      entered = true;
+      while (!release) std::this_thread::yield();
+      Computed c;
+      c.reply.body = body;
+      c.fresh = Table();
+      return c;
+    };
+  };
+  EXPECT_EQ(owner->w.cache.Get("t", table("1")).body, "1");
+  release = false;
+  entered = false;
+  owner->w.version = 2;
+  owner->w.t += milliseconds(5000);
+  EXPECT_EQ(owner->w.cache.Get("t", table("2")).body, "1");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (!entered && std::chrono::steady_clock::now() < deadline) std::this_thread::yield();
+  ASSERT_TRUE(entered);
+  owner.reset();  // returns at once: the refresh holds the owner
+  EXPECT_FALSE(destroyed) << "the refresh under way holds it";
+  release = true;
+  while (!destroyed && std::chrono::steady_clock::now() < deadline) std::this_thread::yield();
+  EXPECT_TRUE(destroyed) << "the refresh done, the owner went with its last hold";
 }
 
 TEST(DashboardCacheTest, ServerErrorsAreKeptASecondOnly) {
