@@ -56,6 +56,9 @@ class Api {
     cache_.RefreshTablesInBackground(std::move(on_start), std::move(owner));
   }
 
+  // Stops refreshing tables, waiting up to `limit` for a refresh under way.
+  void StopRefreshing(std::chrono::milliseconds limit) { cache_.StopRefreshing(limit); }
+
   // The cache's count of computations (for tests and benchmarks).
   int64_t computations() const { return cache_.computations(); }
 

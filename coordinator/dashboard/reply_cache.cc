@@ -61,6 +61,15 @@ void ReplyCache::WaitForRefreshes() {
   done_.wait(lock, [this] { return refreshes_ == 0; });
 }
 
+void ReplyCache::StopRefreshing(std::chrono::milliseconds limit) {
+  std::unique_lock<std::mutex> lock(mu_);
+  stop_ = true;
+  refreshes_ -= static_cast<int64_t>(queue_.size());
+  queue_.clear();
+  queued_.notify_all();
+  done_.wait_for(lock, limit, [this] { return refreshes_ == 0; });
+}
+
 void ReplyCache::RefreshLoop() {
   if (on_refresher_start_) on_refresher_start_();
   const std::shared_ptr<std::atomic<bool>> gone = gone_;
@@ -101,7 +110,7 @@ Reply ReplyCache::Get(const std::string& key, const std::function<Computed()>& c
   Entry& e = entries_[key];  // references into an unordered_map survive rehashing
   e.busy = true;
   const Entry old = e;
-  if (background_ && old.reply && old.fresh.table && old.reply->status < 500) {
+  if (background_ && !stop_ && old.reply && old.fresh.table && old.reply->status < 500) {
     // The refreshing thread checks it; meanwhile every call gets the answer it had.
     e.refreshing = true;
     queue_.push_back({key, compute});

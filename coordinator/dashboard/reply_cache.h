@@ -92,6 +92,9 @@ class ReplyCache {
   void RefreshTablesInBackground(std::function<void()> on_start, std::weak_ptr<void> owner = {});
   // Blocks until no refresh is queued or under way (for tests).
   void WaitForRefreshes();
+  // Drops the queued refreshes and waits up to `limit` for the one under way (a server
+  // stopping: beyond that it completes on its own, holding the owner).
+  void StopRefreshing(std::chrono::milliseconds limit);
 
   // Returns the answer for `key`: the cached one while it is valid (a summary younger
   // than kSummaryAge, a table younger than kTableAge and than kCostFactor times the time

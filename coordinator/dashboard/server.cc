@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <thread>
 #include <utility>
@@ -205,6 +206,8 @@ void Server::Stop() {
   if (!impl_ || !impl_->thread.joinable()) return;
   impl_->http.stop();
   impl_->thread.join();
+  // A refresh its SCHED_IDLE priority starves is not waited for long (it holds impl_).
+  impl_->api.StopRefreshing(std::chrono::seconds(2));
 }
 
 }  // namespace dpw::dashboard

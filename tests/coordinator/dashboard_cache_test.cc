@@ -219,6 +219,36 @@ TEST(DashboardCacheTest, DroppingTheOwnerNeverWaitsForARefresh) {
   EXPECT_TRUE(destroyed) << "the refresh done, the owner went with its last hold";
 }
 
+TEST(DashboardCacheTest, StoppingWaitsForARefreshOnlySoLong) {
+  World w;
+  w.cache.RefreshTablesInBackground(nullptr);
+  std::atomic<bool> release{true}, entered{false};
+  auto table = [&](const std::string& body) {
+    return [&, body] {
+      entered = true;
+      while (!release) std::this_thread::yield();
+      Computed c;
+      c.reply.body = body;
+      c.fresh = Table();
+      return c;
+    };
+  };
+  EXPECT_EQ(w.cache.Get("t", table("1")).body, "1");
+  release = false;
+  entered = false;
+  w.version = 2;
+  w.t += milliseconds(5000);
+  EXPECT_EQ(w.cache.Get("t", table("2")).body, "1");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (!entered && std::chrono::steady_clock::now() < deadline) std::this_thread::yield();
+  ASSERT_TRUE(entered);
+  w.cache.StopRefreshing(milliseconds(10));  // returns though the refresh is stuck
+  EXPECT_EQ(w.Get("u", Table()), "answer 1") << "stopped: a new table is computed in the call";
+  release = true;
+  w.cache.WaitForRefreshes();
+  EXPECT_EQ(w.cache.Get("t", table("4")).body, "2") << "the refresh under way completed";
+}
+
 TEST(DashboardCacheTest, ServerErrorsAreKeptASecondOnly) {
   World w;
   EXPECT_EQ(w.Get("e", {}, 500), "answer 1");
