@@ -1,8 +1,6 @@
 #include "coordinator/dashboard/server.h"
 
 #include <httplib.h>
-#include <pthread.h>
-#include <sched.h>
 #include <sys/random.h>
 #include <sys/resource.h>
 #include <sys/syscall.h>
@@ -40,14 +38,6 @@ void YieldToTheSweep() {
   errno = 0;
   const int nice = getpriority(PRIO_PROCESS, tid);
   if (errno == 0) (void)setpriority(PRIO_PROCESS, tid, std::min(19, nice + kServerNice));
-}
-
-// Makes the calling thread run only when a core would otherwise idle (SCHED_IDLE): the
-// tables' refreshes, which can wait, never take CPU from the sweep.
-void RunWhenIdle() {
-  sched_param p{};
-  p.sched_priority = 0;
-  (void)pthread_setschedparam(pthread_self(), SCHED_IDLE, &p);
 }
 
 // Returns the token a request carries (query, bearer header or cookie), "" when none.
@@ -171,7 +161,10 @@ StatusOr<std::unique_ptr<Server>> Server::Start(ServerOptions opt) {
   }
   auto impl = std::make_shared<Impl>(std::move(opt));
   Impl& m = *impl;
-  m.api.RefreshTablesInBackground(RunWhenIdle, impl);
+  // The refreshing thread inherits the serving thread's priority that starts it. Not
+  // SCHED_IDLE: it shares locks with the serving threads (the cache's, the DB probe's),
+  // and one starved while holding them stalled every request (the page's counts too).
+  m.api.RefreshTablesInBackground(nullptr, impl);
   m.Routes();
   m.http.new_task_queue = [] { return new httplib::ThreadPool(kServerThreads); };
   // A client that stops reading or writing frees its thread after this long.
@@ -206,7 +199,7 @@ void Server::Stop() {
   if (!impl_ || !impl_->thread.joinable()) return;
   impl_->http.stop();
   impl_->thread.join();
-  // A refresh its SCHED_IDLE priority starves is not waited for long (it holds impl_).
+  // A refresh that a busy machine starves is not waited for long (it holds impl_).
   impl_->api.StopRefreshing(std::chrono::seconds(2));
 }
 
