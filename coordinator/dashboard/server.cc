@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <thread>
 #include <utility>
@@ -148,7 +149,7 @@ struct Server::Impl {
   }
 };
 
-Server::Server(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Server::Server(std::shared_ptr<Impl> impl) : impl_(std::move(impl)) {}
 
 Server::~Server() { Stop(); }
 
@@ -158,8 +159,12 @@ StatusOr<std::unique_ptr<Server>> Server::Start(ServerOptions opt) {
     if (!t.ok()) return t.status();
     opt.token = *t;
   }
-  auto impl = std::make_unique<Impl>(std::move(opt));
+  auto impl = std::make_shared<Impl>(std::move(opt));
   Impl& m = *impl;
+  // The refreshing thread inherits the serving thread's priority that starts it. Not
+  // SCHED_IDLE: it shares locks with the serving threads (the cache's, the DB probe's),
+  // and one starved while holding them stalled every request (the page's counts too).
+  m.api.RefreshTablesInBackground(nullptr, impl);
   m.Routes();
   m.http.new_task_queue = [] { return new httplib::ThreadPool(kServerThreads); };
   // A client that stops reading or writing frees its thread after this long.
@@ -194,6 +199,8 @@ void Server::Stop() {
   if (!impl_ || !impl_->thread.joinable()) return;
   impl_->http.stop();
   impl_->thread.join();
+  // A refresh that a busy machine starves is not waited for long (it holds impl_).
+  impl_->api.StopRefreshing(std::chrono::seconds(2));
 }
 
 }  // namespace dpw::dashboard

@@ -1,9 +1,10 @@
-// ReplyCache: how long answers are kept (summaries, tables, answers that depend on the
-// clock, server errors), single flight under concurrent identical requests, eviction.
+// ReplyCache: how long answers are kept (summaries, tables, costly tables, answers that
+// depend on the clock, server errors), single flight under concurrent identical requests, eviction.
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <chrono>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
@@ -29,11 +30,14 @@ struct World {
                          }},
                    [this] { return t; }};
   int computed = 0;
+  // How long a computation takes by the fake clock.
+  milliseconds compute_time{0};
   // Gets `key`, computing "answer N" (N counts the computations) with `fresh`.
   std::string Get(const std::string& key, Freshness fresh = {}, int status = 200) {
     return cache
         .Get(key,
              [&] {
+               t += compute_time;
                Computed c;
                c.reply.status = status;
                c.reply.body = "answer " + std::to_string(++computed);
@@ -95,6 +99,154 @@ TEST(DashboardCacheTest, TablesLastFiveSecondsThenWhileTheCountsAreTheSame) {
   EXPECT_EQ(w.Get("t", Table()), "answer 4") << "a job failed";
   w.t += milliseconds(60000);
   EXPECT_EQ(w.Get("t", Table()), "answer 4") << "the sweep is over: kept while the DB is the same";
+}
+
+TEST(DashboardCacheTest, ACostlyTableIsKeptFiftyTimesAsLongAsItTookToCompute) {
+  static_assert(ReplyCache::kCostFactor == 50);
+  World w;
+  w.compute_time = milliseconds(200);  // 50 × 200 ms = 10 s
+  EXPECT_EQ(w.Get("t", Table()), "answer 1");
+  w.counts = {1, 0};
+  w.version = 2;
+  w.t += milliseconds(9999);
+  EXPECT_EQ(w.Get("t", Table()), "answer 1") << "younger than 50 times its 200 ms";
+  w.t += milliseconds(1);
+  EXPECT_EQ(w.Get("t", Table()), "answer 2");
+  w.compute_time = milliseconds(20);  // 50 × 20 ms = 1 s: the table's 5 s rule
+  w.counts = {2, 0};
+  w.version = 3;
+  w.t += milliseconds(9999);
+  EXPECT_EQ(w.Get("t", Table()), "answer 2") << "its own computation took 200 ms";
+  w.t += milliseconds(1);
+  EXPECT_EQ(w.Get("t", Table()), "answer 3");
+  w.counts = {3, 0};
+  w.version = 4;
+  w.t += milliseconds(4999);
+  EXPECT_EQ(w.Get("t", Table()), "answer 3");
+  w.t += milliseconds(1);
+  EXPECT_EQ(w.Get("t", Table()), "answer 4") << "5 s, the least age of a table";
+}
+
+TEST(DashboardCacheTest, ACostlySummaryIsStillKeptASecondOnly) {
+  World w;
+  w.compute_time = milliseconds(400);
+  EXPECT_EQ(w.Get("s"), "answer 1");
+  w.version = 2;
+  w.t += milliseconds(1000);
+  EXPECT_EQ(w.Get("s"), "answer 2") << "live progress: once a second, whatever it costs";
+  w.t += milliseconds(1000);
+  w.compute_time = milliseconds(0);
+  EXPECT_EQ(w.Get("c", Freshness{true, true, ""}), "answer 3");
+  w.t += milliseconds(4999);
+  EXPECT_EQ(w.Get("c", Freshness{true, true, ""}), "answer 3") << "the workers: a table's age";
+  w.t += milliseconds(1);
+  EXPECT_EQ(w.Get("c", Freshness{true, true, ""}), "answer 4") << "then its clock moved";
+}
+
+TEST(DashboardCacheTest, InTheBackgroundAStaleTableIsServedUntilItsRefreshIsDone) {
+  World w;
+  std::atomic<int> threads_started{0};
+  w.cache.RefreshTablesInBackground([&] { threads_started++; });
+  std::atomic<bool> release{true}, entered{false};
+  auto table = [&](const std::string& body) {
+    return [&, body] {
+      entered = true;
+      while (!release) std::this_thread::yield();
+      Computed c;
+      c.reply.body = body;
+      c.fresh = Table();
+      return c;
+    };
+  };
+  EXPECT_EQ(w.cache.Get("t", table("1")).body, "1") << "no answer yet: computed in the call";
+  EXPECT_EQ(threads_started.load(), 0);
+  w.counts = {1, 0};
+  w.version = 2;
+  w.t += milliseconds(5000);
+  release = false;
+  entered = false;
+  EXPECT_EQ(w.cache.Get("t", table("2")).body, "1") << "past its age: refreshed elsewhere";
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (!entered && std::chrono::steady_clock::now() < deadline) std::this_thread::yield();
+  ASSERT_TRUE(entered);
+  EXPECT_EQ(w.cache.Get("t", table("3")).body, "1") << "while it is refreshed, no call waits";
+  EXPECT_EQ(w.cache.waiting(), 0);
+  release = true;
+  w.cache.WaitForRefreshes();
+  EXPECT_EQ(w.cache.Get("t", table("4")).body, "2");
+  EXPECT_EQ(threads_started.load(), 1);
+  EXPECT_EQ(w.cache.computations(), 2);
+  // A summary is computed in the call, as before.
+  EXPECT_EQ(w.Get("s"), "answer 1");
+  w.version = 3;
+  w.t += milliseconds(1000);
+  EXPECT_EQ(w.Get("s"), "answer 2");
+}
+
+TEST(DashboardCacheTest, DroppingTheOwnerNeverWaitsForARefresh) {
+  std::atomic<bool> destroyed{false}, release{true}, entered{false};
+  struct Owner {
+    std::atomic<bool>* destroyed = nullptr;
+    World w;
+    ~Owner() { *destroyed = true; }
+  };
+  auto owner = std::make_shared<Owner>();
+  owner->destroyed = &destroyed;
+  owner->w.cache.RefreshTablesInBackground(nullptr, owner);
+  auto table = [&](const std::string& body) {
+    return [&, body] {
+      entered = true;
+      while (!release) std::this_thread::yield();
+      Computed c;
+      c.reply.body = body;
+      c.fresh = Table();
+      return c;
+    };
+  };
+  EXPECT_EQ(owner->w.cache.Get("t", table("1")).body, "1");
+  release = false;
+  entered = false;
+  owner->w.version = 2;
+  owner->w.t += milliseconds(5000);
+  EXPECT_EQ(owner->w.cache.Get("t", table("2")).body, "1");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (!entered && std::chrono::steady_clock::now() < deadline) std::this_thread::yield();
+  ASSERT_TRUE(entered);
+  owner.reset();  // returns at once: the refresh holds the owner
+  EXPECT_FALSE(destroyed) << "the refresh under way holds it";
+  release = true;
+  while (!destroyed && std::chrono::steady_clock::now() < deadline) std::this_thread::yield();
+  EXPECT_TRUE(destroyed) << "the refresh done, the owner went with its last hold";
+}
+
+TEST(DashboardCacheTest, StoppingWaitsForARefreshOnlySoLong) {
+  World w;
+  w.cache.RefreshTablesInBackground(nullptr);
+  std::atomic<bool> release{true}, entered{false};
+  auto table = [&](const std::string& body) {
+    return [&, body] {
+      entered = true;
+      while (!release) std::this_thread::yield();
+      Computed c;
+      c.reply.body = body;
+      c.fresh = Table();
+      return c;
+    };
+  };
+  EXPECT_EQ(w.cache.Get("t", table("1")).body, "1");
+  release = false;
+  entered = false;
+  w.version = 2;
+  w.t += milliseconds(5000);
+  EXPECT_EQ(w.cache.Get("t", table("2")).body, "1");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (!entered && std::chrono::steady_clock::now() < deadline) std::this_thread::yield();
+  ASSERT_TRUE(entered);
+  w.cache.StopRefreshing(milliseconds(10));  // returns though the refresh is stuck
+  EXPECT_EQ(w.Get("u", Table()), "answer 1") << "stopped: a new table is computed in the call";
+  release = true;
+  w.cache.WaitForRefreshes();
+  EXPECT_EQ(w.cache.Get("t", table("4")).body, "2") << "the refresh under way completed";
 }
 
 TEST(DashboardCacheTest, ServerErrorsAreKeptASecondOnly) {
