@@ -196,11 +196,16 @@ StatusOr<Db> OpenReadOnly(const std::string& path, bool immutable) {
   Db db = std::move(opened).value();
   if (const int rc = sqlite3_busy_timeout(db.get(), kBusyTimeoutMs); rc != SQLITE_OK)
     return db.Error(rc, "busy_timeout");
-  // Readers (reports, the dashboard) map the file instead of copying every page they
-  // scan through read(2), and keep 64 MiB of pages as the writer does.
-  if (Status st = db.Exec("PRAGMA mmap_size = 268435456; PRAGMA cache_size = -65536"); !st.ok())
-    return st;
   return db;
+}
+
+// Lets a read-only connection that has read its DB (reports, the dashboard) map the file
+// instead of copying every page it scans through read(2), and keep 64 MiB of pages as
+// the writer does. Only after a first read: the pragma reads the file, and on a
+// read-only file system without a -shm that read must first fail the way the immutable
+// fallback recognises.
+Status MapForReading(const Db& db) {
+  return db.Exec("PRAGMA mmap_size = 268435456; PRAGMA cache_size = -65536");
 }
 
 // Returns the size of `file`, -1 when it does not exist.
@@ -456,6 +461,7 @@ StatusOr<std::unique_ptr<ResultsStore>> ResultsStore::Open(const std::string& pa
                                   " is older than this build's (" +
                                   std::to_string(kStoreSchemaVersion) +
                                   "); open it read-write once to upgrade it");
+      STORE_RETURN_IF_ERROR(MapForReading(*ro));
       impl->db = std::move(ro).value();
       return std::unique_ptr<ResultsStore>(new ResultsStore(std::move(impl)));
     }
