@@ -16,9 +16,13 @@ namespace fs = std::filesystem;
 using testing::ProcessResult;
 using testing::RunProcess;
 
+// Runs dpw-worker with `args`. Under the sanitizers without LeakSanitizer: its tracer
+// crashed stopping a render process's threads at exit ("Tracer caught signal 11", 2 of 2
+// runs of ZeroEpisodes… in one clang build, once under GCC); leaks of in-process
+// rendering are still checked by room3d_renderer_test and room3d_media_test.
 ProcessResult Worker(std::vector<std::string> args) {
   args.insert(args.begin(), DPW_WORKER_BIN);
-  return RunProcess(args);
+  return RunProcess(args, {{"ASAN_OPTIONS", "detect_leaks=0"}});
 }
 
 std::string Head(const fs::path& p, size_t n) {
