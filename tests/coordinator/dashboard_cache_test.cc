@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <string>
 #include <thread>
@@ -143,37 +144,52 @@ TEST(DashboardCacheTest, ACostlySummaryIsStillKeptASecondOnly) {
   EXPECT_EQ(w.Get("c", Freshness{true, true, ""}), "answer 4") << "then its clock moved";
 }
 
+// A table computation that, once closed, blocks the thread computing it until opened.
+struct GatedTable {
+  std::atomic<bool> open{true}, entered{false};
+  // Blocks the next computations until Open().
+  void Close() {
+    open = false;
+    entered = false;
+  }
+  void Open() { open = true; }
+  // Waits up to 30 s for a computation to start; returns whether one did.
+  bool WaitUntilEntered() const {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    while (!entered && std::chrono::steady_clock::now() < deadline) std::this_thread::yield();
+    return entered;
+  }
+  // A computation of a table answering `body`.
+  std::function<Computed()> Table(const std::string& body) {
+    return [this, body] {
+      entered = true;
+      while (!open) std::this_thread::yield();
+      Computed c;
+      c.reply.body = body;
+      c.fresh = dashboard::Table();
+      return c;
+    };
+  }
+};
+
 TEST(DashboardCacheTest, InTheBackgroundAStaleTableIsServedUntilItsRefreshIsDone) {
   World w;
   std::atomic<int> threads_started{0};
   w.cache.RefreshTablesInBackground([&] { threads_started++; });
-  std::atomic<bool> release{true}, entered{false};
-  auto table = [&](const std::string& body) {
-    return [&, body] {
-      entered = true;
-      while (!release) std::this_thread::yield();
-      Computed c;
-      c.reply.body = body;
-      c.fresh = Table();
-      return c;
-    };
-  };
-  EXPECT_EQ(w.cache.Get("t", table("1")).body, "1") << "no answer yet: computed in the call";
+  GatedTable gate;
+  EXPECT_EQ(w.cache.Get("t", gate.Table("1")).body, "1") << "no answer yet: computed in the call";
   EXPECT_EQ(threads_started.load(), 0);
   w.counts = {1, 0};
   w.version = 2;
   w.t += milliseconds(5000);
-  release = false;
-  entered = false;
-  EXPECT_EQ(w.cache.Get("t", table("2")).body, "1") << "past its age: refreshed elsewhere";
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  while (!entered && std::chrono::steady_clock::now() < deadline) std::this_thread::yield();
-  ASSERT_TRUE(entered);
-  EXPECT_EQ(w.cache.Get("t", table("3")).body, "1") << "while it is refreshed, no call waits";
+  gate.Close();
+  EXPECT_EQ(w.cache.Get("t", gate.Table("2")).body, "1") << "past its age: refreshed elsewhere";
+  ASSERT_TRUE(gate.WaitUntilEntered());
+  EXPECT_EQ(w.cache.Get("t", gate.Table("3")).body, "1") << "while it is refreshed, no call waits";
   EXPECT_EQ(w.cache.waiting(), 0);
-  release = true;
+  gate.Open();
   w.cache.WaitForRefreshes();
-  EXPECT_EQ(w.cache.Get("t", table("4")).body, "2");
+  EXPECT_EQ(w.cache.Get("t", gate.Table("4")).body, "2");
   EXPECT_EQ(threads_started.load(), 1);
   EXPECT_EQ(w.cache.computations(), 2);
   // A summary is computed in the call, as before.
@@ -184,7 +200,8 @@ TEST(DashboardCacheTest, InTheBackgroundAStaleTableIsServedUntilItsRefreshIsDone
 }
 
 TEST(DashboardCacheTest, DroppingTheOwnerNeverWaitsForARefresh) {
-  std::atomic<bool> destroyed{false}, release{true}, entered{false};
+  std::atomic<bool> destroyed{false};
+  GatedTable gate;
   struct Owner {
     std::atomic<bool>* destroyed = nullptr;
     World w;
@@ -193,28 +210,16 @@ TEST(DashboardCacheTest, DroppingTheOwnerNeverWaitsForARefresh) {
   auto owner = std::make_shared<Owner>();
   owner->destroyed = &destroyed;
   owner->w.cache.RefreshTablesInBackground(nullptr, owner);
-  auto table = [&](const std::string& body) {
-    return [&, body] {
-      entered = true;
-      while (!release) std::this_thread::yield();
-      Computed c;
-      c.reply.body = body;
-      c.fresh = Table();
-      return c;
-    };
-  };
-  EXPECT_EQ(owner->w.cache.Get("t", table("1")).body, "1");
-  release = false;
-  entered = false;
+  EXPECT_EQ(owner->w.cache.Get("t", gate.Table("1")).body, "1");
+  gate.Close();
   owner->w.version = 2;
   owner->w.t += milliseconds(5000);
-  EXPECT_EQ(owner->w.cache.Get("t", table("2")).body, "1");
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  while (!entered && std::chrono::steady_clock::now() < deadline) std::this_thread::yield();
-  ASSERT_TRUE(entered);
+  EXPECT_EQ(owner->w.cache.Get("t", gate.Table("2")).body, "1");
+  ASSERT_TRUE(gate.WaitUntilEntered());
   owner.reset();  // returns at once: the refresh holds the owner
   EXPECT_FALSE(destroyed) << "the refresh under way holds it";
-  release = true;
+  gate.Open();
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
   while (!destroyed && std::chrono::steady_clock::now() < deadline) std::this_thread::yield();
   EXPECT_TRUE(destroyed) << "the refresh done, the owner went with its last hold";
 }
@@ -222,31 +227,18 @@ TEST(DashboardCacheTest, DroppingTheOwnerNeverWaitsForARefresh) {
 TEST(DashboardCacheTest, StoppingWaitsForARefreshOnlySoLong) {
   World w;
   w.cache.RefreshTablesInBackground(nullptr);
-  std::atomic<bool> release{true}, entered{false};
-  auto table = [&](const std::string& body) {
-    return [&, body] {
-      entered = true;
-      while (!release) std::this_thread::yield();
-      Computed c;
-      c.reply.body = body;
-      c.fresh = Table();
-      return c;
-    };
-  };
-  EXPECT_EQ(w.cache.Get("t", table("1")).body, "1");
-  release = false;
-  entered = false;
+  GatedTable gate;
+  EXPECT_EQ(w.cache.Get("t", gate.Table("1")).body, "1");
+  gate.Close();
   w.version = 2;
   w.t += milliseconds(5000);
-  EXPECT_EQ(w.cache.Get("t", table("2")).body, "1");
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  while (!entered && std::chrono::steady_clock::now() < deadline) std::this_thread::yield();
-  ASSERT_TRUE(entered);
+  EXPECT_EQ(w.cache.Get("t", gate.Table("2")).body, "1");
+  ASSERT_TRUE(gate.WaitUntilEntered());
   w.cache.StopRefreshing(milliseconds(10));  // returns though the refresh is stuck
   EXPECT_EQ(w.Get("u", Table()), "answer 1") << "stopped: a new table is computed in the call";
-  release = true;
+  gate.Open();
   w.cache.WaitForRefreshes();
-  EXPECT_EQ(w.cache.Get("t", table("4")).body, "2") << "the refresh under way completed";
+  EXPECT_EQ(w.cache.Get("t", gate.Table("4")).body, "2") << "the refresh under way completed";
 }
 
 TEST(DashboardCacheTest, ServerErrorsAreKeptASecondOnly) {
