@@ -14,7 +14,7 @@ target_link_libraries(dpw_coordinator_intake PUBLIC dpw_idl dpw_common)
 
 # The coordinator proper: DDS edge, local workers, progress, the event loop, the
 # commands (commands/, one file each). (envs only for validating task names and parameters.)
-add_library(dpw_coordinator
+set(DPW_COMMAND_SOURCES
   commands/cli.cc
   commands/commands.cc
   commands/compare_command.cc
@@ -33,18 +33,15 @@ add_library(dpw_coordinator
   commands/status_command.cc
   commands/sweep_command.cc
   commands/tag_command.cc
+)
+add_library(dpw_coordinator
+  ${DPW_COMMAND_SOURCES}
   dds_edge.cc
   local_workers.cc
   progress.cc
   sweep_runner.cc
 )
-dpw_cold_sources(
-  commands/cli.cc commands/commands.cc commands/compare_command.cc commands/dashboard_command.cc
-  commands/delete_command.cc commands/export_command.cc commands/lifecycle.cc
-  commands/list_command.cc commands/note_command.cc commands/plot_command.cc
-  commands/results_command.cc commands/resume_command.cc commands/run_session.cc
-  commands/security_command.cc commands/show_command.cc commands/status_command.cc
-  commands/sweep_command.cc commands/tag_command.cc main.cc)
+dpw_cold_sources(${DPW_COMMAND_SOURCES} main.cc)
 target_link_libraries(dpw_coordinator PUBLIC dpw_scheduler dpw_coordinator_intake dpw_dashboard dpw_analysis dpw_store dpw_idl dpw_envs dpw_security dpw_common
                                       CLI11::CLI11 PRIVATE nlohmann_json::nlohmann_json)
 
