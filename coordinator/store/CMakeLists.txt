@@ -1,6 +1,7 @@
 # store: the SQLite results DB (docs/design.md §8) — all of the project's SQL.
 add_library(dpw_store
   results_store.cc
+  store_counts.cc
   store_curves.cc
   store_jobs.cc
   store_reader.cc

@@ -319,6 +319,18 @@ Status ResultsStore::Impl::PrepareHotPath() {
       {&worker_jobs_done,
        "UPDATE workers SET jobs_done = COALESCE(jobs_done, 0) + ?2 WHERE id = ?1"},
       {&worker_left, "UPDATE workers SET sweep = NULL WHERE id = ?1"},
+      {&touch_job,
+       "SELECT state, COALESCE(cpu_seconds, 0), COALESCE(worker, '') FROM jobs WHERE id = ?1"},
+      {&touch_sweeps, "SELECT sweep FROM sweep_jobs WHERE job_id = ?1"},
+      {&counts_add,
+       "INSERT INTO sweep_counts(sweep, pending, running, done, failed, cpu_seconds, episodes) "
+       "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7) ON CONFLICT(sweep) DO UPDATE SET "
+       "pending = pending + excluded.pending, running = running + excluded.running, "
+       "done = done + excluded.done, failed = failed + excluded.failed, "
+       "cpu_seconds = cpu_seconds + excluded.cpu_seconds, episodes = episodes + excluded.episodes"},
+      {&worker_done_add,
+       "INSERT INTO sweep_worker_done(sweep, worker, done) VALUES (?1, ?2, ?3) "
+       "ON CONFLICT(sweep, worker) DO UPDATE SET done = done + excluded.done"},
       {&record_failure,
        "INSERT INTO attempt_failures(job, attempt, worker, error, at) SELECT key, attempts, "
        "worker, ?3, " STORE_SQL_NOW " FROM jobs WHERE id = ?1 AND ?2 > failures "
@@ -342,6 +354,7 @@ Status ResultsStore::Impl::Begin() {
   if (in_txn) return Status::Ok();
   STORE_RETURN_IF_ERROR(RequireWritable());
   STORE_RETURN_IF_ERROR(begin.Run());
+  ForgetCounts();  // anything counted belonged to a transaction that is gone
   in_txn = true;
   txn_start = std::chrono::steady_clock::now();
   txn_statements = 0;
@@ -350,6 +363,7 @@ Status ResultsStore::Impl::Begin() {
 
 Status ResultsStore::Impl::Commit() {
   if (!in_txn) return Status::Ok();
+  if (!count_deltas.empty() || !worker_done.empty()) STORE_RETURN_IF_ERROR(WriteCounts());
   Status st = commit.Run();
   // A COMMIT that failed but left the transaction open (SQLITE_BUSY) may be retried by
   // the next Flush(); otherwise SQLite has rolled it back.
@@ -359,6 +373,7 @@ Status ResultsStore::Impl::Commit() {
 
 void ResultsStore::Impl::Rollback() {
   in_txn = false;
+  ForgetCounts();
   if (!db.autocommit()) {
     // Nothing more to do if it fails: the connection reports the error on its next use.
     (void)rollback.Run();
@@ -379,7 +394,9 @@ Status ResultsStore::Impl::DeleteCurve(const std::string& id, int64_t from) {
   STORE_RETURN_IF_ERROR(delete_curve.BindInt(2, from));
   Status st = delete_curve.Run();
   Counted();
-  if (!st.ok() || from > 0) return st;
+  if (!st.ok()) return st;
+  STORE_RETURN_IF_ERROR(CountEpisodes(id, -static_cast<int64_t>(sqlite3_changes(db.get()))));
+  if (from > 0) return st;
   return DeleteCheckpoint(id);
 }
 

@@ -23,8 +23,10 @@ namespace dpw {
 // Version 2 added the running coordinator's host, pid and heartbeat to `sweeps`; version 3
 // the table `checkpoints`; version 4 sweep notes and tags, run claims, job starts and the
 // sweep each worker serves; version 5 every parameter as a column of the views; version 6
-// the table `attempt_failures` (every failed attempt of a job, kept across retries).
-inline constexpr int kStoreSchemaVersion = 6;
+// the table `attempt_failures` (every failed attempt of a job, kept across retries);
+// version 7 each sweep's counts by state and per worker (`sweep_counts`,
+// `sweep_worker_done`), kept by the writer in the same transaction as every change.
+inline constexpr int kStoreSchemaVersion = 7;
 // A read-only open reads files of this version or newer (up to kStoreSchemaVersion).
 inline constexpr int kStoreSchemaOldestReadable = 1;
 // While it runs a sweep, a coordinator refreshes the sweep's heartbeat at least this often.

@@ -255,6 +255,34 @@ Status AddAttemptFailures(const Db& db) {
       ");");
 }
 
+// Schema v7: the counts of each sweep's jobs by state, their CPU seconds and stored curve
+// rows (sweep_counts), and how many of its jobs each worker did (sweep_worker_done), kept
+// by the writer in the transaction of every change (store_counts.cc), so that `status`,
+// `list` and the dashboard read a row instead of scanning a sweep's members; filled here
+// from the jobs once.
+Status AddSweepCounts(const Db& db) {
+  Status st = db.Exec(
+      "CREATE TABLE sweep_counts("
+      "  sweep TEXT PRIMARY KEY NOT NULL REFERENCES sweeps(name),"
+      "  pending INTEGER NOT NULL DEFAULT 0,"
+      "  running INTEGER NOT NULL DEFAULT 0,"
+      "  done INTEGER NOT NULL DEFAULT 0,"
+      "  failed INTEGER NOT NULL DEFAULT 0,"
+      "  cpu_seconds REAL NOT NULL DEFAULT 0,"
+      "  episodes INTEGER NOT NULL DEFAULT 0,"
+      "  done_at_claim INTEGER NOT NULL DEFAULT 0"
+      ") WITHOUT ROWID; "
+      "CREATE TABLE sweep_worker_done("
+      "  sweep TEXT NOT NULL REFERENCES sweeps(name),"
+      "  worker TEXT NOT NULL,"
+      "  done INTEGER NOT NULL,"
+      "  PRIMARY KEY (sweep, worker)"
+      ") WITHOUT ROWID; "
+      "INSERT INTO sweep_counts(sweep) SELECT name FROM sweeps;");
+  if (!st.ok()) return st;
+  return RecountSweeps(db, nullptr);
+}
+
 // SQL of parameter `name` of the job row aliased `r`: its jobs column where it has one,
 // else its value in the params JSON (an integer, real or text, NULL when the task has no
 // such parameter).
@@ -403,6 +431,44 @@ std::string CellFinalSelect(const std::string& window, const std::string& sweep)
          "GROUP BY sj.sweep, sj.job_id) GROUP BY sweep, cell) AS a JOIN jobs AS r ON r.key = a.rep";
 }
 
+Status RecountSweeps(const Db& db, const std::string* sweep) {
+  const std::string only = sweep ? " WHERE sweep = ?1" : "";
+  const std::string member = sweep ? " AND sj.sweep = ?1" : "";
+  const std::string steps[] = {
+      "INSERT OR IGNORE INTO sweep_counts(sweep) SELECT name FROM sweeps" +
+          std::string(sweep ? " WHERE name = ?1" : ""),
+      // A done job's rows are its episodes 0..n−1: the last one's key counts them.
+      "UPDATE sweep_counts SET (pending, running, done, failed, cpu_seconds, episodes, "
+      "done_at_claim) = (SELECT COALESCE(SUM(j.state = 'pending'), 0), "
+      "COALESCE(SUM(j.state = 'running'), 0), COALESCE(SUM(j.state = 'done'), 0), "
+      "COALESCE(SUM(j.state = 'failed'), 0), "
+      "COALESCE(SUM(CASE WHEN j.state = 'done' THEN j.cpu_seconds END), 0.0), "
+      "COALESCE(SUM(CASE WHEN j.state = 'done' THEN (SELECT MAX(c.episode) + 1 FROM curve_rows "
+      "AS c WHERE c.job = j.key) ELSE (SELECT count(*) FROM curve_rows AS c WHERE c.job = j.key) "
+      "END), 0), "
+      // Done before the latest claim: what Activity's done_this_run does not count.
+      "COALESCE(SUM(j.state = 'done' AND NOT COALESCE(j.finished_at >= (SELECT w.claimed_at "
+      "FROM sweeps AS w WHERE w.name = sj.sweep), 0)), 0) "
+      "FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id WHERE sj.sweep = "
+      "sweep_counts.sweep)" +
+          only,
+      "DELETE FROM sweep_worker_done" + only,
+      "INSERT INTO sweep_worker_done(sweep, worker, done) SELECT sj.sweep, j.worker, count(*) "
+      "FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id WHERE j.state = 'done' AND "
+      "j.worker IS NOT NULL" +
+          member + " GROUP BY sj.sweep, j.worker",
+  };
+  for (const auto& sql : steps) {
+    auto s = db.Prepare(sql);
+    if (!s.ok()) return s.status();
+    if (sweep) {
+      if (Status st = s.value().BindText(1, *sweep); !st.ok()) return st;
+    }
+    if (Status st = s.value().Run(); !st.ok()) return st;
+  }
+  return Status::Ok();
+}
+
 const std::vector<MigrationStep>& SchemaMigrations() {
   static const std::vector<MigrationStep> steps = {
       CreateSchemaV1,         // 0 → 1: a new DB
@@ -411,8 +477,9 @@ const std::vector<MigrationStep>& SchemaMigrations() {
       AddLifecycle,           // 3 → 4
       RecreateViewsV5,        // 4 → 5
       AddAttemptFailures,     // 5 → 6
+      AddSweepCounts,         // 6 → 7
   };
-  static_assert(kStoreSchemaVersion == 6, "add the migration step of the new version");
+  static_assert(kStoreSchemaVersion == 7, "add the migration step of the new version");
   return steps;
 }
 

@@ -25,6 +25,10 @@ const std::vector<MigrationStep>& SchemaMigrations();
 // Stops at the first failing step and returns its error (the caller rolls back).
 Status RunMigrations(const Db& db, int from, const std::vector<MigrationStep>& steps);
 
+// Recomputes the schema-7 counts (sweep_counts, sweep_worker_done) of sweep `*sweep`, or
+// of every sweep when null, from its members' rows. Requires an open write transaction.
+Status RecountSweeps(const Db& db, const std::string* sweep);
+
 // The parameter columns of the jobs table and the statistics views, in column order.
 const std::vector<std::string>& ParamColumns();
 // The subset of ParamColumns() that the statistics views carry: every one but the

@@ -7,6 +7,8 @@
 #include <map>
 #include <string>
 #include <unordered_map>
+#include <utility>
+#include <vector>
 
 #include "coordinator/store/results_store.h"
 #include "coordinator/store/sqlite_handle.h"
@@ -80,6 +82,39 @@ struct ResultsStore::Impl {
   store::Stmt record_failure;
   // Integer keys of the jobs whose curves were appended lately (id → jobs.key).
   std::unordered_map<std::string, int64_t> keys;
+
+  // --- schema 7: the sweeps' counts, kept by the writer (store_counts.cc) ---
+  // What this transaction changed in one sweep's counts: jobs by JobState, the CPU
+  // seconds of its done jobs, its stored curve rows.
+  struct CountDelta {
+    int64_t jobs[4] = {0, 0, 0, 0};
+    double cpu_seconds = 0.0;
+    int64_t episodes = 0;
+  };
+  // A job as this transaction last saw it (read once per transaction: another process
+  // may write between transactions, never within one).
+  struct TouchedJob {
+    JobState state = JobState::kPending;
+    double cpu_seconds = 0.0;  // as stored (counted while done)
+    std::string worker;        // its current or last attempt's ("" when none)
+    std::vector<std::string> sweeps;
+  };
+  std::map<std::string, CountDelta> count_deltas;                      // by sweep
+  std::map<std::pair<std::string, std::string>, int64_t> worker_done;  // (sweep, worker) → Δ
+  std::unordered_map<std::string, TouchedJob> touched;                 // by job id
+  store::Stmt touch_job, touch_sweeps, counts_add, worker_done_add;
+  // Returns job `id` as this transaction sees it (NotFound "job ID: not stored").
+  StatusOr<TouchedJob*> Touch(const std::string& id);
+  // Counts job `id` moving to state `to` (done: with `cpu_seconds`) in each of its sweeps.
+  Status CountState(const std::string& id, JobState to, double cpu_seconds = 0.0);
+  // Counts `delta` curve rows of job `id` in each of its sweeps.
+  Status CountEpisodes(const std::string& id, int64_t delta);
+  // Adds the job `id`, already stored, that just became a member of `sweep` to its counts.
+  Status CountNewMember(const std::string& sweep, const std::string& id);
+  // Writes the counted changes into the open transaction (before COMMIT) and forgets them.
+  Status WriteCounts();
+  // Forgets what this transaction counted (a new transaction, or a rollback).
+  void ForgetCounts();
 
   // Prepare the transaction statements, and (once the schema exists) the hot path's.
   Status PrepareTransactions();

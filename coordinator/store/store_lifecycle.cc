@@ -136,6 +136,8 @@ StatusOr<SweepFootprint> ResultsStore::DeleteSweep(
         "DELETE FROM jobs WHERE key IN (SELECT key FROM temp.dpw_doomed)",
         "DELETE FROM sweep_tags WHERE sweep = ?1",
         "UPDATE workers SET sweep = NULL WHERE sweep = ?1",
+        "DELETE FROM sweep_counts WHERE sweep = ?1",
+        "DELETE FROM sweep_worker_done WHERE sweep = ?1",
         "DELETE FROM sweeps WHERE name = ?1",
         "DELETE FROM temp.dpw_doomed",
     };
@@ -154,9 +156,12 @@ StatusOr<SweepFootprint> ResultsStore::DeleteSweep(
 StatusOr<std::map<std::string, SweepProgress>> ResultsStore::ProgressOfAll() {
   Impl& m = *impl_;
   STORE_ASSIGN_OR_RETURN(
-      s, m.db.Prepare("SELECT sj.sweep, SUM(j.state = 'pending'), SUM(j.state = 'running'), "
-                      "SUM(j.state = 'done'), SUM(j.state = 'failed') FROM sweep_jobs AS sj "
-                      "JOIN jobs AS j ON j.id = sj.job_id GROUP BY sj.sweep"));
+      s, m.db.Prepare(m.version >= 7
+                          ? "SELECT sweep, pending, running, done, failed FROM "
+                            "sweep_counts WHERE pending + running + done + failed > 0"
+                          : "SELECT sj.sweep, SUM(j.state = 'pending'), SUM(j.state = 'running'), "
+                            "SUM(j.state = 'done'), SUM(j.state = 'failed') FROM sweep_jobs AS sj "
+                            "JOIN jobs AS j ON j.id = sj.job_id GROUP BY sj.sweep"));
   std::map<std::string, SweepProgress> out;
   for (;;) {
     STORE_ASSIGN_OR_RETURN(row, s.Step());
@@ -167,6 +172,13 @@ StatusOr<std::map<std::string, SweepProgress>> ResultsStore::ProgressOfAll() {
     p.done = s.Int(3);
     p.failed = s.Int(4);
   }
+  for (const auto& [sweep, d] : m.count_deltas) {  // the writer's open transaction
+    SweepProgress& p = out[sweep];
+    p.pending += d.jobs[static_cast<int>(JobState::kPending)];
+    p.running += d.jobs[static_cast<int>(JobState::kRunning)];
+    p.done += d.jobs[static_cast<int>(JobState::kDone)];
+    p.failed += d.jobs[static_cast<int>(JobState::kFailed)];
+  }
   return out;
 }
 
@@ -176,15 +188,20 @@ StatusOr<SweepActivity> ResultsStore::Activity(const std::string& sweep, double 
   SweepActivity a;
   if (m.version < 4) return a;  // no record of whom workers serve, nor of runs
   STORE_ASSIGN_OR_RETURN(
-      s, m.db.Prepare("SELECT (SELECT count(*) FROM workers WHERE sweep = ?1 AND last_seen >= "
-                      "strftime('%Y-%m-%dT%H:%M:%fZ', 'now', ?2)), "
-                      "(SELECT count(*) FROM workers WHERE sweep = ?1 AND last_seen >= "
-                      "strftime('%Y-%m-%dT%H:%M:%fZ', 'now', ?2) AND set_aside IS NOT NULL), "
-                      "(SELECT count(*) FROM workers WHERE sweep = ?1), "
-                      "(SELECT count(*) FROM workers WHERE sweep = ?1 AND set_aside IS NOT NULL), "
-                      "(SELECT count(*) FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id "
-                      "WHERE sj.sweep = ?1 AND j.state = 'done' AND j.finished_at >= "
-                      "(SELECT claimed_at FROM sweeps WHERE name = ?1))"));
+      s,
+      m.db.Prepare("SELECT (SELECT count(*) FROM workers WHERE sweep = ?1 AND last_seen >= "
+                   "strftime('%Y-%m-%dT%H:%M:%fZ', 'now', ?2)), "
+                   "(SELECT count(*) FROM workers WHERE sweep = ?1 AND last_seen >= "
+                   "strftime('%Y-%m-%dT%H:%M:%fZ', 'now', ?2) AND set_aside IS NOT NULL), "
+                   "(SELECT count(*) FROM workers WHERE sweep = ?1), "
+                   "(SELECT count(*) FROM workers WHERE sweep = ?1 AND set_aside IS NOT NULL), " +
+                   std::string(m.version >= 7
+                                   ? "(SELECT done - done_at_claim FROM sweep_counts WHERE "
+                                     "sweep = ?1)"
+                                   : "(SELECT count(*) FROM sweep_jobs AS sj JOIN jobs AS j ON "
+                                     "j.id = sj.job_id WHERE sj.sweep = ?1 AND j.state = 'done' "
+                                     "AND j.finished_at >= (SELECT claimed_at FROM sweeps WHERE "
+                                     "name = ?1))")));
   STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
   STORE_RETURN_IF_ERROR(s.BindText(2, SecondsAgo(live_window_s)));
   STORE_ASSIGN_OR_RETURN(row, s.Step());
@@ -208,15 +225,28 @@ StatusOr<std::vector<SweepWorker>> ResultsStore::SweepWorkers(const std::string&
       v4 ? "COALESCE(w.sweep = ?1 AND w.last_seen >= strftime('%Y-%m-%dT%H:%M:%fZ', 'now', ?2), 0)"
          : "0";
   const std::string aside = m.version >= 2 ? "COALESCE(w.set_aside IS NOT NULL, 0)" : "0";
+  // Per worker: done, held and started jobs of the sweep. Schema 7 keeps the done ones
+  // counted and finds the held ones from the running jobs (CROSS JOIN: through the state
+  // index, never a scan of the sweep's members).
+  const std::string per =
+      m.version >= 7
+          ? "SELECT id, SUM(done) AS done, SUM(held) AS held, SUM(started) AS started FROM ("
+            "SELECT worker AS id, done, 0 AS held, 0 AS started FROM sweep_worker_done WHERE "
+            "sweep = ?1 AND done <> 0 UNION ALL SELECT j.worker, 0, 1, j.started_at IS NOT NULL "
+            "FROM jobs AS j CROSS JOIN sweep_jobs AS sj WHERE j.state = 'running' AND "
+            "j.worker IS NOT NULL AND sj.sweep = ?1 AND sj.job_id = j.id) GROUP BY id"
+          : std::string(
+                "SELECT j.worker AS id, SUM(j.state = 'done') AS done, "
+                "SUM(j.state = 'running') AS held, ") +
+                (v4 ? "SUM(j.state = 'running' AND j.started_at IS NOT NULL)" : "0") +
+                " AS started FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id WHERE "
+                "sj.sweep = ?1 AND j.worker IS NOT NULL GROUP BY j.worker";
   std::string sql =
-      std::string(
-          "WITH per AS (SELECT j.worker AS id, SUM(j.state = 'done') AS done, "
-          "SUM(j.state = 'running') AS held, ") +
-      (v4 ? "SUM(j.state = 'running' AND j.started_at IS NOT NULL)" : "0") +
-      " AS started FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id WHERE sj.sweep = ?1 "
-      "AND j.worker IS NOT NULL GROUP BY j.worker) "
+      "WITH per AS (" + per +
+      ") "
       "SELECT p.id, COALESCE(w.host, ''), COALESCE(w.slots, 0), p.done, p.held, p.started, " +
-      live + ", " + aside + ", " + kLastSeenAge + " FROM per AS p LEFT JOIN workers AS w ON w.id = p.id";
+      live + ", " + aside + ", " + kLastSeenAge +
+      " FROM per AS p LEFT JOIN workers AS w ON w.id = p.id";
   if (v4)
     sql += " UNION ALL SELECT w.id, COALESCE(w.host, ''), COALESCE(w.slots, 0), 0, 0, 0, " + live +
            ", " + aside + ", " + kLastSeenAge +

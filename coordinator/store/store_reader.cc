@@ -170,9 +170,12 @@ StatusOr<std::optional<StoredCheckpoint>> ResultsStore::LoadCheckpoint(const std
 StatusOr<int64_t> ResultsStore::CheckpointCount(const std::string& sweep) {
   Impl& m = *impl_;
   if (m.version < 3) return int64_t{0};
+  // From the few checkpoints to their jobs and memberships (CROSS JOIN keeps that order:
+  // never a scan of the sweep's members).
   STORE_ASSIGN_OR_RETURN(
-      s, m.db.Prepare("SELECT COUNT(*) FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id "
-                      "JOIN checkpoints AS c ON c.job = j.key WHERE sj.sweep = ?1"));
+      s, m.db.Prepare("SELECT COUNT(*) FROM checkpoints AS c CROSS JOIN jobs AS j CROSS JOIN "
+                      "sweep_jobs AS sj WHERE j.key = c.job AND sj.sweep = ?1 AND "
+                      "sj.job_id = j.id"));
   STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
   STORE_ASSIGN_OR_RETURN(row, s.Step());
   return row ? s.Int(0) : int64_t{0};
@@ -180,13 +183,37 @@ StatusOr<int64_t> ResultsStore::CheckpointCount(const std::string& sweep) {
 
 // --- queries ---
 
-StatusOr<int64_t> ResultsStore::DataVersion() {
-  return impl_->db.QueryInt("PRAGMA data_version");
-}
+StatusOr<int64_t> ResultsStore::DataVersion() { return impl_->db.QueryInt("PRAGMA data_version"); }
 
 StatusOr<SweepProgress> ResultsStore::Progress(const std::string& sweep) {
   Impl& m = *impl_;
   STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
+  if (m.version >= 7) {  // the writer's counts: one row
+    STORE_ASSIGN_OR_RETURN(
+        s, m.db.Prepare("SELECT pending, running, done, failed, episodes, cpu_seconds FROM "
+                        "sweep_counts WHERE sweep = ?1"));
+    STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
+    STORE_ASSIGN_OR_RETURN(row, s.Step());
+    SweepProgress p;
+    if (row) {
+      p.pending = s.Int(0);
+      p.running = s.Int(1);
+      p.done = s.Int(2);
+      p.failed = s.Int(3);
+      p.episodes_stored = s.Int(4);
+      p.cpu_seconds = s.Double(5);
+    }
+    // The writer sees its open transaction: what it counted there is written at COMMIT.
+    if (auto d = m.count_deltas.find(sweep); d != m.count_deltas.end()) {
+      p.pending += d->second.jobs[static_cast<int>(JobState::kPending)];
+      p.running += d->second.jobs[static_cast<int>(JobState::kRunning)];
+      p.done += d->second.jobs[static_cast<int>(JobState::kDone)];
+      p.failed += d->second.jobs[static_cast<int>(JobState::kFailed)];
+      p.episodes_stored += d->second.episodes;
+      p.cpu_seconds += d->second.cpu_seconds;
+    }
+    return p;
+  }
   STORE_ASSIGN_OR_RETURN(
       s, m.db.Prepare(
              "SELECT COALESCE(SUM(j.state = 'pending'), 0), COALESCE(SUM(j.state = 'running'), 0), "

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "coordinator/store/results_store.h"
+#include "coordinator/store/schema.h"
 #include "coordinator/store/sqlite_handle.h"
 #include "coordinator/store/store_impl.h"
 
@@ -48,6 +49,19 @@ StatusOr<int64_t> ResultsStore::RetryFailedJobs(const std::string& sweep) {
   int64_t reset = 0;
   Status st = m.InTransaction([&]() -> Status {
     STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
+    // The sweeps whose counts change: every one holding a job about to be reset.
+    std::vector<std::string> affected;
+    {
+      STORE_ASSIGN_OR_RETURN(
+          q, m.db.Prepare("SELECT DISTINCT o.sweep FROM sweep_jobs AS o JOIN jobs AS j ON j.id = "
+                          "o.job_id WHERE j.key IN " FAILED_MEMBER_KEYS));
+      STORE_RETURN_IF_ERROR(q.BindText(1, sweep));
+      for (;;) {
+        STORE_ASSIGN_OR_RETURN(row, q.Step());
+        if (!row) break;
+        affected.push_back(q.Text(0));
+      }
+    }
     const char* steps[] = {
         // A failure recorded before schema 6 (or by a build without the table) is kept
         // from the job's own columns.
@@ -65,6 +79,7 @@ StatusOr<int64_t> ResultsStore::RetryFailedJobs(const std::string& sweep) {
       STORE_RETURN_IF_ERROR(s.Run());
       reset = sqlite3_changes(m.db.get());  // the last statement's: the jobs reset
     }
+    for (const auto& a : affected) STORE_RETURN_IF_ERROR(store::RecountSweeps(m.db, &a));
     return Status::Ok();
   });
   if (!st.ok()) return st;
@@ -76,21 +91,31 @@ StatusOr<std::vector<FailedJob>> ResultsStore::FailedJobs(const std::string& swe
                                                           int64_t* total) {
   Impl& m = *impl_;
   STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
-  if (total) {
+  std::vector<FailedJob> out;
+  if (total || m.version >= 7) {
     STORE_ASSIGN_OR_RETURN(
-        c, m.db.Prepare("SELECT COUNT(*) FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = "
-                        "sj.job_id WHERE sj.sweep = ?1 AND j.state = 'failed'"));
+        c, m.db.Prepare(m.version >= 7
+                            ? "SELECT failed FROM sweep_counts WHERE sweep = ?1"
+                            : "SELECT COUNT(*) FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = "
+                              "sj.job_id WHERE sj.sweep = ?1 AND j.state = 'failed'"));
     STORE_RETURN_IF_ERROR(c.BindText(1, sweep));
     STORE_ASSIGN_OR_RETURN(row, c.Step());
-    *total = row ? c.Int(0) : 0;
+    const int64_t n = row ? c.Int(0) : 0;
+    if (total) *total = n;
+    if (n == 0) return out;
   }
+  // Schema 7: from the failed jobs (the state index) to the sweep's memberships, never a
+  // scan of its members (CROSS JOIN keeps that order).
   STORE_ASSIGN_OR_RETURN(
-      s, m.db.Prepare("SELECT j.id, j.seed, sj.cell, j.attempts, COALESCE(j.error, '') FROM "
-                      "sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id WHERE sj.sweep = ?1 "
-                      "AND j.state = 'failed' ORDER BY sj.position LIMIT ?2"));
+      s, m.db.Prepare(m.version >= 7
+                          ? "SELECT j.id, j.seed, sj.cell, j.attempts, COALESCE(j.error, '') FROM "
+                            "jobs AS j CROSS JOIN sweep_jobs AS sj WHERE j.state = 'failed' AND "
+                            "sj.sweep = ?1 AND sj.job_id = j.id ORDER BY sj.position LIMIT ?2"
+                          : "SELECT j.id, j.seed, sj.cell, j.attempts, COALESCE(j.error, '') FROM "
+                            "sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id WHERE sj.sweep = "
+                            "?1 AND j.state = 'failed' ORDER BY sj.position LIMIT ?2"));
   STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
   STORE_RETURN_IF_ERROR(s.BindInt(2, limit));
-  std::vector<FailedJob> out;
   for (;;) {
     STORE_ASSIGN_OR_RETURN(row, s.Step());
     if (!row) break;

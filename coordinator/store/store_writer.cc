@@ -65,7 +65,11 @@ Status ResultsStore::PutSweep(const SweepRecord& sweep) {
     STORE_RETURN_IF_ERROR(ins.BindText(2, sweep.task));
     STORE_RETURN_IF_ERROR(ins.BindText(3, sweep.spec));
     STORE_RETURN_IF_ERROR(ins.BindInt(4, sweep.n_jobs));
-    return ins.Run();
+    STORE_RETURN_IF_ERROR(ins.Run());
+    STORE_ASSIGN_OR_RETURN(counts,
+                           m.db.Prepare("INSERT OR IGNORE INTO sweep_counts(sweep) VALUES (?1)"));
+    STORE_RETURN_IF_ERROR(counts.BindText(1, sweep.name));
+    return counts.Run();
   });
 }
 
@@ -103,7 +107,11 @@ Status ResultsStore::ClaimSweep(const std::string& name) {
     STORE_RETURN_IF_ERROR(u.Run());
     if (sqlite3_changes(m.db.get()) != 1)
       return Status::NotFound(m.path + ": no sweep named '" + name + "'");
-    return Status::Ok();
+    // What this run finishes is counted from here (SweepActivity::done_this_run).
+    STORE_ASSIGN_OR_RETURN(
+        c, m.db.Prepare("UPDATE sweep_counts SET done_at_claim = done WHERE sweep = ?1"));
+    STORE_RETURN_IF_ERROR(c.BindText(1, name));
+    return c.Run();
   });
   if (!st.ok()) return st;
   m.claimed = name;
@@ -142,10 +150,15 @@ struct CellRow {
   const std::string& cell_json;
 };
 
+// What InsertJob added.
+enum class Inserted { kNothing, kNewJob, kNewMember };
+
 // Inserts job `id` with seed `seed` of cell `c` into sweep `sweep` at `*position`
-// (advanced when the membership is new).
-Status InsertJob(const Db& db, JobInserts& ins, const std::string& sweep, const CellRow& c,
-                 const std::string& id, uint64_t seed, int64_t* position) {
+// (advanced when the membership is new); says whether the job row is new (a new pending
+// job of the sweep), or only the membership (a stored job joined the sweep), or neither.
+StatusOr<Inserted> InsertJob(const Db& db, JobInserts& ins, const std::string& sweep,
+                             const CellRow& c, const std::string& id, uint64_t seed,
+                             int64_t* position) {
   const auto& cols = store::ParamColumns();
   STORE_RETURN_IF_ERROR(ins.job.BindText(1, id));
   STORE_RETURN_IF_ERROR(ins.job.BindText(2, c.job.task));
@@ -160,13 +173,15 @@ Status InsertJob(const Db& db, JobInserts& ins, const std::string& sweep, const 
                                              : BindParam(ins.job, idx, it->second));
   }
   STORE_RETURN_IF_ERROR(ins.job.Run());
+  const bool new_job = sqlite3_changes(db.get()) == 1;
   STORE_RETURN_IF_ERROR(ins.member.BindText(1, sweep));
   STORE_RETURN_IF_ERROR(ins.member.BindText(2, id));
   STORE_RETURN_IF_ERROR(ins.member.BindInt(3, *position));
   STORE_RETURN_IF_ERROR(ins.member.BindText(4, c.cell_json));
   STORE_RETURN_IF_ERROR(ins.member.Run());
-  if (sqlite3_changes(db.get()) == 1) ++*position;
-  return Status::Ok();
+  if (sqlite3_changes(db.get()) != 1) return Inserted::kNothing;
+  ++*position;
+  return new_job ? Inserted::kNewJob : Inserted::kNewMember;
 }
 
 }  // namespace
@@ -186,6 +201,7 @@ Status ResultsStore::AddSweepJobs(const std::string& sweep, const std::vector<Ne
     STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
     STORE_ASSIGN_OR_RETURN(position, m.NextPosition(sweep));
     STORE_ASSIGN_OR_RETURN(ins, PrepareJobInserts(m.db));
+    int64_t new_jobs = 0;  // new pending jobs: counted once, not per row
     for (const NewJob& nj : jobs) {
       const std::string id = JobId(nj.job);
       if (nj.id != id)
@@ -193,9 +209,12 @@ Status ResultsStore::AddSweepJobs(const std::string& sweep, const std::vector<Ne
                                        id + ")");
       STORE_ASSIGN_OR_RETURN(params, CanonicalJson(nj.job.params.values()));
       STORE_ASSIGN_OR_RETURN(cell, CanonicalJson(nj.cell));
-      STORE_RETURN_IF_ERROR(
-          InsertJob(m.db, ins, sweep, CellRow{nj.job, params, cell}, id, nj.job.seed, &position));
+      STORE_ASSIGN_OR_RETURN(added, InsertJob(m.db, ins, sweep, CellRow{nj.job, params, cell}, id,
+                                              nj.job.seed, &position));
+      if (added == Inserted::kNewJob) ++new_jobs;
+      if (added == Inserted::kNewMember) STORE_RETURN_IF_ERROR(m.CountNewMember(sweep, id));
     }
+    m.count_deltas[sweep].jobs[static_cast<int>(JobState::kPending)] += new_jobs;
     return Status::Ok();
   });
 }
@@ -206,6 +225,7 @@ Status ResultsStore::AddSweepJobs(const std::string& sweep, const SweepExpansion
     STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
     STORE_ASSIGN_OR_RETURN(position, m.NextPosition(sweep));
     STORE_ASSIGN_OR_RETURN(ins, PrepareJobInserts(m.db));
+    int64_t new_jobs = 0;  // new pending jobs: counted once, not per row
     for (uint64_t c = 0; c < jobs.cells(); ++c) {
       const Job& job = jobs.CellJob(c);
       const CellJobIds& ids = jobs.CellIds(c);
@@ -214,9 +234,13 @@ Status ResultsStore::AddSweepJobs(const std::string& sweep, const SweepExpansion
       const CellRow row{job, params, cell};
       for (uint64_t i = c * jobs.seeds(); i < (c + 1) * jobs.seeds(); ++i) {
         const uint64_t seed = jobs.SeedOf(i);
-        STORE_RETURN_IF_ERROR(InsertJob(m.db, ins, sweep, row, ids.Id(seed), seed, &position));
+        const std::string id = ids.Id(seed);
+        STORE_ASSIGN_OR_RETURN(added, InsertJob(m.db, ins, sweep, row, id, seed, &position));
+        if (added == Inserted::kNewJob) ++new_jobs;
+        if (added == Inserted::kNewMember) STORE_RETURN_IF_ERROR(m.CountNewMember(sweep, id));
       }
     }
+    m.count_deltas[sweep].jobs[static_cast<int>(JobState::kPending)] += new_jobs;
     return Status::Ok();
   });
 }
@@ -227,6 +251,8 @@ Status ResultsStore::JobAssigned(const std::string& id, int64_t attempt, const s
                                  int64_t keep_below) {
   Impl& m = *impl_;
   STORE_RETURN_IF_ERROR(m.Begin());
+  STORE_RETURN_IF_ERROR(m.CountState(id, JobState::kRunning));
+  m.touched.at(id).worker = worker;
   STORE_RETURN_IF_ERROR(m.job_assigned.BindText(1, id));
   STORE_RETURN_IF_ERROR(m.job_assigned.BindInt(2, attempt));
   STORE_RETURN_IF_ERROR(m.job_assigned.BindText(3, worker));
@@ -271,7 +297,7 @@ Status ResultsStore::AppendCurve(const std::string& id, const EpisodeStats* rows
     m.Counted();
     if (!st.ok()) return st;
   }
-  return Status::Ok();
+  return m.CountEpisodes(id, static_cast<int64_t>(n));
 }
 
 Status ResultsStore::JobDone(const std::string& id, uint64_t digest, double cpu_seconds) {
@@ -279,6 +305,7 @@ Status ResultsStore::JobDone(const std::string& id, uint64_t digest, double cpu_
   STORE_RETURN_IF_ERROR(m.Begin());
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016" PRIx64, digest);
+  STORE_RETURN_IF_ERROR(m.CountState(id, JobState::kDone, cpu_seconds));
   STORE_RETURN_IF_ERROR(m.job_done.BindText(1, id));
   STORE_RETURN_IF_ERROR(m.job_done.BindText(2, hex));
   STORE_RETURN_IF_ERROR(m.job_done.BindDouble(3, cpu_seconds));
@@ -291,6 +318,8 @@ Status ResultsStore::JobRetry(const std::string& id, int64_t failures, const std
   Impl& m = *impl_;
   STORE_RETURN_IF_ERROR(m.Begin());
   STORE_RETURN_IF_ERROR(m.RecordFailure(id, failures, error));
+  STORE_RETURN_IF_ERROR(m.CountState(id, JobState::kPending));
+  m.touched.at(id).worker.clear();
   STORE_RETURN_IF_ERROR(m.job_retry.BindText(1, id));
   STORE_RETURN_IF_ERROR(m.job_retry.BindInt(2, failures));
   STORE_RETURN_IF_ERROR(m.job_retry.BindText(3, error));
@@ -303,6 +332,7 @@ Status ResultsStore::JobFailed(const std::string& id, int64_t failures, const st
   Impl& m = *impl_;
   STORE_RETURN_IF_ERROR(m.Begin());
   STORE_RETURN_IF_ERROR(m.RecordFailure(id, failures, error));
+  STORE_RETURN_IF_ERROR(m.CountState(id, JobState::kFailed));
   STORE_RETURN_IF_ERROR(m.job_failed.BindText(1, id));
   STORE_RETURN_IF_ERROR(m.job_failed.BindInt(2, failures));
   STORE_RETURN_IF_ERROR(m.job_failed.BindText(3, error));

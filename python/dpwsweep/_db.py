@@ -22,7 +22,7 @@ except ImportError:  # Python < 3.11: the description and grid order fall back
 # PRAGMA application_id of a dpwsweep results DB ("DPWS").
 APPLICATION_ID = 0x44505753
 # The newest store schema (PRAGMA user_version) this reader knows; it reads 1 to it.
-SCHEMA_VERSION = 6  # v6 added attempt_failures, which the reader does not read
+SCHEMA_VERSION = 7  # v6 added attempt_failures, v7 sweep_counts and sweep_worker_done, which the reader does not read
 OLDEST_SCHEMA_VERSION = 1
 
 Sweeps = Union[None, str, Sequence[str]]

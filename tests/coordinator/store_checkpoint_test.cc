@@ -73,6 +73,7 @@ TEST(StoreMigrationV3, AVersionTwoDbWithJobsIsReadOnlyWithoutResumePointsThenMig
     RawDb raw(path, /*read_only=*/false);
     raw.Exec(
         "DROP TABLE checkpoints; DROP TABLE attempt_failures; DROP TABLE sweep_tags; "
+        "DROP TABLE sweep_counts; DROP TABLE sweep_worker_done; "
         "ALTER TABLE sweeps DROP COLUMN note; ALTER TABLE sweeps DROP COLUMN claimed_at; "
         "ALTER TABLE jobs DROP COLUMN started_at; ALTER TABLE workers DROP COLUMN sweep; "
         "PRAGMA user_version = 2;");

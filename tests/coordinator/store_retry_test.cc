@@ -156,7 +156,9 @@ TEST(StoreRetryTest, AVersionFiveDbGetsTheTableAndKeepsItsFailuresOnRetry) {
   {
     // Back to schema 5, the way a build of schema 5 left it.
     RawDb raw(path, /*read_only=*/false);
-    raw.Exec("DROP TABLE attempt_failures; PRAGMA user_version = 5;");
+    raw.Exec(
+        "DROP TABLE attempt_failures; DROP TABLE sweep_counts; DROP TABLE sweep_worker_done; "
+        "PRAGMA user_version = 5;");
   }
   {
     auto ro = OpenOrDie(path, ResultsStore::Mode::kReadOnly);

@@ -54,7 +54,8 @@ TEST(StoreSchema, NewFileGetsTablesViewsAndPragmas) {
   EXPECT_EQ(static_cast<int64_t>(db.One("PRAGMA user_version").num), kStoreSchemaVersion);
   EXPECT_EQ(Names(db, "table"),
             (std::vector<std::string>{"attempt_failures", "checkpoints", "curve_rows", "jobs",
-                                      "sweep_jobs", "sweep_tags", "sweeps", "t95", "workers"}));
+                                      "sweep_counts", "sweep_jobs", "sweep_tags",
+                                      "sweep_worker_done", "sweeps", "t95", "workers"}));
   EXPECT_EQ(Names(db, "view"),
             (std::vector<std::string>{"cell_final", "curve", "curve_stats", "job_final"}));
   EXPECT_EQ(Columns(db, "sweeps"),
@@ -64,12 +65,11 @@ TEST(StoreSchema, NewFileGetsTablesViewsAndPragmas) {
   EXPECT_EQ(
       Columns(db, "jobs"),
       (std::vector<std::string>{
-          "key",      "id",        "task",       "seed",          "episodes",    "lambda",
-          "lambda_action",
-          "C",        "alpha",     "gamma",      "init",          "q_init",      "state_rule",
-          "variant",  "max_steps", "eval_every", "eval_episodes", "params",      "state",
-          "attempts", "failures",  "worker",     "assigned_at",   "finished_at", "cpu_seconds",
-          "error",    "digest",    "started_at"}));
+          "key",           "id",       "task",      "seed",       "episodes",      "lambda",
+          "lambda_action", "C",        "alpha",     "gamma",      "init",          "q_init",
+          "state_rule",    "variant",  "max_steps", "eval_every", "eval_episodes", "params",
+          "state",         "attempts", "failures",  "worker",     "assigned_at",   "finished_at",
+          "cpu_seconds",   "error",    "digest",    "started_at"}));
   EXPECT_EQ(Columns(db, "sweep_jobs"),
             (std::vector<std::string>{"sweep", "job_id", "position", "cell"}));
   // Schema 5: the views end with every parameter of every task.
