@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <map>
 #include <optional>
@@ -25,9 +26,12 @@ using Clock = std::chrono::steady_clock;
 
 JobPhase PhaseOf(JobState s) {
   switch (s) {
-    case JobState::kDone: return JobPhase::kDone;
-    case JobState::kFailed: return JobPhase::kFailed;
-    default: return JobPhase::kPending;
+    case JobState::kDone:
+      return JobPhase::kDone;
+    case JobState::kFailed:
+      return JobPhase::kFailed;
+    default:
+      return JobPhase::kPending;
   }
 }
 
@@ -37,14 +41,18 @@ JobPhase PhaseOf(JobState s) {
 class SweepRunner::Loop {
  public:
   Loop(ResultsStore& store, const std::string& sweep, const SweepRunOptions& opt)
-      : store_(store), sweep_(sweep), opt_(opt), scheduler_(opt.scheduler),
+      : store_(store),
+        sweep_(sweep),
+        opt_(opt),
+        scheduler_(opt.scheduler),
         progress_(opt.progress_bar, opt.quiet) {}
 
   Status Start() {
     if (edge_) return Status::Ok();
     char id[64];
-    std::snprintf(id, sizeof id, "coordinator:%d:%08x", static_cast<int>(getpid()),
-                  static_cast<unsigned>(SplitMix64(static_cast<uint64_t>(t0_.time_since_epoch().count()))));
+    std::snprintf(
+        id, sizeof id, "coordinator:%d:%08x", static_cast<int>(getpid()),
+        static_cast<unsigned>(SplitMix64(static_cast<uint64_t>(t0_.time_since_epoch().count()))));
     auto edge = CoordinatorEdge::Create(opt_.dds, id);
     if (!edge.ok()) return edge.status();
     edge_ = std::move(edge).value();
@@ -54,9 +62,16 @@ class SweepRunner::Loop {
       auto bin = FindWorkerBinary();
       if (!bin.ok()) return bin.status();
       // The children obey this coordinator's participant alone, and say so.
-      std::vector<std::string> args = {"--slots", "1", "--service", opt_.service, "--domain",
-                                       std::to_string(opt_.dds.domain), "--quiet",
-                                       "--coordinator", id, "--coordinator-guid",
+      std::vector<std::string> args = {"--slots",
+                                       "1",
+                                       "--service",
+                                       opt_.service,
+                                       "--domain",
+                                       std::to_string(opt_.dds.domain),
+                                       "--quiet",
+                                       "--coordinator",
+                                       id,
+                                       "--coordinator-guid",
                                        edge_->participant_guid()};
       std::map<std::string, std::string> env;
       if (!opt_.worker_dds_config.empty()) env["CYCLONEDDS_URI"] = opt_.worker_dds_config;
@@ -68,7 +83,8 @@ class SweepRunner::Loop {
       if (!st.ok()) return st;
       spdlog::info("started {} local worker(s) ({})", opt_.local_workers, *bin);
     } else {
-      spdlog::info("waiting for workers in partition {} (domain {})", opt_.dds.partition, opt_.dds.domain);
+      spdlog::info("waiting for workers in partition {} (domain {})", opt_.dds.partition,
+                   opt_.dds.domain);
     }
     return Status::Ok();
   }
@@ -77,7 +93,9 @@ class SweepRunner::Loop {
     if (given) {
       expansion_ = given;
       index_.emplace(*given);
+      uint64_t members = 0;
       Status visited = store_.VisitSweepJobStates(sweep_, [&](const StoredJob& j) -> Status {
+        ++members;
         const auto i = index_->Find(j.id);
         const bool open = j.state != JobState::kDone && j.state != JobState::kFailed;
         if (!i && open) {  // added by a later spec whose text was not stored (a crash)
@@ -93,6 +111,13 @@ class SweepRunner::Loop {
         return Status::Ok();
       });
       if (!visited.ok()) return visited;
+      // A sweep recorded while it runs holds a prefix of its expansion (AddSweepJobRange).
+      record_next_ = opt_.record_jobs && members < given->size() ? members : given->size();
+      if (recording()) {
+        spdlog::info("sweep {}: recording {} job(s) while it runs", sweep_,
+                     given->size() - record_next_);
+        if (Status st = RecordSome(kFirstRecordBatch); !st.ok()) return st;
+      }
     } else {
       auto jobs = store_.LoadSweepJobs(sweep_, FindTask);
       if (!jobs.ok()) return jobs.status();
@@ -105,18 +130,18 @@ class SweepRunner::Loop {
     }
     SweepOutcome out;
     out.total = scheduler_.counts().total();
-    if (scheduler_.finished()) return Finish(out, t0_, false);
+    if (scheduler_.finished() && !recording()) return Finish(out, t0_, false);
     if (Status st = Start(); !st.ok()) return st;
     {
       const SchedulerCounts c = scheduler_.counts();
-      spdlog::info("sweep {}: assigning {} job(s) ({} of {} done, {} failed)", sweep_,
-                   c.pending, c.done, c.total(), c.failed);
+      spdlog::info("sweep {}: assigning {} job(s) ({} of {} done, {} failed)", sweep_, c.pending,
+                   c.done, c.total(), c.failed);
     }
 
     auto last_tick = Clock::now();
     Heartbeat heartbeat(opt_.heartbeat);
     bool heartbeat_warned = false;
-    while (!scheduler_.finished() && !stop.load()) {
+    while ((!scheduler_.finished() || recording()) && !stop.load()) {
       if (Status hb = heartbeat.Beat(); !hb.ok() && !heartbeat_warned) {
         spdlog::warn("{}", hb.message());
         heartbeat_warned = true;
@@ -152,6 +177,9 @@ class SweepRunner::Loop {
             scheduler_.live_workers() == scheduler_.set_aside_workers())
           return Status::Internal("every local worker exited; see their errors above");
       }
+      if (recording()) {
+        if (Status s = RecordSome(record_batch_); !s.ok()) return s;
+      }
       // A coordinator that resumes after a crash may reuse attempt numbers it never
       // committed; results carry the assigning coordinator's id, so they cannot mix.
       for (const auto& a : scheduler_.Assign(now)) {
@@ -174,6 +202,34 @@ class SweepRunner::Loop {
   }
 
  private:
+  // Rows recorded before the first assignment, and the time each later batch aims at.
+  static constexpr uint64_t kFirstRecordBatch = 2000;
+  static constexpr double kRecordBatchS = 0.03;
+
+  // True while jobs of the expansion are still to be recorded.
+  bool recording() const { return expansion_ && record_next_ < expansion_->size(); }
+
+  // Records the next `n` jobs of the expansion (one transaction) and gives the scheduler
+  // those that became members; sizes the next batch to take about kRecordBatchS.
+  Status RecordSome(uint64_t n) {
+    const auto t = Clock::now();
+    const uint64_t end = std::min<uint64_t>(expansion_->size(), record_next_ + n);
+    std::vector<NewMember> added;
+    if (Status s = store_.AddSweepJobRange(sweep_, *expansion_, record_next_, end, &added); !s.ok())
+      return s;
+    for (const NewMember& m : added) {
+      const StoredJob& j = m.stored;
+      scheduler_.AddJob(j.id, expansion_->CellJob(m.index / expansion_->seeds()).episodes,
+                        PhaseOf(j.state), j.attempts, j.failures, j.resume_at, j.resume_digest);
+    }
+    record_next_ = end;
+    const double took = std::chrono::duration<double>(Clock::now() - t).count();
+    const double rate = static_cast<double>(n) / std::max(took, 1e-4);
+    record_batch_ = std::clamp<uint64_t>(static_cast<uint64_t>(rate * kRecordBatchS), 200, 20000);
+    if (!recording()) spdlog::info("sweep {}: every job recorded", sweep_);
+    return Status::Ok();
+  }
+
   // Sends assignment `a`, with the job's stored checkpoint when it starts from one (read
   // from the store only then: records are not held in memory).
   Status Send(const Assignment& a) {
@@ -247,7 +303,7 @@ class SweepRunner::Loop {
   ProgressSnapshot Snapshot() const {
     const SchedulerCounts c = scheduler_.counts();
     ProgressSnapshot s;
-    s.total = c.total();
+    s.total = c.total() + (recording() ? expansion_->size() - record_next_ : 0);
     s.done = c.done;
     s.running = c.running;
     s.queued = c.queued;
@@ -273,7 +329,8 @@ class SweepRunner::Loop {
                      opt_.scheduler.max_attempts, e.error);
         return store_.JobRetry(e.job_id, e.failures, e.error, e.keep_below);
       case SchedulerEvent::Kind::kFailed:
-        spdlog::error("job {} failed for good after {} attempts: {}", e.job_id, e.failures, e.error);
+        spdlog::error("job {} failed for good after {} attempts: {}", e.job_id, e.failures,
+                      e.error);
         loaded_.erase(e.job_id);
         return store_.JobFailed(e.job_id, e.failures, e.error, e.keep_below);
       case SchedulerEvent::Kind::kRequeued:
@@ -295,11 +352,13 @@ class SweepRunner::Loop {
         // 1, 2, 4, 8, …: visible in the log without flooding it.
         ++not_assignee_;
         if ((not_assignee_ & (not_assignee_ - 1)) == 0)
-          spdlog::warn("ignored {} report(s) in all from workers not given the attempt; the "
-                       "latest, a {} of job {} attempt {}, came from {}",
-                       not_assignee_, what, job_id, attempt, worker);
+          spdlog::warn(
+              "ignored {} report(s) in all from workers not given the attempt; the "
+              "latest, a {} of job {} attempt {}, came from {}",
+              not_assignee_, what, job_id, attempt, worker);
         break;
-      default: break;
+      default:
+        break;
     }
   }
 
@@ -323,7 +382,8 @@ class SweepRunner::Loop {
       const ReportVerdict v = scheduler_.OnChunk(c.job_id, c.attempt, c.worker_id, c.first,
                                                  c.rows.data(), c.rows.size(), now);
       if (v == ReportVerdict::kAccepted) {
-        if (Status s = store_.AppendCurve(c.job_id, c.rows.data(), c.rows.size()); !s.ok()) return s;
+        if (Status s = store_.AppendCurve(c.job_id, c.rows.data(), c.rows.size()); !s.ok())
+          return s;
         if (starts) {
           if (Status s = store_.JobStarted(c.job_id); !s.ok()) return s;
         }
@@ -343,10 +403,11 @@ class SweepRunner::Loop {
           }
         }
       } else if (v == ReportVerdict::kRejected) {
-        spdlog::warn("rejected a curve chunk of job {} attempt {} from {}: episodes {}..{} do not "
-                     "continue the curve or exceed the job's episodes",
-                     c.job_id, c.attempt, c.worker_id, c.first,
-                     static_cast<int64_t>(static_cast<uint64_t>(c.first) + c.rows.size() - 1));
+        spdlog::warn(
+            "rejected a curve chunk of job {} attempt {} from {}: episodes {}..{} do not "
+            "continue the curve or exceed the job's episodes",
+            c.job_id, c.attempt, c.worker_id, c.first,
+            static_cast<int64_t>(static_cast<uint64_t>(c.first) + c.rows.size() - 1));
       } else {
         Ignored(v, "curve chunk", c.job_id, c.attempt, c.worker_id);
       }
@@ -428,7 +489,7 @@ class SweepRunner::Loop {
     const SchedulerCounts c = scheduler_.counts();
     out.done = c.done;
     out.failed = c.failed;
-    out.total = c.total();
+    out.total = c.total() + (recording() ? expansion_->size() - record_next_ : 0);
     out.done_this_run = done_this_run_;
     out.job_cpu_seconds = job_cpu_seconds_;
     out.interrupted = interrupted;
@@ -462,6 +523,8 @@ class SweepRunner::Loop {
   std::unordered_map<std::string, Job> loaded_;   // unfinished jobs rebuilt from the store
   std::unordered_map<std::string, double> seen_;  // live workers → last recorded
   std::unordered_map<std::string, int64_t> unrecorded_done_;  // worker → jobs done, not yet stored
+  uint64_t record_next_ = 0;      // the next job of the expansion to record (recording())
+  uint64_t record_batch_ = 2000;  // … how many at a time
   int64_t episodes_ = 0;
   int64_t not_assignee_ = 0;  // reports ignored because their worker was not the assignee
   int64_t done_this_run_ = 0;

@@ -17,18 +17,21 @@ namespace dpw {
 
 // How to run. Value type.
 struct SweepRunOptions {
-  int local_workers = 0;        // dpw-worker children to start (one slot each)
-  dds::Options dds;             // domain, partition, config for this process
+  int local_workers = 0;          // dpw-worker children to start (one slot each)
+  dds::Options dds;               // domain, partition, config for this process
   std::string worker_dds_config;  // CYCLONEDDS_URI for the children (empty: inherit)
   std::string worker_security;    // the children's DDS Security bundle (empty: none)
-  std::string service;          // the service instance (children join it)
+  std::string service;            // the service instance (children join it)
   SchedulerOptions scheduler;
-  bool progress_bar = false;    // draw a live bar (stderr is a terminal)
+  bool progress_bar = false;  // draw a live bar (stderr is a terminal)
   bool quiet = false;
-  std::string db_path;          // for messages
-  std::string heartbeat;        // a file touched about once a second while running
-  bool local_only = false;      // a private service: only the local workers serve it
+  std::string db_path;               // for messages
+  std::string heartbeat;             // a file touched about once a second while running
+  bool local_only = false;           // a private service: only the local workers serve it
   double checkpoint_every_s = 30.0;  // running jobs checkpoint this often (0: never)
+  // With an expansion: its jobs that are not members of the sweep yet are recorded by
+  // the run, in order and in batches while it assigns (a new sweep starts at once).
+  bool record_jobs = false;
 };
 
 // The outcome of a run.
@@ -56,7 +59,8 @@ class SweepRunner {
   // failed, or `stop` becomes true (then it stops assigning, flushes the store and
   // returns with interrupted set). `jobs`, when given, is the expansion of the sweep's
   // spec: each job is computed from it when it is sent (a member of the sweep that is
-  // not in it is rebuilt from the store); without it every job is rebuilt from the store.
+  // not in it is rebuilt from the store), and with options.record_jobs the members are a
+  // prefix of it that the run completes; without it every job is rebuilt from the store.
   // Errors of the store or DDS end the run with that status.
   StatusOr<SweepOutcome> Run(const std::atomic<bool>& stop, const SweepExpansion* jobs = nullptr);
   // Waits for the local workers to exit (they were told to at the end of Run; SIGTERM

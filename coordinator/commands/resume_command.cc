@@ -43,7 +43,9 @@ int RunResume(ResumeFlags& a) {
   // the stored spec lacks is rebuilt from its row).
   auto jobs = SweepExpansion::Make(*spec, FindTask);
   if (!jobs.ok()) return Fail("stored spec of sweep " + sweep + ": " + jobs.status().message());
-  SweepRunner runner(**store, sweep, *run_options);
+  SweepRunOptions options = *run_options;
+  options.record_jobs = true;  // a sweep interrupted while it was being recorded
+  SweepRunner runner(**store, sweep, options);
   return session.RunAndReport(runner, **store, sweep, *run_options, &*jobs);
 }
 

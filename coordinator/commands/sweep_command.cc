@@ -79,15 +79,19 @@ int RunSweep(const SweepFlags& a) {
   if (Status s = (*store)->ClaimSweep(spec->name); !s.ok()) return Fail(s.message());
   if (Status s = session.StartDashboard(); !s.ok()) return Fail(s.message(), kExitFailedJobs);
   session.WarnIfInsecure(run_options->dds.domain);
-  SweepRunner runner(**store, spec->name, *run_options);
+  SweepRunOptions options = *run_options;
+  // A sweep that grows gets its new jobs first, in one transaction (below); otherwise the
+  // run records what is not recorded yet while it assigns: a new sweep starts at once.
+  options.record_jobs = !grows;
+  SweepRunner runner(**store, spec->name, options);
   // Unless everything is done already, the workers start and discover each other while
-  // the jobs are recorded.
+  // the new jobs of a sweep that grows are recorded.
   if (!(*before && (*before)->state == "done")) {
     if (Status s = runner.Start(); !s.ok()) return Fail(s.message(), kExitFailedJobs);
   }
-  if (Status s = (*store)->AddSweepJobs(spec->name, *jobs); !s.ok())
-    return Fail(s.message(), kExitFailedJobs);
   if (grows) {
+    if (Status s = (*store)->AddSweepJobs(spec->name, *jobs); !s.ok())
+      return Fail(s.message(), kExitFailedJobs);
     if (Status s = (*store)->UpdateSweepSpec(spec->name, spec->source, rec.n_jobs); !s.ok())
       return Fail(s.message(), kExitFailedJobs);
   }

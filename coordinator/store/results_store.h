@@ -81,6 +81,13 @@ struct StoredJob {
   uint64_t resume_digest = 0;  // … and the digest state of those rows
 };
 
+// A job that became a member of a sweep (AddSweepJobRange): its index in the expansion
+// and its state (`job` left empty). Value type.
+struct NewMember {
+  uint64_t index = 0;
+  StoredJob stored;
+};
+
 // A failed job of a sweep, for the list of failures. Value type.
 struct FailedJob {
   std::string id;
@@ -298,6 +305,12 @@ class ResultsStore {
   // Adds every job of `jobs` (a spec's expansion) to sweep `sweep` as the overload above
   // does, in one transaction, encoding each cell's parameters once.
   Status AddSweepJobs(const std::string& sweep, const SweepExpansion& jobs);
+  // Adds jobs [begin, end) of `jobs` to sweep `sweep` the same way, in one transaction of
+  // their own (committing the hot-path one first), and sets `*added` (when given) to the
+  // jobs that became members: new ones pending, stored ones with their state. A sweep
+  // recorded in such ranges, in order, holds a prefix of its expansion at every commit.
+  Status AddSweepJobRange(const std::string& sweep, const SweepExpansion& jobs, uint64_t begin,
+                          uint64_t end, std::vector<NewMember>* added);
   // --- the lifecycle (schema 4; each its own committed transaction) ---
 
   // Sets (replaces) sweep `name`'s note; "" clears it. NotFound for an unknown sweep.
@@ -395,7 +408,8 @@ class ResultsStore {
   // Returns the stored curve rows of job `id` in episode order (empty when none).
   StatusOr<std::vector<EpisodeStats>> JobCurve(const std::string& id);
 
-  // Returns the counts of `sweep`.
+  // Returns the counts of `sweep` (from schema 7 its jobs not recorded yet, fewer members
+  // than the sweep's n_jobs while a new sweep is recorded, count as pending).
   StatusOr<SweepProgress> Progress(const std::string& sweep);
   // Returns how many workers serving `sweep` were recorded within `live_window_s` seconds,
   // how many served it last at all (none before schema 4), and how many of its jobs
@@ -404,8 +418,8 @@ class ResultsStore {
   // Returns every worker that did or holds jobs of `sweep` or serves it now (serving:
   // recorded within `live_window_s`), by id; NotFound for an unknown sweep.
   StatusOr<std::vector<SweepWorker>> SweepWorkers(const std::string& sweep, double live_window_s);
-  // Returns the counts by state of every sweep, by name (episodes_stored and cpu_seconds
-  // are left 0).
+  // Returns the counts by state of every sweep with jobs, by name, as Progress counts
+  // them (episodes_stored and cpu_seconds are left 0).
   StatusOr<std::map<std::string, SweepProgress>> ProgressOfAll();
   // Returns what DeleteSweep(`sweep`) would remove; NotFound for an unknown sweep.
   StatusOr<SweepFootprint> Footprint(const std::string& sweep);

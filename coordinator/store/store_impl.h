@@ -144,6 +144,9 @@ struct ResultsStore::Impl {
   Status RecordFailure(const std::string& id, int64_t failures, const std::string& error);
   // Returns NotFound unless sweep `name` exists.
   Status RequireSweep(const std::string& name);
+  // Returns job `id`'s state, attempts, failures, error and resume point (`job` empty);
+  // NotFound "job ID: not stored".
+  StatusOr<StoredJob> StoredState(const std::string& id);
   // Returns the position the next new member of sweep `sweep` takes.
   StatusOr<int64_t> NextPosition(const std::string& sweep);
   // Returns the tags of sweep `name` (of every sweep when empty), sorted, by sweep; none

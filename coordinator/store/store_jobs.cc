@@ -47,30 +47,55 @@ StatusOr<std::vector<JobListing>> ResultsStore::ListJobs(const std::string& swee
   return out;
 }
 
+namespace {
+
+// SQL of the columns ReadJobState reads from `from` (which names jobs AS j) and
+// `checkpoints` AS c, joined from schema 3 on.
+std::string JobStateSelect(int version, const std::string& from) {
+  return std::string("SELECT j.id, j.state, j.attempts, j.failures, COALESCE(j.error, ''), ") +
+         (version >= 3 ? "c.next_episode, c.digest_state" : "NULL, NULL") + " FROM " + from +
+         (version >= 3 ? " LEFT JOIN checkpoints AS c ON c.job = j.key " : " ");
+}
+
+// Reads the row of a JobStateSelect statement into `out` (`job` left as it is).
+Status ReadJobState(const std::string& path, const store::Stmt& s, StoredJob* out) {
+  out->id = s.Text(0);
+  if (!store::ParseJobState(s.Text(1), &out->state))
+    return Status::Corruption(path + ": job " + out->id + ": unknown state '" + s.Text(1) + "'");
+  out->attempts = s.Int(2);
+  out->failures = s.Int(3);
+  out->error = s.Text(4);
+  out->resume_at = s.IsNull(5) ? 0 : s.Int(5);
+  out->resume_digest = s.IsNull(6) ? 0 : std::strtoull(s.Text(6).c_str(), nullptr, 16);
+  return Status::Ok();
+}
+
+}  // namespace
+
+StatusOr<StoredJob> ResultsStore::Impl::StoredState(const std::string& id) {
+  STORE_ASSIGN_OR_RETURN(s, db.Prepare(JobStateSelect(version, "jobs AS j") + "WHERE j.id = ?1"));
+  STORE_RETURN_IF_ERROR(s.BindText(1, id));
+  STORE_ASSIGN_OR_RETURN(row, s.Step());
+  if (!row) return Status::NotFound(path + ": job " + id + ": not stored");
+  StoredJob out;
+  STORE_RETURN_IF_ERROR(ReadJobState(path, s, &out));
+  return out;
+}
+
 Status ResultsStore::VisitSweepJobStates(const std::string& sweep,
                                          const std::function<Status(const StoredJob&)>& visit) {
   Impl& m = *impl_;
   STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
   STORE_ASSIGN_OR_RETURN(
-      s, m.db.Prepare(std::string("SELECT j.id, j.state, j.attempts, j.failures, "
-                                  "COALESCE(j.error, ''), ") +
-                      (m.version >= 3 ? "c.next_episode, c.digest_state" : "NULL, NULL") +
-                      " FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id " +
-                      (m.version >= 3 ? "LEFT JOIN checkpoints AS c ON c.job = j.key " : "") +
-                      "WHERE sj.sweep = ?1 ORDER BY sj.position"));
+      s, m.db.Prepare(
+             JobStateSelect(m.version, "sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id") +
+             "WHERE sj.sweep = ?1 ORDER BY sj.position"));
   STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
   StoredJob sj;
   for (;;) {
     STORE_ASSIGN_OR_RETURN(row, s.Step());
     if (!row) break;
-    sj.id = s.Text(0);
-    if (!store::ParseJobState(s.Text(1), &sj.state))
-      return Status::Corruption(m.path + ": job " + sj.id + ": unknown state '" + s.Text(1) + "'");
-    sj.attempts = s.Int(2);
-    sj.failures = s.Int(3);
-    sj.error = s.Text(4);
-    sj.resume_at = s.IsNull(5) ? 0 : s.Int(5);
-    sj.resume_digest = s.IsNull(6) ? 0 : std::strtoull(s.Text(6).c_str(), nullptr, 16);
+    STORE_RETURN_IF_ERROR(ReadJobState(m.path, s, &sj));
     STORE_RETURN_IF_ERROR(visit(sj));
   }
   return Status::Ok();

@@ -157,12 +157,14 @@ StatusOr<std::map<std::string, SweepProgress>> ResultsStore::ProgressOfAll() {
   Impl& m = *impl_;
   STORE_ASSIGN_OR_RETURN(
       s, m.db.Prepare(m.version >= 7
-                          ? "SELECT sweep, pending, running, done, failed FROM "
-                            "sweep_counts WHERE pending + running + done + failed > 0"
+                          ? "SELECT c.sweep, c.pending, c.running, c.done, c.failed, w.n_jobs FROM "
+                            "sweep_counts AS c JOIN sweeps AS w ON w.name = c.sweep WHERE "
+                            "c.pending + c.running + c.done + c.failed > 0 OR w.n_jobs > 0"
                           : "SELECT sj.sweep, SUM(j.state = 'pending'), SUM(j.state = 'running'), "
                             "SUM(j.state = 'done'), SUM(j.state = 'failed') FROM sweep_jobs AS sj "
                             "JOIN jobs AS j ON j.id = sj.job_id GROUP BY sj.sweep"));
   std::map<std::string, SweepProgress> out;
+  std::map<std::string, int64_t> n_jobs;  // schema 7: the jobs of each sweep's spec
   for (;;) {
     STORE_ASSIGN_OR_RETURN(row, s.Step());
     if (!row) break;
@@ -171,6 +173,7 @@ StatusOr<std::map<std::string, SweepProgress>> ResultsStore::ProgressOfAll() {
     p.running = s.Int(2);
     p.done = s.Int(3);
     p.failed = s.Int(4);
+    if (m.version >= 7) n_jobs[s.Text(0)] = s.Int(5);
   }
   for (const auto& [sweep, d] : m.count_deltas) {  // the writer's open transaction
     SweepProgress& p = out[sweep];
@@ -178,6 +181,12 @@ StatusOr<std::map<std::string, SweepProgress>> ResultsStore::ProgressOfAll() {
     p.running += d.jobs[static_cast<int>(JobState::kRunning)];
     p.done += d.jobs[static_cast<int>(JobState::kDone)];
     p.failed += d.jobs[static_cast<int>(JobState::kFailed)];
+  }
+  // Jobs of a spec not recorded yet (a new sweep is recorded while it runs) are pending.
+  for (const auto& [sweep, n] : n_jobs) {
+    SweepProgress& p = out[sweep];
+    const int64_t members = p.pending + p.running + p.done + p.failed;
+    if (n > members) p.pending += n - members;
   }
   return out;
 }

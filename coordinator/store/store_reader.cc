@@ -190,8 +190,9 @@ StatusOr<SweepProgress> ResultsStore::Progress(const std::string& sweep) {
   STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
   if (m.version >= 7) {  // the writer's counts: one row
     STORE_ASSIGN_OR_RETURN(
-        s, m.db.Prepare("SELECT pending, running, done, failed, episodes, cpu_seconds FROM "
-                        "sweep_counts WHERE sweep = ?1"));
+        s, m.db.Prepare("SELECT c.pending, c.running, c.done, c.failed, c.episodes, "
+                        "c.cpu_seconds, w.n_jobs FROM sweeps AS w JOIN sweep_counts AS c ON "
+                        "c.sweep = w.name WHERE w.name = ?1"));
     STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
     STORE_ASSIGN_OR_RETURN(row, s.Step());
     SweepProgress p;
@@ -212,6 +213,9 @@ StatusOr<SweepProgress> ResultsStore::Progress(const std::string& sweep) {
       p.episodes_stored += d->second.episodes;
       p.cpu_seconds += d->second.cpu_seconds;
     }
+    // Jobs of the spec not recorded yet (a new sweep is recorded while it runs) are pending.
+    const int64_t members = p.pending + p.running + p.done + p.failed;
+    if (row && s.Int(6) > members) p.pending += s.Int(6) - members;
     return p;
   }
   STORE_ASSIGN_OR_RETURN(

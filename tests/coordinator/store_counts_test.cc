@@ -7,9 +7,12 @@
 #include <string>
 #include <vector>
 
+#include "common/sweep_expansion.h"
+#include "common/sweep_spec.h"
 #include "coordinator/store/results_store.h"
 #include "coordinator/store/schema.h"
 #include "coordinator/store/sqlite_handle.h"
+#include "envs/task_registry.h"
 #include "tests/coordinator/store_test_util.h"
 
 namespace dpw {
@@ -207,6 +210,64 @@ TEST_F(StoreCounts, ARunCountsWhatItFinishesFromItsClaim) {
   auto act = store_->Activity("a", 60);
   ASSERT_TRUE(act.ok());
   EXPECT_EQ(act->done_this_run, 1);
+}
+
+// A sweep recorded in ranges of its expansion (while it runs) holds the same members as
+// one recorded at once; until it is complete its jobs not recorded yet count as pending.
+TEST(StoreRecording, RangesInOrderEqualOneAddAndUnrecordedJobsArePending) {
+  auto spec = ParseSweepSpec(
+      "name = \"r\"\ntask = \"treasure_hunt\"\nseeds = 5\nepisodes = 3\n[grid]\n"
+      "lambda = [0.0, 0.5]\n",
+      FindTask, TaskNames());
+  ASSERT_TRUE(spec.ok()) << spec.status().message();
+  auto jobs = SweepExpansion::Make(*spec, FindTask);
+  ASSERT_TRUE(jobs.ok()) << jobs.status().message();
+  TempDir dir;
+  const std::string whole = dir.File("whole.db"), ranges = dir.File("ranges.db");
+  {
+    auto a = OpenOrDie(whole);
+    ASSERT_TRUE(a->PutSweep(MakeSweep("r", 10, "spec")).ok());
+    ASSERT_TRUE(a->AddSweepJobs("r", *jobs).ok());
+  }
+  auto b = OpenOrDie(ranges);
+  ASSERT_TRUE(b->PutSweep(MakeSweep("r", 10, "spec")).ok());
+  std::vector<NewMember> added;
+  ASSERT_TRUE(b->AddSweepJobRange("r", *jobs, 0, 3, &added).ok());
+  ASSERT_EQ(added.size(), 3u);
+  EXPECT_EQ(added[2].index, 2u);
+  EXPECT_EQ(added[2].stored.id, jobs->IdAt(2));
+  EXPECT_EQ(added[2].stored.state, JobState::kPending);
+  auto p = b->Progress("r");
+  ASSERT_TRUE(p.ok());
+  EXPECT_EQ(p->pending, 10);  // 3 members and 7 jobs not recorded yet
+  auto all = b->ProgressOfAll();
+  ASSERT_TRUE(all.ok());
+  EXPECT_EQ(all->at("r").pending, 10);
+  ASSERT_TRUE(b->AddSweepJobRange("r", *jobs, 3, 3, &added).ok());
+  EXPECT_TRUE(added.empty());
+  ASSERT_TRUE(b->AddSweepJobRange("r", *jobs, 3, 7, &added).ok());
+  ASSERT_TRUE(b->AddSweepJobRange("r", *jobs, 7, 10, &added).ok());
+  EXPECT_EQ(added.size(), 3u);
+  ASSERT_TRUE(b->AddSweepJobRange("r", *jobs, 0, 10, &added).ok());
+  EXPECT_TRUE(added.empty()) << "members are added once";
+  EXPECT_EQ(b->AddSweepJobRange("r", *jobs, 4, 3, &added).code(), Status::Code::kInvalidArgument);
+  EXPECT_EQ(b->AddSweepJobRange("r", *jobs, 0, 11, &added).code(), Status::Code::kInvalidArgument);
+  const std::string members = "SELECT job_id, position, cell FROM sweep_jobs ORDER BY position";
+  RawDb wa(whole), wb(ranges);
+  EXPECT_EQ(Text(wa, members), Text(wb, members));
+  ExpectCountsMatchScan(ranges, "r");
+  // A second sweep of the same jobs takes in a done one with its state.
+  const std::string id = jobs->IdAt(1);
+  ASSERT_TRUE(b->JobAssigned(id, 1, "w").ok());
+  ASSERT_TRUE(b->JobDone(id, 1, 0.5).ok());
+  ASSERT_TRUE(b->PutSweep(MakeSweep("s", 10, "spec of s")).ok());
+  ASSERT_TRUE(b->AddSweepJobRange("s", *jobs, 0, 10, &added).ok());
+  ASSERT_EQ(added.size(), 10u);
+  EXPECT_EQ(added[1].stored.state, JobState::kDone);
+  EXPECT_EQ(added[1].stored.attempts, 1);
+  EXPECT_EQ(added[0].stored.state, JobState::kPending);
+  ASSERT_TRUE(b->Flush().ok());
+  ExpectCountsMatchScan(ranges, "s");
 }
 
 TEST(StoreMigrationV7, CountsAreFilledFromTheJobs) {

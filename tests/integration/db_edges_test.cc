@@ -65,6 +65,21 @@ class Tmpfs {
   std::string error_;
 };
 
+// The one number `sql` returns from the DB at `path`, read-only (-1 on any error).
+int64_t QueryInt(const std::string& path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  int64_t v = -1;
+  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
+    sqlite3_stmt* s = nullptr;
+    if (sqlite3_prepare_v2(db, sql.c_str(), -1, &s, nullptr) == SQLITE_OK &&
+        sqlite3_step(s) == SQLITE_ROW)
+      v = sqlite3_column_int64(s, 0);
+    sqlite3_finalize(s);
+  }
+  sqlite3_close_v2(db);
+  return v;
+}
+
 class DbEdgesTest : public SweepFixture {
  protected:
   // Mounts a tmpfs of `size` at dir_/mnt and moves db_ there; nullptr (and why in
@@ -277,6 +292,52 @@ TEST_F(DbEdgesTest, FullDiskExitIsShownNotRunningAndResumeFinishesElsewhere) {
   auto resumed = RunCoordinator({"resume", "--local-workers", "2"});
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
   ExpectCompleteAndIdentical(spec);
+}
+
+}  // namespace
+}  // namespace dpw::testing
+
+namespace dpw::testing {
+namespace {
+
+// A new sweep is recorded while it runs: interrupted before every job is recorded, it
+// holds a prefix of its jobs, `status` still counts them all (the rest pending), and
+// `resume` records the rest, in order, before it finishes.
+TEST_F(DbEdgesTest, ASweepInterruptedWhileItIsRecordedCountsEveryJobAndResumeRecordsTheRest) {
+  const int64_t n = 60000;  // 2 cells × 30 000 seeds: seconds of recording, not milliseconds
+  const std::string spec = WriteSpec(Spec("rec", 30000, 1));
+  auto c = Coordinator({"sweep", spec, "--local-workers", "0"});
+  ASSERT_TRUE(c->WaitForStderr("recording 60000 job(s) while it runs", seconds(60)))
+      << c->output().err;
+  c->Signal(SIGINT);
+  EXPECT_EQ(c->Wait(seconds(60)).exit_code, 130);
+  const int64_t members = QueryInt(db_, "SELECT count(*) FROM sweep_jobs WHERE sweep = 'rec'");
+  EXPECT_GE(members, 2000);  // the first batch, before any assignment
+  EXPECT_LT(members, n) << "the interrupt came after every job was recorded";
+  auto st = RunCoordinator({"status", "--sweep", "rec"});
+  EXPECT_EQ(st.exit_code, 0) << st.err;
+  EXPECT_TRUE(Contains(st.out,
+                       "jobs: 60000 total, 0 done, 0 running, 0 queued on workers, "
+                       "60000 pending, 0 failed"))
+      << st.out;
+  auto list = RunCoordinator({"list"});
+  EXPECT_TRUE(Contains(list.out, "60000")) << list.out;
+  // resume records the rest (no workers: it is stopped once everything is recorded).
+  auto r = Coordinator({"resume", "--sweep", "rec", "--local-workers", "0"});
+  ASSERT_TRUE(r->WaitForStderr("every job recorded", seconds(120))) << r->output().err;
+  r->Signal(SIGINT);
+  EXPECT_EQ(r->Wait(seconds(60)).exit_code, 130);
+  EXPECT_EQ(QueryInt(db_, "SELECT count(*) FROM sweep_jobs WHERE sweep = 'rec'"), n);
+  EXPECT_EQ(QueryInt(db_, "SELECT count(DISTINCT position) FROM sweep_jobs WHERE sweep = 'rec'"),
+            n);
+  EXPECT_EQ(QueryInt(db_, "SELECT max(position) FROM sweep_jobs WHERE sweep = 'rec'"), n - 1);
+  EXPECT_EQ(QueryInt(db_, "SELECT count(*) FROM jobs WHERE state = 'pending'"), n);
+  EXPECT_EQ(QueryInt(db_, "SELECT pending FROM sweep_counts WHERE sweep = 'rec'"), n);
+  // The seeds in membership order are the spec's: 0 … 29 999 for each cell in turn.
+  EXPECT_EQ(QueryInt(db_,
+                     "SELECT count(*) FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = "
+                     "sj.job_id WHERE sj.sweep = 'rec' AND j.seed <> sj.position % 30000"),
+            0);
 }
 
 }  // namespace
