@@ -9,6 +9,9 @@
 #   exit    seconds from SIGINT to the coordinator's exit
 #   status, results, list   wall seconds of each command on that DB afterwards
 #   total   the total `status` prints (must be N: the progress line stays truthful)
+# A new sweep's jobs are recorded while it runs, so that DB holds a prefix of them; then
+# `resume --local-workers 0` records the rest ("recorded in"), the three commands run on
+# the complete DB, and a second `resume` gives the start of a sweep stored whole.
 # Usage: bench/bench_bigspec.sh [BUILD_DIR] [--sizes 10000,100000,1000000] [--runs N]
 #                               [--run-for S] [--timeout S]
 #   (DPW_BENCH_SWEEP_ARGS="--insecure" measures sweeps without DDS Security)
@@ -96,7 +99,9 @@ def one(n):
         return r
     time.sleep(run_for)
     t1 = time.monotonic()
-    p.send_signal(signal.SIGINT)
+    # os.kill, not p.send_signal, which reaps a sweep that finished already (and its
+    # rusage with it).
+    os.kill(p.pid, signal.SIGINT)
     _, status, usage = os.wait4(p.pid, 0)
     r["exit"] = time.monotonic() - t1
     p.returncode = status
@@ -104,7 +109,8 @@ def one(n):
     r["rss"] = usage.ru_maxrss / 1024.0
     m = [re.search(r"interrupted: (\d+) of (\d+) jobs done", l) for l in lines]
     m = [x for x in m if x]
-    r["done"] = int(m[-1].group(1)) if m else -1
+    # No "interrupted" line: the sweep finished within --run-for.
+    r["done"] = int(m[-1].group(1)) if m else n if os.WIFEXITED(status) and os.WEXITSTATUS(status) == 0 else -1
     for cmd in ("status", "results", "list"):
         args = [coord, cmd, "--db", db] + (["--sweep", "big-%d" % n] if cmd != "list" else [])
         w, q = timed(args)
@@ -115,9 +121,55 @@ def one(n):
             t = re.search(r"jobs: (\d+) total", q.stdout)
             r["total"] = int(t.group(1)) if t else -1
             r["status_line"] = q.stdout.strip().splitlines()[0] if q.stdout.strip() else ""
+    if r["done"] != n:  # else the sweep finished: nothing left to record or resume
+        full(r, db, n)
     for s in ("", "-wal", "-shm"):
         if os.path.exists(db + s): os.remove(db + s)
     return r
+
+def until_line(args, needle):
+    """Starts args; returns (seconds until a stderr line holds needle, or None) and the
+    process's rusage after SIGINT then."""
+    t0 = time.monotonic()
+    p = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    seen = {}
+    ev = threading.Event()
+    def read():
+        for line in p.stderr:
+            if needle in line and "t" not in seen:
+                seen["t"] = time.monotonic() - t0
+                ev.set()
+        ev.set()
+    th = threading.Thread(target=read, daemon=True)
+    th.start()
+    ev.wait(timeout)
+    os.kill(p.pid, signal.SIGINT)
+    _, _, usage = os.wait4(p.pid, 0)
+    th.join(5)
+    return seen.get("t"), usage
+
+def full(r, db, n):
+    # The whole spec recorded: `resume` without workers records what the run left
+    # unrecorded (nothing is assigned), then the commands run on the complete DB, and a
+    # second `resume` measures the start of a sweep whose 10^6 rows are all stored.
+    name = "big-%d" % n
+    t, _ = until_line([coord, "resume", "--db", db, "--sweep", name, "--local-workers", "0"] +
+                      extra, "every job recorded")
+    r["record"] = t if t is not None else float("nan")
+    for cmd in ("status", "results", "list"):
+        args = [coord, cmd, "--db", db] + (["--sweep", name] if cmd != "list" else [])
+        w, q = timed(args)
+        r[cmd + "_full"] = w
+        if q.returncode != 0:
+            r["error"] = "%s on the complete DB failed: %s" % (cmd, q.stderr.strip()[:200])
+        if cmd == "status":
+            t = re.search(r"jobs: (\d+) total", q.stdout)
+            r["total_full"] = int(t.group(1)) if t else -1
+    t, usage = until_line([coord, "resume", "--db", db, "--sweep", name, "--local-workers", "2"] +
+                          extra, " assigning ")
+    r["restart"] = t if t is not None else float("nan")
+    r["rss_restart"] = usage.ru_maxrss / 1024.0
+    r["db_full"] = db_size(db) / 1e6
 
 cols = ["start", "rss", "db0", "done", "exit", "status", "results", "list", "total"]
 print("%9s " % "jobs" + " ".join("%8s" % c for c in cols))
@@ -135,4 +187,12 @@ for n in sizes:
         print("          runs: start %s, rss %s" % (
             " ".join("%.2f" % x["start"] for x in rs), " ".join("%.0f" % x["rss"] for x in rs)))
     print("          status: %s" % rs[0]["status_line"][:150], flush=True)
+    fc = ["record", "db_full", "status_full", "results_full", "list_full", "total_full",
+          "restart", "rss_restart"]
+    if any(c not in x for x in rs for c in fc):
+        continue
+    fm = {c: statistics.median(x[c] for x in rs) for c in fc}
+    print("          complete DB: recorded in %.2f s by resume, %.0f MB; status %.2f s, results "
+          "%.2f s, list %.2f s, total %d; resume starts assigning after %.2f s at %.0f MB peak"
+          % tuple(fm[c] for c in fc), flush=True)
 PY

@@ -80,6 +80,8 @@ class SweepJobIndex {
   std::optional<uint64_t> Find(const std::string& id) const;
   // Returns the number of jobs.
   size_t size() const { return entries_.size(); }
+  // Returns the index in the expansion of the job of rank `rank` (< size()) in id order.
+  uint64_t IndexAt(size_t rank) const { return entries_[rank].index; }
 
  private:
   struct Entry {

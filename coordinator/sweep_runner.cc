@@ -111,12 +111,12 @@ class SweepRunner::Loop {
         return Status::Ok();
       });
       if (!visited.ok()) return visited;
-      // A sweep recorded while it runs holds a prefix of its expansion (AddSweepJobRange).
+      // A sweep recorded while it runs holds a prefix of its jobs in id order (RecordSome).
       record_next_ = opt_.record_jobs && members < given->size() ? members : given->size();
       if (recording()) {
         spdlog::info("sweep {}: recording {} job(s) while it runs", sweep_,
                      given->size() - record_next_);
-        if (Status st = RecordSome(kFirstRecordBatch); !st.ok()) return st;
+        if (Status st = RecordSome(kFirstRecordBatch, kRecordBusyS); !st.ok()) return st;
       }
     } else {
       auto jobs = store_.LoadSweepJobs(sweep_, FindTask);
@@ -147,7 +147,10 @@ class SweepRunner::Loop {
         heartbeat_warned = true;
       }
       EdgeEvents ev;
-      Status st = edge_->Wait(0.05, &ev);
+      // While jobs are still to be recorded and no worker is there to serve, recording is
+      // all there is to do: the wait is only a poll.
+      const bool only_recording = recording() && scheduler_.live_slots() == 0;
+      Status st = edge_->Wait(only_recording ? 0.0 : 0.05, &ev);
       if (!st.ok()) return st;
       const double now = Now();
       st = Apply(ev, now);
@@ -177,8 +180,14 @@ class SweepRunner::Loop {
             scheduler_.live_workers() == scheduler_.set_aside_workers())
           return Status::Internal("every local worker exited; see their errors above");
       }
-      if (recording()) {
-        if (Status s = RecordSome(record_batch_); !s.ok()) return s;
+      // Recording keeps kRecordAhead jobs ready in short batches, also goes on when no
+      // result came for a whole wait, and in long batches while no worker serves: a long
+      // batch on every turn would hold back the workers' next assignments.
+      if (recording() && (only_recording || scheduler_.counts().pending < kRecordAhead ||
+                          (ev.chunks.empty() && ev.ends.empty()))) {
+        if (Status s = RecordSome(record_batch_, only_recording ? kRecordIdleS : kRecordBusyS);
+            !s.ok())
+          return s;
       }
       // A coordinator that resumes after a crash may reuse attempt numbers it never
       // committed; results carry the assigning coordinator's id, so they cannot mix.
@@ -202,21 +211,29 @@ class SweepRunner::Loop {
   }
 
  private:
-  // Rows recorded before the first assignment, and the time each later batch aims at.
+  // Jobs recorded before the first assignment; the recorded jobs kept pending ahead of
+  // the assignments; the time a batch aims at while results come, and while none do.
   static constexpr uint64_t kFirstRecordBatch = 2000;
-  static constexpr double kRecordBatchS = 0.03;
+  static constexpr int64_t kRecordAhead = 2000;
+  static constexpr double kRecordBusyS = 0.01;
+  static constexpr double kRecordIdleS = 0.1;
 
   // True while jobs of the expansion are still to be recorded.
   bool recording() const { return expansion_ && record_next_ < expansion_->size(); }
 
-  // Records the next `n` jobs of the expansion (one transaction) and gives the scheduler
-  // those that became members; sizes the next batch to take about kRecordBatchS.
-  Status RecordSome(uint64_t n) {
+  // Records the next `n` jobs in id order (one transaction), each slice in expansion
+  // order, and gives the scheduler those that became members; sizes the next batch to
+  // take about `seconds`. (In id order the three id-keyed indexes are written nearly in
+  // order: a slice dirties a few of their pages, not one page per job.)
+  Status RecordSome(uint64_t n, double seconds) {
     const auto t = Clock::now();
     const uint64_t end = std::min<uint64_t>(expansion_->size(), record_next_ + n);
+    std::vector<uint64_t> slice;
+    slice.reserve(end - record_next_);
+    for (uint64_t r = record_next_; r < end; ++r) slice.push_back(index_->IndexAt(r));
+    std::sort(slice.begin(), slice.end());
     std::vector<NewMember> added;
-    if (Status s = store_.AddSweepJobRange(sweep_, *expansion_, record_next_, end, &added); !s.ok())
-      return s;
+    if (Status s = store_.AddSweepJobsAt(sweep_, *expansion_, slice, &added); !s.ok()) return s;
     for (const NewMember& m : added) {
       const StoredJob& j = m.stored;
       scheduler_.AddJob(j.id, expansion_->CellJob(m.index / expansion_->seeds()).episodes,
@@ -224,8 +241,8 @@ class SweepRunner::Loop {
     }
     record_next_ = end;
     const double took = std::chrono::duration<double>(Clock::now() - t).count();
-    const double rate = static_cast<double>(n) / std::max(took, 1e-4);
-    record_batch_ = std::clamp<uint64_t>(static_cast<uint64_t>(rate * kRecordBatchS), 200, 20000);
+    const double rate = static_cast<double>(slice.size()) / std::max(took, 1e-4);
+    record_batch_ = std::clamp<uint64_t>(static_cast<uint64_t>(rate * seconds), 100, 50000);
     if (!recording()) spdlog::info("sweep {}: every job recorded", sweep_);
     return Status::Ok();
   }

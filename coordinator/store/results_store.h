@@ -81,7 +81,7 @@ struct StoredJob {
   uint64_t resume_digest = 0;  // … and the digest state of those rows
 };
 
-// A job that became a member of a sweep (AddSweepJobRange): its index in the expansion
+// A job that became a member of a sweep (AddSweepJobsAt): its index in the expansion
 // and its state (`job` left empty). Value type.
 struct NewMember {
   uint64_t index = 0;
@@ -305,12 +305,13 @@ class ResultsStore {
   // Adds every job of `jobs` (a spec's expansion) to sweep `sweep` as the overload above
   // does, in one transaction, encoding each cell's parameters once.
   Status AddSweepJobs(const std::string& sweep, const SweepExpansion& jobs);
-  // Adds jobs [begin, end) of `jobs` to sweep `sweep` the same way, in one transaction of
-  // their own (committing the hot-path one first), and sets `*added` (when given) to the
-  // jobs that became members: new ones pending, stored ones with their state. A sweep
-  // recorded in such ranges, in order, holds a prefix of its expansion at every commit.
-  Status AddSweepJobRange(const std::string& sweep, const SweepExpansion& jobs, uint64_t begin,
-                          uint64_t end, std::vector<NewMember>* added);
+  // Adds the jobs of `jobs` at `indexes` (ascending) to sweep `sweep` the same way, each
+  // at the position of its index, in one transaction of their own (committing the
+  // hot-path one first), and sets `*added` (when given) to the jobs that became members,
+  // in that order: new ones pending, stored ones with their state. (A sweep recorded in
+  // slices of its jobs in id order writes the id-keyed indexes nearly in order.)
+  Status AddSweepJobsAt(const std::string& sweep, const SweepExpansion& jobs,
+                        const std::vector<uint64_t>& indexes, std::vector<NewMember>* added);
   // --- the lifecycle (schema 4; each its own committed transaction) ---
 
   // Sets (replaces) sweep `name`'s note; "" clears it. NotFound for an unknown sweep.

@@ -220,25 +220,49 @@ Status ResultsStore::AddSweepJobs(const std::string& sweep, const std::vector<Ne
 }
 
 Status ResultsStore::AddSweepJobs(const std::string& sweep, const SweepExpansion& jobs) {
-  return AddSweepJobRange(sweep, jobs, 0, jobs.size(), nullptr);
-}
-
-Status ResultsStore::AddSweepJobRange(const std::string& sweep, const SweepExpansion& jobs,
-                                      uint64_t begin, uint64_t end, std::vector<NewMember>* added) {
   Impl& m = *impl_;
-  if (begin > end || end > jobs.size())
-    return Status::InvalidArgument(m.path + ": jobs " + std::to_string(begin) + ".." +
-                                   std::to_string(end) + " of an expansion of " +
-                                   std::to_string(jobs.size()));
-  if (added) added->clear();
   return m.InTransaction([&]() -> Status {
     STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
     STORE_ASSIGN_OR_RETURN(position, m.NextPosition(sweep));
     STORE_ASSIGN_OR_RETURN(ins, PrepareJobInserts(m.db));
     int64_t new_jobs = 0;  // new pending jobs: counted once, not per row
+    for (uint64_t c = 0; c < jobs.cells(); ++c) {
+      const Job& job = jobs.CellJob(c);
+      const CellJobIds& ids = jobs.CellIds(c);
+      STORE_ASSIGN_OR_RETURN(params, CanonicalJson(job.params.values()));
+      STORE_ASSIGN_OR_RETURN(cell, CanonicalJson(jobs.Cell(c)));
+      const CellRow row{job, params, cell};
+      for (uint64_t i = c * jobs.seeds(); i < (c + 1) * jobs.seeds(); ++i) {
+        const uint64_t seed = jobs.SeedOf(i);
+        const std::string id = ids.Id(seed);
+        STORE_ASSIGN_OR_RETURN(added, InsertJob(m.db, ins, sweep, row, id, seed, &position));
+        if (added == Inserted::kNewJob) ++new_jobs;
+        if (added == Inserted::kNewMember) STORE_RETURN_IF_ERROR(m.CountNewMember(sweep, id));
+      }
+    }
+    m.count_deltas[sweep].jobs[static_cast<int>(JobState::kPending)] += new_jobs;
+    return Status::Ok();
+  });
+}
+
+Status ResultsStore::AddSweepJobsAt(const std::string& sweep, const SweepExpansion& jobs,
+                                    const std::vector<uint64_t>& indexes,
+                                    std::vector<NewMember>* added) {
+  Impl& m = *impl_;
+  for (size_t k = 0; k < indexes.size(); ++k) {
+    if (indexes[k] >= jobs.size() || (k > 0 && indexes[k] <= indexes[k - 1]))
+      return Status::InvalidArgument(m.path + ": job index " + std::to_string(indexes[k]) +
+                                     " is out of order or beyond the " +
+                                     std::to_string(jobs.size()) + " jobs of the expansion");
+  }
+  if (added) added->clear();
+  return m.InTransaction([&]() -> Status {
+    STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
+    STORE_ASSIGN_OR_RETURN(ins, PrepareJobInserts(m.db));
+    int64_t new_jobs = 0;  // new pending jobs: counted once, not per row
     std::string params, cell;
     uint64_t loaded = UINT64_MAX;  // the cell `params` and `cell` are of
-    for (uint64_t i = begin; i < end; ++i) {
+    for (const uint64_t i : indexes) {
       const uint64_t c = i / jobs.seeds();
       const Job& job = jobs.CellJob(c);
       if (c != loaded) {
@@ -250,27 +274,23 @@ Status ResultsStore::AddSweepJobRange(const std::string& sweep, const SweepExpan
       }
       const uint64_t seed = jobs.SeedOf(i);
       const std::string id = jobs.CellIds(c).Id(seed);
+      int64_t position = static_cast<int64_t>(i);
       STORE_ASSIGN_OR_RETURN(
           what, InsertJob(m.db, ins, sweep, CellRow{job, params, cell}, id, seed, &position));
       if (what == Inserted::kNothing) continue;
+      NewMember nm;
+      nm.index = i;
+      nm.stored.id = id;
       if (what == Inserted::kNewJob) {
         ++new_jobs;
+      } else {
+        STORE_RETURN_IF_ERROR(m.CountNewMember(sweep, id));
         if (added) {
-          NewMember nm;
-          nm.index = i;
-          nm.stored.id = id;
-          added->push_back(std::move(nm));
+          STORE_ASSIGN_OR_RETURN(stored, m.StoredState(id));
+          nm.stored = std::move(stored);
         }
-        continue;
       }
-      STORE_RETURN_IF_ERROR(m.CountNewMember(sweep, id));
-      if (added) {
-        NewMember nm;
-        nm.index = i;
-        STORE_ASSIGN_OR_RETURN(stored, m.StoredState(id));
-        nm.stored = std::move(stored);
-        added->push_back(std::move(nm));
-      }
+      if (added) added->push_back(std::move(nm));
     }
     m.count_deltas[sweep].jobs[static_cast<int>(JobState::kPending)] += new_jobs;
     return Status::Ok();

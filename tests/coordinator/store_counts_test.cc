@@ -212,9 +212,10 @@ TEST_F(StoreCounts, ARunCountsWhatItFinishesFromItsClaim) {
   EXPECT_EQ(act->done_this_run, 1);
 }
 
-// A sweep recorded in ranges of its expansion (while it runs) holds the same members as
-// one recorded at once; until it is complete its jobs not recorded yet count as pending.
-TEST(StoreRecording, RangesInOrderEqualOneAddAndUnrecordedJobsArePending) {
+// A sweep recorded in slices of its expansion (while it runs) holds the same members at
+// the same positions as one recorded at once; until it is complete its jobs not recorded
+// yet count as pending.
+TEST(StoreRecording, SlicesEqualOneAddAndUnrecordedJobsArePending) {
   auto spec = ParseSweepSpec(
       "name = \"r\"\ntask = \"treasure_hunt\"\nseeds = 5\nepisodes = 3\n[grid]\n"
       "lambda = [0.0, 0.5]\n",
@@ -232,10 +233,10 @@ TEST(StoreRecording, RangesInOrderEqualOneAddAndUnrecordedJobsArePending) {
   auto b = OpenOrDie(ranges);
   ASSERT_TRUE(b->PutSweep(MakeSweep("r", 10, "spec")).ok());
   std::vector<NewMember> added;
-  ASSERT_TRUE(b->AddSweepJobRange("r", *jobs, 0, 3, &added).ok());
+  ASSERT_TRUE(b->AddSweepJobsAt("r", *jobs, {1, 4, 8}, &added).ok());
   ASSERT_EQ(added.size(), 3u);
-  EXPECT_EQ(added[2].index, 2u);
-  EXPECT_EQ(added[2].stored.id, jobs->IdAt(2));
+  EXPECT_EQ(added[2].index, 8u);
+  EXPECT_EQ(added[2].stored.id, jobs->IdAt(8));
   EXPECT_EQ(added[2].stored.state, JobState::kPending);
   auto p = b->Progress("r");
   ASSERT_TRUE(p.ok());
@@ -243,15 +244,15 @@ TEST(StoreRecording, RangesInOrderEqualOneAddAndUnrecordedJobsArePending) {
   auto all = b->ProgressOfAll();
   ASSERT_TRUE(all.ok());
   EXPECT_EQ(all->at("r").pending, 10);
-  ASSERT_TRUE(b->AddSweepJobRange("r", *jobs, 3, 3, &added).ok());
+  ASSERT_TRUE(b->AddSweepJobsAt("r", *jobs, {}, &added).ok());
   EXPECT_TRUE(added.empty());
-  ASSERT_TRUE(b->AddSweepJobRange("r", *jobs, 3, 7, &added).ok());
-  ASSERT_TRUE(b->AddSweepJobRange("r", *jobs, 7, 10, &added).ok());
+  ASSERT_TRUE(b->AddSweepJobsAt("r", *jobs, {0, 2, 3, 9}, &added).ok());
+  ASSERT_TRUE(b->AddSweepJobsAt("r", *jobs, {5, 6, 7}, &added).ok());
   EXPECT_EQ(added.size(), 3u);
-  ASSERT_TRUE(b->AddSweepJobRange("r", *jobs, 0, 10, &added).ok());
+  ASSERT_TRUE(b->AddSweepJobsAt("r", *jobs, {0, 1, 2, 3, 4, 5, 6, 7, 8, 9}, &added).ok());
   EXPECT_TRUE(added.empty()) << "members are added once";
-  EXPECT_EQ(b->AddSweepJobRange("r", *jobs, 4, 3, &added).code(), Status::Code::kInvalidArgument);
-  EXPECT_EQ(b->AddSweepJobRange("r", *jobs, 0, 11, &added).code(), Status::Code::kInvalidArgument);
+  EXPECT_EQ(b->AddSweepJobsAt("r", *jobs, {4, 3}, &added).code(), Status::Code::kInvalidArgument);
+  EXPECT_EQ(b->AddSweepJobsAt("r", *jobs, {10}, &added).code(), Status::Code::kInvalidArgument);
   const std::string members = "SELECT job_id, position, cell FROM sweep_jobs ORDER BY position";
   RawDb wa(whole), wb(ranges);
   EXPECT_EQ(Text(wa, members), Text(wb, members));
@@ -261,7 +262,7 @@ TEST(StoreRecording, RangesInOrderEqualOneAddAndUnrecordedJobsArePending) {
   ASSERT_TRUE(b->JobAssigned(id, 1, "w").ok());
   ASSERT_TRUE(b->JobDone(id, 1, 0.5).ok());
   ASSERT_TRUE(b->PutSweep(MakeSweep("s", 10, "spec of s")).ok());
-  ASSERT_TRUE(b->AddSweepJobRange("s", *jobs, 0, 10, &added).ok());
+  ASSERT_TRUE(b->AddSweepJobsAt("s", *jobs, {0, 1, 2, 3, 4, 5, 6, 7, 8, 9}, &added).ok());
   ASSERT_EQ(added.size(), 10u);
   EXPECT_EQ(added[1].stored.state, JobState::kDone);
   EXPECT_EQ(added[1].stored.attempts, 1);
