@@ -41,12 +41,6 @@ std::string StddevExpr(const std::string& x) {
          ") / " + n + ") / (" + n + " - 1))) END END";
 }
 
-// SQL of a job's last test_return (NULL when none).
-std::string FinalTestExpr() {
-  return "(SELECT ft.test_return FROM curve_rows AS ft WHERE ft.job = j.key AND ft.test_return "
-         "IS NOT NULL ORDER BY ft.episode DESC LIMIT 1)";
-}
-
 // Each statistics view is an aggregate over sweep_jobs ⋈ jobs (⋈ curve) wrapped in a
 // projection adding the ci95 columns; SQLite flattens it, so "WHERE sweep = ..." searches
 // sweep_jobs by its index.
@@ -330,6 +324,11 @@ std::string FinalMeanExpr(const std::string& window) {
   return "(SELECT AVG(fm.train_return) FROM curve_rows AS fm WHERE fm.job = j.key AND fm.episode > "
          "(SELECT MAX(le.episode) FROM curve_rows AS le WHERE le.job = j.key) - MIN(" +
          window + ", j.episodes))";
+}
+
+std::string FinalTestExpr() {
+  return "(SELECT ft.test_return FROM curve_rows AS ft WHERE ft.job = j.key AND ft.test_return "
+         "IS NOT NULL ORDER BY ft.episode DESC LIMIT 1)";
 }
 
 const std::vector<std::pair<std::string, std::vector<std::string>>>& TaskParamColumns() {

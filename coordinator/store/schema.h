@@ -34,6 +34,8 @@ const std::vector<std::string>& CellParamColumns();
 // Returns SQL of the mean train_return of the last min(`window`, episodes) episodes
 // stored for the job row aliased `j` (NULL without rows); `window` is SQL text.
 std::string FinalMeanExpr(const std::string& window);
+// Returns SQL of the last test_return stored for the job row aliased `j` (NULL when none).
+std::string FinalTestExpr();
 
 // The env parameters of each task (name, then its parameters in its schema's order), as
 // the views carry them: the store knows no envs, so this list is kept here and a test

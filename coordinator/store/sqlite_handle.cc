@@ -124,6 +124,13 @@ std::string Stmt::Text(int c) const {
   return p ? std::string(reinterpret_cast<const char*>(p), static_cast<size_t>(n)) : std::string();
 }
 
+std::string_view Stmt::TextView(int c) const {
+  const auto* p = sqlite3_column_text(s_, c);
+  const int n = sqlite3_column_bytes(s_, c);
+  return p ? std::string_view(reinterpret_cast<const char*>(p), static_cast<size_t>(n))
+           : std::string_view();
+}
+
 std::vector<uint8_t> Stmt::Blob(int c) const {
   const auto* p = static_cast<const uint8_t*>(sqlite3_column_blob(s_, c));
   const int n = sqlite3_column_bytes(s_, c);

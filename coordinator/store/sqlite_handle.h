@@ -59,6 +59,9 @@ class Stmt {
   // Returns NaN for NULL, else the column as a real.
   double DoubleOrNan(int c) const;
   std::string Text(int c) const;
+  // Returns the column's text without copying: valid until the next Step, Reset or
+  // accessor call on column `c` (empty for NULL).
+  std::string_view TextView(int c) const;
   // Returns the column's bytes (a BLOB; empty for NULL).
   std::vector<uint8_t> Blob(int c) const;
 

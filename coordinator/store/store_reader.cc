@@ -211,49 +211,6 @@ StatusOr<SweepProgress> ResultsStore::Progress(const std::string& sweep) {
   return p;
 }
 
-StatusOr<std::vector<CellResult>> ResultsStore::CellResults(const std::string& sweep,
-                                                            int64_t window) {
-  Impl& m = *impl_;
-  if (window < 1)
-    return Status::InvalidArgument(m.path + ": window must be >= 1, got " + std::to_string(window));
-  STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
-  // The SELECT of the cell_final view, with the window as a parameter and the sweep
-  // filtered inside (the view's outer filter would read every sweep's jobs): the same
-  // expressions, so the same numbers as the view.
-  const std::string sql =
-      "SELECT cell, seeds_done, mean, stddev, ci95, n_test, mean_test, ci95_test, params, "
-      "episodes, stddev_test FROM (" +
-      store::CellFinalSelect("?2", "?1") + ") ORDER BY first_position";
-  STORE_ASSIGN_OR_RETURN(s, m.db.Prepare(sql));
-  STORE_RETURN_IF_ERROR(s.BindText(1, sweep));
-  STORE_RETURN_IF_ERROR(s.BindInt(2, window));
-  std::vector<CellResult> out;
-  const double nan = std::nan("");
-  for (;;) {
-    STORE_ASSIGN_OR_RETURN(row, s.Step());
-    if (!row) break;
-    CellResult r;
-    STORE_ASSIGN_OR_RETURN(cell, ParseParamJson(s.Text(0), m.path + ": sweep " + sweep + ": cell"));
-    r.cell = std::move(cell);
-    STORE_ASSIGN_OR_RETURN(params,
-                           ParseParamJson(s.Text(8), m.path + ": sweep " + sweep + ": params"));
-    r.params = std::move(params);
-    r.sweep = sweep;
-    r.episodes = s.Int(9);
-    r.seeds_done = s.Int(1);
-    const int64_t n_test = s.Int(5);
-    r.n_test = n_test;
-    r.stddev_test = s.IsNull(10) ? (n_test == 1 ? 0.0 : nan) : s.Double(10);
-    r.mean = s.DoubleOrNan(2);
-    r.stddev = s.IsNull(3) ? (r.seeds_done == 1 ? 0.0 : nan) : s.Double(3);
-    r.ci95 = s.IsNull(4) ? (r.seeds_done == 1 ? 0.0 : nan) : s.Double(4);
-    r.mean_test = s.DoubleOrNan(6);
-    r.ci95_test = s.IsNull(7) ? (n_test == 1 ? 0.0 : nan) : s.Double(7);
-    out.push_back(std::move(r));
-  }
-  return out;
-}
-
 StatusOr<std::vector<CellCurve>> ResultsStore::CellCurves(const std::string& sweep, Metric metric) {
   Impl& m = *impl_;
   STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));

@@ -13,6 +13,8 @@ dpw_test(stats_test stats_test.cc LIBS dpw_analysis dpw_envs)
 dpw_test(compare_test compare_test.cc LIBS dpw_analysis dpw_envs nlohmann_json::nlohmann_json)
 dpw_test(plot_test plot_test.cc LIBS dpw_analysis dpw_envs)
 dpw_test(store_curves_test store_curves_test.cc LIBS dpw_store dpw_envs)
+dpw_test(store_cell_results_test store_cell_results_test.cc LIBS dpw_store dpw_envs
+         nlohmann_json::nlohmann_json)
 dpw_test(table_test table_test.cc LIBS dpw_analysis nlohmann_json::nlohmann_json)
 dpw_test(report_test report_test.cc LIBS dpw_analysis dpw_envs nlohmann_json::nlohmann_json)
 dpw_test(store_views_test store_views_test.cc LIBS dpw_store dpw_envs)
