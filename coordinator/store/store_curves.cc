@@ -166,8 +166,9 @@ struct Final {
 };
 
 // Returns the statistics cell_final gives of `s` (stddev by Σx² − (Σx)²/n, exactly 0
-// when every value is equal), with its NULLs as CellResults reports them: all NaN
-// without values, stddev and ci95 0 for one value.
+// when every value is equal; ci95 by StudentT95, the values of the t95 table), with its
+// NULLs as CellResults reports them: all NaN without values, stddev and ci95 0 for one
+// value.
 Final FinalOf(const Sums& s, T95Memo& t95) {
   Final f;
   if (s.n == 0) {
