@@ -1,7 +1,9 @@
 // ResultsStore::CellResults against the cell_final view's SELECT: the same cells in the
-// same order with the same numbers (up to the order of summation), on sweeps with shared,
-// done, failed, running and pending jobs, with and without test returns, windows below
-// and above the jobs' episodes, and one-seed cells.
+// same order with the same numbers (to 1e-12 relative: the order of summation is free),
+// on sweeps with shared, done, failed, running and pending jobs, a done job without rows,
+// jobs with and without test returns, windows below and above the jobs' episodes,
+// one-seed and equal-value cells, an id of another form than JobId's and memberships of
+// no stored job; a sweep read with the whole jobs table and one with a lookup per member.
 #include <gtest/gtest.h>
 
 #include <algorithm>
