@@ -114,8 +114,11 @@ class SweepRunner::Loop {
       // A sweep recorded while it runs holds a prefix of its jobs in id order (RecordSome).
       record_next_ = opt_.record_jobs && members < given->size() ? members : given->size();
       if (recording()) {
-        spdlog::info("sweep {}: recording {} job(s) while it runs", sweep_,
-                     given->size() - record_next_);
+        // Said only when it takes more than the first batch.
+        record_told_ = given->size() - record_next_ > kFirstRecordBatch;
+        if (record_told_)
+          spdlog::info("sweep {}: recording {} job(s) while it runs", sweep_,
+                       given->size() - record_next_);
         if (Status st = RecordSome(kFirstRecordBatch, kRecordBusyS); !st.ok()) return st;
       }
     } else {
@@ -243,7 +246,7 @@ class SweepRunner::Loop {
     const double took = std::chrono::duration<double>(Clock::now() - t).count();
     const double rate = static_cast<double>(slice.size()) / std::max(took, 1e-4);
     record_batch_ = std::clamp<uint64_t>(static_cast<uint64_t>(rate * seconds), 100, 50000);
-    if (!recording()) spdlog::info("sweep {}: every job recorded", sweep_);
+    if (!recording() && record_told_) spdlog::info("sweep {}: every job recorded", sweep_);
     return Status::Ok();
   }
 
@@ -542,6 +545,7 @@ class SweepRunner::Loop {
   std::unordered_map<std::string, int64_t> unrecorded_done_;  // worker → jobs done, not yet stored
   uint64_t record_next_ = 0;      // the next job of the expansion to record (recording())
   uint64_t record_batch_ = 2000;  // … how many at a time
+  bool record_told_ = false;      // the log said that the run records jobs
   int64_t episodes_ = 0;
   int64_t not_assignee_ = 0;  // reports ignored because their worker was not the assignee
   int64_t done_this_run_ = 0;
