@@ -10,6 +10,7 @@ add_library(dpw_common
   learner_params.cc
   logging.cc
   param.cc
+  partial_file.cc
   quote.cc
   rng.cc
   self_path.cc

@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <cstring>
 
+#include "common/partial_file.h"
+
 namespace dpw {
 namespace {
 
@@ -38,31 +40,19 @@ class Fd {
 }  // namespace
 
 Status WriteFileAtomically(const std::string& path, const std::vector<uint8_t>& bytes) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  PartialFile part(path);  // removed on every early return
+  const std::string& tmp = part.temp();
   Fd fd(::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
   if (fd.get() < 0) return Errno("cannot create", tmp);
   size_t done = 0;
   while (done < bytes.size()) {
     const ssize_t n = ::write(fd.get(), bytes.data() + done, bytes.size() - done);
     if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {
-      Status st = Errno("cannot write", tmp);
-      ::unlink(tmp.c_str());
-      return st;
-    }
+    if (n < 0) return Errno("cannot write", tmp);
     done += static_cast<size_t>(n);
   }
-  if (::fsync(fd.get()) != 0 || fd.Close() != 0) {
-    Status st = Errno("cannot write", tmp);
-    ::unlink(tmp.c_str());
-    return st;
-  }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    Status st = Errno("cannot rename to", path);
-    ::unlink(tmp.c_str());
-    return st;
-  }
-  return Status::Ok();
+  if (::fsync(fd.get()) != 0 || fd.Close() != 0) return Errno("cannot write", tmp);
+  return part.Commit();
 }
 
 StatusOr<std::vector<uint8_t>> ReadFileBytes(const std::string& path) {

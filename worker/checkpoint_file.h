@@ -9,7 +9,7 @@
 
 namespace dpw {
 
-// Replaces `path` by `bytes` atomically: writes PATH.tmp.PID, fsyncs it, renames it over
+// Replaces `path` by `bytes` atomically: writes PATH.partial-PID, fsyncs it, renames it over
 // `path`. A reader (or a process killed meanwhile) sees the old file or the new one,
 // never a part. Returns ok or an I/O error naming the path.
 Status WriteFileAtomically(const std::string& path, const std::vector<uint8_t>& bytes);

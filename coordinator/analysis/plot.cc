@@ -14,6 +14,7 @@
 #include <map>
 #include <set>
 
+#include "common/partial_file.h"
 #include "coordinator/analysis/grid_keys.h"
 #include "coordinator/analysis/text_format.h"
 
@@ -530,47 +531,33 @@ Status WritePlot(ResultsStore& store, const PlotOptions& options) {
   }
 
   // Everything under temporary names in the figure's folder, renamed once gnuplot is done.
-  const std::string tmp = ".partial-" + std::to_string(getpid());
-  const std::string final_names[3] = {stem + ".dat", stem + ".gp", name};
-  const std::string tmp_names[3] = {final_names[0] + tmp, final_names[1] + tmp,
-                                    final_names[2] + tmp};
   auto in_dir = [&](const std::string& n) { return dir + "/" + n; };
-  auto cleanup = [&]() {
-    for (const auto& n : tmp_names) std::remove(in_dir(n).c_str());
-  };
-  Status s = WriteFile(in_dir(tmp_names[0]), files.data);
-  if (s.ok()) s = WriteFile(in_dir(tmp_names[1]), files.script);
-  if (!s.ok()) {
-    cleanup();
-    return s;
-  }
+  PartialFile data(in_dir(stem + ".dat")), script(in_dir(stem + ".gp")), figure(in_dir(name));
+  Status s = WriteFile(data.temp(), files.data);
+  if (s.ok()) s = WriteFile(script.temp(), files.script);
+  if (!s.ok()) return s;
   std::string output;
-  auto rc = RunIn(
-      dir,
-      {gnuplot, "-e", "datafile = " + Quote1(tmp_names[0]) + "; outfile = " + Quote1(tmp_names[2]),
-       tmp_names[1]},
-      &output);
+  auto rc =
+      RunIn(dir,
+            {gnuplot, "-e",
+             "datafile = " + Quote1(data.temp_name()) + "; outfile = " + Quote1(figure.temp_name()),
+             script.temp_name()},
+            &output);
   if (!rc.ok() || *rc != 0) {
-    cleanup();
     if (!rc.ok()) return rc.status();
     std::string why = LastLine(output);
     if (*rc == 127 && why.empty()) why = "cannot execute " + gnuplot;
     return Status::Internal(gnuplot + " failed (exit status " + std::to_string(*rc) + ") on " +
-                            final_names[1] + (why.empty() ? "" : ": " + why));
+                            stem + ".gp" + (why.empty() ? "" : ": " + why));
   }
-  if (stat(in_dir(tmp_names[2]).c_str(), &st) != 0 || st.st_size == 0) {
-    cleanup();
+  if (stat(figure.temp().c_str(), &st) != 0 || st.st_size == 0)
     return Status::Internal(gnuplot + " wrote no figure (" + LastLine(output) + ")");
-  }
   if (!output.empty()) {
     // Warnings of a successful run (e.g. an empty data block), passed on.
     std::fprintf(stderr, "warning: gnuplot: %s\n", LastLine(output).c_str());
   }
-  for (int i = 0; i < 3; ++i) {
-    if (std::rename(in_dir(tmp_names[i]).c_str(), in_dir(final_names[i]).c_str()) != 0) {
-      cleanup();
-      return Status::IoError("renaming " + in_dir(tmp_names[i]) + ": " + std::strerror(errno));
-    }
+  for (PartialFile* f : {&data, &script, &figure}) {
+    if (Status c = f->Commit(); !c.ok()) return c;
   }
   return Status::Ok();
 }

@@ -1,8 +1,12 @@
 // `dpw-coordinator export`: every curve row of one or more sweeps in long format.
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <memory>
+#include <optional>
 #include <string>
 
+#include "common/partial_file.h"
 #include "coordinator/analysis/report.h"
 #include "coordinator/commands/commands.h"
 
@@ -21,21 +25,19 @@ int RunExport(ExportFlags& a) {
   auto store = OpenForSweeps(&a.db, ResultsStore::Mode::kReadOnly);
   if (!store.ok()) return Fail(store.status().message());
   std::FILE* out = stdout;
-  std::string tmp;
+  std::optional<PartialFile> part;  // never a half-written file under the final name
   if (!a.out.empty()) {
-    tmp = a.out + ".partial";  // never leave a half-written file under the final name
-    out = std::fopen(tmp.c_str(), "w");
-    if (!out) return Fail("--out: cannot write " + tmp);
+    part.emplace(a.out);
+    out = std::fopen(part->temp().c_str(), "w");
+    if (!out) return Fail("--out: cannot write " + part->temp() + ": " + std::strerror(errno));
   }
   ReportOptions o;
   o.sweeps = a.db.sweeps;
   o.keys = KeysOf(**store, o.sweeps);
   Status s = WriteExport(**store, o, *fmt, out);
-  if (out != stdout) {
-    if (std::fclose(out) != 0 && s.ok()) s = Status::IoError("writing " + tmp + " failed");
-    if (s.ok() && std::rename(tmp.c_str(), a.out.c_str()) != 0)
-      s = Status::IoError("renaming " + tmp);
-    if (!s.ok()) std::remove(tmp.c_str());
+  if (part) {
+    if (std::fclose(out) != 0 && s.ok()) s = Status::IoError("writing " + part->temp() + " failed");
+    if (s.ok()) s = part->Commit();
   }
   return s.ok() ? kExitOk : Fail(s.message(), kExitFailedJobs);
 }

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
 
+#include "common/partial_file.h"
 #include "envs/room3d/media_io.h"
 
 namespace dpw {
@@ -13,23 +14,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kCaption = 22;  // caption line height, pixels
-
-// Returns `path` with ".partial" before its extension (OpenCV picks the format by it).
-std::string PartialPath(const std::string& path) {
-  const size_t slash = path.find_last_of('/');
-  const size_t dot = path.find_last_of('.');
-  if (dot == std::string::npos || (slash != std::string::npos && dot < slash))
-    return path + ".partial";
-  return path.substr(0, dot) + ".partial" + path.substr(dot);
-}
-
-Status Commit(const std::string& partial, const std::string& path) {
-  if (std::rename(partial.c_str(), path.c_str()) != 0) {
-    std::remove(partial.c_str());
-    return Status::IoError("cannot rename " + partial + " to " + path);
-  }
-  return Status::Ok();
-}
 
 // The top-down map: world (x, y) → pixel, north (+y) up.
 struct MapView {
@@ -114,9 +98,9 @@ Status WriteVideo(const Trajectory& t, const std::string& path, double fps, int 
   const MediaIo& io = LoadMediaIo();
   if (io.error) return Status::IoError("cannot write video " + path + ": " + io.error);
   const cv::Mat first = ComposeFrame(t, 0, scale);
-  const std::string partial = PartialPath(path);
+  PartialFile part(path, /*keep_extension=*/true);  // OpenCV picks the format by it
   void* writer = nullptr;
-  if (io.video_open(partial.c_str(), fps, first.cols, first.rows, &writer) != 0)
+  if (io.video_open(part.temp().c_str(), fps, first.cols, first.rows, &writer) != 0)
     return Status::IoError("cannot write video " + path + " (Motion-JPEG AVI)");
   io.video_write(writer, &first);
   for (size_t i = 1; i < t.frames.size(); ++i) {
@@ -127,7 +111,7 @@ Status WriteVideo(const Trajectory& t, const std::string& path, double fps, int 
   const cv::Mat last = ComposeFrame(t, t.frames.size() - 1, scale);
   for (int k = 0; k < static_cast<int>(std::ceil(fps)); ++k) io.video_write(writer, &last);
   io.video_close(writer);
-  return Commit(partial, path);
+  return part.Commit();
 }
 
 std::vector<size_t> StripFrames(size_t frames, size_t max_tiles) {
@@ -165,13 +149,12 @@ Status WriteFilmStrip(const Trajectory& t, const std::string& path, int scale, s
   }
   const MediaIo& io = LoadMediaIo();
   if (io.error) return Status::IoError("cannot write film strip " + path + ": " + io.error);
-  const std::string partial = PartialPath(path);
+  PartialFile part(path, /*keep_extension=*/true);  // OpenCV picks the format by it
   char err[512] = {0};
-  if (io.image_write(partial.c_str(), &strip, err, sizeof err) != 0) {
-    std::remove(partial.c_str());
-    return Status::IoError("cannot write film strip " + path + (err[0] ? std::string(": ") + err : ""));
-  }
-  return Commit(partial, path);
+  if (io.image_write(part.temp().c_str(), &strip, err, sizeof err) != 0)
+    return Status::IoError("cannot write film strip " + path +
+                           (err[0] ? std::string(": ") + err : ""));
+  return part.Commit();
 }
 
 }  // namespace room3d

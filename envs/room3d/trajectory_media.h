@@ -40,7 +40,7 @@ cv::Mat ComposeFrame(const Trajectory& t, size_t i, int scale);
 
 // Writes every frame of `t` (ComposeFrame at `scale`) to `path` as Motion-JPEG AVI at
 // `fps`, or returns an error naming the file (no codec, cannot write). The file is written
-// to `path`.partial and renamed when complete.
+// to a temporary name beside `path` and renamed when complete.
 Status WriteVideo(const Trajectory& t, const std::string& path, double fps, int scale);
 
 // Returns the indices of the frames a film strip of at most `max_tiles` shows: all of them
@@ -49,7 +49,7 @@ std::vector<size_t> StripFrames(size_t frames, size_t max_tiles);
 
 // Writes a film strip of `t` to `path` (PNG): the StripFrames tiles in reading order,
 // `columns` per row, each ComposeFrame at `scale`. Returns an error naming the file on
-// failure; the file is written to `path`.partial.png and renamed when complete.
+// failure; the file is written to a temporary name beside `path` and renamed when complete.
 Status WriteFilmStrip(const Trajectory& t, const std::string& path, int scale, size_t columns,
                       size_t max_tiles);
 

@@ -90,7 +90,8 @@ TEST_F(Room3dMedia, VideoHasOneFramePerStepPlusTheHold) {
   const Trajectory t = Record(6);
   const std::string path = (dir_ / "ep.avi").string();
   ASSERT_TRUE(WriteVideo(t, path, 4.0, 2).ok());
-  EXPECT_FALSE(fs::exists(dir_ / "ep.partial.avi"));
+  for (const auto& e : fs::directory_iterator(dir_))  // no temporary file left
+    EXPECT_EQ(e.path().filename().string().find("partial"), std::string::npos) << e.path();
   cv::VideoCapture in(path);
   ASSERT_TRUE(in.isOpened());
   int frames = 0;
