@@ -85,6 +85,18 @@ Status ResultsStore::Impl::CountNewMember(const std::string& sweep, const std::s
   return Status::Ok();
 }
 
+void ResultsStore::Impl::AddUnwrittenCounts(const std::string& sweep, int64_t n_jobs,
+                                            SweepProgress* p) const {
+  if (auto d = count_deltas.find(sweep); d != count_deltas.end()) {
+    p->pending += d->second.jobs[static_cast<int>(JobState::kPending)];
+    p->running += d->second.jobs[static_cast<int>(JobState::kRunning)];
+    p->done += d->second.jobs[static_cast<int>(JobState::kDone)];
+    p->failed += d->second.jobs[static_cast<int>(JobState::kFailed)];
+  }
+  const int64_t members = p->pending + p->running + p->done + p->failed;
+  if (n_jobs > members) p->pending += n_jobs - members;
+}
+
 Status ResultsStore::Impl::WriteCounts() {
   for (const auto& [sweep, d] : count_deltas) {
     STORE_RETURN_IF_ERROR(counts_add.BindText(1, sweep));

@@ -111,6 +111,10 @@ struct ResultsStore::Impl {
   Status CountEpisodes(const std::string& id, int64_t delta);
   // Adds the job `id`, already stored, that just became a member of `sweep` to its counts.
   Status CountNewMember(const std::string& sweep, const std::string& id);
+  // Adds to `*p`, the committed job counts of `sweep`, what this transaction counted
+  // (a writer sees its own changes) and, as pending, the jobs of its `n_jobs` not
+  // recorded yet (a new sweep is recorded while it runs).
+  void AddUnwrittenCounts(const std::string& sweep, int64_t n_jobs, SweepProgress* p) const;
   // Writes the counted changes into the open transaction (before COMMIT) and forgets them.
   Status WriteCounts();
   // Forgets what this transaction counted (a new transaction, or a rollback).
@@ -147,6 +151,13 @@ struct ResultsStore::Impl {
   // Returns job `id`'s state, attempts, failures, error and resume point (`job` empty);
   // NotFound "job ID: not stored".
   StatusOr<StoredJob> StoredState(const std::string& id);
+  // Inside a write transaction: adds the jobs of `jobs` at `indexes` to sweep `sweep`
+  // (job rows unless stored, memberships unless members), at positions after its last
+  // member when `append`, else at their indexes; counts them, and appends the jobs that
+  // became members to `*added` when given.
+  Status AddMembers(const std::string& sweep, const SweepExpansion& jobs,
+                    const std::vector<uint64_t>& indexes, bool append,
+                    std::vector<NewMember>* added);
   // Returns the position the next new member of sweep `sweep` takes.
   StatusOr<int64_t> NextPosition(const std::string& sweep);
   // Returns the tags of sweep `name` (of every sweep when empty), sorted, by sweep; none

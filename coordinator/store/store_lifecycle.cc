@@ -164,29 +164,16 @@ StatusOr<std::map<std::string, SweepProgress>> ResultsStore::ProgressOfAll() {
                             "SUM(j.state = 'done'), SUM(j.state = 'failed') FROM sweep_jobs AS sj "
                             "JOIN jobs AS j ON j.id = sj.job_id GROUP BY sj.sweep"));
   std::map<std::string, SweepProgress> out;
-  std::map<std::string, int64_t> n_jobs;  // schema 7: the jobs of each sweep's spec
   for (;;) {
     STORE_ASSIGN_OR_RETURN(row, s.Step());
     if (!row) break;
-    SweepProgress& p = out[s.Text(0)];
+    const std::string sweep = s.Text(0);
+    SweepProgress& p = out[sweep];
     p.pending = s.Int(1);
     p.running = s.Int(2);
     p.done = s.Int(3);
     p.failed = s.Int(4);
-    if (m.version >= 7) n_jobs[s.Text(0)] = s.Int(5);
-  }
-  for (const auto& [sweep, d] : m.count_deltas) {  // the writer's open transaction
-    SweepProgress& p = out[sweep];
-    p.pending += d.jobs[static_cast<int>(JobState::kPending)];
-    p.running += d.jobs[static_cast<int>(JobState::kRunning)];
-    p.done += d.jobs[static_cast<int>(JobState::kDone)];
-    p.failed += d.jobs[static_cast<int>(JobState::kFailed)];
-  }
-  // Jobs of a spec not recorded yet (a new sweep is recorded while it runs) are pending.
-  for (const auto& [sweep, n] : n_jobs) {
-    SweepProgress& p = out[sweep];
-    const int64_t members = p.pending + p.running + p.done + p.failed;
-    if (n > members) p.pending += n - members;
+    if (m.version >= 7) m.AddUnwrittenCounts(sweep, s.Int(5), &p);
   }
   return out;
 }

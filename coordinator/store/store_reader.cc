@@ -204,18 +204,11 @@ StatusOr<SweepProgress> ResultsStore::Progress(const std::string& sweep) {
       p.episodes_stored = s.Int(4);
       p.cpu_seconds = s.Double(5);
     }
-    // The writer sees its open transaction: what it counted there is written at COMMIT.
     if (auto d = m.count_deltas.find(sweep); d != m.count_deltas.end()) {
-      p.pending += d->second.jobs[static_cast<int>(JobState::kPending)];
-      p.running += d->second.jobs[static_cast<int>(JobState::kRunning)];
-      p.done += d->second.jobs[static_cast<int>(JobState::kDone)];
-      p.failed += d->second.jobs[static_cast<int>(JobState::kFailed)];
       p.episodes_stored += d->second.episodes;
       p.cpu_seconds += d->second.cpu_seconds;
     }
-    // Jobs of the spec not recorded yet (a new sweep is recorded while it runs) are pending.
-    const int64_t members = p.pending + p.running + p.done + p.failed;
-    if (row && s.Int(6) > members) p.pending += s.Int(6) - members;
+    m.AddUnwrittenCounts(sweep, row ? s.Int(6) : 0, &p);
     return p;
   }
   STORE_ASSIGN_OR_RETURN(

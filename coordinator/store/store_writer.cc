@@ -9,6 +9,7 @@
 #include <cstring>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <numeric>
 #include <unordered_map>
 #include <utility>
 
@@ -219,30 +220,59 @@ Status ResultsStore::AddSweepJobs(const std::string& sweep, const std::vector<Ne
   });
 }
 
-Status ResultsStore::AddSweepJobs(const std::string& sweep, const SweepExpansion& jobs) {
-  Impl& m = *impl_;
-  return m.InTransaction([&]() -> Status {
-    STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
-    STORE_ASSIGN_OR_RETURN(position, m.NextPosition(sweep));
-    STORE_ASSIGN_OR_RETURN(ins, PrepareJobInserts(m.db));
-    int64_t new_jobs = 0;  // new pending jobs: counted once, not per row
-    for (uint64_t c = 0; c < jobs.cells(); ++c) {
-      const Job& job = jobs.CellJob(c);
-      const CellJobIds& ids = jobs.CellIds(c);
-      STORE_ASSIGN_OR_RETURN(params, CanonicalJson(job.params.values()));
-      STORE_ASSIGN_OR_RETURN(cell, CanonicalJson(jobs.Cell(c)));
-      const CellRow row{job, params, cell};
-      for (uint64_t i = c * jobs.seeds(); i < (c + 1) * jobs.seeds(); ++i) {
-        const uint64_t seed = jobs.SeedOf(i);
-        const std::string id = ids.Id(seed);
-        STORE_ASSIGN_OR_RETURN(added, InsertJob(m.db, ins, sweep, row, id, seed, &position));
-        if (added == Inserted::kNewJob) ++new_jobs;
-        if (added == Inserted::kNewMember) STORE_RETURN_IF_ERROR(m.CountNewMember(sweep, id));
+Status ResultsStore::Impl::AddMembers(const std::string& sweep, const SweepExpansion& jobs,
+                                      const std::vector<uint64_t>& indexes, bool append,
+                                      std::vector<NewMember>* added) {
+  STORE_RETURN_IF_ERROR(RequireSweep(sweep));
+  int64_t position = 0;
+  if (append) {
+    auto next = NextPosition(sweep);
+    if (!next.ok()) return next.status();
+    position = *next;
+  }
+  STORE_ASSIGN_OR_RETURN(ins, PrepareJobInserts(db));
+  int64_t new_jobs = 0;  // new pending jobs: counted once, not per row
+  std::string params, cell;
+  uint64_t loaded = UINT64_MAX;  // the cell `params` and `cell` are of
+  for (const uint64_t i : indexes) {
+    const uint64_t c = i / jobs.seeds();
+    const Job& job = jobs.CellJob(c);
+    if (c != loaded) {
+      STORE_ASSIGN_OR_RETURN(p, CanonicalJson(job.params.values()));
+      STORE_ASSIGN_OR_RETURN(k, CanonicalJson(jobs.Cell(c)));
+      params = std::move(p);
+      cell = std::move(k);
+      loaded = c;
+    }
+    const uint64_t seed = jobs.SeedOf(i);
+    const std::string id = jobs.CellIds(c).Id(seed);
+    if (!append) position = static_cast<int64_t>(i);
+    STORE_ASSIGN_OR_RETURN(
+        what, InsertJob(db, ins, sweep, CellRow{job, params, cell}, id, seed, &position));
+    if (what == Inserted::kNothing) continue;
+    NewMember nm;
+    nm.index = i;
+    nm.stored.id = id;
+    if (what == Inserted::kNewJob) {
+      ++new_jobs;
+    } else {
+      STORE_RETURN_IF_ERROR(CountNewMember(sweep, id));
+      if (added) {
+        STORE_ASSIGN_OR_RETURN(stored, StoredState(id));
+        nm.stored = std::move(stored);
       }
     }
-    m.count_deltas[sweep].jobs[static_cast<int>(JobState::kPending)] += new_jobs;
-    return Status::Ok();
-  });
+    if (added) added->push_back(std::move(nm));
+  }
+  count_deltas[sweep].jobs[static_cast<int>(JobState::kPending)] += new_jobs;
+  return Status::Ok();
+}
+
+Status ResultsStore::AddSweepJobs(const std::string& sweep, const SweepExpansion& jobs) {
+  std::vector<uint64_t> all(jobs.size());
+  std::iota(all.begin(), all.end(), uint64_t{0});
+  return impl_->InTransaction(
+      [&]() { return impl_->AddMembers(sweep, jobs, all, /*append=*/true, nullptr); });
 }
 
 Status ResultsStore::AddSweepJobsAt(const std::string& sweep, const SweepExpansion& jobs,
@@ -256,45 +286,8 @@ Status ResultsStore::AddSweepJobsAt(const std::string& sweep, const SweepExpansi
                                      std::to_string(jobs.size()) + " jobs of the expansion");
   }
   if (added) added->clear();
-  return m.InTransaction([&]() -> Status {
-    STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
-    STORE_ASSIGN_OR_RETURN(ins, PrepareJobInserts(m.db));
-    int64_t new_jobs = 0;  // new pending jobs: counted once, not per row
-    std::string params, cell;
-    uint64_t loaded = UINT64_MAX;  // the cell `params` and `cell` are of
-    for (const uint64_t i : indexes) {
-      const uint64_t c = i / jobs.seeds();
-      const Job& job = jobs.CellJob(c);
-      if (c != loaded) {
-        STORE_ASSIGN_OR_RETURN(p, CanonicalJson(job.params.values()));
-        STORE_ASSIGN_OR_RETURN(k, CanonicalJson(jobs.Cell(c)));
-        params = std::move(p);
-        cell = std::move(k);
-        loaded = c;
-      }
-      const uint64_t seed = jobs.SeedOf(i);
-      const std::string id = jobs.CellIds(c).Id(seed);
-      int64_t position = static_cast<int64_t>(i);
-      STORE_ASSIGN_OR_RETURN(
-          what, InsertJob(m.db, ins, sweep, CellRow{job, params, cell}, id, seed, &position));
-      if (what == Inserted::kNothing) continue;
-      NewMember nm;
-      nm.index = i;
-      nm.stored.id = id;
-      if (what == Inserted::kNewJob) {
-        ++new_jobs;
-      } else {
-        STORE_RETURN_IF_ERROR(m.CountNewMember(sweep, id));
-        if (added) {
-          STORE_ASSIGN_OR_RETURN(stored, m.StoredState(id));
-          nm.stored = std::move(stored);
-        }
-      }
-      if (added) added->push_back(std::move(nm));
-    }
-    m.count_deltas[sweep].jobs[static_cast<int>(JobState::kPending)] += new_jobs;
-    return Status::Ok();
-  });
+  return m.InTransaction(
+      [&]() { return m.AddMembers(sweep, jobs, indexes, /*append=*/false, added); });
 }
 
 // --- the hot path ---

@@ -274,17 +274,7 @@ TEST(StoreRecording, SlicesEqualOneAddAndUnrecordedJobsArePending) {
 TEST(StoreMigrationV7, CountsAreFilledFromTheJobs) {
   TempDir dir;
   const std::string path = dir.File("v6.db");
-  {
-    auto db = store::Db::Open(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
-    ASSERT_TRUE(db.ok());
-    ASSERT_TRUE(db->Exec("PRAGMA journal_mode = WAL; BEGIN IMMEDIATE;").ok());
-    const auto& all = store::SchemaMigrations();
-    const std::vector<store::MigrationStep> v6(all.begin(), all.begin() + 6);
-    ASSERT_TRUE(store::RunMigrations(*db, 0, v6).ok());
-    ASSERT_TRUE(
-        db->Exec("PRAGMA application_id = " + std::to_string(kStoreApplicationId) + "; COMMIT;")
-            .ok());
-  }
+  ASSERT_TRUE(store_test::MakeDbOfVersion(path, 6));
   {
     RawDb raw(path, /*read_only=*/false);
     ASSERT_EQ(raw.One("PRAGMA user_version").num, 6);

@@ -17,6 +17,8 @@
 
 #include "common/job_id.h"
 #include "coordinator/store/results_store.h"
+#include "coordinator/store/schema.h"
+#include "coordinator/store/sqlite_handle.h"
 #include "envs/task_registry.h"
 
 namespace dpw::store_test {
@@ -94,6 +96,23 @@ inline std::unique_ptr<ResultsStore> OpenOrDie(
   EXPECT_TRUE(s.ok()) << s.status().message();
   if (!s.ok()) return nullptr;
   return std::move(s).value();
+}
+
+// Creates a dpwsweep DB at `path` as a build of schema `version` left it (the first
+// `version` migration steps, WAL, our application id); returns whether that worked (a
+// failure is a test failure).
+inline bool MakeDbOfVersion(const std::string& path, int version) {
+  auto db = store::Db::Open(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+  EXPECT_TRUE(db.ok()) << db.status().message();
+  if (!db.ok()) return false;
+  const auto& all = store::SchemaMigrations();
+  const std::vector<store::MigrationStep> steps(all.begin(), all.begin() + version);
+  Status st = db->Exec("PRAGMA journal_mode = WAL; BEGIN IMMEDIATE;");
+  if (st.ok()) st = store::RunMigrations(*db, 0, steps);
+  if (st.ok())
+    st = db->Exec("PRAGMA application_id = " + std::to_string(kStoreApplicationId) + "; COMMIT;");
+  EXPECT_TRUE(st.ok()) << st.message();
+  return st.ok();
 }
 
 // One result row of a raw query: NULL, or a number and its text.

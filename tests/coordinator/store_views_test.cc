@@ -147,17 +147,7 @@ TEST_F(StoreViewsV5, CellCurvesAndCellResultsTakeTheViewsStandardDeviations) {
 TEST(StoreMigrationV5, AVersionThreeDbGetsTheNewViewsKeepingItsRows) {
   TempDir dir;
   const std::string path = dir.File("v3.db");
-  {
-    auto db = store::Db::Open(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
-    ASSERT_TRUE(db.ok()) << db.status().message();
-    ASSERT_TRUE(db->Exec("PRAGMA journal_mode = WAL; BEGIN IMMEDIATE;").ok());
-    const auto& all = store::SchemaMigrations();
-    const std::vector<store::MigrationStep> v3(all.begin(), all.begin() + 3);
-    ASSERT_TRUE(store::RunMigrations(*db, 0, v3).ok());
-    ASSERT_TRUE(
-        db->Exec("PRAGMA application_id = " + std::to_string(kStoreApplicationId) + "; COMMIT;")
-            .ok());
-  }
+  ASSERT_TRUE(store_test::MakeDbOfVersion(path, 3));
   {
     RawDb raw(path);
     EXPECT_EQ(raw.One("PRAGMA user_version").num, 3);

@@ -33,21 +33,6 @@ int64_t ResumedAt(const std::string& log, int attempt) {
   return std::stoll(log.substr(at + needle.size()));
 }
 
-// One integer from the DB (read-only), or -1 on an error.
-int64_t QueryInt(const std::string& db_path, const std::string& sql) {
-  sqlite3* db = nullptr;
-  int64_t v = -1;
-  if (sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
-    sqlite3_stmt* s = nullptr;
-    if (sqlite3_prepare_v2(db, sql.c_str(), -1, &s, nullptr) == SQLITE_OK &&
-        sqlite3_step(s) == SQLITE_ROW)
-      v = sqlite3_column_int64(s, 0);
-    sqlite3_finalize(s);
-  }
-  sqlite3_close_v2(db);
-  return v;
-}
-
 // Waits until `sql` gives a positive integer, reading the DB every 50 ms up to `timeout`
 // (a DB state has no event to wait on).
 bool WaitForDb(const std::string& db_path, const std::string& sql,

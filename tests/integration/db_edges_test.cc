@@ -65,21 +65,6 @@ class Tmpfs {
   std::string error_;
 };
 
-// The one number `sql` returns from the DB at `path`, read-only (-1 on any error).
-int64_t QueryInt(const std::string& path, const std::string& sql) {
-  sqlite3* db = nullptr;
-  int64_t v = -1;
-  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
-    sqlite3_stmt* s = nullptr;
-    if (sqlite3_prepare_v2(db, sql.c_str(), -1, &s, nullptr) == SQLITE_OK &&
-        sqlite3_step(s) == SQLITE_ROW)
-      v = sqlite3_column_int64(s, 0);
-    sqlite3_finalize(s);
-  }
-  sqlite3_close_v2(db);
-  return v;
-}
-
 class DbEdgesTest : public SweepFixture {
  protected:
   // Mounts a tmpfs of `size` at dir_/mnt and moves db_ there; nullptr (and why in

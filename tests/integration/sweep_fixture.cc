@@ -135,6 +135,20 @@ std::vector<std::string> Query(const std::string& db, const std::string& sql) {
 
 }  // namespace
 
+int64_t QueryInt(const std::string& db_path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  int64_t v = -1;
+  if (sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
+    sqlite3_stmt* s = nullptr;
+    if (sqlite3_prepare_v2(db, sql.c_str(), -1, &s, nullptr) == SQLITE_OK &&
+        sqlite3_step(s) == SQLITE_ROW)
+      v = sqlite3_column_int64(s, 0);
+    sqlite3_finalize(s);
+  }
+  sqlite3_close_v2(db);
+  return v;
+}
+
 int64_t SweepFixture::TotalFailures(const std::string& sweep) {
   const auto v = Query(db_, "SELECT COALESCE(SUM(j.failures), 0) FROM jobs j JOIN sweep_jobs s ON "
                             "s.job_id = j.id WHERE s.sweep = '" + sweep + "'");

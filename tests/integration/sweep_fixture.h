@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <string>
@@ -13,6 +14,10 @@
 #include "tests/support/subprocess.h"
 
 namespace dpw::testing {
+
+// Returns the one integer of `sql` on the DB at `db_path`, opened read-only, or -1 on
+// any error (no such file yet, no row): usable while polling a DB being written.
+int64_t QueryInt(const std::string& db_path, const std::string& sql);
 
 class SweepFixture : public ::testing::Test {
  protected:
