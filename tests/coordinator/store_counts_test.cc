@@ -18,6 +18,7 @@
 namespace dpw {
 namespace {
 
+using store_test::Dump;
 using store_test::Ep;
 using store_test::MakeNewJob;
 using store_test::MakeSweep;
@@ -25,27 +26,17 @@ using store_test::OpenOrDie;
 using store_test::RawDb;
 using store_test::TempDir;
 
-// Rows of `sql` as text, one line each.
-std::string Text(RawDb& db, const std::string& sql) {
-  std::string out;
-  for (const auto& row : db.Query(sql)) {
-    for (const auto& c : row) out += (c.null ? "NULL" : c.text) + "|";
-    out += "\n";
-  }
-  return out;
-}
-
 // Checks the counts of sweep `s` in the DB at `path` against a scan of its members.
 void ExpectCountsMatchScan(const std::string& path, const std::string& s) {
   RawDb db(path);
   const std::string q = "'" + s + "'";
   const std::string members =
       " FROM sweep_jobs AS sj JOIN jobs AS j ON j.id = sj.job_id WHERE sj.sweep = " + q;
-  EXPECT_EQ(Text(db,
+  EXPECT_EQ(Dump(db,
                  "SELECT pending, running, done, failed, episodes FROM sweep_counts WHERE "
                  "sweep = " +
                      q),
-            Text(db,
+            Dump(db,
                  "SELECT COALESCE(SUM(j.state = 'pending'), 0), COALESCE(SUM(j.state = "
                  "'running'), 0), COALESCE(SUM(j.state = 'done'), 0), COALESCE(SUM(j.state = "
                  "'failed'), 0), COALESCE(SUM((SELECT count(*) FROM curve_rows AS c WHERE c.job "
@@ -59,9 +50,9 @@ void ExpectCountsMatchScan(const std::string& path, const std::string& s) {
                   .num,
               1e-9)
       << "sweep " << s;
-  EXPECT_EQ(Text(db, "SELECT worker, done FROM sweep_worker_done WHERE sweep = " + q +
+  EXPECT_EQ(Dump(db, "SELECT worker, done FROM sweep_worker_done WHERE sweep = " + q +
                          " AND done <> 0 ORDER BY worker"),
-            Text(db, "SELECT j.worker, count(*)" + members +
+            Dump(db, "SELECT j.worker, count(*)" + members +
                          " AND j.state = 'done' AND j.worker IS NOT NULL GROUP BY j.worker ORDER "
                          "BY j.worker"))
       << "sweep " << s;
@@ -255,7 +246,7 @@ TEST(StoreRecording, SlicesEqualOneAddAndUnrecordedJobsArePending) {
   EXPECT_EQ(b->AddSweepJobsAt("r", *jobs, {10}, &added).code(), Status::Code::kInvalidArgument);
   const std::string members = "SELECT job_id, position, cell FROM sweep_jobs ORDER BY position";
   RawDb wa(whole), wb(ranges);
-  EXPECT_EQ(Text(wa, members), Text(wb, members));
+  EXPECT_EQ(Dump(wa, members), Dump(wb, members));
   ExpectCountsMatchScan(ranges, "r");
   // A second sweep of the same jobs takes in a done one with its state.
   const std::string id = jobs->IdAt(1);

@@ -13,6 +13,7 @@
 namespace dpw {
 namespace {
 
+using store_test::Dump;
 using store_test::Ep;
 using store_test::MakeNewJob;
 using store_test::MakeSweep;
@@ -20,16 +21,6 @@ using store_test::OpenOrDie;
 using store_test::RawDb;
 using store_test::Rows;
 using store_test::TempDir;
-
-// Every row of `sql` as one text, for comparing what a query sees before and after.
-std::string Dump(RawDb& db, const std::string& sql) {
-  std::string out;
-  for (const auto& row : db.Query(sql)) {
-    for (const auto& c : row) out += (c.null ? "NULL" : c.text) + "|";
-    out += "\n";
-  }
-  return out;
-}
 
 // Everything stored about sweep `s` that another sweep's deletion must leave as it is.
 std::string SweepDump(const std::string& path, const std::string& s) {

@@ -183,4 +183,15 @@ class RawDb {
   sqlite3* db_ = nullptr;
 };
 
+// Every row of `sql` on `db` as one text, a line per row and "|" after each value
+// (NULL as "NULL"): for comparing what a query sees.
+inline std::string Dump(RawDb& db, const std::string& sql) {
+  std::string out;
+  for (const auto& row : db.Query(sql)) {
+    for (const auto& c : row) out += (c.null ? "NULL" : c.text) + "|";
+    out += "\n";
+  }
+  return out;
+}
+
 }  // namespace dpw::store_test
