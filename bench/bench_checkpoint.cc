@@ -10,8 +10,8 @@
 
 #include "bench/bench_util.h"
 #include "envs/treasure_hunt/treasure_hunt.h"
-#include "worker/checkpoint.h"
-#include "worker/job_runner.h"
+#include "worker/job/checkpoint.h"
+#include "worker/job/job_runner.h"
 
 namespace dpw {
 namespace {

@@ -12,8 +12,8 @@
 #include "bench/bench_util.h"
 #include "common/job.h"
 #include "envs/treasure_hunt/treasure_hunt.h"
-#include "worker/episode_loop.h"
-#include "worker/job_runner.h"
+#include "worker/job/episode_loop.h"
+#include "worker/job/job_runner.h"
 
 namespace dpw {
 namespace {

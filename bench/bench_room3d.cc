@@ -20,7 +20,7 @@
 #include "envs/room3d/room3d.h"
 #include "envs/room3d/renderer.h"
 #include "envs/room3d/room_geometry.h"
-#include "worker/episode_loop.h"
+#include "worker/job/episode_loop.h"
 
 namespace dpw {
 namespace room3d {

@@ -15,13 +15,6 @@ add_library(dpw_common
   rng.cc
   self_path.cc
   format_seconds.cc
-  sobol.cc
-  spec_description.cc
-  spec_diff.cc
-  sweep_sample.cc
-  sweep_expansion.cc
-  sweep_spec.cc
-  toml_limits.cc
 )
 target_include_directories(dpw_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(dpw_common PUBLIC cxx_std_17)

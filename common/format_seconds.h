@@ -10,5 +10,7 @@ namespace dpw {
 // "1 h 2 min"; else "7 d 3 h" (each rounded to its smallest unit; zero parts left out);
 // negative values with a leading "-", NaN as "? s". Thread-safe.
 std::string FormatSeconds(double seconds);
+// Returns "h:mm:ss" for `seconds`, or "?" when not finite or negative. Thread-safe.
+std::string FormatClock(double seconds);
 
 }  // namespace dpw

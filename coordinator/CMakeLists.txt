@@ -1,19 +1,13 @@
+# coordinator: the sweep service (service/), the store (store/: all SQL), the spec
+# (spec/), the statistics (stats/), what reads results (analysis/, dashboard/) and the
+# commands (commands/, one file each); dpw-coordinator.
+add_subdirectory(stats)
+add_subdirectory(spec)
 add_subdirectory(store)
+add_subdirectory(service)
 add_subdirectory(analysis)
 add_subdirectory(dashboard)
-# coordinator: scheduler (pure), results store (all SQL, in store/), DDS side, queries;
-# dpw-coordinator.
-add_library(dpw_scheduler scheduler.cc)
-target_include_directories(dpw_scheduler PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(dpw_scheduler PUBLIC dpw_common)
-
-# The intake of samples (part of the DDS edge): pure conversions, apart so that the fuzz
-# target links them alone.
-add_library(dpw_coordinator_intake dds_intake.cc)
-target_link_libraries(dpw_coordinator_intake PUBLIC dpw_idl dpw_common)
-
-# The coordinator proper: DDS edge, local workers, progress, the event loop, the
-# commands (commands/, one file each). (envs only for validating task names and parameters.)
+# The commands (commands/, one file each) over the service and the results side. (envs only for validating task names and parameters.)
 set(DPW_COMMAND_SOURCES
   commands/cli.cc
   commands/commands.cc
@@ -36,13 +30,9 @@ set(DPW_COMMAND_SOURCES
 )
 add_library(dpw_coordinator
   ${DPW_COMMAND_SOURCES}
-  dds_edge.cc
-  local_workers.cc
-  progress.cc
-  sweep_runner.cc
 )
 dpw_cold_sources(${DPW_COMMAND_SOURCES} main.cc)
-target_link_libraries(dpw_coordinator PUBLIC dpw_scheduler dpw_coordinator_intake dpw_dashboard dpw_analysis dpw_store dpw_idl dpw_envs dpw_security dpw_common
+target_link_libraries(dpw_coordinator PUBLIC dpw_service dpw_scheduler dpw_coordinator_intake dpw_dashboard dpw_analysis dpw_store dpw_idl dpw_envs dpw_security dpw_common
                                       CLI11::CLI11 PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(dpw-coordinator main.cc)

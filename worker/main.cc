@@ -8,9 +8,9 @@
 
 #include "common/did_you_mean.h"
 #include "common/version.h"
-#include "worker/render_command.h"
-#include "worker/run_one_command.h"
-#include "worker/serve_command.h"
+#include "worker/commands/render_command.h"
+#include "worker/commands/run_one_command.h"
+#include "worker/commands/serve_command.h"
 
 int main(int argc, char** argv) {
   CLI::App app{

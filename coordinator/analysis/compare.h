@@ -18,7 +18,7 @@
 #include "common/status.h"
 #include "coordinator/analysis/grid_keys.h"
 #include "coordinator/analysis/report.h"
-#include "coordinator/analysis/stats.h"
+#include "coordinator/stats/welch.h"
 #include "coordinator/analysis/table.h"
 #include "coordinator/store/results_store.h"
 

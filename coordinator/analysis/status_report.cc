@@ -9,6 +9,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
+#include "common/format_seconds.h"
 #include "coordinator/analysis/text_format.h"
 
 namespace dpw {

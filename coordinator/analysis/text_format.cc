@@ -57,12 +57,5 @@ Status WriteAll(std::FILE* out, const std::string& s) {
   return Status::Ok();
 }
 
-std::string FormatClock(double s) {
-  if (!std::isfinite(s) || s < 0) return "?";
-  const long t = static_cast<long>(s + 0.5);
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
-  return buf;
-}
 
 }  // namespace dpw

@@ -28,8 +28,6 @@ nlohmann::json CellJson(const std::map<std::string, ParamValue>& cell);
 nlohmann::json JsonNumber(double v);
 // Returns `s` as one CSV field (quoted, quotes doubled, when it holds , " or a newline).
 std::string CsvField(const std::string& s);
-// Returns "h:mm:ss" for `seconds`, or "?" when not finite or negative.
-std::string FormatClock(double seconds);
 // Writes all of `s` to `out`; IoError when it cannot.
 Status WriteAll(std::FILE* out, const std::string& s);
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "common/sweep_spec.h"
+#include "coordinator/spec/sweep_spec.h"
 #include "envs/task_registry.h"
 
 namespace dpw::cli {

@@ -5,8 +5,8 @@
 #include <string>
 
 #include "common/logging.h"
-#include "common/sweep_expansion.h"
-#include "common/sweep_spec.h"
+#include "coordinator/spec/sweep_expansion.h"
+#include "coordinator/spec/sweep_spec.h"
 #include "coordinator/commands/commands.h"
 #include "coordinator/commands/run_session.h"
 #include "envs/task_registry.h"

@@ -13,7 +13,7 @@
 
 #include "common/format_seconds.h"
 #include "common/security/bundle.h"
-#include "common/sweep_sample.h"
+#include "coordinator/spec/sweep_sample.h"
 #include "coordinator/analysis/failure_list.h"
 #include "coordinator/analysis/report.h"
 #include "envs/task_registry.h"

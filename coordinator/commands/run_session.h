@@ -12,11 +12,11 @@
 #include "common/job.h"
 #include "common/security/ephemeral.h"
 #include "common/status.h"
-#include "common/sweep_spec.h"
+#include "coordinator/spec/sweep_spec.h"
 #include "coordinator/commands/cli.h"
 #include "coordinator/dashboard/server.h"
 #include "coordinator/store/results_store.h"
-#include "coordinator/sweep_runner.h"
+#include "coordinator/service/sweep_runner.h"
 
 namespace dpw::cli {
 

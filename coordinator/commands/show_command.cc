@@ -4,7 +4,7 @@
 #include <memory>
 #include <string>
 
-#include "common/sweep_spec.h"
+#include "coordinator/spec/sweep_spec.h"
 #include "coordinator/analysis/status_report.h"
 #include "coordinator/analysis/text_format.h"
 #include "coordinator/commands/commands.h"

@@ -6,10 +6,10 @@
 #include <vector>
 
 #include "common/logging.h"
-#include "common/spec_diff.h"
-#include "common/sweep_expansion.h"
-#include "common/sweep_sample.h"
-#include "common/sweep_spec.h"
+#include "coordinator/spec/spec_diff.h"
+#include "coordinator/spec/sweep_expansion.h"
+#include "coordinator/spec/sweep_sample.h"
+#include "coordinator/spec/sweep_spec.h"
 #include "coordinator/commands/commands.h"
 #include "coordinator/commands/run_session.h"
 #include "envs/task_registry.h"

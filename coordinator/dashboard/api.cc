@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "common/spec_description.h"
+#include "coordinator/spec/spec_description.h"
 #include "coordinator/analysis/compare.h"
 #include "coordinator/analysis/report.h"
 #include "coordinator/analysis/status_report.h"

@@ -15,7 +15,7 @@
 #include "common/job.h"
 #include "common/param.h"
 #include "common/status.h"
-#include "common/sweep_expansion.h"
+#include "coordinator/spec/sweep_expansion.h"
 
 namespace dpw {
 

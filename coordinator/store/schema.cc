@@ -6,7 +6,7 @@
 #include "common/job.h"
 #include "common/learner_params.h"
 #include "coordinator/store/results_store.h"
-#include "coordinator/store/student_t.h"
+#include "coordinator/stats/student_t.h"
 
 namespace dpw::store {
 namespace {

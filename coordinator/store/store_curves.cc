@@ -18,7 +18,7 @@
 #include "coordinator/store/schema.h"
 #include "coordinator/store/sqlite_handle.h"
 #include "coordinator/store/store_impl.h"
-#include "coordinator/store/student_t.h"
+#include "coordinator/stats/student_t.h"
 
 namespace dpw {
 namespace {

@@ -17,7 +17,7 @@ namespace room3d {
 // context, none per frame). Every program that renders (tests, dpw-worker) suppresses
 // leaks whose stack is in libOSMesa only; every other leak is still reported. This file
 // is linked into each program that renders in-process, so the hook lives here; dpw-worker
-// renders through the room3d module, and its loader (worker/room3d_module_loader.cc)
+// renders through the room3d module, and its loader (worker/room3d/room3d_module_loader.cc)
 // defines the same hook in the executable, where LSan looks for it. Weak: a program may
 // link both.
 #if defined(DPW_ADDRESS_SANITIZER)

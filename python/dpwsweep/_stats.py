@@ -172,7 +172,7 @@ def welch_test(a: Summary, b: Summary) -> Welch:
     return Welch(True, diff, se, df, ci95, min(1.0, 2.0 * t_cdf(-t, df)))
 
 
-# z = Φ⁻¹(0.975): the t95 quantile beyond the DB's t95 table (coordinator/store/student_t.h).
+# z = Φ⁻¹(0.975): the t95 quantile beyond the DB's t95 table (coordinator/stats/student_t.h).
 Z975 = 1.959963984540054
 
 

@@ -21,3 +21,4 @@ dpw_test(report_test report_test.cc LIBS dpw_analysis dpw_envs nlohmann_json::nl
 dpw_test(store_views_test store_views_test.cc LIBS dpw_store dpw_envs)
 dpw_test(dashboard_cache_test dashboard_cache_test.cc LIBS dpw_dashboard Threads::Threads)
 dpw_test(dashboard_api_test dashboard_api_test.cc LIBS dpw_dashboard dpw_envs nlohmann_json::nlohmann_json)
+add_subdirectory(spec)

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <regex>
 
-#include "coordinator/store/student_t.h"
+#include "coordinator/stats/student_t.h"
 #include "tests/coordinator/synthetic_sweep.h"
 
 namespace dpw {

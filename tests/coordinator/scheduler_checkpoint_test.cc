@@ -2,7 +2,7 @@
 // workers, dropped when an attempt from it fails; attempts start at it.
 #include <gtest/gtest.h>
 
-#include "coordinator/scheduler.h"
+#include "coordinator/service/scheduler.h"
 
 namespace dpw {
 namespace {

@@ -1,5 +1,5 @@
 // The pure scheduler: assignment to free credits, loss, attempts, stale results, retries.
-#include "coordinator/scheduler.h"
+#include "coordinator/service/scheduler.h"
 
 #include <gtest/gtest.h>
 

@@ -1,13 +1,13 @@
 // Student's t distribution and Welch's test against values computed with mpmath (30
 // digits: regularized incomplete beta, findroot) and the store's t95 table.
-#include "coordinator/analysis/stats.h"
+#include "coordinator/stats/welch.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
 
-#include "coordinator/store/student_t.h"
+#include "coordinator/stats/student_t.h"
 
 namespace dpw {
 namespace {

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "common/sweep_expansion.h"
-#include "common/sweep_spec.h"
+#include "coordinator/spec/sweep_expansion.h"
+#include "coordinator/spec/sweep_spec.h"
 #include "coordinator/store/results_store.h"
 #include "coordinator/store/schema.h"
 #include "coordinator/store/sqlite_handle.h"

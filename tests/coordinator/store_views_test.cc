@@ -7,7 +7,7 @@
 
 #include "coordinator/store/schema.h"
 #include "coordinator/store/sqlite_handle.h"
-#include "coordinator/store/student_t.h"
+#include "coordinator/stats/student_t.h"
 #include "tests/coordinator/store_test_util.h"
 
 namespace dpw {

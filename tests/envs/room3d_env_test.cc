@@ -7,8 +7,8 @@
 #include "common/job.h"
 #include "envs/room3d/room3d.h"
 #include "envs/task_registry.h"
-#include "worker/episode_loop.h"
-#include "worker/job_runner.h"
+#include "worker/job/episode_loop.h"
+#include "worker/job/job_runner.h"
 
 namespace dpw {
 namespace room3d {

@@ -11,8 +11,8 @@ function(dpw_fuzz name)
 endfunction()
 
 dpw_fuzz(fuzz_spec LIBS dpw_envs)
-# worker/job_options.cc compiled in: its library (dpw_worker) links the renderer.
-dpw_fuzz(fuzz_params ${PROJECT_SOURCE_DIR}/worker/job_options.cc LIBS dpw_envs CLI11::CLI11)
+# worker/job/job_options.cc compiled in: its library (dpw_worker) links the renderer.
+dpw_fuzz(fuzz_params ${PROJECT_SOURCE_DIR}/worker/job/job_options.cc LIBS dpw_envs CLI11::CLI11)
 dpw_fuzz(fuzz_assignment LIBS dpw_worker_decode)
 dpw_fuzz(fuzz_intake LIBS dpw_coordinator_intake dpw_scheduler)
 add_custom_target(fuzz_targets DEPENDS ${DPW_FUZZ_TARGETS})

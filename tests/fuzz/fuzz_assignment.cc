@@ -13,7 +13,7 @@
 #include "envs/task_registry.h"
 #include "tests/fuzz/fuzz_check.h"
 #include "tests/fuzz/fuzz_sample.h"
-#include "worker/assignment_decode.h"
+#include "worker/service/assignment_decode.h"
 
 namespace {
 

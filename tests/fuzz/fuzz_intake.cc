@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "coordinator/dds_intake.h"
-#include "coordinator/scheduler.h"
+#include "coordinator/service/dds_intake.h"
+#include "coordinator/service/scheduler.h"
 #include "tests/fuzz/fuzz_check.h"
 #include "tests/fuzz/fuzz_sample.h"
 

@@ -1,5 +1,5 @@
 // Fuzz target: parameter parsing, text → value: run-one's options (CLI11 and
-// worker/job_options.cc, then MakeJob) and typed values through ParamDef::Check.
+// worker/job/job_options.cc, then MakeJob) and typed values through ParamDef::Check.
 #include <fuzzer/FuzzedDataProvider.h>
 
 #include <CLI/CLI.hpp>
@@ -16,7 +16,7 @@
 #include "common/learner_params.h"
 #include "envs/task_registry.h"
 #include "tests/fuzz/fuzz_check.h"
-#include "worker/job_options.h"
+#include "worker/job/job_options.h"
 
 namespace {
 

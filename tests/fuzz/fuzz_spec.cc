@@ -4,7 +4,7 @@
 #include <set>
 #include <string>
 
-#include "common/sweep_spec.h"
+#include "coordinator/spec/sweep_spec.h"
 #include "envs/task_registry.h"
 #include "tests/fuzz/fuzz_check.h"
 

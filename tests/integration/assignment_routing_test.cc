@@ -16,10 +16,10 @@
 #include "common/job.h"
 #include "common/job_id.h"
 #include "common/version.h"
-#include "coordinator/dds_edge.h"
+#include "coordinator/service/dds_edge.h"
 #include "envs/task_registry.h"
 #include "idl/protocol.h"
-#include "worker/dds_edge.h"
+#include "worker/service/dds_edge.h"
 
 namespace dpw {
 namespace {

@@ -18,7 +18,7 @@
 #include "common/version.h"
 #include "idl/protocol.h"
 #include "tests/integration/sweep_fixture.h"
-#include "worker/dds_edge.h"
+#include "worker/service/dds_edge.h"
 
 namespace dpw::testing {
 namespace {

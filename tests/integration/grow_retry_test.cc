@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "common/sweep_spec.h"
+#include "coordinator/spec/sweep_spec.h"
 #include "envs/task_registry.h"
 #include "tests/integration/sweep_fixture.h"
 

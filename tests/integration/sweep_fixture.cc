@@ -10,11 +10,11 @@
 #include <functional>
 #include <set>
 
-#include "common/sweep_spec.h"
+#include "coordinator/spec/sweep_spec.h"
 #include "coordinator/store/results_store.h"
 #include "envs/task_registry.h"
 #include "idl/protocol.h"
-#include "worker/job_runner.h"
+#include "worker/job/job_runner.h"
 
 namespace dpw::testing {
 

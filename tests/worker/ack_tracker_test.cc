@@ -1,6 +1,6 @@
 // The worker's acknowledgement rule, without DDS: an assignment is acknowledged only if
 // its attempt has reported nothing within the delay.
-#include "worker/ack_tracker.h"
+#include "worker/service/ack_tracker.h"
 
 #include <gtest/gtest.h>
 

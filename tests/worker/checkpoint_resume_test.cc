@@ -8,7 +8,7 @@
 
 #include "envs/treasure_hunt/treasure_hunt.h"
 #include "tests/worker/checkpoint_util.h"
-#include "worker/episode_loop.h"
+#include "worker/job/episode_loop.h"
 
 namespace dpw {
 namespace {

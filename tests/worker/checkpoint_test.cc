@@ -1,6 +1,6 @@
 // The checkpoint record: round trip, and every damaged, truncated, foreign, other-version
 // or other-job record is refused with a clear error, never read out of bounds.
-#include "worker/checkpoint.h"
+#include "worker/job/checkpoint.h"
 
 #include <gtest/gtest.h>
 

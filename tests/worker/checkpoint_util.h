@@ -12,8 +12,8 @@
 #include "common/job.h"
 #include "envs/room3d/room3d_config.h"
 #include "envs/treasure_hunt/treasure_hunt.h"
-#include "worker/checkpoint.h"
-#include "worker/job_runner.h"
+#include "worker/job/checkpoint.h"
+#include "worker/job/job_runner.h"
 
 namespace dpw::testing {
 

@@ -1,5 +1,5 @@
 // The episode loop: truncation is not terminal, evaluation changes nothing it must not.
-#include "worker/episode_loop.h"
+#include "worker/job/episode_loop.h"
 
 #include <gtest/gtest.h>
 

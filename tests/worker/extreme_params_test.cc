@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "envs/task_registry.h"
-#include "worker/job_runner.h"
+#include "worker/job/job_runner.h"
 
 namespace dpw {
 namespace {

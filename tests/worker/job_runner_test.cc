@@ -1,5 +1,5 @@
 // Determinism (docs/design.md §6) and the paper's qualitative behaviour on Treasure Hunt.
-#include "worker/job_runner.h"
+#include "worker/job/job_runner.h"
 
 #include <gtest/gtest.h>
 

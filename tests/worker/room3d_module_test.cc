@@ -1,8 +1,8 @@
-// The room3d module (worker/room3d_module.h) in this process: a Treasure Hunt job never
+// The room3d module (worker/room3d/room3d_module.h) in this process: a Treasure Hunt job never
 // maps the renderer; the first room3d job loads the module (once, also when two threads
 // start room3d jobs at once) and its curve is the one the in-process runner gave before
 // the renderer moved into the module.
-#include "worker/room3d_module.h"
+#include "worker/room3d/room3d_module.h"
 
 #include <gtest/gtest.h>
 
@@ -14,7 +14,7 @@
 
 #include "envs/room3d/room3d_config.h"
 #include "envs/treasure_hunt/treasure_hunt.h"
-#include "worker/job_runner.h"
+#include "worker/job/job_runner.h"
 
 namespace dpw {
 namespace {
