@@ -6,9 +6,15 @@
 #include <utility>
 
 #include "coordinator/analysis/text_format.h"
+#include "coordinator/stats/paired_t.h"
+#include "coordinator/stats/welch.h"
 
 namespace dpw {
 namespace {
+
+using stats::Summarize;
+using stats::WelchResult;
+using stats::WelchTest;
 
 std::string PText(double p) {
   if (p < 0.001) return "p<0.001";
@@ -171,21 +177,15 @@ LearningTrend TestTrend(const std::map<std::string, ParamValue>& cell, const Par
   t.early = Summarize(early.data(), n);
   t.late = Summarize(late.data(), n);
   t.diff = Summarize(diff.data(), n);
-  t.valid = n >= 2;
+  const stats::PairedResult paired = stats::PairedTTest(t.diff);
+  t.valid = paired.valid;
   if (!t.valid) {
     t.verdict = "too few seeds to test (" + std::to_string(n) + " value; need at least 2)";
     return t;
   }
   const double m = t.diff.mean;
-  if (t.diff.variance == 0.0) {  // every job changed by exactly the same amount
-    t.ci95 = 0.0;
-    t.p = m == 0.0 ? 1.0 : 0.0;
-  } else {
-    const double se = std::sqrt(t.diff.variance / static_cast<double>(n));
-    const double df = static_cast<double>(n - 1);
-    t.ci95 = StudentTQuantile(0.975, df) * se;
-    t.p = 2.0 * (1.0 - StudentTCdf(std::fabs(m) / se, df));
-  }
+  t.ci95 = paired.ci95;
+  t.p = paired.p;
   char ci[32];
   std::snprintf(ci, sizeof ci, "%.4g", t.ci95);
   const std::string numbers = Signed(m) + " ± " + ci + ", " + PText(t.p);

@@ -18,8 +18,8 @@
 #include "common/status.h"
 #include "coordinator/analysis/grid_keys.h"
 #include "coordinator/analysis/report.h"
-#include "coordinator/stats/welch.h"
 #include "coordinator/analysis/table.h"
+#include "coordinator/stats/welch.h"
 #include "coordinator/store/results_store.h"
 
 namespace dpw {
@@ -31,8 +31,8 @@ inline constexpr double kCompareAlpha = 0.05;
 struct Comparison {
   std::map<std::string, ParamValue> cell;  // the cell's values of the other varied keys
   ParamValue value_a, value_b;             // value_a before value_b (KeyLevels order)
-  SampleSummary a, b;                      // the per-job values of each
-  WelchResult welch;                       // of b − a
+  stats::SampleSummary a, b;               // the per-job values of each
+  stats::WelchResult welch;                // of b − a
   int better = 0;       // 1: value_b significantly better, -1: value_a, 0: neither
   std::string verdict;  // one line, e.g. "λ=0.5 better than λ=0.25 (…)"
 };
@@ -84,11 +84,11 @@ Status WriteComparison(ResultsStore& store, const std::string& sweep, const Valu
 struct LearningTrend {
   std::map<std::string, ParamValue> cell;  // the cell's values of the other varied keys
   ParamValue value;                        // the key's value
-  SampleSummary early, late, diff;  // per-job early values, late values, late − early
-  double ci95 = 0.0;                // half-width of the 95% CI of mean(diff)
-  double p = 1.0;                   // two-sided p-value of mean(diff) ≠ 0
-  bool valid = false;               // false with fewer than 2 jobs
-  std::string verdict;              // e.g. "rises (+377.7 ± 27.3, p<0.001)"
+  stats::SampleSummary early, late, diff;  // per-job early values, late values, late − early
+  double ci95 = 0.0;                       // half-width of the 95% CI of mean(diff)
+  double p = 1.0;                          // two-sided p-value of mean(diff) ≠ 0
+  bool valid = false;                      // false with fewer than 2 jobs
+  std::string verdict;                     // e.g. "rises (+377.7 ± 27.3, p<0.001)"
 };
 
 // The trends of one key. Value type.

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <limits>
 
-namespace dpw::store {
+namespace dpw::stats {
 namespace {
 
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
@@ -102,4 +102,4 @@ double StudentT95(int df) {
   return StudentTQuantile(0.975, static_cast<double>(df));
 }
 
-}  // namespace dpw::store
+}  // namespace dpw::stats

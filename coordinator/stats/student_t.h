@@ -1,8 +1,9 @@
 // Student's t distribution: the one source of its CDF and quantiles for the whole
-// coordinator — the DB's t95 table, the analysis statistics and their tests.
+// coordinator — the DB's t95 table, the store's and the analysis statistics, their tests
+// (python/dpwsweep/stats.py ports it operation for operation).
 #pragma once
 
-namespace dpw::store {
+namespace dpw::stats {
 
 // z = Φ⁻¹(0.975), used by the views for d.o.f. beyond the t95 table.
 inline constexpr double kZ975 = 1.959963984540054;
@@ -22,4 +23,4 @@ double StudentTQuantile(double p, double df);
 // df): the values of the t95 table; 0 for df < 1.
 double StudentT95(int df);
 
-}  // namespace dpw::store
+}  // namespace dpw::stats

@@ -5,7 +5,7 @@
 
 #include "coordinator/stats/student_t.h"
 
-namespace dpw {
+namespace dpw::stats {
 
 SampleSummary Summarize(const double* x, int64_t n) {
   SampleSummary s;
@@ -45,4 +45,4 @@ WelchResult WelchTest(const SampleSummary& a, const SampleSummary& b) {
   return r;
 }
 
-}  // namespace dpw
+}  // namespace dpw::stats

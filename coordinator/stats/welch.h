@@ -1,18 +1,13 @@
 // Small exact statistics for comparisons: sample summaries and Welch's unequal-variance
-// t-test, over Student's t distribution for any (non-integer) degrees of freedom. Pure
-// functions.
+// t-test, over Student's t distribution (student_t.h) for any (non-integer) degrees of
+// freedom; python/dpwsweep/stats.py (summarize, welch_test) mirrors them. Pure functions.
 #pragma once
 
 #include <cstdint>
 
 #include "coordinator/stats/student_t.h"
 
-namespace dpw {
-
-// Student's t CDF and quantile: the store's (coordinator/stats/student_t.h), the one
-// source of t values for the reports and the DB's t95 table.
-using store::StudentTCdf;
-using store::StudentTQuantile;
+namespace dpw::stats {
 
 // Summary of one sample: size, mean and sample variance (n − 1 denominator). Value type.
 struct SampleSummary {
@@ -38,4 +33,4 @@ struct WelchResult {
 // df = n_a + n_b − 2, ci95 = 0, p = 0 (or 1 when diff = 0).
 WelchResult WelchTest(const SampleSummary& a, const SampleSummary& b);
 
-}  // namespace dpw
+}  // namespace dpw::stats

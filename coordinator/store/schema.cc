@@ -5,8 +5,8 @@
 
 #include "common/job.h"
 #include "common/learner_params.h"
-#include "coordinator/store/results_store.h"
 #include "coordinator/stats/student_t.h"
+#include "coordinator/store/results_store.h"
 
 namespace dpw::store {
 namespace {
@@ -22,10 +22,25 @@ std::string ColumnList(const std::vector<std::string>& cols, const std::string& 
   return s;
 }
 
-// SQL of the 95% half-width from columns `n` and `sd`: NULL unless n > 1.
+// Fills the (empty) t95 table: df 1..kT95MaxDf and StudentT95(df), the factor of
+// Ci95Expr (stats::T95Factor).
+Status FillT95(const Db& db) {
+  auto ins = db.Prepare("INSERT INTO t95(df, t) VALUES (?1, ?2)");
+  if (!ins.ok()) return ins.status();
+  for (int df = 1; df <= stats::kT95MaxDf; ++df) {
+    Status st = ins.value().BindInt(1, df);
+    if (st.ok()) st = ins.value().BindDouble(2, stats::StudentT95(df));
+    if (st.ok()) st = ins.value().Run();
+    if (!st.ok()) return st;
+  }
+  return Status::Ok();
+}
+
+// SQL of the 95% half-width from columns `n` and `sd`: NULL unless n > 1 (for n > 1,
+// stats::Ci95HalfWidth).
 std::string Ci95Expr(const std::string& n, const std::string& sd) {
   char z[40];
-  std::snprintf(z, sizeof z, "%.16g", kZ975);
+  std::snprintf(z, sizeof z, "%.16g", stats::kZ975);
   return "CASE WHEN " + n + " > 1 THEN COALESCE((SELECT t95.t FROM t95 WHERE t95.df = " + n +
          " - 1), " + z + ") * " + sd + " / sqrt(" + n + ") END";
 }
@@ -33,7 +48,7 @@ std::string Ci95Expr(const std::string& n, const std::string& sd) {
 // SQL of the sample standard deviation of `x` in an aggregate: NULL unless more than
 // one value; exactly 0 when every value is equal. One pass (Σx² − (Σx)²/n), so that a
 // filter on the grouping columns reaches the indexes; the cancellation error is
-// ~1e-16·mean²/variance relative, negligible for returns.
+// ~1e-16·mean²/variance relative, negligible for returns. For n > 1, stats::OnePassStddev.
 std::string StddevExpr(const std::string& x) {
   const std::string n = "COUNT(" + x + ")";
   return "CASE WHEN " + n + " > 1 THEN CASE WHEN MIN(" + x + ") = MAX(" + x +
@@ -177,13 +192,7 @@ CREATE TABLE t95(
 Status CreateSchemaV1(const Db& db) {
   Status st = db.Exec(kSchemaV1);
   if (!st.ok()) return st;
-  auto ins = db.Prepare("INSERT INTO t95(df, t) VALUES (?1, ?2)");
-  if (!ins.ok()) return ins.status();
-  for (int df = 1; df <= kT95MaxDf; ++df) {
-    if (!(st = ins.value().BindInt(1, df)).ok()) return st;
-    if (!(st = ins.value().BindDouble(2, StudentT95(df))).ok()) return st;
-    if (!(st = ins.value().Run()).ok()) return st;
-  }
+  if (!(st = FillT95(db)).ok()) return st;
   st = db.Exec("CREATE VIEW curve_stats AS " + CurveStatsSelectV1() + ";");
   if (!st.ok()) return st;
   st = db.Exec("CREATE VIEW job_final AS " + JobFinalSelectV1() + ";");
@@ -319,13 +328,7 @@ Status RecreateViewsV5(const Db& db) {
       "DROP VIEW IF EXISTS curve; DROP VIEW IF EXISTS curve_stats; "
       "DROP VIEW IF EXISTS job_final; DROP VIEW IF EXISTS cell_final; DELETE FROM t95;");
   if (!st.ok()) return st;
-  auto ins = db.Prepare("INSERT INTO t95(df, t) VALUES (?1, ?2)");
-  if (!ins.ok()) return ins.status();
-  for (int df = 1; df <= kT95MaxDf; ++df) {
-    if (!(st = ins.value().BindInt(1, df)).ok()) return st;
-    if (!(st = ins.value().BindDouble(2, StudentT95(df))).ok()) return st;
-    if (!(st = ins.value().Run()).ok()) return st;
-  }
+  if (!(st = FillT95(db)).ok()) return st;
   if (!(st = db.Exec("CREATE VIEW curve AS " + CurveViewSelect() + ";")).ok()) return st;
   if (!(st = db.Exec("CREATE VIEW curve_stats AS " + CurveStatsSelect("") + ";")).ok()) return st;
   if (!(st = db.Exec("CREATE VIEW job_final AS " + JobFinalSelect() + ";")).ok()) return st;

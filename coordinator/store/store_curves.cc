@@ -14,45 +14,14 @@
 #include <utility>
 #include <vector>
 
+#include "coordinator/stats/cell_stats.h"
 #include "coordinator/store/results_store.h"
 #include "coordinator/store/schema.h"
 #include "coordinator/store/sqlite_handle.h"
 #include "coordinator/store/store_impl.h"
-#include "coordinator/stats/student_t.h"
 
 namespace dpw {
 namespace {
-
-// Running sums of one cell × episode, for the view's one-pass statistics.
-struct Sums {
-  int64_t n = 0;
-  double sum = 0.0, sum2 = 0.0;
-  double min = std::numeric_limits<double>::infinity();
-  double max = -std::numeric_limits<double>::infinity();
-  void Add(double x) {
-    ++n;
-    sum += x;
-    sum2 += x * x;
-    min = std::min(min, x);
-    max = std::max(max, x);
-  }
-};
-
-// The t95 factor by degrees of freedom, each computed once (the quantile takes Newton
-// steps on the incomplete beta function: per point it was a tenth of the whole pass).
-class T95Memo {
- public:
-  double operator()(int64_t df) {
-    if (df > store::kT95MaxDf) return store::kZ975;
-    const size_t i = static_cast<size_t>(df);
-    if (i >= t_.size()) t_.resize(i + 1, -1.0);
-    if (t_[i] < 0) t_[i] = store::StudentT95(static_cast<int>(df));
-    return t_[i];
-  }
-
- private:
-  std::vector<double> t_;
-};
 
 // Holds a read transaction open for its life when the connection has none, so that every
 // statement of one MeanCurves reads the same snapshot and takes the file's locks once.
@@ -78,27 +47,22 @@ class ReadSnapshot {
   bool began_ = false;
 };
 
-// Returns the point of `s` as curve_stats computes it: stddev by Σx² − (Σx)²/n, exactly
-// 0 when every value is equal; ci95 the Student t half-width (0 for one value).
-CurvePoint PointOf(int64_t episode, const Sums& s, T95Memo& t95) {
+// Returns the point of `s` as curve_stats computes it (stats::FinishCell; `s` has values).
+CurvePoint PointOf(int64_t episode, const stats::OnePassSums& s, stats::T95Cache& t95) {
+  const stats::CellStats c = stats::FinishCell(s, t95);
   CurvePoint p;
   p.episode = episode;
-  p.n = s.n;
-  p.mean = s.sum / static_cast<double>(s.n);
-  if (s.n > 1 && s.min != s.max) {
-    const double n = static_cast<double>(s.n);
-    p.stddev = std::sqrt(std::max(0.0, (s.sum2 - s.sum * s.sum / n) / (n - 1)));
-  }
-  if (s.n > 1) {
-    p.ci95 = t95(s.n - 1) * p.stddev / std::sqrt(static_cast<double>(s.n));
-  }
+  p.n = c.n;
+  p.mean = c.mean;
+  p.stddev = c.stddev;
+  p.ci95 = c.ci95;
   return p;
 }
 
 // The done jobs to read: (key, cell index), in key order.
 using JobCells = std::vector<std::pair<int64_t, size_t>>;
 // Per cell, per episode.
-using CellSums = std::vector<std::vector<Sums>>;
+using CellSums = std::vector<std::vector<stats::OnePassSums>>;
 
 // Adds the rows of `metric` of jobs [begin, end) of `jobs` to `*sums`, read through `db`.
 Status ScanRows(const store::Db& db, const JobCells& jobs, size_t begin, size_t end, Metric metric,
@@ -111,7 +75,7 @@ Status ScanRows(const store::Db& db, const JobCells& jobs, size_t begin, size_t 
   for (size_t j = begin; j < end; ++j) {
     STORE_RETURN_IF_ERROR(rows_q.BindInt(1, jobs[j].first));
     store::ResetOnExit reset(rows_q);
-    std::vector<Sums>& s = (*sums)[jobs[j].second];
+    std::vector<stats::OnePassSums>& s = (*sums)[jobs[j].second];
     for (;;) {
       STORE_ASSIGN_OR_RETURN(row, rows_q.Step());
       if (!row) break;
@@ -138,17 +102,9 @@ Status ScanRowsApart(const std::string& path, const JobCells& jobs, size_t begin
 // Adds `from` into `into`: the same statistics as one pass, summed in another order.
 void Merge(const CellSums& from, CellSums* into) {
   for (size_t c = 0; c < from.size(); ++c) {
-    std::vector<Sums>& to = (*into)[c];
+    std::vector<stats::OnePassSums>& to = (*into)[c];
     if (from[c].size() > to.size()) to.resize(from[c].size());
-    for (size_t e = 0; e < from[c].size(); ++e) {
-      const Sums& f = from[c][e];
-      Sums& t = to[e];
-      t.n += f.n;
-      t.sum += f.sum;
-      t.sum2 += f.sum2;
-      t.min = std::min(t.min, f.min);
-      t.max = std::max(t.max, f.max);
-    }
+    for (size_t e = 0; e < from[c].size(); ++e) to[e].Merge(from[c][e]);
   }
 }
 
@@ -157,32 +113,8 @@ struct CellFinalSums {
   int64_t first_position = std::numeric_limits<int64_t>::max();
   int64_t rep = std::numeric_limits<int64_t>::max();  // the lowest job key
   int64_t episodes = std::numeric_limits<int64_t>::min();
-  Sums x, y;  // of the done jobs' final means, last test returns
+  stats::OnePassSums x, y;  // of the done jobs' final means, last test returns
 };
-
-// A cell's mean, sample standard deviation and 95% half-width of one final value.
-struct Final {
-  double mean = 0.0, stddev = 0.0, ci95 = 0.0;
-};
-
-// Returns the statistics cell_final gives of `s` (stddev by Σx² − (Σx)²/n, exactly 0
-// when every value is equal; ci95 by StudentT95, the values of the t95 table), with its
-// NULLs as CellResults reports them: all NaN without values, stddev and ci95 0 for one
-// value.
-Final FinalOf(const Sums& s, T95Memo& t95) {
-  Final f;
-  if (s.n == 0) {
-    f.mean = f.stddev = f.ci95 = std::nan("");
-    return f;
-  }
-  const double n = static_cast<double>(s.n);
-  f.mean = s.sum / n;
-  if (s.n > 1) {
-    if (s.min != s.max) f.stddev = std::sqrt(std::max(0.0, (s.sum2 - s.sum * s.sum / n) / (n - 1)));
-    f.ci95 = t95(s.n - 1) * f.stddev / std::sqrt(n);
-  }
-  return f;
-}
 
 // A job id as 128 bits: JobId's 32 lowercase hex digits, most significant first.
 struct Id128 {
@@ -344,6 +276,253 @@ constexpr double kScanJobsPerMember = 4.0;
 constexpr size_t kMinJobsPerThread = 256;
 constexpr size_t kMaxThreads = 4;
 
+// A sweep's members, for CellResults: the cells' JSON by index, the members by job id.
+struct SweepMembers {
+  std::vector<std::string> texts;
+  MemberTable table{0};
+};
+
+// Reads the members of `sweep` into `*out`: in position order, sweep_jobs' rows are read in
+// file order (the view's join reads them by job id, at random: most of its time on a big
+// sweep). `what` names the sweep in errors.
+Status ReadMembers(const store::Db& db, const std::string& sweep, const std::string& what,
+                   SweepMembers* out) {
+  // Sized by the sweep's job count (a count of its members would read them all once more;
+  // the table grows past 4 M).
+  STORE_ASSIGN_OR_RETURN(n_jobs_q, db.Prepare("SELECT n_jobs FROM sweeps WHERE name = ?1"));
+  STORE_RETURN_IF_ERROR(n_jobs_q.BindText(1, sweep));
+  STORE_ASSIGN_OR_RETURN(has_n_jobs, n_jobs_q.Step());
+  out->table = MemberTable(
+      has_n_jobs ? static_cast<size_t>(std::clamp<int64_t>(n_jobs_q.Int(0), 0, 1 << 22)) : 0);
+  n_jobs_q.Reset();
+  STORE_ASSIGN_OR_RETURN(
+      member_q, db.Prepare("SELECT job_id, position, cell FROM sweep_jobs WHERE sweep = ?1 "
+                           "ORDER BY position"));
+  STORE_RETURN_IF_ERROR(member_q.BindText(1, sweep));
+  store::ResetOnExit reset(member_q);
+  std::vector<std::string>& texts = out->texts;
+  MemberTable& members = out->table;
+  std::unordered_map<std::string, size_t> cell_index;
+  std::string last_text;
+  size_t last_cell = 0;
+  bool pending = false;  // the previous row's member, added after this row's prefetch
+  Id128 pending_id;
+  Member pending_member;
+  for (;;) {
+    STORE_ASSIGN_OR_RETURN(row, member_q.Step());
+    if (!row) break;
+    const std::string_view text = member_q.TextView(2);
+    if (texts.empty() || text != last_text) {  // a sweep's members come cell by cell
+      last_text.assign(text);
+      auto it = cell_index.emplace(last_text, texts.size()).first;
+      if (it->second == texts.size()) {
+        if (texts.size() == std::numeric_limits<uint32_t>::max())
+          return Status::InvalidArgument(what + ": too many cells");
+        texts.push_back(last_text);
+      }
+      last_cell = it->second;
+    }
+    const Member member{member_q.Int(1), static_cast<uint32_t>(last_cell)};
+    Id128 id;
+    if (!ParseId128(member_q.TextView(0), &id)) {
+      members.AddOther(member_q.TextView(0), member);
+      continue;
+    }
+    members.Prefetch(id);
+    if (pending) members.Add(pending_id, pending_member);
+    pending = true;
+    pending_id = id;
+    pending_member = member;
+  }
+  if (pending) members.Add(pending_id, pending_member);
+  return Status::Ok();
+}
+
+// The member jobs of one sweep as CellResults reads them: each cell's first position,
+// representative and episodes, and the done members' final values (by `final_q`, of
+// FinalMeanExpr(?2) and FinalTestExpr for job key ?1).
+class CellFinalReader {
+ public:
+  // Reads with `final_q` over `window` episodes, for `n_cells` cells; `what` names the
+  // sweep in errors.
+  CellFinalReader(store::Stmt& final_q, int64_t window, const std::string& what, size_t n_cells)
+      : final_q_(final_q), window_(window), what_(what), cells(n_cells) {}
+
+  // Adds member job `key` to its cell: job id `hex` (nullptr: parsed from `text`).
+  Status Add(const Id128* hex, std::string_view text, const Member& member, int64_t key,
+             int64_t episodes, bool is_done) {
+    CellFinalSums& c = cells[member.cell];
+    c.first_position = std::min(c.first_position, member.position);
+    c.rep = std::min(c.rep, key);
+    c.episodes = std::max(c.episodes, episodes);
+    if (!is_done) return Status::Ok();
+    STORE_RETURN_IF_ERROR(final_q_.BindInt(1, key));
+    STORE_RETURN_IF_ERROR(final_q_.BindInt(2, window_));
+    store::ResetOnExit reset(final_q_);  // and clears the bindings
+    STORE_ASSIGN_OR_RETURN(row, final_q_.Step());
+    if (!row)
+      return Status::Internal(what_ + ": job " + (hex ? IdText(*hex) : std::string(text)) +
+                              ": no final row");
+    DoneJob d;
+    if (hex) {
+      d.id = *hex;
+    } else if (!ParseId128(text, &d.id)) {
+      if (other_ids.size() == static_cast<size_t>(std::numeric_limits<int32_t>::max()))
+        return Status::InvalidArgument(what_ + ": too many job ids of another form");
+      d.other = static_cast<int32_t>(other_ids.size());
+      other_ids.emplace_back(text);
+    }
+    d.cell = member.cell;
+    d.has_final_mean = !final_q_.IsNull(0);
+    d.final_mean = final_q_.Double(0);
+    d.has_final_test = !final_q_.IsNull(1);
+    d.final_test = final_q_.Double(1);
+    done.push_back(d);
+    return Status::Ok();
+  }
+
+ private:
+  store::Stmt& final_q_;
+  const int64_t window_;
+  const std::string& what_;
+
+ public:
+  std::vector<CellFinalSums> cells;    // by cell index
+  std::vector<DoneJob> done;           // the done members, in reading order
+  std::vector<std::string> other_ids;  // the done jobs' ids of another form than 32 hex digits
+};
+
+// Adds every job of `db` that is a member in `members` to `*r`, reading the jobs table in
+// file order (a job row looked up a row later, after its slot's prefetch).
+Status ScanJobs(const store::Db& db, const MemberTable& members, CellFinalReader* r) {
+  STORE_ASSIGN_OR_RETURN(jobs_q, db.Prepare("SELECT id, key, episodes, state = 'done' FROM jobs"));
+  store::ResetOnExit reset(jobs_q);
+  struct Row {  // a job row of 32-hex-digit id, looked up a row later
+    Id128 id;
+    int64_t key, episodes;
+    bool done;
+  };
+  bool pending = false;
+  Row last{};
+  const auto look_up = [&](const Row& row) -> Status {
+    Member member;
+    if (!members.Find(row.id, &member)) return Status::Ok();
+    return r->Add(&row.id, {}, member, row.key, row.episodes, row.done);
+  };
+  for (;;) {
+    STORE_ASSIGN_OR_RETURN(row, jobs_q.Step());
+    if (!row) break;
+    const std::string_view text = jobs_q.TextView(0);
+    Row j{Id128{}, jobs_q.Int(1), jobs_q.Int(2), jobs_q.Int(3) != 0};
+    if (!ParseId128(text, &j.id)) {
+      Member member;
+      if (members.FindOther(text, &member))
+        STORE_RETURN_IF_ERROR(r->Add(nullptr, text, member, j.key, j.episodes, j.done));
+      continue;
+    }
+    members.Prefetch(j.id);
+    if (pending) STORE_RETURN_IF_ERROR(look_up(last));
+    pending = true;
+    last = j;
+  }
+  if (pending) STORE_RETURN_IF_ERROR(look_up(last));
+  return Status::Ok();
+}
+
+// Adds each member of `members` to `*r`, looking its job up by id (a membership without
+// its job is not in the view's join: left out).
+Status LookUpJobs(const store::Db& db, const MemberTable& members, CellFinalReader* r) {
+  STORE_ASSIGN_OR_RETURN(
+      job_q, db.Prepare("SELECT key, episodes, state = 'done' FROM jobs WHERE id = ?1"));
+  Status st;
+  members.ForEach([&](const std::string& id, const Member& member) {
+    if (!st.ok()) return;
+    st = [&]() -> Status {
+      STORE_RETURN_IF_ERROR(job_q.BindText(1, id));
+      store::ResetOnExit reset(job_q);
+      STORE_ASSIGN_OR_RETURN(row, job_q.Step());
+      if (!row) return Status::Ok();
+      return r->Add(nullptr, id, member, job_q.Int(0), job_q.Int(1), job_q.Int(2) != 0);
+    }();
+  });
+  return st;
+}
+
+// Sorts `*done` in the view's order of summation: by job id (its inner GROUP BY's), the
+// text of ids of another form being `other_ids`.
+void SortById(const std::vector<std::string>& other_ids, std::vector<DoneJob>* done) {
+  if (other_ids.empty()) {
+    std::sort(done->begin(), done->end(),
+              [](const DoneJob& a, const DoneJob& b) { return a.id < b.id; });
+    return;
+  }
+  std::vector<std::string> text(done->size());  // by the ids' text
+  std::vector<size_t> by_id(done->size());
+  for (size_t k = 0; k < done->size(); ++k) {
+    const DoneJob& d = (*done)[k];
+    text[k] = d.other >= 0 ? other_ids[static_cast<size_t>(d.other)] : IdText(d.id);
+    by_id[k] = k;
+  }
+  std::sort(by_id.begin(), by_id.end(), [&](size_t a, size_t b) { return text[a] < text[b]; });
+  std::vector<DoneJob> sorted;
+  sorted.reserve(done->size());
+  for (size_t k : by_id) sorted.push_back((*done)[k]);
+  done->swap(sorted);
+}
+
+// Aggregates the done jobs of `*r` into their cells' sums, in the view's order (by job id).
+void AggregateFinals(CellFinalReader* r) {
+  SortById(r->other_ids, &r->done);
+  for (const DoneJob& d : r->done) {
+    if (d.has_final_mean) r->cells[d.cell].x.Add(d.final_mean);
+    if (d.has_final_test) r->cells[d.cell].y.Add(d.final_test);
+  }
+}
+
+// Returns the cells of `cells` (JSON `texts`) with a job, by first position, finished
+// into CellResults' rows: the parameters of their representative jobs read from `db`.
+StatusOr<std::vector<CellResult>> FinishCells(const store::Db& db, const std::string& sweep,
+                                              const std::string& what,
+                                              const std::vector<std::string>& texts,
+                                              const std::vector<CellFinalSums>& cells) {
+  std::vector<size_t> order;  // the cells with a job, by first position
+  for (size_t c = 0; c < cells.size(); ++c)
+    if (cells[c].rep != std::numeric_limits<int64_t>::max()) order.push_back(c);
+  std::sort(order.begin(), order.end(),
+            [&](size_t a, size_t b) { return cells[a].first_position < cells[b].first_position; });
+  STORE_ASSIGN_OR_RETURN(params_q, db.Prepare("SELECT params FROM jobs WHERE key = ?1"));
+  std::vector<CellResult> out;
+  out.reserve(order.size());
+  stats::T95Cache t95;
+  for (size_t c : order) {
+    const CellFinalSums& a = cells[c];
+    CellResult r;
+    r.sweep = sweep;
+    STORE_ASSIGN_OR_RETURN(cell, store::ParseParamJson(texts[c], what + ": cell"));
+    r.cell = std::move(cell);
+    STORE_RETURN_IF_ERROR(params_q.BindInt(1, a.rep));
+    store::ResetOnExit reset(params_q);
+    STORE_ASSIGN_OR_RETURN(row, params_q.Step());
+    if (!row)
+      return Status::Internal(what + ": cell " + texts[c] + ": job key " + std::to_string(a.rep) +
+                              " vanished");
+    STORE_ASSIGN_OR_RETURN(params, store::ParseParamJson(params_q.Text(0), what + ": params"));
+    r.params = std::move(params);
+    r.episodes = a.episodes;
+    const stats::CellStats x = stats::FinishCell(a.x, t95), y = stats::FinishCell(a.y, t95);
+    r.seeds_done = x.n;
+    r.n_test = y.n;
+    r.mean = x.mean;
+    r.stddev = x.stddev;
+    r.ci95 = x.ci95;
+    r.mean_test = y.mean;
+    r.stddev_test = y.stddev;
+    r.ci95_test = y.ci95;
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
 }  // namespace
 
 StatusOr<std::vector<CellCurve>> ResultsStore::MeanCurves(const std::string& sweep, Metric metric) {
@@ -408,7 +587,7 @@ StatusOr<std::vector<CellCurve>> ResultsStore::MeanCurves(const std::string& swe
   CellSums& sums = part[0];
   for (size_t t = 1; t < threads; ++t) Merge(part[t], &sums);
   std::vector<CellCurve> out;
-  T95Memo t95;
+  stats::T95Cache t95;
   for (size_t c = 0; c < cells.size(); ++c) {
     for (size_t e = 0; e < sums[c].size(); ++e)
       if (sums[c][e].n > 0)
@@ -427,209 +606,22 @@ StatusOr<std::vector<CellResult>> ResultsStore::CellResults(const std::string& s
   const std::string what = m.path + ": sweep " + sweep;
   ReadSnapshot snapshot(m.db);
   STORE_RETURN_IF_ERROR(snapshot.Begin());
-  // The members, by job id: in position order, sweep_jobs' rows are read in file order
-  // (the view's join reads them by job id, at random: most of its time on a big sweep).
-  std::vector<std::string> texts;  // the cells' JSON, by index
-  std::unordered_map<std::string, size_t> cell_index;
-  // Sized by the sweep's job count (a count of its members would read them all once more;
-  // the table grows past 4 M).
-  STORE_ASSIGN_OR_RETURN(n_jobs_q, m.db.Prepare("SELECT n_jobs FROM sweeps WHERE name = ?1"));
-  STORE_RETURN_IF_ERROR(n_jobs_q.BindText(1, sweep));
-  STORE_ASSIGN_OR_RETURN(has_n_jobs, n_jobs_q.Step());
-  MemberTable members(
-      has_n_jobs ? static_cast<size_t>(std::clamp<int64_t>(n_jobs_q.Int(0), 0, 1 << 22)) : 0);
-  n_jobs_q.Reset();
-  STORE_ASSIGN_OR_RETURN(
-      member_q, m.db.Prepare("SELECT job_id, position, cell FROM sweep_jobs WHERE sweep = ?1 "
-                             "ORDER BY position"));
-  STORE_RETURN_IF_ERROR(member_q.BindText(1, sweep));
-  {
-    store::ResetOnExit reset(member_q);
-    std::string last_text;
-    size_t last_cell = 0;
-    bool pending = false;  // the previous row's member, added after this row's prefetch
-    Id128 pending_id;
-    Member pending_member;
-    for (;;) {
-      STORE_ASSIGN_OR_RETURN(row, member_q.Step());
-      if (!row) break;
-      const std::string_view text = member_q.TextView(2);
-      if (texts.empty() || text != last_text) {  // a sweep's members come cell by cell
-        last_text.assign(text);
-        auto it = cell_index.emplace(last_text, texts.size()).first;
-        if (it->second == texts.size()) {
-          if (texts.size() == std::numeric_limits<uint32_t>::max())
-            return Status::InvalidArgument(what + ": too many cells");
-          texts.push_back(last_text);
-        }
-        last_cell = it->second;
-      }
-      const Member member{member_q.Int(1), static_cast<uint32_t>(last_cell)};
-      Id128 id;
-      if (!ParseId128(member_q.TextView(0), &id)) {
-        members.AddOther(member_q.TextView(0), member);
-        continue;
-      }
-      members.Prefetch(id);
-      if (pending) members.Add(pending_id, pending_member);
-      pending = true;
-      pending_id = id;
-      pending_member = member;
-    }
-    if (pending) members.Add(pending_id, pending_member);
-  }
+  SweepMembers members;
+  STORE_RETURN_IF_ERROR(ReadMembers(m.db, sweep, what, &members));
   // Each member's job: all jobs read in file order when the sweep holds a fair part of
   // them, else each member's looked up by id.
   STORE_ASSIGN_OR_RETURN(max_key, m.db.QueryInt("SELECT COALESCE(MAX(key), 0) FROM jobs"));
-  const bool scan = static_cast<double>(max_key) <=
-                    kScanJobsPerMember * static_cast<double>(std::max<size_t>(members.size(), 1));
+  const bool scan =
+      static_cast<double>(max_key) <=
+      kScanJobsPerMember * static_cast<double>(std::max<size_t>(members.table.size(), 1));
   STORE_ASSIGN_OR_RETURN(
       final_q, m.db.Prepare("SELECT " + store::FinalMeanExpr("?2") + ", " + store::FinalTestExpr() +
                             " FROM jobs AS j WHERE j.key = ?1"));
-  std::vector<CellFinalSums> cells(texts.size());
-  std::vector<DoneJob> done;
-  std::vector<std::string> other_ids;  // the done jobs' ids of another form than 32 hex digits
-  // Adds member job `key` to its cell: job id `hex` (nullptr: parsed from `text`).
-  const auto add = [&](const Id128* hex, std::string_view text, const Member& member, int64_t key,
-                       int64_t episodes, bool is_done) -> Status {
-    CellFinalSums& c = cells[member.cell];
-    c.first_position = std::min(c.first_position, member.position);
-    c.rep = std::min(c.rep, key);
-    c.episodes = std::max(c.episodes, episodes);
-    if (!is_done) return Status::Ok();
-    STORE_RETURN_IF_ERROR(final_q.BindInt(1, key));
-    STORE_RETURN_IF_ERROR(final_q.BindInt(2, window));
-    store::ResetOnExit reset(final_q);  // and clears the bindings
-    STORE_ASSIGN_OR_RETURN(row, final_q.Step());
-    if (!row)
-      return Status::Internal(what + ": job " + (hex ? IdText(*hex) : std::string(text)) +
-                              ": no final row");
-    DoneJob d;
-    if (hex) {
-      d.id = *hex;
-    } else if (!ParseId128(text, &d.id)) {
-      if (other_ids.size() == static_cast<size_t>(std::numeric_limits<int32_t>::max()))
-        return Status::InvalidArgument(what + ": too many job ids of another form");
-      d.other = static_cast<int32_t>(other_ids.size());
-      other_ids.emplace_back(text);
-    }
-    d.cell = member.cell;
-    d.has_final_mean = !final_q.IsNull(0);
-    d.final_mean = final_q.Double(0);
-    d.has_final_test = !final_q.IsNull(1);
-    d.final_test = final_q.Double(1);
-    done.push_back(d);
-    return Status::Ok();
-  };
-  if (scan) {
-    STORE_ASSIGN_OR_RETURN(jobs_q,
-                           m.db.Prepare("SELECT id, key, episodes, state = 'done' FROM jobs"));
-    store::ResetOnExit reset(jobs_q);
-    struct Row {  // a job row of 32-hex-digit id, looked up a row later
-      Id128 id;
-      int64_t key, episodes;
-      bool done;
-    };
-    bool pending = false;
-    Row last{};
-    const auto look_up = [&](const Row& r) -> Status {
-      Member member;
-      if (!members.Find(r.id, &member)) return Status::Ok();
-      return add(&r.id, {}, member, r.key, r.episodes, r.done);
-    };
-    for (;;) {
-      STORE_ASSIGN_OR_RETURN(row, jobs_q.Step());
-      if (!row) break;
-      const std::string_view text = jobs_q.TextView(0);
-      Row r{Id128{}, jobs_q.Int(1), jobs_q.Int(2), jobs_q.Int(3) != 0};
-      if (!ParseId128(text, &r.id)) {
-        Member member;
-        if (members.FindOther(text, &member))
-          STORE_RETURN_IF_ERROR(add(nullptr, text, member, r.key, r.episodes, r.done));
-        continue;
-      }
-      members.Prefetch(r.id);
-      if (pending) STORE_RETURN_IF_ERROR(look_up(last));
-      pending = true;
-      last = r;
-    }
-    if (pending) STORE_RETURN_IF_ERROR(look_up(last));
-  } else {
-    STORE_ASSIGN_OR_RETURN(
-        job_q, m.db.Prepare("SELECT key, episodes, state = 'done' FROM jobs WHERE id = ?1"));
-    Status st;
-    members.ForEach([&](const std::string& id, const Member& member) {
-      if (!st.ok()) return;
-      st = [&]() -> Status {
-        STORE_RETURN_IF_ERROR(job_q.BindText(1, id));
-        store::ResetOnExit reset(job_q);
-        STORE_ASSIGN_OR_RETURN(row, job_q.Step());
-        if (!row) return Status::Ok();  // a membership without its job: not in the view's join
-        return add(nullptr, id, member, job_q.Int(0), job_q.Int(1), job_q.Int(2) != 0);
-      }();
-    });
-    STORE_RETURN_IF_ERROR(st);
-  }
-  // The view's order of summation: by job id (its inner GROUP BY's).
-  if (other_ids.empty()) {
-    std::sort(done.begin(), done.end(),
-              [](const DoneJob& a, const DoneJob& b) { return a.id < b.id; });
-  } else {  // by the ids' text
-    std::vector<std::string> text(done.size());
-    std::vector<size_t> by_id(done.size());
-    for (size_t k = 0; k < done.size(); ++k) {
-      text[k] =
-          done[k].other >= 0 ? other_ids[static_cast<size_t>(done[k].other)] : IdText(done[k].id);
-      by_id[k] = k;
-    }
-    std::sort(by_id.begin(), by_id.end(), [&](size_t a, size_t b) { return text[a] < text[b]; });
-    std::vector<DoneJob> sorted;
-    sorted.reserve(done.size());
-    for (size_t k : by_id) sorted.push_back(done[k]);
-    done.swap(sorted);
-  }
-  for (const DoneJob& d : done) {
-    if (d.has_final_mean) cells[d.cell].x.Add(d.final_mean);
-    if (d.has_final_test) cells[d.cell].y.Add(d.final_test);
-  }
-  std::vector<size_t> order;  // the cells with a job, by first position
-  for (size_t c = 0; c < cells.size(); ++c)
-    if (cells[c].rep != std::numeric_limits<int64_t>::max()) order.push_back(c);
-  std::sort(order.begin(), order.end(),
-            [&](size_t a, size_t b) { return cells[a].first_position < cells[b].first_position; });
-  STORE_ASSIGN_OR_RETURN(params_q, m.db.Prepare("SELECT params FROM jobs WHERE key = ?1"));
-  std::vector<CellResult> out;
-  out.reserve(order.size());
-  T95Memo t95;
-  for (size_t c : order) {
-    const CellFinalSums& a = cells[c];
-    CellResult r;
-    r.sweep = sweep;
-    STORE_ASSIGN_OR_RETURN(cell, store::ParseParamJson(texts[c], what + ": cell"));
-    r.cell = std::move(cell);
-    STORE_RETURN_IF_ERROR(params_q.BindInt(1, a.rep));
-    {
-      store::ResetOnExit reset(params_q);
-      STORE_ASSIGN_OR_RETURN(row, params_q.Step());
-      if (!row)
-        return Status::Internal(what + ": cell " + texts[c] + ": job key " + std::to_string(a.rep) +
-                                " vanished");
-      STORE_ASSIGN_OR_RETURN(params, store::ParseParamJson(params_q.Text(0), what + ": params"));
-      r.params = std::move(params);
-    }
-    r.episodes = a.episodes;
-    r.seeds_done = a.x.n;
-    r.n_test = a.y.n;
-    const Final x = FinalOf(a.x, t95), y = FinalOf(a.y, t95);
-    r.mean = x.mean;
-    r.stddev = x.stddev;
-    r.ci95 = x.ci95;
-    r.mean_test = y.mean;
-    r.stddev_test = y.stddev;
-    r.ci95_test = y.ci95;
-    out.push_back(std::move(r));
-  }
-  return out;
+  CellFinalReader reader(final_q, window, what, members.texts.size());
+  STORE_RETURN_IF_ERROR(scan ? ScanJobs(m.db, members.table, &reader)
+                             : LookUpJobs(m.db, members.table, &reader));
+  AggregateFinals(&reader);
+  return FinishCells(m.db, sweep, what, members.texts, reader.cells);
 }
 
 }  // namespace dpw

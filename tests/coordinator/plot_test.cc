@@ -132,7 +132,7 @@ TEST_F(PlotTest, PngHasTheLayoutSizeAndFilesStayBeside) {
             std::string::npos);
   // Episode 19 of λ = 0.5, init 1: seeds give 285 + 1 + {0, 0.5, 1}: mean 286.5, sd 0.5,
   // ci95 = t95(2) · 0.5 / √3.
-  const double ci = store::StudentT95(2) * 0.5 / std::sqrt(3.0);
+  const double ci = stats::StudentT95(2) * 0.5 / std::sqrt(3.0);
   std::smatch m;
   const std::regex row("\n19 286.5 ([0-9.e+-]+) ([0-9.e+-]+) 3\n");
   ASSERT_TRUE(std::regex_search(data, m, row)) << data;

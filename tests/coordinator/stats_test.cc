@@ -1,15 +1,14 @@
 // Student's t distribution and Welch's test against values computed with mpmath (30
 // digits: regularized incomplete beta, findroot) and the store's t95 table.
-#include "coordinator/stats/welch.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
 
 #include "coordinator/stats/student_t.h"
+#include "coordinator/stats/welch.h"
 
-namespace dpw {
+namespace dpw::stats {
 namespace {
 
 TEST(StudentT, CdfMatchesMpmath) {
@@ -53,8 +52,8 @@ TEST(StudentT, QuantileMatchesMpmathForNonIntegerDf) {
 TEST(StudentT, TheStoreTableIsTheQuantileAndMatchesMpmath) {
   // One source: the t95 table's values are StudentTQuantile's.
   for (int df = 1; df <= 1000; df += 7)
-    EXPECT_EQ(store::StudentT95(df), StudentTQuantile(0.975, df)) << "df=" << df;
-  EXPECT_EQ(store::StudentT95(0), 0.0);
+    EXPECT_EQ(StudentT95(df), StudentTQuantile(0.975, df)) << "df=" << df;
+  EXPECT_EQ(StudentT95(0), 0.0);
   // t_{0.975, df} for df = 1..30 by mpmath (regularized incomplete beta, 30 digits).
   constexpr double kMpmath[30] = {
       12.706204736174705, 4.3026527297494639, 3.1824463052837096, 2.7764451051977944,
@@ -67,7 +66,7 @@ TEST(StudentT, TheStoreTableIsTheQuantileAndMatchesMpmath) {
       2.0452296421327043, 2.0422724563012383,
   };
   for (int df = 1; df <= 30; ++df)
-    EXPECT_NEAR(store::StudentT95(df), kMpmath[df - 1], 1e-12 * kMpmath[df - 1]) << "df=" << df;
+    EXPECT_NEAR(StudentT95(df), kMpmath[df - 1], 1e-12 * kMpmath[df - 1]) << "df=" << df;
 }
 
 TEST(StudentT, QuantileInvertsCdf) {
@@ -107,7 +106,7 @@ TEST(Welch, EqualVariancesAndSizesGiveStudentDf) {
   const std::vector<double> a = {1, 2, 3, 4}, b = {11, 12, 13, 14};
   const WelchResult w = WelchTest(Summarize(a.data(), 4), Summarize(b.data(), 4));
   EXPECT_NEAR(w.df, 6.0, 1e-12);
-  EXPECT_NEAR(w.ci95, store::StudentT95(6) * std::sqrt(2 * (5.0 / 3) / 4), 1e-10);
+  EXPECT_NEAR(w.ci95, StudentT95(6) * std::sqrt(2 * (5.0 / 3) / 4), 1e-10);
   EXPECT_LT(w.p, 1e-4);
 }
 
@@ -124,4 +123,4 @@ TEST(Welch, DegenerateSamples) {
 }
 
 }  // namespace
-}  // namespace dpw
+}  // namespace dpw::stats

@@ -979,14 +979,14 @@ TEST(StoreT95, TableHoldsStudentQuantiles) {
   for (const auto& [df, t] : known) {
     const auto c = db.One("SELECT t FROM t95 WHERE df = " + std::to_string(df));
     EXPECT_NEAR(c.num, t, 1e-3) << "df " << df;
-    EXPECT_NEAR(store::StudentT95(df), t, 1e-3) << "df " << df;
+    EXPECT_NEAR(stats::StudentT95(df), t, 1e-3) << "df " << df;
   }
   // Monotone decreasing towards z.
   EXPECT_EQ(db.One("SELECT count(*) FROM t95 AS a JOIN t95 AS b ON b.df = a.df + 1 "
                    "WHERE b.t >= a.t")
                 .num,
             0);
-  EXPECT_GT(db.One("SELECT min(t) FROM t95").num, store::kZ975);
+  EXPECT_GT(db.One("SELECT min(t) FROM t95").num, stats::kZ975);
 }
 
 // ---------------------------------------------------------------- foreign files

@@ -102,7 +102,7 @@ TEST_F(StoreViewsV5, Room3dParametersAreColumnsOfEveryView) {
   EXPECT_EQ(rows[0][8].num, 3);
   // Each job's last test return is s²: jobs 0, 1, 2 → 0, 1, 4.
   EXPECT_NEAR(rows[0][9].num, Sd({0, 1, 4}), 1e-12);
-  EXPECT_NEAR(rows[0][10].num, store::StudentT95(2) * Sd({0, 1, 4}) / std::sqrt(3.0), 1e-12);
+  EXPECT_NEAR(rows[0][10].num, stats::StudentT95(2) * Sd({0, 1, 4}) / std::sqrt(3.0), 1e-12);
   EXPECT_EQ(rows[0][11].num, 4);
   EXPECT_EQ(db.One("SELECT count(*) FROM job_final WHERE shaping = 'off'").num, 3);
   EXPECT_EQ(db.One("SELECT count(*) FROM curve WHERE shaping = 'on' AND seed = 1").num, 4);
@@ -164,7 +164,7 @@ TEST(StoreMigrationV5, AVersionThreeDbGetsTheNewViewsKeepingItsRows) {
   EXPECT_TRUE(raw.TryExec("SELECT shaping, task FROM job_final"));
   EXPECT_TRUE(raw.TryExec("SELECT stddev_test, room_size FROM curve_stats"));
   EXPECT_EQ(raw.One("SELECT count(*) FROM t95").num, 1000);
-  EXPECT_EQ(raw.One("SELECT t FROM t95 WHERE df = 7").num, store::StudentT95(7));
+  EXPECT_EQ(raw.One("SELECT t FROM t95 WHERE df = 7").num, stats::StudentT95(7));
 }
 
 }  // namespace
