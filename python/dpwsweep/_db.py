@@ -11,7 +11,8 @@ import sqlite3
 import urllib.parse
 from typing import Any, Dict, Iterable, List, Optional, Sequence, Union
 
-from . import _compare, _sql, _stats
+from . import _compare, _sql
+from . import stats as _stats
 from ._table import Table, build_repeated, jobs_last_id, load_pandas
 
 try:
@@ -281,10 +282,10 @@ class Database:
         episodes ascending): sweep, the keys, the other parameters that every job of the
         group shares, episode, n, mean, stddev, ci95 of `metric` ("train": train_return;
         "test": test_return where recorded, episodes with none left out). The rule of the
-        curve_stats view: stddev the sample standard deviation (exactly 0 when every value
-        is equal), stddev and ci95 None unless n > 1, ci95 = t95(n − 1) · stddev / √n with
-        the DB's t95 table (z = 1.96… beyond it). by = every grid key gives curve_stats'
-        numbers.
+        curve_stats view (stats.view_stats, summed in membership order): stddev the
+        one-pass sample standard deviation (exactly 0 when every value is equal), stddev
+        and ci95 None unless n > 1, ci95 = t95(n − 1) · stddev / √n with the DB's t95 table
+        (z = 1.96… beyond it). by = every grid key gives curve_stats' numbers.
         """
         if metric not in ("train", "test"):
             raise ValueError(f"metric: unknown metric '{metric}' (train or test)")
@@ -354,7 +355,7 @@ class Database:
             for g, by_episode in groups.items():
                 constant = {k: v for k, v in shared[g].values.items() if k not in keys}
                 for episode in sorted(by_episode):
-                    cnt, mean, sd, ci = _stats.mean_sd_ci(by_episode[episode], self._t95)
+                    cnt, mean, sd, ci = _stats.view_stats(by_episode[episode], self._t95)
                     row = {"sweep": n}
                     row.update(zip(keys, g))
                     row.update(constant)
@@ -370,7 +371,7 @@ class Database:
         them but the seed), n_jobs, seeds_done, final_mean, final_stddev, final_ci95 (over
         done jobs of each job's mean train return of its last min(last, episodes)
         episodes; stddev and ci95 0 with one seed, None with none), n_test, test_mean,
-        test_ci95 (the same for each job's last test return)."""
+        test_stddev, test_ci95 (the same for each job's last test return)."""
         _check_window("last", last)
         with self._snapshot():
             names = self._names(sweep)
@@ -378,7 +379,7 @@ class Database:
             params = self._param_columns(names, members)
             t = self._table(["sweep"], params, [
                 "n_jobs", "seeds_done", "final_mean", "final_stddev", "final_ci95", "n_test",
-                "test_mean", "test_ci95"])
+                "test_mean", "test_stddev", "test_ci95"])
             for n in names:
                 cells: Dict[str, list] = {}
                 for m in members[n]:
@@ -394,7 +395,7 @@ class Database:
                     row.update(jobs[0]["params"])
                     row.update({"n_jobs": len(jobs), "seeds_done": len(x), "final_mean": mean,
                                 "final_stddev": sd, "final_ci95": ci, "n_test": len(y),
-                                "test_mean": mean_t, "test_ci95": ci_t})
+                                "test_mean": mean_t, "test_stddev": sd_t, "test_ci95": ci_t})
                     t.add(row)
             return t.build(self._pd)
 
@@ -518,26 +519,13 @@ def _check_window(name: str, v) -> None:
 
 
 def _cell_stats(x: List[float], t95: Dict[int, float]):
-    """Returns (mean, stddev, ci95) of a cell's job values by cell_final's expressions:
-    AVG; the one-pass sample stddev (exactly 0 when every value is equal); the Student t
-    half-width; stddev and ci95 0 with one value (as `results`), None with none."""
-    n = len(x)
-    if n == 0:
-        return None, None, None
-    s = 0.0
-    for v in x:
-        s += v
-    mean = s / n
-    if n == 1:
-        return mean, 0.0, 0.0
-    if min(x) == max(x):
-        sd = 0.0
-    else:
-        sxx = 0.0
-        for v in x:
-            sxx += v * v
-        sd = math.sqrt(max(0.0, (sxx - s * s / n) / (n - 1)))
-    return mean, sd, t95.get(n - 1, _stats.Z975) * sd / math.sqrt(n)
+    """Returns (mean, stddev, ci95) of a cell's job values, summed in their order, as
+    `results` gives them (ResultsStore::CellResults: stats.view_stats, the cell_final
+    view's numbers): stddev and ci95 0 with one value, None with none."""
+    s = _stats.view_stats(x, t95)
+    if s.n == 1:
+        return s.mean, 0.0, 0.0
+    return s.mean, s.stddev, s.ci95
 
 
 def _parse_spec(text: str) -> Dict[str, Any]:

@@ -1,4 +1,5 @@
-"""The SQL this package runs: read-only SELECTs over the tables of store schema v1–v3.
+"""The SQL this package runs: read-only SELECTs over the tables of store schema v1–v7
+(coordinator/store/results_store.h, kStoreSchemaVersion; v6's and v7's tables are not read).
 
 The per-job values are the expressions of coordinator/store/schema.cc (FinalMeanExpr,
 FinalTestExpr) and ResultsStore::JobValues, so that they are the CLI's numbers to the bit.

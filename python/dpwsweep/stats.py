@@ -1,19 +1,25 @@
-"""Small exact statistics, ported operation for operation from coordinator/stats.cc.
+"""The reader's statistics, each ported operation for operation from the C++ module
+coordinator/stats/ (namespace dpw::stats), so that the reader prints the CLI's numbers:
 
-Student's t distribution for any (non-integer) degrees of freedom and Welch's
-unequal-variance t-test, so that `Database.compare` gives the numbers of
-`dpw-coordinator compare`: bit for bit where the C library's lgamma can be called
-(ctypes), else to the last bits of CPython's own math.lgamma. Pure functions.
+- t_cdf, t_quantile: Student's t (student_t.h: StudentTCdf, StudentTQuantile);
+- Z975, T95_MAX_DF, t95_factor: the views' 95% factor (student_t.h kZ975, kT95MaxDf;
+  t95.h T95Factor) over the DB's t95 table;
+- view_stats: a cell's n, mean, stddev and ci95 as the views define them (cell_stats.h:
+  OnePassSums, OnePassStddev, Ci95HalfWidth, FinishCell);
+- summarize, welch_test: sample summaries and Welch's test (welch.h: Summarize, WelchTest).
+
+Bit for bit where the C library's lgamma can be called (ctypes), else to the last bits of
+CPython's own math.lgamma. Pure functions.
 """
 
 import math
-from typing import NamedTuple, Sequence
+from typing import Dict, NamedTuple, Optional, Sequence
 
 _NAN = float("nan")
 
 
 def _c_lgamma():
-    """Returns the C library's lgamma (what coordinator/stats.cc calls), or None.
+    """Returns the C library's lgamma (what coordinator/stats/student_t.cc calls), or None.
 
     CPython's math.lgamma is its own implementation, which differs from glibc's in the
     last bits; with the C one, p-values and intervals equal the CLI's bit for bit."""
@@ -102,29 +108,54 @@ def t_cdf(t: float, df: float) -> float:
     return 1.0 - tail if t > 0 else tail
 
 
+def _t_pdf(t: float, df: float) -> float:
+    """The density of Student's t with `df` degrees of freedom at `t` (StudentTPdf)."""
+    return math.exp(_lgamma(0.5 * (df + 1.0)) - _lgamma(0.5 * df) -
+                    0.5 * math.log(df * math.pi) - 0.5 * (df + 1.0) * math.log1p(t * t / df))
+
+
 def t_quantile(p: float, df: float) -> float:
-    """Returns the t with t_cdf(t, df) = p (bisection), for 0 < p < 1, df > 0; else NaN."""
+    """Returns the t with t_cdf(t, df) = p, for 0 < p < 1 and df > 0, else NaN
+    (StudentTQuantile: Newton steps on the CDF kept inside a shrinking bracket)."""
     if not df > 0.0 or not (0.0 < p < 1.0):
         return _NAN
     if p == 0.5:
         return 0.0
     if p < 0.5:
         return -t_quantile(1.0 - p, df)
+    # A bracket [lo, hi] of the root, by doubling.
     lo, hi = 0.0, 1.0
     while t_cdf(hi, df) < p:
         lo = hi
         hi *= 2.0
         if hi > 1e300:
             return math.inf
-    for _ in range(200):
-        mid = 0.5 * (lo + hi)
-        if mid <= lo or mid >= hi:
-            break
-        if t_cdf(mid, df) < p:
-            lo = mid
+    # Newton steps from the bracket's middle; a step leaving the bracket bisects instead.
+    x = 0.5 * (lo + hi)
+    for _ in range(400):
+        f = t_cdf(x, df) - p
+        if f == 0.0:
+            return x
+        if f < 0.0:
+            lo = x
         else:
-            hi = mid
-    return 0.5 * (lo + hi)
+            hi = x
+        step = f / _t_pdf(x, df)
+        nxt = x - step
+        if not (lo < nxt < hi):
+            nxt = 0.5 * (lo + hi)
+        if nxt == x or math.fabs(nxt - x) <= 2e-16 * math.fabs(x):
+            return nxt
+        if hi - lo <= 2e-16 * hi:
+            return 0.5 * (lo + hi)
+        x = nxt
+    return x
+
+
+def t95(df: int) -> float:
+    """Returns t_quantile(0.975, df) for df >= 1, 0 for df < 1 (StudentT95: the values of
+    the DB's t95 table)."""
+    return t_quantile(0.975, float(df)) if df >= 1 else 0.0
 
 
 class Summary(NamedTuple):
@@ -135,7 +166,7 @@ class Summary(NamedTuple):
 
 
 def summarize(xs: Sequence[float]) -> Summary:
-    """Returns the summary of `xs` by Welford's update, as coordinator/stats.cc does."""
+    """Returns the summary of `xs` by Welford's update (Summarize)."""
     mean, m2 = 0.0, 0.0
     for i, x in enumerate(xs):
         d = x - mean
@@ -156,7 +187,8 @@ class Welch(NamedTuple):
 
 
 def welch_test(a: Summary, b: Summary) -> Welch:
-    """Returns Welch's test of b against a; both variances 0: df = n_a + n_b - 2, ci95 = 0."""
+    """Returns Welch's test of b against a (WelchTest); both variances 0: df = n_a + n_b - 2,
+    ci95 = 0."""
     diff = b.mean - a.mean
     if a.n < 2 or b.n < 2:
         return Welch(False, diff, 0.0, 0.0, 0.0, 1.0)
@@ -172,22 +204,45 @@ def welch_test(a: Summary, b: Summary) -> Welch:
     return Welch(True, diff, se, df, ci95, min(1.0, 2.0 * t_cdf(-t, df)))
 
 
-# z = Φ⁻¹(0.975): the t95 quantile beyond the DB's t95 table (coordinator/stats/student_t.h).
+# z = Φ⁻¹(0.975): the views' factor beyond the t95 table (kZ975).
 Z975 = 1.959963984540054
+# The t95 table covers 1..T95_MAX_DF degrees of freedom (kT95MaxDf).
+T95_MAX_DF = 1000
 
 
-def mean_sd_ci(xs: Sequence[float], t95: dict):
-    """Returns (n, mean, stddev, ci95) of `xs` under the rule of the DB's curve_stats view:
-    mean None when n = 0; stddev and ci95 None unless n > 1; stddev exactly 0 when every
-    value is equal; ci95 = t95[n - 1] · stddev / √n, z beyond the table."""
+def t95_factor(df: int, table: Dict[int, float]) -> float:
+    """Returns the factor of the views' ci95 for df >= 1 (T95Factor): the DB's t95 table's
+    t (`table`, df → t: StudentT95's values), Z975 beyond it."""
+    return table.get(df, Z975)
+
+
+class ViewStats(NamedTuple):
+    """One cell's statistics with the views' NULLs: mean None without values; stddev and
+    ci95 None unless n > 1."""
+    n: int
+    mean: Optional[float]
+    stddev: Optional[float]
+    ci95: Optional[float]
+
+
+def view_stats(xs: Sequence[float], table: Dict[int, float]) -> ViewStats:
+    """Returns the statistics of `xs`, summed in their order, as the views define them
+    (FinishCell over OnePassSums): mean Σx / n; stddev √max(0, (Σx² − (Σx)²/n)/(n − 1)),
+    exactly 0 when every value is equal (OnePassStddev); ci95 t95_factor(n − 1) · stddev /
+    √n (Ci95HalfWidth). `table` is the DB's t95 table."""
     n = len(xs)
     if n == 0:
-        return 0, None, None, None
-    mean = math.fsum(xs) / n
+        return ViewStats(0, None, None, None)
+    s = 0.0
+    sxx = 0.0
+    for x in xs:
+        s += x
+        sxx += x * x
+    mean = s / float(n)
     if n < 2:
-        return n, mean, None, None
+        return ViewStats(n, mean, None, None)
     if min(xs) == max(xs):
         sd = 0.0
     else:
-        sd = math.sqrt(math.fsum((x - mean) * (x - mean) for x in xs) / (n - 1))
-    return n, mean, sd, t95.get(n - 1, Z975) * sd / math.sqrt(n)
+        sd = math.sqrt(max(0.0, (sxx - s * s / float(n)) / float(n - 1)))
+    return ViewStats(n, mean, sd, t95_factor(n - 1, table) * sd / math.sqrt(float(n)))
