@@ -343,8 +343,8 @@ StatusOr<Table> ComparisonTable(ResultsStore& store, const CompareOptions& optio
     row.push_back(c.b.n);
     row.push_back(c.a.mean);
     row.push_back(c.b.mean);
-    row.push_back(c.a.n > 1 ? std::sqrt(c.a.variance) : nan);
-    row.push_back(c.b.n > 1 ? std::sqrt(c.b.variance) : nan);
+    row.push_back(stats::SampleStddev(c.a));
+    row.push_back(stats::SampleStddev(c.b));
     row.push_back(w.diff);
     row.push_back(w.valid ? w.ci95 : nan);
     row.push_back(w.valid ? w.diff - w.ci95 : nan);

@@ -23,6 +23,10 @@ SampleSummary Summarize(const double* x, int64_t n) {
   return s;
 }
 
+double SampleStddev(const SampleSummary& s) {
+  return s.n > 1 ? std::sqrt(s.variance) : std::numeric_limits<double>::quiet_NaN();
+}
+
 WelchResult WelchTest(const SampleSummary& a, const SampleSummary& b) {
   WelchResult r;
   r.diff = b.mean - a.mean;

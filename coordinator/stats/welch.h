@@ -19,6 +19,9 @@ struct SampleSummary {
 // Returns the summary of `n` values at `x`. NaN values are not allowed.
 SampleSummary Summarize(const double* x, int64_t n);
 
+// Returns the sample standard deviation of `s`, √variance; NaN with fewer than 2 values.
+double SampleStddev(const SampleSummary& s);
+
 // Welch's two-sided t-test of mean(b) − mean(a). Value type.
 struct WelchResult {
   bool valid = false;  // false when either sample has fewer than 2 values

@@ -458,8 +458,8 @@ class Database:
                     row.update({
                         f"{by}_a": p.value_a, f"{by}_b": p.value_b, "n_a": p.a.n, "n_b": p.b.n,
                         "mean_a": p.a.mean, "mean_b": p.b.mean,
-                        "sd_a": _finite(math.sqrt(p.a.variance)) if p.a.n > 1 else None,
-                        "sd_b": _finite(math.sqrt(p.b.variance)) if p.b.n > 1 else None,
+                        "sd_a": _finite(_stats.sample_stddev(p.a)),
+                        "sd_b": _finite(_stats.sample_stddev(p.b)),
                         "diff": w.diff,
                         "ci95": _finite(w.ci95) if w.valid else None,
                         "ci_low": _finite(w.diff - w.ci95) if w.valid else None,

@@ -6,7 +6,8 @@ coordinator/stats/ (namespace dpw::stats), so that the reader prints the CLI's n
   t95.h T95Factor) over the DB's t95 table;
 - view_stats: a cell's n, mean, stddev and ci95 as the views define them (cell_stats.h:
   OnePassSums, OnePassStddev, Ci95HalfWidth, FinishCell);
-- summarize, welch_test: sample summaries and Welch's test (welch.h: Summarize, WelchTest).
+- summarize, sample_stddev, welch_test: sample summaries and Welch's test (welch.h:
+  Summarize, SampleStddev, WelchTest).
 
 Bit for bit where the C library's lgamma can be called (ctypes), else to the last bits of
 CPython's own math.lgamma. Pure functions.
@@ -174,6 +175,12 @@ def summarize(xs: Sequence[float]) -> Summary:
         m2 += d * (x - mean)
     n = len(xs)
     return Summary(n, mean if n > 0 else 0.0, m2 / float(n - 1) if n > 1 else 0.0)
+
+
+def sample_stddev(s: Summary) -> float:
+    """Returns the sample standard deviation of `s`, sqrt(variance); NaN with fewer than 2
+    values (SampleStddev)."""
+    return math.sqrt(s.variance) if s.n > 1 else _NAN
 
 
 class Welch(NamedTuple):
