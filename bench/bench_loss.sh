@@ -22,7 +22,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 unset CYCLONEDDS_URI
 
-# dpwsweep's loopback configuration (idl/protocol.cc LoopbackConfig) plus the loss.
+# dpwsweep's loopback configuration (idl/dds_config.cc LoopbackConfig) plus the loss.
 config() {
   printf '%s' "<CycloneDDS><Domain Id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\"/>" \
     "</Interfaces><AllowMulticast>false</AllowMulticast></General><Discovery>" \

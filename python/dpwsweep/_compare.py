@@ -1,6 +1,6 @@
 """Pairwise comparison of the values of one parameter within each group of cells.
 
-The rules of coordinator/compare.cc (CompareLambdas, CompareVerdict), generalised from λ to
+The rules of coordinator/analysis/compare.cc (CompareLambdas, CompareVerdict), generalised from λ to
 any key `by`: the cells are grouped by their grid values other than `by` (groups in first
 appearance order), and within each group every pair a < b of the values of `by` is tested
 by Welch's t-test of mean(b) − mean(a) on one number per done job.

@@ -1,4 +1,4 @@
-"""The SQL this package runs: read-only SELECTs over the tables of store schema v1–v3.
+"""The SQL this package runs: read-only SELECTs over the tables of store schema v1–v7.
 
 The per-job values are the expressions of coordinator/store/schema.cc (FinalMeanExpr,
 FinalTestExpr) and ResultsStore::JobValues, so that they are the CLI's numbers to the bit.

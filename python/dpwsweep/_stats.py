@@ -1,4 +1,5 @@
-"""Small exact statistics, ported operation for operation from coordinator/stats.cc.
+"""Small exact statistics, ported operation for operation from coordinator/stats/
+(student_t.cc, welch.cc).
 
 Student's t distribution for any (non-integer) degrees of freedom and Welch's
 unequal-variance t-test, so that `Database.compare` gives the numbers of
@@ -13,7 +14,7 @@ _NAN = float("nan")
 
 
 def _c_lgamma():
-    """Returns the C library's lgamma (what coordinator/stats.cc calls), or None.
+    """Returns the C library's lgamma (what coordinator/stats/student_t.cc calls), or None.
 
     CPython's math.lgamma is its own implementation, which differs from glibc's in the
     last bits; with the C one, p-values and intervals equal the CLI's bit for bit."""
@@ -135,7 +136,7 @@ class Summary(NamedTuple):
 
 
 def summarize(xs: Sequence[float]) -> Summary:
-    """Returns the summary of `xs` by Welford's update, as coordinator/stats.cc does."""
+    """Returns the summary of `xs` by Welford's update, as coordinator/stats/welch.cc does."""
     mean, m2 = 0.0, 0.0
     for i, x in enumerate(xs):
         d = x - mean
