@@ -24,3 +24,16 @@ if(DPW_HEAVY_TESTS)
   add_subdirectory(python)
   add_subdirectory(slurm)
 endif()
+
+# The docs name only paths that exist (scripts/check_doc_paths.py), and the checker's own
+# test on sample text (it reports what is missing, and only that).
+find_program(DPW_DOCS_PYTHON3 NAMES python3)
+if(DPW_DOCS_PYTHON3)
+  add_test(NAME doc_paths
+           COMMAND ${DPW_DOCS_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/check_doc_paths.py
+                   ${PROJECT_SOURCE_DIR})
+  add_test(NAME doc_paths_checker
+           COMMAND ${DPW_DOCS_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/check_doc_paths_test.py)
+  set_tests_properties(doc_paths doc_paths_checker PROPERTIES
+    ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1" TIMEOUT 60)
+endif()
