@@ -16,29 +16,18 @@
 #                               [--run-for S] [--timeout S]
 #   (DPW_BENCH_SWEEP_ARGS="--insecure" measures sweeps without DDS Security)
 set -euo pipefail
-cd "$(dirname "$0")/.."
-build=build
+# shellcheck source=bench/lib.sh
+source "$(dirname "$0")/lib.sh"
 sizes=10000,100000,1000000
 runs=1
 run_for=2
 timeout=300
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --sizes) sizes=$2; shift 2 ;;
-    --runs) runs=$2; shift 2 ;;
-    --run-for) run_for=$2; shift 2 ;;
-    --timeout) timeout=$2; shift 2 ;;
-    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
-    -*) echo "error: unknown option $1 (see --help)" >&2; exit 2 ;;
-    *) build=$1; shift ;;
-  esac
-done
-coord=$build/coordinator/dpw-coordinator
-[ -x "$coord" ] || { echo "error: $coord not built (bash scripts/build.sh $build)" >&2; exit 2; }
-command -v python3 >/dev/null || { echo "error: python3 is needed" >&2; exit 2; }
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-unset CYCLONEDDS_URI  # loopback only: dpwsweep's own configuration, a private partition
+bench_parse_args sizes=--sizes run_for=--run-for timeout=--timeout -- "$@"
+bench_programs
+bench_need python3 "python3 is needed"
+bench_work_dir
+bench_loopback_only  # dpwsweep's own loopback configuration, a private partition
+bench_machine_line
 
 echo "# dpw-bench-bigspec on $(nproc) cores, $runs run(s) per size (median), load: $(uptime | sed 's/.*load average: //')"
 # shellcheck disable=SC2086  # DPW_BENCH_SWEEP_ARGS: extra options, e.g. --insecure

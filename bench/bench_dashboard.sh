@@ -6,29 +6,19 @@
 # fig1 sweep (alternated runs with and without them; every run serves --dashboard).
 # Usage: bench/bench_dashboard.sh [BUILD_DIR] [--runs N] [--seeds N] [--clients N]
 set -euo pipefail
-cd "$(dirname "$0")/.."
-build=build
+# shellcheck source=bench/lib.sh
+source "$(dirname "$0")/lib.sh"
 runs=3
 seeds=500
 clients=20
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --runs) runs=$2; shift 2 ;;
-    --seeds) seeds=$2; shift 2 ;;
-    --clients) clients=$2; shift 2 ;;
-    -h|--help) sed -n '2,7p' "$0"; exit 0 ;;
-    -*) echo "error: unknown option $1" >&2; exit 2 ;;
-    *) build=$1; shift ;;
-  esac
-done
-coord="$build/coordinator/dpw-coordinator"
-[ -x "$coord" ] || { echo "error: no $coord (build first)" >&2; exit 2; }
-command -v chromium >/dev/null || { echo "error: chromium is not installed" >&2; exit 2; }
+bench_parse_args seeds=--seeds clients=--clients -- "$@"
+bench_programs
+bench_need chromium "chromium is not installed"
 tmp=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$tmp"' EXIT
-sed "s/^seeds *=.*/seeds = $seeds/" examples/fig1.toml > "$tmp/fig1.toml"
+bench_machine_line
+bench_fig1_spec "$tmp/fig1.toml" "$seeds"
 sweep=$(sed -n 's/^name *= *"\(.*\)"/\1/p' "$tmp/fig1.toml")
-median() { sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2}'; }
 
 # Starts `dashboard` on the DB $1 and sets $url.
 start_dashboard() {
@@ -38,7 +28,7 @@ start_dashboard() {
   url=$(grep -o "http://[^ ]*" "$tmp/dash.out")
 }
 
-echo "bench_dashboard: building the fig1 DB ($seeds seeds); load: $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "bench_dashboard: building the fig1 DB ($seeds seeds); load: $(bench_load)"
 "$coord" sweep "$tmp/fig1.toml" --db "$tmp/fig1.db" -q > /dev/null
 rows=$(sqlite3 "$tmp/fig1.db" "SELECT count(*) FROM curve_rows")
 echo "  $(sqlite3 "$tmp/fig1.db" "SELECT count(*) FROM jobs") jobs, $rows curve rows"
@@ -72,15 +62,15 @@ for _ in $(seq "$runs"); do
 done
 kill "$dash_pid"; wait "$dash_pid" 2>/dev/null || true
 printf 'curve data, first answer of a fresh server: %.0f ms (median of %d; server CPU %s ms)\n' \
-  "$(printf '%s\n' "${first[@]}" | median | awk '{print $1 * 1000}')" "$runs" \
-  "$(printf '%s\n' "${first_cpu[@]}" | median)"
+  "$(printf '%s\n' "${first[@]}" | bench_median | awk '{print $1 * 1000}')" "$runs" \
+  "$(printf '%s\n' "${first_cpu[@]}" | bench_median)"
 printf 'curve data, cached answer: %.1f ms (median of 10)\n' \
-  "$(printf '%s\n' "${cached[@]}" | median | awk '{print $1 * 1000}')"
+  "$(printf '%s\n' "${cached[@]}" | bench_median | awk '{print $1 * 1000}')"
 printf 'results per cell: %.0f ms computed, %.1f ms cached (median of 5)\n' \
   "$(awk -v a="$cells_first" 'BEGIN {print a * 1000}')" \
-  "$(printf '%s\n' "${cells[@]}" | median | awk '{print $1 * 1000}')"
+  "$(printf '%s\n' "${cells[@]}" | bench_median | awk '{print $1 * 1000}')"
 printf 'page drawn in headless Chromium: %s ms from navigation (median of %d; runs: %s)\n' \
-  "$(printf '%s\n' "${drawn[@]}" | median)" "$runs" "${drawn[*]}"
+  "$(printf '%s\n' "${drawn[@]}" | bench_median)" "$runs" "${drawn[*]}"
 
 # Pollers: each client asks what an open sweep page asks (coordinator/dashboard/web/
 # dashboard.js) — the sweep's summary every second; every fifth second its curves, cells,
@@ -121,19 +111,18 @@ for r in $(seq "$runs"); do
       poller=$!
       exec 9> "$tmp/fifo.$r"
     fi
-    t0=$(date +%s.%N)
+    t0=$(bench_now)
     # CPU seconds of the sweep: the coordinator (with its dashboard) and its local workers.
     TIMEFORMAT='%U %S'
     { time "$coord" sweep "$tmp/fig1.toml" --db "$tmp/run.db" --dashboard "$port" -q \
         > /dev/null 2> "$tmp/sweep.err"; } 2> "$tmp/cpu"
-    t1=$(date +%s.%N)
+    wall=$(bench_seconds_since "$t0")
     client_cpu=""
     if [ -n "$poller" ]; then
       client_cpu=", the pollers' own CPU $(awk -v t="$(getconf CLK_TCK)" \
         '{printf "%.1f s", ($14 + $15) / t}' "/proc/$poller/stat")"
       exec 9>&-; wait "$poller" || true; rm -f "$tmp/fifo.$r"
     fi
-    wall=$(awk -v a="$t0" -v b="$t1" 'BEGIN {print b - a}')
     cpu=$(awk '{print $1 + $2}' "$tmp/cpu")
     echo "  fig1 sweep $mode $clients pollers: $wall s, CPU $cpu s$client_cpu" \
       "(load $(cut -d" " -f1 /proc/loadavg))"
@@ -141,11 +130,11 @@ for r in $(seq "$runs"); do
       without+=("$wall"); without_cpu+=("$cpu"); fi
   done
 done
-w=$(printf '%s\n' "${with[@]}" | median)
-wo=$(printf '%s\n' "${without[@]}" | median)
+w=$(printf '%s\n' "${with[@]}" | bench_median)
+wo=$(printf '%s\n' "${without[@]}" | bench_median)
 printf 'fig1 sweep: %.2f s without pollers, %.2f s with %d (medians of %d): %+.1f %%\n' \
   "$wo" "$w" "$clients" "$runs" "$(awk -v a="$w" -v b="$wo" 'BEGIN {print (a / b - 1) * 100}')"
-cw=$(printf '%s\n' "${with_cpu[@]}" | median)
-cwo=$(printf '%s\n' "${without_cpu[@]}" | median)
+cw=$(printf '%s\n' "${with_cpu[@]}" | bench_median)
+cwo=$(printf '%s\n' "${without_cpu[@]}" | bench_median)
 printf 'fig1 sweep CPU (coordinator with its dashboard, and workers): %.1f s without, %.1f s with: %+.1f %%\n' \
   "$cwo" "$cw" "$(awk -v a="$cw" -v b="$cwo" 'BEGIN {print (a / b - 1) * 100}')"

@@ -5,32 +5,15 @@
 # a check that every lossy run's curves equal the undisturbed run's row for row.
 # Usage: bench/bench_loss.sh [BUILD_DIR] [--runs N]
 set -euo pipefail
-cd "$(dirname "$0")/.."
-build=build
+# shellcheck source=bench/lib.sh
+source "$(dirname "$0")/lib.sh"
 runs=3
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --runs) runs=$2; shift 2 ;;
-    -h|--help) sed -n '2,6p' "$0"; exit 0 ;;
-    *) build=$1; shift ;;
-  esac
-done
-coord=$build/coordinator/dpw-coordinator
-[ -x "$coord" ] || { echo "error: $coord not built (bash scripts/build.sh $build)" >&2; exit 2; }
-command -v sqlite3 >/dev/null || { echo "error: the sqlite3 shell is needed (apt-get install sqlite3)" >&2; exit 2; }
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-unset CYCLONEDDS_URI
-
-# dpwsweep's loopback configuration (idl/dds_config.cc LoopbackConfig) plus the loss.
-config() {
-  printf '%s' "<CycloneDDS><Domain Id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\"/>" \
-    "</Interfaces><AllowMulticast>false</AllowMulticast></General><Discovery>" \
-    "<LeaseDuration>3 s</LeaseDuration><ParticipantIndex>auto</ParticipantIndex>" \
-    "<MaxAutoParticipantIndex>32</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/>" \
-    "</Peers></Discovery><Internal><Watermarks><WhcHigh>64 MB</WhcHigh></Watermarks>" \
-    "<Test><XmitLossiness>$1</XmitLossiness></Test></Internal></Domain></CycloneDDS>"
-}
+bench_parse_args -- "$@"
+bench_programs
+bench_need sqlite3 "the sqlite3 shell is needed (apt-get install sqlite3)"
+bench_work_dir
+bench_loopback_only
+bench_machine_line
 
 cat > "$work/spec.toml" <<TOML
 name = "loss"
@@ -42,17 +25,15 @@ lambda = [0.0, 0.25, 0.5]
 init = [1, 5]
 TOML
 
-median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
-
 # run LOSS → prints wall seconds; the DB is $work/LOSS.db
 run() {
   rm -f "$work/$1.db"*
-  local t0 t1
-  t0=$(date +%s.%N)
+  local t0
+  t0=$(bench_now)
+  # dpwsweep's loopback configuration plus the loss.
   "$coord" sweep "$work/spec.toml" --db "$work/$1.db" --local-workers 2 --quiet --domain 78 \
-    --dds-config "$(config "$1")" >/dev/null
-  t1=$(date +%s.%N)
-  awk -v a="$t0" -v b="$t1" 'BEGIN { print b - a }'
+    --dds-config "$(bench_loopback_dds_config "$1")" >/dev/null
+  bench_seconds_since "$t0"
 }
 
 # differing LOSS → rows of the curve and job digests that differ from the 0 % run's
@@ -77,10 +58,10 @@ for ((r = 1; r <= runs; ++r)); do
     fi
   done
 done
-base=$(tr ' ' '\n' <<<"${times[0]}" | grep . | median)
+base=$(tr ' ' '\n' <<<"${times[0]}" | grep . | bench_median)
 echo "sweep of 36 jobs × 200 episodes, 2 local workers, loopback; median of $runs runs, alternated"
 for loss in "${losses[@]}"; do
-  m=$(tr ' ' '\n' <<<"${times[$loss]}" | grep . | median)
+  m=$(tr ' ' '\n' <<<"${times[$loss]}" | grep . | bench_median)
   awk -v l="$loss" -v m="$m" -v b="$base" -v all="${times[$loss]}" \
     'BEGIN { printf "  %2d %% loss: %6.2f s  (%.1f× the 0 %% time; runs: %s)\n", l / 10, m, m / b, all }'
 done

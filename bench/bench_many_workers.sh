@@ -23,34 +23,18 @@
 #     workers round-robin over all 8), unicast discovery to the 8 hosts (--peer). Needs
 #     root and iproute2.
 set -euo pipefail
-cd "$(dirname "$0")/.."
-build=build
+# shellcheck source=bench/lib.sh
+source "$(dirname "$0")/lib.sh"
 ns_list="16 64 256"
 runs=3
 jobs=10000
 idle=10
 mode=loopback
 insecure=0
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --n) ns_list=$2; shift 2 ;;
-    --runs) runs=$2; shift 2 ;;
-    --jobs) jobs=$2; shift 2 ;;
-    --idle) idle=$2; shift 2 ;;
-    --mode) mode=$2; shift 2 ;;
-    --insecure) insecure=1; shift ;;
-    -h|--help) sed -n '2,26p' "$0"; exit 0 ;;
-    -*) echo "error: unknown option $1 (see --help)" >&2; exit 2 ;;
-    *) build=$1; shift ;;
-  esac
-done
+bench_parse_args ns_list=--n jobs=--jobs idle=--idle mode=--mode insecure=--insecure! -- "$@"
 case "$mode" in loopback|netns) ;; *) echo "error: --mode $mode: must be loopback or netns" >&2; exit 2 ;; esac
-coord=$build/coordinator/dpw-coordinator
-worker=$build/worker/dpw-worker
-for b in "$coord" "$worker"; do
-  [ -x "$b" ] || { echo "error: $b not built (bash scripts/build.sh $build)" >&2; exit 2; }
-done
-command -v sqlite3 >/dev/null || { echo "error: needs the sqlite3 shell (apt-get install sqlite3)" >&2; exit 2; }
+bench_programs worker
+bench_need sqlite3 "needs the sqlite3 shell (apt-get install sqlite3)"
 ip=$(command -v ip || true)
 if [ "$mode" = netns ] && { [ -z "$ip" ] || [ "$(id -u)" != 0 ]; }; then
   echo "error: --mode netns needs root and iproute2's ip" >&2; exit 2
@@ -67,10 +51,8 @@ cleanup() {
   rm -rf "$work"
 }
 trap cleanup EXIT
-unset CYCLONEDDS_URI DPW_SECURITY DPW_HEARTBEAT
-
-median() { grep -v nan | sort -g | awk '{ v[NR] = $1 } END { if (NR == 0) print "nan"; else print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
-now() { date +%s.%N; }
+bench_loopback_only DPW_SECURITY DPW_HEARTBEAT
+bench_machine_line
 # cpu_ticks PID... → user + system clock ticks of those processes (0 for a gone one)
 cpu_ticks() {
   local s=0 p f
@@ -148,14 +130,7 @@ dds_args() {  # the DDS options of a process of host I
   fi
 }
 
-cat > "$work/tiny.toml" <<TOML
-name = "tiny-jobs"
-task = "treasure_hunt"
-seeds = $jobs
-episodes = 1
-[params]
-lambda = 0.5
-TOML
+bench_tiny_spec "$work/tiny.toml" "$jobs"
 cat > "$work/hold.toml" <<TOML
 name = "hold"
 task = "treasure_hunt"
@@ -189,12 +164,12 @@ start_workers() {
 # TIMEOUT seconds or once process PID is gone
 wait_for() {
   local t0 c
-  t0=$(now)
+  t0=$(bench_now)
   while :; do
     c=$(eval "$1" 2>/dev/null || echo 0)
-    [ "${c:-0}" -ge "$2" ] && { awk -v a="$t0" -v b="$(now)" 'BEGIN { printf "%.2f", b - a }'; return; }
+    [ "${c:-0}" -ge "$2" ] && { awk -v a="$t0" -v b="$(bench_now)" 'BEGIN { printf "%.2f", b - a }'; return; }
     if [ -n "${4:-}" ] && ! kill -0 "$4" 2>/dev/null; then echo nan; return; fi
-    awk -v a="$t0" -v b="$(now)" -v t="$3" 'BEGIN { exit !(b - a > t) }' && { echo nan; return; }
+    awk -v a="$t0" -v b="$(bench_now)" -v t="$3" 'BEGIN { exit !(b - a > t) }' && { echo nan; return; }
     sleep 0.05
   done
 }
@@ -223,7 +198,7 @@ for n in $ns_list; do
       csec=(--security "$work/pki/coordinator")
     fi
     # 1. N workers, no coordinator
-    t0=$(now)
+    t0=$(bench_now)
     start_workers "$n"
     mapfile -t wp < "$work/wpids"
     up=$(wait_for "ls $work/hb | wc -l" "$n" 120)
@@ -237,7 +212,7 @@ for n in $ns_list; do
     fig[pss]+="$(awk -v s="$(mem_kb Pss "${wp[@]}")" -v n="$n" 'BEGIN { print s / n / 1024 }') "
     fig[pkt_idle]+="$((p1 - p0)) "
     # 2. a coordinator runs the tiny jobs
-    t1=$(now)
+    t1=$(bench_now)
     # shellcheck disable=SC2046,SC2086  # dds_args: words; DPW_BENCH_COORDINATOR_ARGS: options
     (in_host 0 /usr/bin/time -f "%U %S %M" -o "$work/ctime" "$coord" sweep "$work/tiny.toml" \
        --db "$work/db" --local-workers 0 --domain "$domain" --quiet "${csec[@]}" \
@@ -245,7 +220,7 @@ for n in $ns_list; do
     cp=$!
     pids+=("$cp")
     wait "$cp" || { echo "error: the sweep failed (N=$n):" >&2; tail -5 "$work/c.err" >&2; exit 1; }
-    t2=$(now)
+    t2=$(bench_now)
     # Each worker's first_seen: when the coordinator first heard of it (ms resolution).
     read -r seen last < <(sqlite3 -separator ' ' "$work/db" \
       "SELECT COUNT(*), (julianday(MAX(first_seen)) - 2440587.5) * 86400 FROM workers")
@@ -283,15 +258,15 @@ for n in $ns_list; do
     fig[ccpu]+="$(awk -v a="$k0" -v b="$k1" -v hz="$hz" 'BEGIN { print (b - a) / hz }') "
     fig[pkt_c]+="$((p1 - p0)) "
     stop_all
-    echo "# N=$n run $r done in $(awk -v a="$t0" -v b="$(now)" 'BEGIN { printf "%.0f", b - a }') s; load $(cut -d' ' -f1-3 /proc/loadavg)" >&2
+    echo "# N=$n run $r done in $(awk -v a="$t0" -v b="$(bench_now)" 'BEGIN { printf "%.0f", b - a }') s; load $(bench_load)" >&2
   done
-  m() { printf '%s\n' ${fig[$1]} | median; }
+  m() { printf '%s\n' ${fig[$1]} | bench_median; }
   rows+=("$(printf '%5d %8.2f %9.2f %8.1f %8.1f %9.0f %9.2f %8.0f %8.0f %8.0f %10.2f %9.2f %9.0f' "$n" \
     "$(m up)" "$(m idle_cpu)" "$(m rss)" "$(m pss)" "$(m pkt_idle)" "$(m serve)" "$(m jps)" \
     "$(m cpu_job)" "$(m crss)" "$(m idle_cpu_c)" "$(m ccpu)" "$(m pkt_c)")")
 done
 sec=secure; [ "$insecure" = 1 ] && sec="--insecure"
-echo "# dpw-bench-many-workers: $mode, $sec, ${#hosts[@]} host(s), $(nproc) cores, $runs run(s) (median), $jobs tiny jobs, idle windows $idle s; load at the end $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "# dpw-bench-many-workers: $mode, $sec, ${#hosts[@]} host(s), $(nproc) cores, $runs run(s) (median), $jobs tiny jobs, idle windows $idle s; load at the end $(bench_load)"
 echo "#    N: workers; up: s until all serve (heartbeat); idle: CPU-s of all workers in the window, no coordinator;"
 echo "#    RSS/PSS: MB per worker; pkts: packets sent in the window; serve: s from the coordinator's start until"
 echo "#    all N are in its DB; jobs/s over its run; us/job: its CPU per job; cRSS: its peak MB; then with a"

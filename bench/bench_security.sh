@@ -8,56 +8,32 @@
 #   3. the time the coordinator takes to make the throw-away CA and identities (ms)
 # Usage: bench/bench_security.sh [BUILD_DIR] [--runs N] [--fig1-seeds S]
 set -euo pipefail
-cd "$(dirname "$0")/.."
-build=build
+# shellcheck source=bench/lib.sh
+source "$(dirname "$0")/lib.sh"
 runs=3
 fig1_seeds=500
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --runs) runs=$2; shift 2 ;;
-    --fig1-seeds) fig1_seeds=$2; shift 2 ;;
-    -h|--help) sed -n '2,8p' "$0"; exit 0 ;;
-    *) build=$1; shift ;;
-  esac
-done
-coord=$build/coordinator/dpw-coordinator
-[ -x "$coord" ] || { echo "error: $coord not built (bash scripts/build.sh $build)" >&2; exit 2; }
+bench_parse_args fig1_seeds=--fig1-seeds -- "$@"
+bench_programs
 cores=$(nproc)
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+bench_work_dir
 # Loopback only, and a local sweep (secure by default): no CYCLONEDDS_URI.
-unset CYCLONEDDS_URI DPW_SECURITY
-
-# CPU seconds (user + system) of this shell's waited-for children, from `times` output in
-# FILE (`times` must run in this shell itself: a subshell does not see them).
-children_cpu() {
-  awk 'NR == 2 { t = 0; for (i = 1; i <= 2; ++i) { split($i, p, "m"); t += p[1] * 60 + p[2] } print t }' "$1"
-}
-
-median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
+bench_loopback_only DPW_SECURITY
+bench_machine_line
 
 # run_sweep SPEC MODE → prints wall seconds; the DB is $work/db, the log $work/log.
 # MODE: secure (the default) or insecure (--insecure).
 run_sweep() {
   rm -f "$work"/db*
-  local t0 t1 flag=()
+  local t0 flag=()
   [ "$2" = insecure ] && flag=(--insecure)
-  t0=$(date +%s.%N)
+  t0=$(bench_now)
   "$coord" sweep "$1" --db "$work/db" --local-workers 2 --verbose --domain 78 "${flag[@]}" \
     >/dev/null 2>"$work/log"
-  t1=$(date +%s.%N)
-  awk -v a="$t0" -v b="$t1" 'BEGIN { print b - a }'
+  bench_seconds_since "$t0"
 }
 
-cat > "$work/tiny.toml" <<TOML
-name = "tiny-jobs"
-task = "treasure_hunt"
-seeds = 10000
-episodes = 1
-[params]
-lambda = 0.5
-TOML
-sed -e "s/^seeds *= *500/seeds = $fig1_seeds/" examples/fig1.toml > "$work/fig1.toml"
+bench_tiny_spec "$work/tiny.toml"
+bench_fig1_spec "$work/fig1.toml" "$fig1_seeds"
 
 echo "# dpw-bench-security on $cores cores, $runs runs each (median), secure and --insecure alternated"
 declare -A tiny eff cpu_us
@@ -69,7 +45,7 @@ for i in $(seq "$runs"); do
     times > "$work/times1"
     w=$(cat "$work/wall")
     tiny[$mode]+="$(awk -v w="$w" 'BEGIN { print 10000 / w }') "
-    cpu_us[$mode]+="$(awk -v a="$(children_cpu "$work/times0")" -v b="$(children_cpu "$work/times1")" \
+    cpu_us[$mode]+="$(awk -v a="$(bench_children_cpu "$work/times0")" -v b="$(bench_children_cpu "$work/times1")" \
       'BEGIN { print (b - a) / 10000 * 1e6 }') "
     if [ "$mode" = secure ]; then
       setup+=("$(sed -n 's/.*throw-away CA and identities in .* (\([0-9.]*\) ms).*/\1/p' "$work/log")")
@@ -78,8 +54,8 @@ for i in $(seq "$runs"); do
 done
 for mode in secure insecure; do
   printf 'per-job overhead, %s: 10000 one-episode jobs: %.0f jobs/s (runs: %s); CPU of coordinator + workers: %.0f µs/job (runs: %s)\n' \
-    "$mode" "$(printf '%s\n' ${tiny[$mode]} | median)" "$(printf '%.0f ' ${tiny[$mode]})" \
-    "$(printf '%s\n' ${cpu_us[$mode]} | median)" "$(printf '%.0f ' ${cpu_us[$mode]})"
+    "$mode" "$(printf '%s\n' ${tiny[$mode]} | bench_median)" "$(printf '%.0f ' ${tiny[$mode]})" \
+    "$(printf '%s\n' ${cpu_us[$mode]} | bench_median)" "$(printf '%.0f ' ${cpu_us[$mode]})"
 done
 for i in $(seq "$runs"); do
   for mode in secure insecure; do
@@ -93,8 +69,8 @@ for i in $(seq "$runs"); do
 done
 for mode in secure insecure; do
   printf 'scheduling efficiency, %s: fig1.toml with %d seeds (%d jobs): %.3f (runs: %s)\n' "$mode" \
-    "$fig1_seeds" $((fig1_seeds * 8)) "$(printf '%s\n' ${eff[$mode]} | median)" \
+    "$fig1_seeds" $((fig1_seeds * 8)) "$(printf '%s\n' ${eff[$mode]} | bench_median)" \
     "$(printf '%.3f ' ${eff[$mode]})"
 done
 printf 'throw-away CA + 2 identities + signed documents: %.1f ms (median of %d; runs: %s)\n' \
-  "$(printf '%s\n' "${setup[@]}" | median)" "${#setup[@]}" "$(printf '%s ' "${setup[@]}")"
+  "$(printf '%s\n' "${setup[@]}" | bench_median)" "${#setup[@]}" "$(printf '%s ' "${setup[@]}")"

@@ -10,51 +10,30 @@
 # Usage: bench/bench_sweep.sh [BUILD_DIR] [--runs N] [--fig1-seeds S]
 #   (DPW_BENCH_SWEEP_ARGS="--insecure" measures sweeps without DDS Security)
 set -euo pipefail
-cd "$(dirname "$0")/.."
-build=build
+# shellcheck source=bench/lib.sh
+source "$(dirname "$0")/lib.sh"
 runs=3
 fig1_seeds=500
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --runs) runs=$2; shift 2 ;;
-    --fig1-seeds) fig1_seeds=$2; shift 2 ;;
-    -h|--help) sed -n '2,8p' "$0"; exit 0 ;;
-    *) build=$1; shift ;;
-  esac
-done
-coord=$build/coordinator/dpw-coordinator
-worker=$build/worker/dpw-worker
-[ -x "$coord" ] || { echo "error: $coord not built (bash scripts/build.sh $build)" >&2; exit 2; }
+bench_parse_args fig1_seeds=--fig1-seeds -- "$@"
+bench_programs
 cores=$(nproc)
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-# Loopback only, whatever the caller's environment says: without CYCLONEDDS_URI the
-# coordinator and its local workers use dpwsweep's own loopback configuration (as a plain
-# `sweep --local-workers 2` does), in a partition private to the run.
-unset CYCLONEDDS_URI
-
-median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
+bench_work_dir
+# Loopback only, as a plain `sweep --local-workers 2` does.
+bench_loopback_only
+bench_machine_line
 
 # run_sweep SPEC [WORKERS] → prints wall seconds; the DB is $work/db
 run_sweep() {
   rm -f "$work"/db*
-  local t0 t1
-  t0=$(date +%s.%N)
+  local t0
+  t0=$(bench_now)
   # shellcheck disable=SC2086  # DPW_BENCH_SWEEP_ARGS: extra options, e.g. --insecure
   "$coord" sweep "$1" --db "$work/db" --local-workers "${2:-2}" --quiet --domain 77 \
     ${DPW_BENCH_SWEEP_ARGS:-} >/dev/null
-  t1=$(date +%s.%N)
-  awk -v a="$t0" -v b="$t1" 'BEGIN { print b - a }'
+  bench_seconds_since "$t0"
 }
 
-cat > "$work/tiny.toml" <<TOML
-name = "tiny-jobs"
-task = "treasure_hunt"
-seeds = 10000
-episodes = 1
-[params]
-lambda = 0.5
-TOML
+bench_tiny_spec "$work/tiny.toml"
 cat > "$work/ingest.toml" <<TOML
 name = "ingest"
 task = "treasure_hunt"
@@ -63,7 +42,7 @@ episodes = 50000
 [params]
 max_steps = 1
 TOML
-sed -e "s/^seeds *= *500/seeds = $fig1_seeds/" examples/fig1.toml > "$work/fig1.toml"
+bench_fig1_spec "$work/fig1.toml" "$fig1_seeds"
 
 echo "# dpw-bench-sweep on $(nproc) cores, $runs runs each (median), 2 local workers"
 rates=()
@@ -72,7 +51,7 @@ for i in $(seq "$runs"); do
   rates+=("$(awk -v w="$w" 'BEGIN { print 10000 / w }')")
 done
 printf 'per-job overhead: 10000 one-episode jobs: %.0f jobs/s (runs: %s)\n' \
-  "$(printf '%s\n' "${rates[@]}" | median)" "$(printf '%.0f ' "${rates[@]}")"
+  "$(printf '%s\n' "${rates[@]}" | bench_median)" "$(printf '%.0f ' "${rates[@]}")"
 
 rates=()
 for i in $(seq "$runs"); do
@@ -80,7 +59,7 @@ for i in $(seq "$runs"); do
   rates+=("$(awk -v w="$w" 'BEGIN { print 10000 / w }')")
 done
 printf 'per-job overhead, 16 local workers: 10000 one-episode jobs: %.0f jobs/s (runs: %s)\n' \
-  "$(printf '%s\n' "${rates[@]}" | median)" "$(printf '%.0f ' "${rates[@]}")"
+  "$(printf '%s\n' "${rates[@]}" | bench_median)" "$(printf '%.0f ' "${rates[@]}")"
 
 rates=()
 for i in $(seq "$runs"); do
@@ -89,13 +68,7 @@ for i in $(seq "$runs"); do
   rates+=("$(awk -v r="$rows" -v w="$w" 'BEGIN { print r / w }')")
 done
 printf 'ingest: %d curve points per run: %.0f points/s (runs: %s)\n' "$rows" \
-  "$(printf '%s\n' "${rates[@]}" | median)" "$(printf '%.0f ' "${rates[@]}")"
-
-# CPU seconds (user + system) of this shell's waited-for children, from `times` output in
-# FILE (`times` must run in this shell itself: a subshell does not see them).
-children_cpu() {
-  awk 'NR == 2 { t = 0; for (i = 1; i <= 2; ++i) { split($i, p, "m"); t += p[1] * 60 + p[2] } print t }' "$1"
-}
+  "$(printf '%s\n' "${rates[@]}" | bench_median)" "$(printf '%.0f ' "${rates[@]}")"
 
 effs=()
 splits=()
@@ -103,15 +76,15 @@ for i in $(seq "$runs"); do
   times > "$work/times0"
   w=$(run_sweep "$work/fig1.toml")
   times > "$work/times1"
-  c0=$(children_cpu "$work/times0")
-  c1=$(children_cpu "$work/times1")
+  c0=$(bench_children_cpu "$work/times0")
+  c1=$(bench_children_cpu "$work/times1")
   cpu=$(sqlite3 "$work/db" "SELECT SUM(cpu_seconds) FROM jobs WHERE state = 'done'")
   effs+=("$(awk -v c="$cpu" -v n="$cores" -v w="$w" 'BEGIN { print c / (n * w) }')")
   splits+=("$(awk -v c="$cpu" -v n="$cores" -v w="$w" -v t0="$c0" -v t1="$c1" 'BEGIN {
     t = t1 - t0; printf "%.1f core-s: jobs %.2f, other CPU %.2f, idle %.2f", n * w, c, t - c, n * w - t }')")
 done
 printf 'scheduling efficiency: fig1.toml with %d seeds (%d jobs): %.3f (runs: %s)\n' "$fig1_seeds" \
-  $((fig1_seeds * 8)) "$(printf '%s\n' "${effs[@]}" | median)" "$(printf '%.3f ' "${effs[@]}")"
+  $((fig1_seeds * 8)) "$(printf '%s\n' "${effs[@]}" | bench_median)" "$(printf '%.3f ' "${effs[@]}")"
 # Where each run's cores × wall went: the jobs' CPU as the workers report it, every other
 # CPU second of the coordinator and its workers (store, DDS, start-up), and idle time.
 printf '  run %s\n' "${splits[@]}"
@@ -143,4 +116,4 @@ for i in $(seq "$runs"); do
   effs+=("$(awk -v c="$cpu" -v a="$t0" -v b="$t1" 'BEGIN { print c / (b - a) }')")
 done
 printf 'pinned efficiency (coordinator on CPU 0, one worker on CPU 1): fig1.toml with %d seeds: %.3f (runs: %s)\n' \
-  "$fig1_seeds" "$(printf '%s\n' "${effs[@]}" | median)" "$(printf '%.3f ' "${effs[@]}")"
+  "$fig1_seeds" "$(printf '%s\n' "${effs[@]}" | bench_median)" "$(printf '%.3f ' "${effs[@]}")"
