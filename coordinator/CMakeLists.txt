@@ -2,6 +2,7 @@
 # (spec/), the statistics (stats/), what reads results (analysis/, dashboard/) and the
 # commands (commands/, one file each); dpw-coordinator.
 add_subdirectory(stats)
+add_subdirectory(adaptive)
 add_subdirectory(spec)
 add_subdirectory(store)
 add_subdirectory(service)
