@@ -29,8 +29,9 @@ TEST(DecisionRecordTest, RaceRecordsOnePerCellWithTheirReasons) {
     EXPECT_EQ(d[i].verdict, round->cells[i].verdict);
   }
   EXPECT_EQ(d[0].verdict, Verdict::kEliminated);  // 4 below on every seed: exact
-  EXPECT_THAT(d[0].reason, StartsWith("eliminated: mean 2 below best cell 2 by 4 over 3 seeds"));
-  EXPECT_THAT(d[0].reason, HasSubstr("<= alpha = 0.05"));
+  EXPECT_EQ(d[0].reason,
+            "eliminated: mean 2 below best cell 2 by 4 over 3 seeds, paired t = inf, df = 2, "
+            "p = 0, Holm p = 0 over 2 comparisons <= alpha = 0.05");
   EXPECT_EQ(d[1].verdict, Verdict::kSurvives);
   EXPECT_THAT(d[1].reason, StartsWith("survives: not significantly worse"));
   EXPECT_THAT(d[1].reason, HasSubstr("over 2 comparisons"));

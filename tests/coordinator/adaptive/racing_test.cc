@@ -26,9 +26,16 @@ std::vector<RaceCell> WorkedExample() {
   };
 }
 
-// The worked example's tests against cell 0, computed independently (/tmp script with
-// mpmath at 40 digits: the paired t by hand, p by integrating the t density with df = 5,
-// Holm's step-down by sorting): mean_diff, t, raw p, Holm p for cells 1..4.
+// The worked example's tests against cell 0, computed independently of the code (the
+// paired t by hand, p by integrating the t density, Holm by sorting), with mpmath:
+//   from mpmath import mp, mpf, quad, gamma, sqrt, pi, inf; mp.dps = 40
+//   c = lambda k: gamma((k+1)/mpf(2)) / (sqrt(k*pi) * gamma(k/mpf(2)))
+//   pdf = lambda x, k: c(k) * (1 + x*x/k) ** (-(k+1)/mpf(2))
+//   d = [mpf(a) - mpf(b) for a, b in zip(best, cell)]; n = len(d); m = sum(d)/n
+//   t = m / (sqrt(sum((x-m)**2 for x in d)/(n-1)) / sqrt(n))
+//   p = 2 * quad(lambda x: pdf(x, n-1), [abs(t), inf])
+// then Holm: sort the 4 p ascending, p_(j)·(4 − j) (j from 0), running max, cap at 1.
+// Per cell: mean_diff, t, raw p, Holm p.
 struct Expected {
   double mean_diff, t, p, holm;
 };
