@@ -35,8 +35,8 @@ struct HalvingSpec {
 
 // The adaptive part of a sweep: at most one method; neither is a plain sweep.
 struct AdaptiveSpec {
-  std::optional<RacingSpec> racing;
-  std::optional<HalvingSpec> halving;
+  std::optional<RacingSpec> racing;    // set: race over seeds
+  std::optional<HalvingSpec> halving;  // set: successive halving over episodes
 };
 
 // What the validation needs of the sweep itself.

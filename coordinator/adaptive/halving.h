@@ -39,15 +39,15 @@ struct HalvingCell {
 
 // The decision on one cell at a rung.
 struct HalvingCellResult {
-  int64_t cell = 0;
-  double metric = 0.0;
-  int64_t rank = 0;  // 1 = best; distinct ranks, equal metrics by cell index
-  Verdict verdict = Verdict::kSurvives;
+  int64_t cell = 0;                      // the cell's index in the sweep's expansion
+  double metric = 0.0;                   // as given
+  int64_t rank = 0;                      // 1 = best; distinct ranks, equal metrics by cell index
+  Verdict verdict = Verdict::kSurvives;  // survives: rank <= keep
 };
 
 // The decisions of one rung. Value type.
 struct HalvingRungResult {
-  int64_t eta = 0;
+  int64_t eta = 0;                       // η, the reduction factor
   int64_t keep = 0;                      // ⌈n/η⌉: the cells that go on
   std::vector<HalvingCellResult> cells;  // one per input cell, by ascending cell index
 };

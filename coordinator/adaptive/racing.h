@@ -32,14 +32,14 @@ struct RaceCell {
 
 // The decision on one cell in a round.
 struct RaceCellResult {
-  int64_t cell = 0;
+  int64_t cell = 0;        // the cell's index in the sweep's expansion
   double mean = 0.0;       // mean of the cell's values
   double mean_diff = 0.0;  // mean of best − this cell over the seeds (0 for the best)
   double t = 0.0;          // the paired t of best − this cell (0 for the best)
   double df = 0.0;         // seeds − 1
   double p_raw = 1.0;      // two-sided p-value of the paired test (1 for the best)
   double p_holm = 1.0;     // p_raw Holm-corrected over the round's comparisons
-  Verdict verdict = Verdict::kSurvives;
+  Verdict verdict = Verdict::kSurvives;  // eliminated: p_holm <= alpha and worse
 };
 
 // The decisions of one round. Value type.
