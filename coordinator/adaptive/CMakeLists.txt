@@ -6,7 +6,6 @@ add_library(dpw_adaptive
   decision_record.cc
   halving.cc
   holm.cc
-  paired_t.cc
   racing.cc
   verdict.cc
 )

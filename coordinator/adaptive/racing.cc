@@ -5,7 +5,7 @@
 #include <string>
 
 #include "coordinator/adaptive/holm.h"
-#include "coordinator/adaptive/paired_t.h"
+#include "coordinator/stats/paired_t.h"
 #include "fmt/format.h"
 
 namespace dpw::adaptive {
@@ -83,9 +83,9 @@ StatusOr<RaceRoundResult> RaceRound(std::vector<RaceCell> cells, double alpha) {
   std::vector<double> p_raw;
   for (size_t i = 0; i < cells.size(); ++i) {
     if (i == best) continue;
-    const PairedTResult test = PairedTTest(cells[best].values, cells[i].values);
+    const stats::PairedResult test = stats::PairedTTest(cells[best].values, cells[i].values);
     RaceCellResult& r = round.cells[i];
-    r.mean_diff = test.mean_diff;
+    r.mean_diff = test.mean;
     r.t = test.t;
     r.p_raw = test.p;
     others.push_back(i);

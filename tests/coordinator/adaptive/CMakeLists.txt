@@ -1,6 +1,5 @@
 # tests of coordinator/adaptive/ (the pure decision core of adaptive sweeps)
 dpw_test(adaptive_spec_test adaptive_spec_test.cc LIBS dpw_adaptive)
-dpw_test(paired_t_test paired_t_test.cc LIBS dpw_adaptive)
 dpw_test(holm_test holm_test.cc LIBS dpw_adaptive)
 dpw_test(racing_test racing_test.cc LIBS dpw_adaptive)
 dpw_test(halving_test halving_test.cc LIBS dpw_adaptive)

@@ -70,8 +70,10 @@ TEST(RaceRoundTest, WorkedExampleMatchesIndependentValues) {
     EXPECT_EQ(got.df, 5.0);
     EXPECT_NEAR(got.mean_diff, kExpected[c].mean_diff, 1e-13) << c;
     EXPECT_NEAR(got.t, kExpected[c].t, 1e-11 * std::max(1.0, kExpected[c].t)) << c;
-    EXPECT_NEAR(got.p_raw, kExpected[c].p, 1e-12 * kExpected[c].p) << c;
-    EXPECT_NEAR(got.p_holm, kExpected[c].holm, 1e-12 * kExpected[c].holm) << c;
+    // p = 2·(1 − CDF(|t|)) (stats::PairedTTest, compare's formula): its absolute error
+    // is a few ulps of 1, so small p are held to 1e-15 absolute, the rest to 1e-12 relative.
+    EXPECT_NEAR(got.p_raw, kExpected[c].p, std::max(1e-15, 1e-12 * kExpected[c].p)) << c;
+    EXPECT_NEAR(got.p_holm, kExpected[c].holm, std::max(1e-15, 1e-12 * kExpected[c].holm)) << c;
   }
   EXPECT_NEAR(r->cells[0].mean, 12.0, 1e-14);
   EXPECT_THAT(Verdicts(*r), ElementsAre(kS, kS, kE, kE, kE));

@@ -1,11 +1,12 @@
-#include "coordinator/adaptive/paired_t.h"
+// The paired t-test of coordinator/stats/paired_t.h over two samples (racing's use).
+#include "coordinator/stats/paired_t.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
 
-namespace dpw::adaptive {
+namespace dpw::stats {
 namespace {
 
 // Student (1908) / Cushny & Peebles: extra hours of sleep of 10 patients under two drugs
@@ -16,10 +17,10 @@ const std::vector<double> kDrug1 = {0.7, -1.6, -0.2, -1.2, -0.1, 3.4, 3.7, 0.8, 
 const std::vector<double> kDrug2 = {1.9, 0.8, 1.1, 0.1, -0.1, 4.4, 5.5, 1.6, 4.6, 3.4};
 
 TEST(PairedTTest, MatchesTheSleepDataTextbookExample) {
-  const PairedTResult r = PairedTTest(kDrug2, kDrug1);
-  EXPECT_EQ(r.n, 10);
-  EXPECT_NEAR(r.mean_diff, 1.58, 1e-14);
-  EXPECT_NEAR(r.sd_diff, 1.2299954832798731, 1e-13);
+  const PairedResult r = PairedTTest(kDrug2, kDrug1);
+  EXPECT_TRUE(r.valid);
+  EXPECT_NEAR(r.mean, 1.58, 1e-14);
+  EXPECT_NEAR(r.sd, 1.2299954832798731, 1e-13);
   EXPECT_NEAR(r.t, 4.0621276833820365, 1e-12);
   EXPECT_EQ(r.df, 9.0);
   EXPECT_NEAR(r.p, 0.0028328901973842711, 1e-14);
@@ -28,20 +29,20 @@ TEST(PairedTTest, MatchesTheSleepDataTextbookExample) {
 }
 
 TEST(PairedTTest, SwappingTheSamplesNegatesTAndKeepsP) {
-  const PairedTResult ab = PairedTTest(kDrug2, kDrug1);
-  const PairedTResult ba = PairedTTest(kDrug1, kDrug2);
+  const PairedResult ab = PairedTTest(kDrug2, kDrug1);
+  const PairedResult ba = PairedTTest(kDrug1, kDrug2);
   EXPECT_EQ(ba.t, -ab.t);
-  EXPECT_EQ(ba.mean_diff, -ab.mean_diff);
+  EXPECT_EQ(ba.mean, -ab.mean);
   EXPECT_EQ(ba.p, ab.p);
 }
 
 TEST(PairedTTest, EqualDifferencesAreExact) {
-  const PairedTResult shifted = PairedTTest({3.0, 5.0, 8.0}, {1.0, 3.0, 6.0});
-  EXPECT_EQ(shifted.mean_diff, 2.0);
-  EXPECT_EQ(shifted.sd_diff, 0.0);
+  const PairedResult shifted = PairedTTest({3.0, 5.0, 8.0}, {1.0, 3.0, 6.0});
+  EXPECT_EQ(shifted.mean, 2.0);
+  EXPECT_EQ(shifted.sd, 0.0);
   EXPECT_TRUE(std::isinf(shifted.t) && shifted.t > 0);
   EXPECT_EQ(shifted.p, 0.0);
-  const PairedTResult same = PairedTTest({3.0, 5.0, 8.0}, {3.0, 5.0, 8.0});
+  const PairedResult same = PairedTTest({3.0, 5.0, 8.0}, {3.0, 5.0, 8.0});
   EXPECT_EQ(same.t, 0.0);
   EXPECT_EQ(same.p, 1.0);
 }
@@ -49,11 +50,11 @@ TEST(PairedTTest, EqualDifferencesAreExact) {
 TEST(PairedTTest, TwoPairsHaveOneDegreeOfFreedom) {
   // d = (1, 3): mean 2, sd √2, t = 2 / (√2/√2) = 2; with df = 1 (Cauchy),
   // p = 1 − 2·atan(2)/π.
-  const PairedTResult r = PairedTTest({1.0, 3.0}, {0.0, 0.0});
+  const PairedResult r = PairedTTest({1.0, 3.0}, {0.0, 0.0});
   EXPECT_EQ(r.df, 1.0);
   EXPECT_NEAR(r.t, 2.0, 1e-15);
   EXPECT_NEAR(r.p, 1.0 - 2.0 * std::atan(2.0) / M_PI, 1e-14);
 }
 
 }  // namespace
-}  // namespace dpw::adaptive
+}  // namespace dpw::stats
