@@ -21,7 +21,7 @@ Per rung it reports
       episodes; at each rung but the last the top ceil(n/eta) go on; one window
       min(W, r) at every rung): whether the final best survives the first cut and reaches
       the end, and the final rank of the cell it would pick (the best by the final metric
-      among those that reach the end);
+      among those that reach the end) with its final gap to the best in standard errors;
   (d) the same for the final top K (K = 3): how many survive the first cut and how many
       reach the end.
 
@@ -38,6 +38,23 @@ from fractions import Fraction
 
 DEFAULT_FRACTIONS = "1/27,1/9,1/3"
 
+EPILOG = """columns of the table:
+  rung          the rung in episodes (its fraction of the episodes)
+  w             the window at the rung, min(W, rung)
+  pairs differ  cell pairs ordered differently at the rung than at the end
+  clear pairs differ
+                the same among the pairs whose final metrics differ by > 2 SE
+  tau-b         Kendall's tau-b, metrics at the rung against final metrics
+  rung best     final rank of the cell that is best at the rung
+  best@cut      halving from the rung keeps the final best after its first cut
+  best@end      ... to the end (else the rung that drops it)
+  pick          final rank of the best cell reaching the end (its final gap
+                below the final best, in standard errors over seeds)
+  topK@cut      cells of the final top K kept after the first cut
+  top@end       ... reaching the end
+  survivors     cells alive after each of halving's rungs
+  cost          episodes halving runs over those of the full sweep"""
+
 
 class Cell:
     """One cell: its index in the expansion, its label and each seed's return prefix sums."""
@@ -53,7 +70,8 @@ class Cell:
 
     def metric(self, end, window):
         """The mean over seeds of window_means(end, window)."""
-        return statistics.fmean(self.window_means(end, window))
+        means = self.window_means(end, window)
+        return sum(means) / len(means)
 
 
 def load_cells(db_path, sweep):
@@ -141,7 +159,8 @@ def halving_rungs(r, eta, episodes):
 
 
 def run_halving(cells, r, eta, window, episodes):
-    """Indices (into cells) that reach the last rung; one window at every rung, as the core."""
+    """[(rung, indices into cells that survive it)] for every rung but the last (the last
+    entry's cells reach the end); one window at every rung, as the core."""
     alive = list(range(len(cells)))
     cuts = []
     for rung in halving_rungs(r, eta, episodes)[:-1]:
@@ -153,29 +172,42 @@ def run_halving(cells, r, eta, window, episodes):
     return cuts
 
 
-def clear_pairs(cells, episodes, window):
-    """Pairs (i, j) whose final metrics differ by more than 2 standard errors over seeds."""
+def final_stats(cells, episodes, window):
+    """Per cell: (final metric, squared standard error over seeds; inf with one seed)."""
     stats = []
     for c in cells:
         per_seed = c.window_means(episodes, window)
         se2 = statistics.variance(per_seed) / len(per_seed) if len(per_seed) > 1 else math.inf
-        stats.append((statistics.fmean(per_seed), se2))
-    out = set()
-    for i in range(len(cells)):
-        for j in range(i + 1, len(cells)):
-            (mi, si), (mj, sj) = stats[i], stats[j]
-            if abs(mi - mj) > 2 * math.sqrt(si + sj):
-                out.add((i, j))
-    return out
+        stats.append((sum(per_seed) / len(per_seed), se2))
+    return stats
 
 
-def analyse_rung(cells, rung, args, episodes, final, final_ranks, clear):
+def gap_se(stats, i, j):
+    """(final metric of i - of j) in standard errors of the difference: 0 when i == j, None
+    with one seed (no standard error)."""
+    if i == j:
+        return 0.0
+    (mi, si), (mj, sj) = stats[i], stats[j]
+    if math.isinf(si + sj):
+        return None
+    return (mi - mj) / math.sqrt(si + sj) if si + sj > 0 else math.copysign(math.inf, mi - mj)
+
+
+def clear_pairs(stats):
+    """Pairs (i, j), i < j, whose final metrics differ by more than 2 standard errors."""
+    n = len(stats)
+    gaps = {(i, j): gap_se(stats, i, j) for i in range(n) for j in range(i + 1, n)}
+    return {p for p, g in gaps.items() if g is not None and abs(g) > 2}
+
+
+def analyse_rung(cells, rung, args, episodes, final, final_ranks, stats):
     """One row of the table: the order at `rung` against the final order."""
     w = min(args.window, rung)
     at = [c.metric(rung, w) for c in cells]
     ranks = strict_ranks(at)
     n = len(cells)
     pairs = [(i, j) for i in range(n) for j in range(i + 1, n)]
+    clear = clear_pairs(stats)
     flips = {(i, j) for i, j in pairs if (ranks[i] < ranks[j]) != (final_ranks[i] < final_ranks[j])}
     row = {"rung": rung, "fraction": rung / episodes, "window": w, "pairs": len(pairs),
            "pairs_differ": len(flips), "clear_pairs": len(clear),
@@ -190,11 +222,18 @@ def analyse_rung(cells, rung, args, episodes, final, final_ranks, clear):
     first, end = cuts[0][1], cuts[-1][1]
     best = final_ranks.index(1)
     end_ranks = sorted(final_ranks[i] for i in end)
+    # Episodes halving runs, over those of the full sweep: every cell up to r, then the
+    # survivors of each rung up to the next.
+    rungs = halving_rungs(rung, args.eta, episodes)
+    spent = n * rungs[0] + sum(len(a) * (nxt - r) for (r, a), nxt in zip(cuts, rungs[1:]))
     row["halving"] = {
-        "eta": args.eta, "window": w, "rungs": halving_rungs(rung, args.eta, episodes),
+        "eta": args.eta, "window": w, "rungs": rungs, "episodes_fraction": spent / (n * episodes),
         "survivors": [len(a) for _, a in cuts],
         "best_in_first_cut": best in first, "best_reaches_end": best in end,
-        "final_rank_of_pick": end_ranks[0], "final_ranks_reaching_end": end_ranks,
+        "best_dropped_at": next((r for r, a in cuts if best not in a), None),
+        "final_rank_of_pick": end_ranks[0],
+        "pick_gap_se": gap_se(stats, best, final_ranks.index(end_ranks[0])),
+        "final_ranks_reaching_end": end_ranks,
         "top": args.top, "top_in_first_cut": sum(i in first for i in top),
         "top_reaching_end": sum(i in end for i in top)}
     return row
@@ -206,9 +245,9 @@ def analyse(cells, episodes, args):
         raise SystemExit("--window %d exceeds the %d episodes" % (args.window, episodes))
     final = [c.metric(episodes, args.window) for c in cells]
     final_ranks = strict_ranks(final)
-    clear = clear_pairs(cells, episodes, args.window)
+    stats = final_stats(cells, episodes, args.window)
     rungs = rung_list(args, episodes)
-    rows = [analyse_rung(cells, r, args, episodes, final, final_ranks, clear) for r in rungs]
+    rows = [analyse_rung(cells, r, args, episodes, final, final_ranks, stats) for r in rungs]
     return {"sweep": args.sweep, "db": args.db, "cells": len(cells),
             "seeds_per_cell": sorted({len(c.prefix) for c in cells}), "episodes": episodes,
             "window": args.window, "eta": args.eta, "top": args.top,
@@ -231,7 +270,7 @@ def rung_list(args, episodes):
 
 
 def pct(k, n):
-    return "-" if n == 0 else "%.1f%% (%d/%d)" % (100.0 * k / n, k, n)
+    return "none" if n == 0 else "%.1f%% (%d/%d)" % (100.0 * k / n, k, n)
 
 
 def yes(b):
@@ -244,7 +283,7 @@ def print_table(rep):
              rep["episodes"], rep["window"], rep["eta"], rep["final_best"]))
     head = ["rung", "w", "pairs differ", "clear pairs differ", "tau-b", "rung best",
             "best@cut", "best@end", "pick", "top%d@cut" % rep["top"],
-            "top@end", "survivors"]
+            "top@end", "survivors", "cost"]
     lines = [head]
     for row in rep["rows"]:
         h = row["halving"]
@@ -254,13 +293,16 @@ def print_table(rep):
                 pct(row["clear_pairs_differ"], row["clear_pairs"]),
                 "-" if tau is None else "%.3f" % tau, "#%d" % row["final_rank_of_rung_best"]]
         if h is None:
-            line += ["-"] * 6
+            line += ["-"] * 7
         else:
-            line += [yes(h["best_in_first_cut"]), yes(h["best_reaches_end"]),
-                     "#%d" % h["final_rank_of_pick"],
+            at = h["best_dropped_at"]
+            line += [yes(h["best_in_first_cut"]), "yes" if at is None else "NO (at %d)" % at,
+                     "#%d (%s SE)" % (h["final_rank_of_pick"], "?" if h["pick_gap_se"] is None
+                                       else "%.1f" % h["pick_gap_se"]),
                      "%d/%d" % (h["top_in_first_cut"], h["top"]),
                      "%d/%d" % (h["top_reaching_end"], h["top"]),
-                     "->".join(map(str, [rep["cells"]] + h["survivors"]))]
+                     "->".join(map(str, [rep["cells"]] + h["survivors"])),
+                     "%.0f%%" % (100 * h["episodes_fraction"])]
         lines.append(line)
     widths = [max(len(l[k]) for l in lines) for k in range(len(head))]
     for l in lines:
@@ -270,14 +312,7 @@ def print_table(rep):
 def parse_args(argv):
     p = argparse.ArgumentParser(
         description=__doc__.split("\n\n")[0],
-        epilog="Columns: rung (fraction of the episodes); w, the window at the rung; pairs "
-               "differ, cell pairs ordered differently at the rung than at the end; clear "
-               "pairs differ, the same among pairs whose final metrics differ by > 2 SE; "
-               "tau-b, Kendall's tau-b rung vs final; rung best, final rank of the rung's "
-               "best cell; best@cut / best@end, whether halving from the rung keeps the "
-               "final best after its first cut / to the end; pick, final rank of the best "
-               "cell reaching the end; top@cut / top@end, final top-K cells kept; "
-               "survivors, cells alive after each of halving's rungs.",
+        epilog=EPILOG,
         formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("db", help="results DB (SQLite) of dpw-coordinator")
     p.add_argument("sweep", nargs="?", help="sweep name (default: the DB's only sweep)")

@@ -100,11 +100,13 @@ class RankStabilityTest(unittest.TestCase):
         self.assertEqual(h["survivors"], [1, 1])
         self.assertFalse(h["best_in_first_cut"])
         self.assertFalse(h["best_reaches_end"])
+        self.assertEqual(h["best_dropped_at"], 5)
         self.assertEqual(h["final_rank_of_pick"], 2)
         # From 15 (rungs 15, 45): keeps b, the final best.
         h = rows[15]["halving"]
         self.assertEqual(h["rungs"], [15, 45])
         self.assertTrue(h["best_reaches_end"])
+        self.assertIsNone(h["best_dropped_at"])
         self.assertEqual(h["final_rank_of_pick"], 1)
 
     def test_window_shrinks_to_the_rung_and_metric_is_mean_of_seed_means(self):
@@ -139,8 +141,11 @@ class RankStabilityTest(unittest.TestCase):
         h = row["halving"]
         self.assertEqual(h["survivors"], [3, 1])
         self.assertEqual(h["final_ranks_reaching_end"], [9])
+        self.assertIsNone(h["pick_gap_se"])  # one seed: no standard error
         self.assertEqual(h["top_in_first_cut"], 0)
         self.assertEqual(h["top_reaching_end"], 0)
+        # 9 cells to 3, 3 to 9, 1 to 27: (27 + 18 + 18) / (9 * 27).
+        self.assertAlmostEqual(h["episodes_fraction"], 63 / 243)
 
     def test_ties_go_to_the_earlier_cell_and_failed_jobs_are_ignored(self):
         same = [1.0] * 30
@@ -160,6 +165,20 @@ class RankStabilityTest(unittest.TestCase):
         self.assertEqual([r["rung"] for r in rep["rows"]], [1, 3, 15])
         self.assertIsNotNone(rep["rows"][1]["halving"])
         self.assertIsNone(rep["rows"][2]["halving"])  # 15 · 3 > 30
+
+    def test_pick_gap_in_standard_errors(self):
+        # a leads before episode 10, b after; final values per seed a: 1, 3 (mean 2, SE^2 1),
+        # b: 4, 6 (mean 5, SE^2 1). Halving from 5 picks a: 3 / sqrt(2) SE below b.
+        def curve(early, late):
+            return [early if e < 10 else late for e in range(45)]
+        rep = self.report([("a", [curve(10.0, 1.0), curve(10.0, 3.0)]),
+                           ("b", [curve(0.0, 4.0), curve(0.0, 6.0)])],
+                          ["--window", "5", "--rungs", "5,15"])
+        first, later = rep["rows"]
+        self.assertEqual(first["halving"]["final_rank_of_pick"], 2)
+        self.assertAlmostEqual(first["halving"]["pick_gap_se"], 3 / math.sqrt(2))
+        self.assertEqual(first["clear_pairs"], 1)  # 2.12 SE > 2
+        self.assertEqual(later["halving"]["pick_gap_se"], 0.0)
 
     def test_kendall_tau_b(self):
         tau = self.mod.kendall_tau_b
