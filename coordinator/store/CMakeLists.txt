@@ -13,5 +13,5 @@ add_library(dpw_store
 )
 target_include_directories(dpw_store PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dpw_store
-  PUBLIC dpw_stats dpw_spec dpw_common SQLite::SQLite3
+  PUBLIC dpw_stats dpw_spec dpw_envs dpw_common SQLite::SQLite3
   PRIVATE nlohmann_json::nlohmann_json Threads::Threads)

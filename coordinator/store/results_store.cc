@@ -506,9 +506,13 @@ StatusOr<std::unique_ptr<ResultsStore>> ResultsStore::Open(const std::string& pa
     if (!now.ok()) return now.status();
     STORE_RETURN_IF_ERROR(CheckFacts(path, *now));
     const int from = now->objects == 0 ? 0 : static_cast<int>(now->user_version);
-    if (from == kStoreSchemaVersion) return Status::Ok();
-    STORE_RETURN_IF_ERROR(store::RunMigrations(db, from, store::SchemaMigrations()));
-    return db.Exec("PRAGMA application_id = " + std::to_string(kStoreApplicationId));
+    if (from != kStoreSchemaVersion) {
+      STORE_RETURN_IF_ERROR(store::RunMigrations(db, from, store::SchemaMigrations()));
+      STORE_RETURN_IF_ERROR(
+          db.Exec("PRAGMA application_id = " + std::to_string(kStoreApplicationId)));
+    }
+    // Views made by a build without some task registered here lack its parameters.
+    return store::RecreateStaleViews(db);
   });
   if (!st.ok()) return st;
   STORE_RETURN_IF_ERROR(impl->PrepareHotPath());

@@ -5,8 +5,9 @@
 
 #include "common/job.h"
 #include "common/learner_params.h"
-#include "coordinator/store/results_store.h"
 #include "coordinator/stats/student_t.h"
+#include "coordinator/store/results_store.h"
+#include "envs/task_registry.h"
 
 namespace dpw::store {
 namespace {
@@ -310,14 +311,27 @@ std::string JobFinalSelect() {
          "AND l.episode = (SELECT MAX(le.episode) FROM curve_rows AS le WHERE le.job = j.key)";
 }
 
+// The views that carry ViewParamColumns().
+constexpr const char* kParamViews[] = {"curve", "curve_stats", "job_final", "cell_final"};
+
+// Drops the four views and creates them with this build's columns.
+Status CreateViews(const Db& db) {
+  Status st = db.Exec(
+      "DROP VIEW IF EXISTS curve; DROP VIEW IF EXISTS curve_stats; "
+      "DROP VIEW IF EXISTS job_final; DROP VIEW IF EXISTS cell_final;");
+  if (!st.ok()) return st;
+  if (!(st = db.Exec("CREATE VIEW curve AS " + CurveViewSelect() + ";")).ok()) return st;
+  if (!(st = db.Exec("CREATE VIEW curve_stats AS " + CurveStatsSelect("") + ";")).ok()) return st;
+  if (!(st = db.Exec("CREATE VIEW job_final AS " + JobFinalSelect() + ";")).ok()) return st;
+  return db.Exec("CREATE VIEW cell_final AS " + CellFinalSelect("20", "") + ";");
+}
+
 // Schema v5: the statistics views and `curve` carry every parameter of every task as a
 // column (and the task), `cell_final` and `curve_stats` the standard deviation of the test
 // returns too (`stddev_test`), and `cell_final` the cell's `episodes` and `params` JSON;
 // the t95 table is refilled from StudentT95 (the exact quantile).
 Status RecreateViewsV5(const Db& db) {
-  Status st = db.Exec(
-      "DROP VIEW IF EXISTS curve; DROP VIEW IF EXISTS curve_stats; "
-      "DROP VIEW IF EXISTS job_final; DROP VIEW IF EXISTS cell_final; DELETE FROM t95;");
+  Status st = db.Exec("DELETE FROM t95;");
   if (!st.ok()) return st;
   auto ins = db.Prepare("INSERT INTO t95(df, t) VALUES (?1, ?2)");
   if (!ins.ok()) return ins.status();
@@ -326,10 +340,24 @@ Status RecreateViewsV5(const Db& db) {
     if (!(st = ins.value().BindDouble(2, StudentT95(df))).ok()) return st;
     if (!(st = ins.value().Run()).ok()) return st;
   }
-  if (!(st = db.Exec("CREATE VIEW curve AS " + CurveViewSelect() + ";")).ok()) return st;
-  if (!(st = db.Exec("CREATE VIEW curve_stats AS " + CurveStatsSelect("") + ";")).ok()) return st;
-  if (!(st = db.Exec("CREATE VIEW job_final AS " + JobFinalSelect() + ";")).ok()) return st;
-  return db.Exec("CREATE VIEW cell_final AS " + CellFinalSelect("20", "") + ";");
+  return CreateViews(db);
+}
+
+// Returns whether view `view` lacks a column of ViewParamColumns() (or does not exist).
+StatusOr<bool> ViewLacksParams(const Db& db, const std::string& view) {
+  auto cols = db.Prepare("SELECT name FROM pragma_table_info(?1)");
+  if (!cols.ok()) return cols.status();
+  if (Status st = cols.value().BindText(1, view); !st.ok()) return st;
+  std::vector<std::string> have;
+  for (;;) {
+    auto row = cols.value().Step();
+    if (!row.ok()) return row.status();
+    if (!*row) break;
+    have.push_back(cols.value().Text(0));
+  }
+  for (const auto& c : ViewParamColumns())
+    if (std::find(have.begin(), have.end(), c) == have.end()) return true;
+  return false;
 }
 
 }  // namespace
@@ -360,19 +388,17 @@ std::string FinalTestExpr() {
 }
 
 const std::vector<std::pair<std::string, std::vector<std::string>>>& TaskParamColumns() {
-  // The env parameters of each task of envs/ in its schema's order (a test checks them
-  // against envs/' schemas).
-  static const std::vector<std::pair<std::string, std::vector<std::string>>> tasks = {
-      {"treasure_hunt",
-       {"variant", "room_size", "start_x", "start_y", "treasure_x", "treasure_y", "treasure_radius",
-        "treasure_reward", "hole_x", "hole_y", "hole_radius", "hole_reward", "step_length",
-        "step_reward", "noise_scale", "max_steps"}},
-      {"room3d", {"room_size",   "wall_height",   "flag_radius",  "flag_height",    "robot_radius",
-                  "wall_margin", "flag_distance", "eye_height",   "fov_y",          "width",
-                  "height",      "max_turn",      "max_forward",  "substep",        "wall_reward",
-                  "flag_reward", "shaping",       "shaping_side", "shaping_middle", "max_steps",
-                  "min_area",    "size_scale"}},
-  };
+  // From the task registry, in view order (treasure_hunt, room3d, then any other task).
+  static const std::vector<std::pair<std::string, std::vector<std::string>>> tasks = [] {
+    std::vector<std::pair<std::string, std::vector<std::string>>> t;
+    for (const TaskRegistration* task : TasksInViewOrder()) {
+      const TaskSchema& schema = task->schema();
+      std::vector<std::string> names;
+      for (const auto& d : schema.params) names.push_back(d.name);
+      t.emplace_back(schema.name, std::move(names));
+    }
+    return t;
+  }();
   return tasks;
 }
 
@@ -428,6 +454,15 @@ std::string CellFinalSelect(const std::string& window, const std::string& sweep)
          // One row per member already: grouping keeps SQLite from flattening this
          // subquery into the next, which would evaluate x and y once per use.
          "GROUP BY sj.sweep, sj.job_id) GROUP BY sweep, cell) AS a JOIN jobs AS r ON r.key = a.rep";
+}
+
+Status RecreateStaleViews(const Db& db) {
+  for (const char* view : kParamViews) {
+    auto lacks = ViewLacksParams(db, view);
+    if (!lacks.ok()) return lacks.status();
+    if (*lacks) return CreateViews(db);
+  }
+  return Status::Ok();
 }
 
 Status RecountSweeps(const Db& db, const std::string* sweep) {

@@ -25,6 +25,11 @@ const std::vector<MigrationStep>& SchemaMigrations();
 // Stops at the first failing step and returns its error (the caller rolls back).
 Status RunMigrations(const Db& db, int from, const std::vector<MigrationStep>& steps);
 
+// Recreates the views (views only: no table is touched) when one of them lacks a column
+// of ViewParamColumns(), as in a DB last written by a build without some registered task.
+// Requires a DB of this schema version and an open write transaction.
+Status RecreateStaleViews(const Db& db);
+
 // Recomputes the schema-7 counts (sweep_counts, sweep_worker_done) of sweep `*sweep`, or
 // of every sweep when null, from its members' rows. Requires an open write transaction.
 Status RecountSweeps(const Db& db, const std::string* sweep);
@@ -41,9 +46,8 @@ std::string FinalMeanExpr(const std::string& window);
 // Returns SQL of the last test_return stored for the job row aliased `j` (NULL when none).
 std::string FinalTestExpr();
 
-// The env parameters of each task (name, then its parameters in its schema's order), as
-// the views carry them: the store knows no envs, so this list is kept here and a test
-// checks it against envs/' task schemas.
+// The env parameters of each registered task (name, then its parameters in its schema's
+// order), in the registry's view order (envs/task_registry.h), as the views carry them.
 const std::vector<std::pair<std::string, std::vector<std::string>>>& TaskParamColumns();
 // The parameter columns of the views (schema 5): the learner's and the evaluation's
 // parameters (common/), then every task's env parameters in TaskParamColumns() order, each

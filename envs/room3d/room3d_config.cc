@@ -4,58 +4,72 @@
 #include <cstdio>
 #include <string>
 
+#include "envs/task_params.h"
+#include "envs/task_registry.h"
+
 namespace dpw {
 namespace {
 
 constexpr double kInf = 1e308;
 
+using C = Room3dConfig;
+
+void ApplyShaping(const std::string& v, C* c) { c->shaping = v == "on"; }
+
+// Every parameter once: its rule, its help and the config field it fills.
+const TaskParams<C>& Params() {
+  static const TaskParams<C> p = [] {
+    TaskParams<C> t;
+    auto positive = [&](const char* name, double C::*f, const char* help) {
+      t.Real(name, f, 0, true, kInf, false, help);
+    };
+    auto any = [&](const char* name, double C::*f, const char* help) {
+      t.Real(name, f, -kInf, false, kInf, false, help);
+    };
+    positive("room_size", &C::room_size, "side of the square room, m");
+    positive("wall_height", &C::wall_height, "height of the walls, m");
+    positive("flag_radius", &C::flag_radius, "radius of the red flag (a cylinder), m");
+    positive("flag_height", &C::flag_height, "height of the flag, m");
+    t.Real("robot_radius", &C::robot_radius, 0.1, false, kInf, false,
+           "radius of the robot (a disk), m");
+    t.Real("wall_margin", &C::wall_margin, 0, false, kInf, false,
+           "robot and flag start at least this far from every wall, m");
+    t.Real("flag_distance", &C::flag_distance, 0, false, kInf, false,
+           "the robot starts at least this far from the flag (centres), m");
+    t.Real("eye_height", &C::eye_height, 1.0, false, 1.75, false, "camera height, m");
+    t.Real("fov_y", &C::fov_y, 0, true, 180, true, "camera vertical field of view, degrees");
+    t.Int("width", &C::width, 1, kRoom3dMaxWidth, "image width, pixels");
+    t.Int("height", &C::height, 1, kRoom3dMaxHeight, "image height, pixels");
+    t.Real("max_turn", &C::max_turn, 0, true, 180, false,
+           "an action turns by [-max_turn, max_turn] degrees ...");
+    // Bounded so that an action takes at most max_forward / substep <= 1e5 sub-steps.
+    t.Real("max_forward", &C::max_forward, 0, true, 100, false,
+           "... then moves forward by [0, max_forward] m");
+    t.Real("substep", &C::substep, 0.001, false, kInf, false,
+           "forward motion is checked for contact every <= substep m");
+    any("wall_reward", &C::wall_reward, "reward of a move stopped by a wall");
+    any("flag_reward", &C::flag_reward, "reward on touching the flag (terminal)");
+    t.Choice("shaping", "on", {"on", "off"}, ApplyShaping,
+             "training-only shaping rewards (the paper's) on or off");
+    any("shaping_side", &C::shaping_side,
+        "training only: reward when the flag is seen in the left or right third");
+    any("shaping_middle", &C::shaping_middle,
+        "training only: reward when the flag is seen in the middle third");
+    t.Int("max_steps", &C::max_steps, 1, 100000000, "step cap per episode (truncation)");
+    t.Int("min_area", &C::min_area, 1, kRoom3dMaxWidth * kRoom3dMaxHeight,
+          "the flag is visible iff at least this many red pixels");
+    positive("size_scale", &C::size_scale,
+             "the size feature is size_scale * sqrt(red area fraction)");
+    return t;
+  }();
+  return p;
+}
+
 TaskSchema BuildSchema() {
   TaskSchema t;
   t.name = "room3d";
   t.help = "rendered 3-D room: touch the red flag, seeing only the camera image (paper §3.2)";
-  auto& p = t.params;
-  const Room3dConfig d;
-  auto positive = [&](const char* name, double def, const char* help) {
-    p.push_back(RealParam(name, def, 0, true, kInf, false, help));
-  };
-  auto any = [&](const char* name, double def, const char* help) {
-    p.push_back(RealParam(name, def, -kInf, false, kInf, false, help));
-  };
-  positive("room_size", d.room_size, "side of the square room, m");
-  positive("wall_height", d.wall_height, "height of the walls, m");
-  positive("flag_radius", d.flag_radius, "radius of the red flag (a cylinder), m");
-  positive("flag_height", d.flag_height, "height of the flag, m");
-  p.push_back(RealParam("robot_radius", d.robot_radius, 0.1, false, kInf, false,
-                        "radius of the robot (a disk), m"));
-  p.push_back(RealParam("wall_margin", d.wall_margin, 0, false, kInf, false,
-                        "robot and flag start at least this far from every wall, m"));
-  p.push_back(RealParam("flag_distance", d.flag_distance, 0, false, kInf, false,
-                        "the robot starts at least this far from the flag (centres), m"));
-  p.push_back(RealParam("eye_height", d.eye_height, 1.0, false, 1.75, false, "camera height, m"));
-  p.push_back(
-      RealParam("fov_y", d.fov_y, 0, true, 180, true, "camera vertical field of view, degrees"));
-  p.push_back(IntParam("width", d.width, 1, kRoom3dMaxWidth, "image width, pixels"));
-  p.push_back(IntParam("height", d.height, 1, kRoom3dMaxHeight, "image height, pixels"));
-  p.push_back(RealParam("max_turn", d.max_turn, 0, true, 180, false,
-                        "an action turns by [-max_turn, max_turn] degrees ..."));
-  // Bounded so that an action takes at most max_forward / substep <= 1e5 sub-steps.
-  p.push_back(RealParam("max_forward", d.max_forward, 0, true, 100, false,
-                        "... then moves forward by [0, max_forward] m"));
-  p.push_back(RealParam("substep", d.substep, 0.001, false, kInf, false,
-                        "forward motion is checked for contact every <= substep m"));
-  any("wall_reward", d.wall_reward, "reward of a move stopped by a wall");
-  any("flag_reward", d.flag_reward, "reward on touching the flag (terminal)");
-  p.push_back(ChoiceParam("shaping", "on", {"on", "off"},
-                          "training-only shaping rewards (the paper's) on or off"));
-  any("shaping_side", d.shaping_side,
-      "training only: reward when the flag is seen in the left or right third");
-  any("shaping_middle", d.shaping_middle,
-      "training only: reward when the flag is seen in the middle third");
-  p.push_back(
-      IntParam("max_steps", d.max_steps, 1, 100000000, "step cap per episode (truncation)"));
-  p.push_back(IntParam("min_area", d.min_area, 1, kRoom3dMaxWidth * kRoom3dMaxHeight,
-                       "the flag is visible iff at least this many red pixels"));
-  positive("size_scale", d.size_scale, "the size feature is size_scale * sqrt(red area fraction)");
+  t.params = Params().defs();
   t.validate = [](const ParamSet& set) { return Room3dConfig::FromParamSet(set).Validate(); };
   return t;
 }
@@ -75,32 +89,9 @@ const TaskSchema& Room3dSchema() {
   return schema;
 }
 
-Room3dConfig Room3dConfig::FromParamSet(const ParamSet& s) {
-  Room3dConfig c;
-  c.room_size = s.Real("room_size");
-  c.wall_height = s.Real("wall_height");
-  c.flag_radius = s.Real("flag_radius");
-  c.flag_height = s.Real("flag_height");
-  c.robot_radius = s.Real("robot_radius");
-  c.wall_margin = s.Real("wall_margin");
-  c.flag_distance = s.Real("flag_distance");
-  c.eye_height = s.Real("eye_height");
-  c.fov_y = s.Real("fov_y");
-  c.width = s.Int("width");
-  c.height = s.Int("height");
-  c.max_turn = s.Real("max_turn");
-  c.max_forward = s.Real("max_forward");
-  c.substep = s.Real("substep");
-  c.wall_reward = s.Real("wall_reward");
-  c.flag_reward = s.Real("flag_reward");
-  c.shaping = s.Str("shaping") == "on";
-  c.shaping_side = s.Real("shaping_side");
-  c.shaping_middle = s.Real("shaping_middle");
-  c.max_steps = s.Int("max_steps");
-  c.min_area = s.Int("min_area");
-  c.size_scale = s.Real("size_scale");
-  return c;
-}
+DPW_REGISTER_TASK(room3d, &Room3dSchema, kRoom3dObsDim, kRoom3dActDim, /*view_rank=*/1);
+
+Room3dConfig Room3dConfig::FromParamSet(const ParamSet& s) { return Params().Read(s); }
 
 Status Room3dConfig::Validate() const {
   if (!(eye_height < wall_height))

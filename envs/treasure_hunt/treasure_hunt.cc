@@ -4,38 +4,57 @@
 #include <cmath>
 
 #include "common/det_math.h"
+#include "envs/task_params.h"
+#include "envs/task_registry.h"
 
 namespace dpw {
 namespace {
 
 constexpr double kTwoPi = 6.283185307179586476925286766559;
 
+constexpr double kInf = 1e308;
+
+using C = TreasureHuntConfig;
+
+void ApplyVariant(const std::string& v, C* c) {
+  c->noise = v == "noise" || v == "hole_noise";
+  c->hole = v == "hole" || v == "hole_noise";
+}
+
+// Every parameter once: its rule, its help and the config field it fills.
+const TaskParams<C>& Params() {
+  static const TaskParams<C> p = [] {
+    TaskParams<C> t;
+    t.Choice("variant", "plain", {"plain", "noise", "hole", "hole_noise"}, ApplyVariant,
+             "plain; noise on the position; a hole in the middle; or both");
+    t.Real("room_size", &C::room_size, 0, true, kInf, false, "side of the square room");
+    t.Real("start_x", &C::start_x, -kInf, false, kInf, false, "start position x");
+    t.Real("start_y", &C::start_y, -kInf, false, kInf, false, "start position y");
+    t.Real("treasure_x", &C::treasure_x, -kInf, false, kInf, false, "treasure centre x");
+    t.Real("treasure_y", &C::treasure_y, -kInf, false, kInf, false, "treasure centre y");
+    t.Real("treasure_radius", &C::treasure_radius, 0, true, kInf, false, "treasure disk radius");
+    t.Real("treasure_reward", &C::treasure_reward, -kInf, false, kInf, false,
+           "reward on reaching the treasure (terminal)");
+    t.Real("hole_x", &C::hole_x, -kInf, false, kInf, false, "hole centre x (hole variants)");
+    t.Real("hole_y", &C::hole_y, -kInf, false, kInf, false, "hole centre y (hole variants)");
+    t.Real("hole_radius", &C::hole_radius, 0, true, kInf, false, "hole disk radius");
+    t.Real("hole_reward", &C::hole_reward, -kInf, false, kInf, false,
+           "reward on entering the hole (terminal)");
+    t.Real("step_length", &C::step_length, 0, true, kInf, false, "distance moved per action");
+    t.Real("step_reward", &C::step_reward, -kInf, false, kInf, false, "reward of any other step");
+    t.Real("noise_scale", &C::noise_scale, 0, false, kInf, false,
+           "half-width of the uniform position noise (noise variants)");
+    t.Int("max_steps", &C::max_steps, 1, 100000000, "step cap per episode (truncation)");
+    return t;
+  }();
+  return p;
+}
+
 TaskSchema BuildSchema() {
   TaskSchema t;
   t.name = "treasure_hunt";
   t.help = "2-D continuous room, treasure in the far corner (paper §3.1)";
-  constexpr double kInf = 1e308;
-  auto& p = t.params;
-  p.push_back(ChoiceParam("variant", "plain", {"plain", "noise", "hole", "hole_noise"},
-                          "plain; noise on the position; a hole in the middle; or both"));
-  p.push_back(RealParam("room_size", 15.0, 0, true, kInf, false, "side of the square room"));
-  p.push_back(RealParam("start_x", 0.0, -kInf, false, kInf, false, "start position x"));
-  p.push_back(RealParam("start_y", 0.0, -kInf, false, kInf, false, "start position y"));
-  p.push_back(RealParam("treasure_x", 15.0, -kInf, false, kInf, false, "treasure centre x"));
-  p.push_back(RealParam("treasure_y", 15.0, -kInf, false, kInf, false, "treasure centre y"));
-  p.push_back(RealParam("treasure_radius", 1.0, 0, true, kInf, false, "treasure disk radius"));
-  p.push_back(RealParam("treasure_reward", 1000.0, -kInf, false, kInf, false,
-                        "reward on reaching the treasure (terminal)"));
-  p.push_back(RealParam("hole_x", 7.5, -kInf, false, kInf, false, "hole centre x (hole variants)"));
-  p.push_back(RealParam("hole_y", 7.5, -kInf, false, kInf, false, "hole centre y (hole variants)"));
-  p.push_back(RealParam("hole_radius", 2.0, 0, true, kInf, false, "hole disk radius"));
-  p.push_back(RealParam("hole_reward", -500.0, -kInf, false, kInf, false,
-                        "reward on entering the hole (terminal)"));
-  p.push_back(RealParam("step_length", 1.0, 0, true, kInf, false, "distance moved per action"));
-  p.push_back(RealParam("step_reward", -1.0, -kInf, false, kInf, false, "reward of any other step"));
-  p.push_back(RealParam("noise_scale", 0.5, 0, false, kInf, false,
-                        "half-width of the uniform position noise (noise variants)"));
-  p.push_back(IntParam("max_steps", 500, 1, 100000000, "step cap per episode (truncation)"));
+  t.params = Params().defs();
   return t;
 }
 
@@ -48,28 +67,10 @@ const TaskSchema& TreasureHuntSchema() {
   return schema;
 }
 
-TreasureHuntConfig TreasureHuntConfig::FromParamSet(const ParamSet& s) {
-  TreasureHuntConfig c;
-  const std::string& v = s.Str("variant");
-  c.noise = v == "noise" || v == "hole_noise";
-  c.hole = v == "hole" || v == "hole_noise";
-  c.room_size = s.Real("room_size");
-  c.start_x = s.Real("start_x");
-  c.start_y = s.Real("start_y");
-  c.treasure_x = s.Real("treasure_x");
-  c.treasure_y = s.Real("treasure_y");
-  c.treasure_radius = s.Real("treasure_radius");
-  c.treasure_reward = s.Real("treasure_reward");
-  c.hole_x = s.Real("hole_x");
-  c.hole_y = s.Real("hole_y");
-  c.hole_radius = s.Real("hole_radius");
-  c.hole_reward = s.Real("hole_reward");
-  c.step_length = s.Real("step_length");
-  c.step_reward = s.Real("step_reward");
-  c.noise_scale = s.Real("noise_scale");
-  c.max_steps = s.Int("max_steps");
-  return c;
-}
+DPW_REGISTER_TASK(treasure_hunt, &TreasureHuntSchema, TreasureHunt::kObsDim, TreasureHunt::kActDim,
+                  /*view_rank=*/0);
+
+TreasureHuntConfig TreasureHuntConfig::FromParamSet(const ParamSet& s) { return Params().Read(s); }
 
 TreasureHunt::TreasureHunt(const TreasureHuntConfig& config) : cfg_(config) {}
 

@@ -6,8 +6,7 @@
 
 #include "common/job_id.h"
 #include "common/learner_params.h"
-#include "envs/room3d/room3d_config.h"
-#include "envs/treasure_hunt/treasure_hunt.h"
+#include "envs/task_registry.h"
 #include "worker/job/byte_codec.h"
 #include "worker/learner/widening_schedule.h"
 
@@ -40,17 +39,13 @@ std::vector<uint8_t> FromHex(const std::string& hex) {
   return out;
 }
 
-// Returns the observation and action dimensions of `task`'s env, or false.
+// Returns the observation and action dimensions of `task`'s env (its registration), or
+// false.
 bool TaskDims(const std::string& task, int* obs, int* act) {
-  if (task == "treasure_hunt") {
-    *obs = TreasureHunt::kObsDim;
-    *act = TreasureHunt::kActDim;
-  } else if (task == "room3d") {
-    *obs = kRoom3dObsDim;
-    *act = kRoom3dActDim;
-  } else {
-    return false;
-  }
+  const TaskRegistration* t = FindTaskRegistration(task);
+  if (t == nullptr) return false;
+  *obs = t->obs_dim;
+  *act = t->act_dim;
   return true;
 }
 

@@ -3,9 +3,8 @@
 #include <chrono>
 #include <ctime>
 
-#include "envs/treasure_hunt/treasure_hunt.h"
 #include "worker/job/job_run_on.h"
-#include "worker/room3d/room3d_module.h"
+#include "worker/job/task_runner.h"
 
 namespace dpw {
 namespace {
@@ -28,23 +27,18 @@ StatusOr<JobSummary> RunJob(const Job& job, const EpisodeSink& sink,
 }
 
 StatusOr<JobSummary> RunJob(const Job& job, const EpisodeSink& sink, const RunJobOptions& opt) {
-  // The renderer lives in a module loaded on the first room3d job (room3d_module.h),
+  const TaskRunner* runner = FindTaskRunner(job.task);
+  if (runner == nullptr) return Status::InvalidArgument("task: unknown task '" + job.task + "'");
+  // A task may load code first (room3d's renderer lives in a module, room3d_module.h),
   // before the clocks start: loading it is the process's cost, not the job's.
-  const Room3dModule* module = job.task == "room3d" ? &LoadRoom3dModule() : nullptr;
+  if (runner->prepare != nullptr) {
+    if (Status st = runner->prepare(); !st.ok()) return st;
+  }
   const auto wall0 = Clock::now();
   const double cpu0 = ThreadCpuSeconds();
   JobSummary sum;
   JobTotals totals;
-  StatusOr<int64_t> next = Status::Internal("unreachable");
-  if (job.task == "treasure_hunt") {
-    TreasureHunt env(TreasureHuntConfig::FromParamSet(job.params));
-    next = RunJobOn(env, job, opt, &totals, sink, &sum);
-  } else if (job.task == "room3d") {
-    if (module->run_job == nullptr) return Status::Internal(module->error);
-    module->run_job(&job, &opt, &sink, &totals, &sum, &next);
-  } else {
-    return Status::InvalidArgument("task: unknown task '" + job.task + "'");
-  }
+  const StatusOr<int64_t> next = runner->run(job, opt, &totals, sink, &sum);
   if (!next.ok()) return next.status();
   sum.episodes = *next;
   sum.total_steps = totals.total_steps;
