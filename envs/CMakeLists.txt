@@ -8,9 +8,10 @@ target_include_directories(dpw_envs PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dpw_envs PUBLIC dpw_common)
 
 # The tasks' schema registrations (DPW_REGISTER_TASK). An object library whose objects go
-# into every executable that links dpw_envs: left in a static library, a file that only
-# registers would be dropped by the linker. The archive holds them too, for the room3d
-# module (PIC), which takes what it uses from archives only (hidden: --exclude-libs).
+# into every executable that links dpw_envs (directly or through other libraries): left in
+# a static library, a file that only registers would be dropped by the linker. The
+# archive holds them too, for the room3d module (PIC), which takes what it uses from
+# archives only (so they stay hidden: --exclude-libs).
 add_library(dpw_env_tasks OBJECT
   treasure_hunt/treasure_hunt.cc
   room3d/room3d_config.cc
@@ -21,5 +22,5 @@ set_target_properties(dpw_env_tasks PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_options(dpw_env_tasks PRIVATE -fno-semantic-interposition)
 target_sources(dpw_envs
   PRIVATE $<TARGET_OBJECTS:dpw_env_tasks>
-  INTERFACE $<$<NOT:$<STREQUAL:$<TARGET_PROPERTY:TYPE>,MODULE_LIBRARY>>:$<TARGET_OBJECTS:dpw_env_tasks>>)
+  INTERFACE $<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:$<TARGET_OBJECTS:dpw_env_tasks>>)
 add_subdirectory(room3d)

@@ -8,6 +8,7 @@
 #include "common/job.h"
 #include "envs/room3d/room3d.h"
 #include "envs/treasure_hunt/treasure_hunt.h"
+#include "tests/tasks/chain/chain.h"
 
 namespace dpw {
 namespace {
@@ -68,6 +69,14 @@ TEST(EnvConformance, Room3d) {
     return std::move(env).value();
   };
   Conforms<room3d::Room3d>(make);
+}
+
+// The test-only task of tests/tasks/chain/.
+TEST(EnvConformance, Chain) {
+  auto job = MakeJob(ChainSchema(), {{"chain_length", 3.0}}, 0, 1);
+  ASSERT_TRUE(job.ok()) << job.status().message();
+  const auto cfg = ChainConfig::FromParamSet(job->params);
+  Conforms<Chain>([&] { return Chain(cfg); });
 }
 
 }  // namespace
