@@ -4,10 +4,9 @@
 #include <charconv>
 #include <csignal>
 #include <cstdio>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "common/job.h"
 #include "worker/job/checkpoint.h"
@@ -59,11 +58,89 @@ void PrintCsvRow(const EpisodeStats& e) {
 nlohmann::json ParamsJson(const Job& job) {
   nlohmann::json p = nlohmann::json::object();
   for (const auto& [name, v] : job.params.values()) {
-    if (const auto* i = std::get_if<int64_t>(&v)) p[name] = *i;
-    else if (const auto* d = std::get_if<double>(&v)) p[name] = *d;
-    else p[name] = std::get<std::string>(v);
+    if (const auto* i = std::get_if<int64_t>(&v))
+      p[name] = *i;
+    else if (const auto* d = std::get_if<double>(&v))
+      p[name] = *d;
+    else
+      p[name] = std::get<std::string>(v);
   }
   return p;
+}
+
+nlohmann::json RowJson(const EpisodeStats& e) {
+  return {{"episode", e.episode},
+          {"train_return", e.train_return},
+          {"test_return", e.has_test() ? nlohmann::json(e.test_return) : nlohmann::json()},
+          {"steps", e.steps},
+          {"n_states", e.n_states},
+          {"n_actions", e.n_actions}};
+}
+
+// Reads the checkpoint of `job` in file `path` into *resume. Returns false, after saying
+// why on stderr, when it cannot.
+bool LoadResume(const std::string& path, const Job& job, Checkpoint* resume) {
+  auto bytes = ReadFileBytes(path);
+  auto decoded = bytes.ok() ? DecodeCheckpoint(*bytes, job) : StatusOr<Checkpoint>(bytes.status());
+  if (!decoded.ok()) {
+    std::fprintf(stderr, "error: --resume-from %s: %s\n", path.c_str(),
+                 decoded.status().message().c_str());
+    return false;
+  }
+  *resume = std::move(decoded).value();
+  return true;
+}
+
+// Makes the job keep its latest checkpoint in a.checkpoint per a.policy, stopping at the
+// next boundary on SIGINT/SIGTERM or after a failed write (kept in *write_error, which
+// must outlive the run).
+void SetUpCheckpoints(const RunOneArgs& a, RunJobOptions* options, Status* write_error) {
+  options->policy = a.policy;
+  options->stop = &g_stop;
+  options->on_checkpoint = [&a, write_error](std::vector<uint8_t> record, int64_t) {
+    std::fflush(stdout);  // every row before the checkpoint's episode is out first
+    Status st = WriteFileAtomically(a.checkpoint, record);
+    if (!st.ok() && write_error->ok()) {
+      *write_error = st;
+      g_stop.store(true);
+    }
+  };
+  std::signal(SIGINT, OnStopSignal);
+  std::signal(SIGTERM, OnStopSignal);
+}
+
+// Prints --format json's document: the job, its summary and the rows.
+void PrintJson(const Job& job, const JobSummary& s, const char* digest, nlohmann::json rows) {
+  nlohmann::json out = {{"task", job.task},
+                        {"seed", job.seed},
+                        {"episodes", job.episodes},
+                        {"params", ParamsJson(job)},
+                        {"summary",
+                         {{"final_mean_return", s.final_mean},
+                          {"n_states", s.n_states},
+                          {"n_actions", s.n_actions},
+                          {"total_steps", s.total_steps},
+                          {"first_episode", s.first_episode},
+                          {"wall_seconds", s.wall_seconds},
+                          {"cpu_seconds", s.cpu_seconds},
+                          {"digest", digest}}},
+                        {"curve", std::move(rows)}};
+  std::string text = out.dump(1) + "\n";
+  std::fwrite(text.data(), 1, text.size(), stdout);
+}
+
+// Prints the summary line on stderr.
+void PrintSummary(const Job& job, const JobSummary& s, const char* digest) {
+  const std::string resumed =
+      s.first_episode > 0 ? " (resumed at " + std::to_string(s.first_episode) + ")" : "";
+  std::fprintf(stderr,
+               "run-one: %s seed %llu: %lld episodes%s, final mean return %.2f (last %d), "
+               "|S| %lld, sum|A| %lld, %lld steps, %.3f ms, digest %s\n",
+               job.task.c_str(), static_cast<unsigned long long>(job.seed),
+               static_cast<long long>(s.episodes), resumed.c_str(), s.final_mean,
+               static_cast<int>(std::min<int64_t>(20, s.episodes)),
+               static_cast<long long>(s.n_states), static_cast<long long>(s.n_actions),
+               static_cast<long long>(s.total_steps), s.wall_seconds * 1e3, digest);
 }
 
 }  // namespace
@@ -117,42 +194,16 @@ int RunOneMain() {
       PrintCsvRow(e);
       return;
     }
-    rows.push_back({{"episode", e.episode},
-                    {"train_return", e.train_return},
-                    {"test_return", e.has_test() ? nlohmann::json(e.test_return) : nlohmann::json()},
-                    {"steps", e.steps},
-                    {"n_states", e.n_states},
-                    {"n_actions", e.n_actions}});
+    rows.push_back(RowJson(e));
   };
   RunJobOptions options;
   Checkpoint resume;
   if (!a.resume_from.empty()) {
-    auto bytes = ReadFileBytes(a.resume_from);
-    auto decoded =
-        bytes.ok() ? DecodeCheckpoint(*bytes, *job) : StatusOr<Checkpoint>(bytes.status());
-    if (!decoded.ok()) {
-      std::fprintf(stderr, "error: --resume-from %s: %s\n", a.resume_from.c_str(),
-                   decoded.status().message().c_str());
-      return 2;
-    }
-    resume = std::move(decoded).value();
+    if (!LoadResume(a.resume_from, *job, &resume)) return 2;
     options.resume = &resume;
   }
   Status write_error;
-  if (!a.checkpoint.empty()) {
-    options.policy = a.policy;
-    options.stop = &g_stop;
-    options.on_checkpoint = [&](std::vector<uint8_t> record, int64_t) {
-      std::fflush(stdout);  // every row before the checkpoint's episode is out first
-      Status st = WriteFileAtomically(a.checkpoint, record);
-      if (!st.ok() && write_error.ok()) {
-        write_error = st;
-        g_stop.store(true);
-      }
-    };
-    std::signal(SIGINT, OnStopSignal);
-    std::signal(SIGTERM, OnStopSignal);
-  }
+  if (!a.checkpoint.empty()) SetUpCheckpoints(a, &options, &write_error);
   auto summary = RunJob(*job, sink, options);
   if (!summary.ok()) {
     std::fprintf(stderr, "error: %s\n", summary.status().message().c_str());
@@ -166,37 +217,9 @@ int RunOneMain() {
   const JobSummary& s = *summary;
   char digest[17];
   std::snprintf(digest, sizeof digest, "%016llx", static_cast<unsigned long long>(s.digest));
-  if (!csv) {
-    nlohmann::json out = {{"task", job->task},
-                          {"seed", job->seed},
-                          {"episodes", job->episodes},
-                          {"params", ParamsJson(*job)},
-                          {"summary",
-                           {{"final_mean_return", s.final_mean},
-                            {"n_states", s.n_states},
-                            {"n_actions", s.n_actions},
-                            {"total_steps", s.total_steps},
-                            {"first_episode", s.first_episode},
-                            {"wall_seconds", s.wall_seconds},
-                            {"cpu_seconds", s.cpu_seconds},
-                            {"digest", digest}}},
-                          {"curve", rows}};
-    std::string text = out.dump(1) + "\n";
-    std::fwrite(text.data(), 1, text.size(), stdout);
-  }
+  if (!csv) PrintJson(*job, s, digest, std::move(rows));
   std::fflush(stdout);
-  const std::string resumed =
-      s.first_episode > 0 ? " (resumed at " + std::to_string(s.first_episode) + ")" : "";
-  if (!a.quiet) {
-    std::fprintf(stderr,
-                 "run-one: %s seed %llu: %lld episodes%s, final mean return %.2f (last %d), "
-                 "|S| %lld, sum|A| %lld, %lld steps, %.3f ms, digest %s\n",
-                 job->task.c_str(), static_cast<unsigned long long>(job->seed),
-                 static_cast<long long>(s.episodes), resumed.c_str(), s.final_mean,
-                 static_cast<int>(std::min<int64_t>(20, s.episodes)),
-                 static_cast<long long>(s.n_states), static_cast<long long>(s.n_actions),
-                 static_cast<long long>(s.total_steps), s.wall_seconds * 1e3, digest);
-  }
+  if (!a.quiet) PrintSummary(*job, s, digest);
   if (s.episodes < job->episodes) {
     const int sig = g_signal.load();
     std::fprintf(stderr,

@@ -112,6 +112,114 @@ Status ReadHeader(const uint8_t* data, size_t size, ByteReader* r, CheckpointHea
   return Status::Ok();
 }
 
+// Reads the digest, the total steps and the recent returns into *c (whose next_episode is
+// set), checking them against the episodes and `max_steps`.
+void ReadTotals(ByteReader& r, int64_t max_steps, Checkpoint* c) {
+  c->digest_state = r.U64("digest");
+  c->total_steps = static_cast<int64_t>(r.U64("total steps"));
+  if (r.ok() && (c->total_steps < 0 || c->total_steps > c->next_episode * max_steps ||
+                 c->total_steps < c->next_episode))
+    r.Fail("total steps do not fit the episodes and max_steps");
+  const size_t window = r.Fixed(1, "window size");
+  if (r.ok() && static_cast<int64_t>(window) != std::min(kSummaryWindow, c->next_episode))
+    r.Fail("window size is not min(20, next episode)");
+  ReadFinite(r, r.ok() ? window : 0, "recent return", &c->recent_returns);
+}
+
+// Reads the learner's dimensions (which must be the task's) and the four random streams.
+void ReadDimsAndStreams(ByteReader& r, int obs_dim, int act_dim, EpisodeLoopState* loop) {
+  LearnerState& l = loop->learner;
+  l.obs_dim = static_cast<int>(r.Fixed(1, "observation dimension"));
+  l.act_dim = static_cast<int>(r.Fixed(1, "action dimension"));
+  if (r.ok() && (l.obs_dim != obs_dim || l.act_dim != act_dim))
+    r.Fail("dimensions do not match the task");
+  ReadRng(r, &l.rng);
+  ReadRng(r, &loop->dynamics);
+  ReadRng(r, &loop->placement);
+  ReadRng(r, &loop->evaluation);
+}
+
+// What a state's counts must fit while reading the states.
+struct StateCounts {
+  uint64_t k0 = 0;            // |A0|
+  uint64_t steps = 0;         // the total steps
+  uint64_t visits_sum = 0;    // Σ n(s) so far
+  uint64_t children_sum = 0;  // Σ children so far
+};
+
+// Reads one state (point, n(s), |A(s)|, its action slots) into *l, checking its counts
+// against the widening rule and *counts (which it advances). Fails `r` on any misfit.
+void ReadState(ByteReader& r, const WideningSchedule& widening, StateCounts* counts,
+               LearnerState* l) {
+  ReadFinite(r, l->obs_dim, "state point", &l->points);
+  const uint64_t ns = r.Var("n(s)");
+  const uint64_t k = r.Var("|A(s)|");
+  if (!r.ok()) return;
+  if (ns > counts->steps - counts->visits_sum) return r.Fail("Σ n(s) exceeds the total steps");
+  counts->visits_sum += ns;
+  const uint64_t k0 = counts->k0;
+  const uint64_t want_k = ns == 0 ? k0 : std::max<uint64_t>(k0, widening.Width(ns));
+  if (k != want_k) return r.Fail("|A(s)| is not the widening rule's width at n(s)");
+  if (k > r.remaining() / 10) return r.Fail("truncated: actions");
+  l->state_visits.push_back(ns);
+  l->num_actions.push_back(static_cast<uint32_t>(k));
+  uint64_t nsa_sum = 0;
+  for (uint64_t a = 0; a < k && r.ok(); ++a) {
+    LearnerState::Slot slot;
+    slot.q = r.F64("Q");
+    slot.visits = r.Var("n(s,a)");
+    slot.children = r.Var("children");
+    if (!r.ok()) break;
+    if (!std::isfinite(slot.q)) r.Fail("not finite: Q");
+    if (slot.visits > ns - nsa_sum) r.Fail("Σ_a n(s,a) exceeds n(s)");
+    if (slot.children > slot.visits) r.Fail("children exceed n(s,a)");
+    if (!r.ok()) break;
+    nsa_sum += slot.visits;
+    counts->children_sum += slot.children;
+    l->slots.push_back(slot);
+    if (a >= k0) ReadFinite(r, l->act_dim, "action", &l->widened);
+  }
+  if (r.ok() && nsa_sum != ns) r.Fail("n(s) is not Σ_a n(s,a)");
+}
+
+// Reads A0 and every state into *l (dimensions set), checking the counts against the
+// job's parameters `p` and the total steps.
+void ReadStates(ByteReader& r, const LearnerParams& p, uint64_t steps, LearnerState* l) {
+  const int obs_dim = l->obs_dim, act_dim = l->act_dim;
+  const uint64_t k0 = r.Var("|A0|");
+  if (r.ok() && k0 != static_cast<uint64_t>(p.init)) r.Fail("|A0| is not init");
+  if (r.ok() && k0 * act_dim * 8 > r.remaining()) r.Fail("truncated: A0");
+  ReadFinite(r, r.ok() ? k0 * act_dim : 0, "A0", &l->a0);
+  const uint64_t n = r.Var("|S|");
+  if (r.ok() && (n < k0 || n - k0 > steps)) r.Fail("|S| outside [init, init + total steps]");
+  // Each state takes at least its point, two varints and |A0| slots of 10 bytes.
+  const uint64_t min_state = obs_dim * 8 + 2 + k0 * 10;
+  if (r.ok() && n > r.remaining() / min_state) r.Fail("truncated: states");
+  if (r.ok()) {
+    l->points.reserve(n * obs_dim);
+    l->state_visits.reserve(n);
+    l->num_actions.reserve(n);
+  }
+  const WideningSchedule widening(p.c, p.lambda_action);
+  StateCounts counts;
+  counts.k0 = k0;
+  counts.steps = steps;
+  for (uint64_t s = 0; s < n && r.ok(); ++s) ReadState(r, widening, &counts, l);
+  if (r.ok() && counts.visits_sum != steps) r.Fail("Σ n(s) is not the total steps");
+  if (r.ok() && counts.children_sum != n - k0) r.Fail("states added is not Σ children");
+}
+
+// Reads the env's state, the record's last field.
+void ReadEnvState(ByteReader& r, EpisodeLoopState* loop) {
+  const uint64_t env_len = r.Var("env state length");
+  if (r.ok() && env_len > r.remaining()) r.Fail("truncated: env state");
+  if (r.ok()) {
+    loop->env.resize(env_len);
+    r.Bytes(loop->env.data(), env_len, "env state");
+  }
+  if (r.ok() && r.remaining() != 0) r.Fail("trailing bytes");
+}
+
 }  // namespace
 
 uint64_t CheckpointChecksum(const uint8_t* data, size_t size) {
@@ -193,7 +301,6 @@ StatusOr<Checkpoint> DecodeCheckpoint(const uint8_t* data, size_t size, const Jo
   int obs_dim = 0, act_dim = 0;
   if (!TaskDims(job.task, &obs_dim, &act_dim))
     return Status::InvalidArgument("checkpoint: unknown task '" + job.task + "'");
-  const LearnerParams p = LearnerParams::FromParamSet(job.params);
   const int64_t max_steps = job.params.Has("max_steps") ? job.params.Int("max_steps") : 0;
 
   Checkpoint c;
@@ -201,90 +308,11 @@ StatusOr<Checkpoint> DecodeCheckpoint(const uint8_t* data, size_t size, const Jo
   c.job_id = h.job_id;
   c.episodes = h.episodes;
   c.next_episode = h.next_episode;
-  c.digest_state = r.U64("digest");
-  c.total_steps = static_cast<int64_t>(r.U64("total steps"));
-  if (r.ok() && (c.total_steps < 0 || c.total_steps > c.next_episode * max_steps ||
-                 c.total_steps < c.next_episode))
-    r.Fail("total steps do not fit the episodes and max_steps");
-  const size_t window = r.Fixed(1, "window size");
-  if (r.ok() && static_cast<int64_t>(window) != std::min(kSummaryWindow, c.next_episode))
-    r.Fail("window size is not min(20, next episode)");
-  ReadFinite(r, r.ok() ? window : 0, "recent return", &c.recent_returns);
-  LearnerState& l = c.loop.learner;
-  l.obs_dim = static_cast<int>(r.Fixed(1, "observation dimension"));
-  l.act_dim = static_cast<int>(r.Fixed(1, "action dimension"));
-  if (r.ok() && (l.obs_dim != obs_dim || l.act_dim != act_dim))
-    r.Fail("dimensions do not match the task");
-  ReadRng(r, &l.rng);
-  ReadRng(r, &c.loop.dynamics);
-  ReadRng(r, &c.loop.placement);
-  ReadRng(r, &c.loop.evaluation);
-
-  const uint64_t k0 = r.Var("|A0|");
-  if (r.ok() && k0 != static_cast<uint64_t>(p.init)) r.Fail("|A0| is not init");
-  if (r.ok() && k0 * act_dim * 8 > r.remaining()) r.Fail("truncated: A0");
-  ReadFinite(r, r.ok() ? k0 * act_dim : 0, "A0", &l.a0);
-  const uint64_t n = r.Var("|S|");
-  const uint64_t steps = static_cast<uint64_t>(c.total_steps);
-  if (r.ok() && (n < k0 || n - k0 > steps)) r.Fail("|S| outside [init, init + total steps]");
-  // Each state takes at least its point, two varints and |A0| slots of 10 bytes.
-  const uint64_t min_state = obs_dim * 8 + 2 + k0 * 10;
-  if (r.ok() && n > r.remaining() / min_state) r.Fail("truncated: states");
-  if (r.ok()) {
-    l.points.reserve(n * obs_dim);
-    l.state_visits.reserve(n);
-    l.num_actions.reserve(n);
-  }
-  WideningSchedule widening(p.c, p.lambda_action);
-  uint64_t visits_sum = 0, children_sum = 0;
-  for (uint64_t s = 0; s < n && r.ok(); ++s) {
-    ReadFinite(r, obs_dim, "state point", &l.points);
-    const uint64_t ns = r.Var("n(s)");
-    const uint64_t k = r.Var("|A(s)|");
-    if (!r.ok()) break;
-    if (ns > steps - visits_sum) {
-      r.Fail("Σ n(s) exceeds the total steps");
-      break;
-    }
-    visits_sum += ns;
-    const uint64_t want_k = ns == 0 ? k0 : std::max<uint64_t>(k0, widening.Width(ns));
-    if (k != want_k) {
-      r.Fail("|A(s)| is not the widening rule's width at n(s)");
-      break;
-    }
-    if (k > r.remaining() / 10) {
-      r.Fail("truncated: actions");
-      break;
-    }
-    l.state_visits.push_back(ns);
-    l.num_actions.push_back(static_cast<uint32_t>(k));
-    uint64_t nsa_sum = 0;
-    for (uint64_t a = 0; a < k && r.ok(); ++a) {
-      LearnerState::Slot slot;
-      slot.q = r.F64("Q");
-      slot.visits = r.Var("n(s,a)");
-      slot.children = r.Var("children");
-      if (!r.ok()) break;
-      if (!std::isfinite(slot.q)) r.Fail("not finite: Q");
-      if (slot.visits > ns - nsa_sum) r.Fail("Σ_a n(s,a) exceeds n(s)");
-      if (slot.children > slot.visits) r.Fail("children exceed n(s,a)");
-      if (!r.ok()) break;
-      nsa_sum += slot.visits;
-      children_sum += slot.children;
-      l.slots.push_back(slot);
-      if (a >= k0) ReadFinite(r, act_dim, "action", &l.widened);
-    }
-    if (r.ok() && nsa_sum != ns) r.Fail("n(s) is not Σ_a n(s,a)");
-  }
-  if (r.ok() && visits_sum != steps) r.Fail("Σ n(s) is not the total steps");
-  if (r.ok() && children_sum != n - k0) r.Fail("states added is not Σ children");
-  const uint64_t env_len = r.Var("env state length");
-  if (r.ok() && env_len > r.remaining()) r.Fail("truncated: env state");
-  if (r.ok()) {
-    c.loop.env.resize(env_len);
-    r.Bytes(c.loop.env.data(), env_len, "env state");
-  }
-  if (r.ok() && r.remaining() != 0) r.Fail("trailing bytes");
+  ReadTotals(r, max_steps, &c);
+  ReadDimsAndStreams(r, obs_dim, act_dim, &c.loop);
+  ReadStates(r, LearnerParams::FromParamSet(job.params), static_cast<uint64_t>(c.total_steps),
+             &c.loop.learner);
+  ReadEnvState(r, &c.loop);
   if (!r.ok()) return Bad(r.error());
   return c;
 }
