@@ -39,7 +39,7 @@ std::vector<std::string> Names(const std::vector<JobValue>& values) {
 
 // Returns the sweeps' job values under `rule`, or an error naming a sweep that has no
 // done jobs, or the sweeps when there is no value at all under the rule.
-StatusOr<std::vector<JobValue>> ReadValues(ResultsStore& store,
+StatusOr<std::vector<JobValue>> ReadValues(ResultsReader& store,
                                            const std::vector<std::string>& sweeps,
                                            const ValueRule& rule) {
   std::vector<JobValue> all;
@@ -299,7 +299,7 @@ std::string DescribeValueRule(const ValueRule& rule, const std::vector<int64_t>&
   return "mean train return of each job's last " + std::to_string(rule.last) + " episodes";
 }
 
-StatusOr<Table> ComparisonTable(ResultsStore& store, const CompareOptions& options,
+StatusOr<Table> ComparisonTable(ResultsReader& store, const CompareOptions& options,
                                 const ValueRule& rule) {
   auto values = ReadValues(store, options.sweeps, rule);
   if (!values.ok()) return values.status();
@@ -372,14 +372,14 @@ StatusOr<Table> ComparisonTable(ResultsStore& store, const CompareOptions& optio
   return t;
 }
 
-Status WriteComparison(ResultsStore& store, const CompareOptions& options, const ValueRule& rule,
+Status WriteComparison(ResultsReader& store, const CompareOptions& options, const ValueRule& rule,
                        ReportFormat format, std::FILE* out) {
   auto t = ComparisonTable(store, options, rule);
   if (!t.ok()) return t.status();
   return WriteTable(*t, format, out);
 }
 
-Status WriteComparison(ResultsStore& store, const std::string& sweep, const ValueRule& rule,
+Status WriteComparison(ResultsReader& store, const std::string& sweep, const ValueRule& rule,
                        ReportFormat format, std::FILE* out) {
   CompareOptions o;
   o.sweeps = {sweep};
@@ -432,8 +432,8 @@ StatusOr<TrendSet> CompareEarlyLate(const std::vector<JobValue>& early,
   return set;
 }
 
-Status WriteTrend(ResultsStore& store, const CompareOptions& options, Metric metric, int64_t window,
-                  ReportFormat format, std::FILE* out) {
+Status WriteTrend(ResultsReader& store, const CompareOptions& options, Metric metric,
+                  int64_t window, ReportFormat format, std::FILE* out) {
   if (window < 1) return Status::InvalidArgument("--window: must be >= 1");
   ValueRule first, last;
   first.metric = last.metric = metric;
@@ -491,7 +491,7 @@ Status WriteTrend(ResultsStore& store, const CompareOptions& options, Metric met
   return WriteTable(t, format, out);
 }
 
-Status WriteTrend(ResultsStore& store, const std::string& sweep, Metric metric, int64_t window,
+Status WriteTrend(ResultsReader& store, const std::string& sweep, Metric metric, int64_t window,
                   ReportFormat format, std::FILE* out) {
   CompareOptions o;
   o.sweeps = {sweep};

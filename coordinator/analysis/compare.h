@@ -18,9 +18,9 @@
 #include "common/status.h"
 #include "coordinator/analysis/grid_keys.h"
 #include "coordinator/analysis/report.h"
-#include "coordinator/stats/welch.h"
 #include "coordinator/analysis/table.h"
-#include "coordinator/store/results_store.h"
+#include "coordinator/stats/welch.h"
+#include "coordinator/store/results_reader.h"
 
 namespace dpw {
 
@@ -70,14 +70,14 @@ struct CompareOptions {
 // cell keys, <by>_a, <by>_b, n_a, n_b, mean_a, mean_b; in CSV/JSON also sd_a, sd_b, diff,
 // ci95, ci_low, ci_high, df, p, better_<by>; verdict). Errors name the sweeps: no done
 // jobs, no values under the rule (e.g. no test returns), nothing to compare.
-StatusOr<Table> ComparisonTable(ResultsStore& store, const CompareOptions& options,
+StatusOr<Table> ComparisonTable(ResultsReader& store, const CompareOptions& options,
                                 const ValueRule& rule);
 
 // Writes ComparisonTable to `out` as a table (with a header line), CSV or JSON.
-Status WriteComparison(ResultsStore& store, const CompareOptions& options, const ValueRule& rule,
+Status WriteComparison(ResultsReader& store, const CompareOptions& options, const ValueRule& rule,
                        ReportFormat format, std::FILE* out);
 // The same for one sweep, by λ.
-Status WriteComparison(ResultsStore& store, const std::string& sweep, const ValueRule& rule,
+Status WriteComparison(ResultsReader& store, const std::string& sweep, const ValueRule& rule,
                        ReportFormat format, std::FILE* out);
 
 // One cell × value of the key: its jobs' late minus early values, paired by job. Value type.
@@ -110,10 +110,10 @@ StatusOr<TrendSet> CompareEarlyLate(const std::vector<JobValue>& early,
 // train, recorded test returns for test), tests late − early per cell × value of
 // options.by, and writes the result to `out` as a table, CSV or JSON. Errors name the
 // sweeps, as WriteComparison's.
-Status WriteTrend(ResultsStore& store, const CompareOptions& options, Metric metric, int64_t window,
-                  ReportFormat format, std::FILE* out);
+Status WriteTrend(ResultsReader& store, const CompareOptions& options, Metric metric,
+                  int64_t window, ReportFormat format, std::FILE* out);
 // The same for one sweep, by λ.
-Status WriteTrend(ResultsStore& store, const std::string& sweep, Metric metric, int64_t window,
+Status WriteTrend(ResultsReader& store, const std::string& sweep, Metric metric, int64_t window,
                   ReportFormat format, std::FILE* out);
 
 }  // namespace dpw

@@ -24,7 +24,7 @@ std::string FailureLine(const FailedJob& job, const std::vector<std::string>& ke
   return s;
 }
 
-Status WriteFailures(ResultsStore& store, const std::string& sweep,
+Status WriteFailures(ResultsReader& store, const std::string& sweep,
                      const std::vector<std::string>& key_order, int64_t limit, std::FILE* out,
                      int64_t* count) {
   int64_t total = 0;

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "common/status.h"
-#include "coordinator/store/results_store.h"
+#include "coordinator/store/results_reader.h"
 
 namespace dpw {
 
@@ -21,7 +21,7 @@ std::string FailureLine(const FailedJob& job, const std::vector<std::string>& ke
 // Writes "N job(s) failed:" and one indented FailureLine per failed job of `sweep` (at
 // most `limit`, then "  … and K more") to `out`; nothing when none failed. Sets *count
 // (when given) to N.
-Status WriteFailures(ResultsStore& store, const std::string& sweep,
+Status WriteFailures(ResultsReader& store, const std::string& sweep,
                      const std::vector<std::string>& key_order, int64_t limit, std::FILE* out,
                      int64_t* count = nullptr);
 

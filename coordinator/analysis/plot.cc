@@ -331,7 +331,7 @@ namespace {
 // The final-return panels of `sweeps` against sampled key `key`: one per combination of
 // the varied keys that are not sampled, each cell with a done job a point. Empty when a
 // value of `key` is not a number (a sampled choice: plotted as lines instead).
-StatusOr<std::vector<FinalPanel>> FinalPanels(ResultsStore& store,
+StatusOr<std::vector<FinalPanel>> FinalPanels(ResultsReader& store,
                                               const std::vector<std::string>& sweeps,
                                               const std::string& key, const PlotOptions& options) {
   std::vector<CellResult> cells;
@@ -449,7 +449,7 @@ PlotFiles RenderFinalPlot(const std::vector<FinalPanel>& panels, const std::stri
   return f;
 }
 
-Status WritePlot(ResultsStore& store, const PlotOptions& options) {
+Status WritePlot(ResultsReader& store, const PlotOptions& options) {
   const std::string& out = options.out;
   const size_t slash = out.rfind('/');
   const std::string dir = slash == std::string::npos ? "."

@@ -11,7 +11,7 @@
 
 #include "common/status.h"
 #include "coordinator/analysis/grid_keys.h"
-#include "coordinator/store/results_store.h"
+#include "coordinator/store/results_reader.h"
 
 namespace dpw {
 
@@ -90,6 +90,6 @@ PlotFiles RenderFinalPlot(const std::vector<FinalPanel>& panels, const std::stri
 // done jobs or (kTest) no test returns; IoError when gnuplot is not found (or a file
 // cannot be written); Internal when gnuplot fails (its last message in the error);
 // InvalidArgument, listing the keys that vary, for a `by` that does not vary.
-Status WritePlot(ResultsStore& store, const PlotOptions& options);
+Status WritePlot(ResultsReader& store, const PlotOptions& options);
 
 }  // namespace dpw

@@ -43,7 +43,7 @@ std::string WindowText(int64_t window, const std::set<int64_t>& episodes) {
 
 }  // namespace
 
-StatusOr<Table> ResultsTable(ResultsStore& store, const ReportOptions& options) {
+StatusOr<Table> ResultsTable(ResultsReader& store, const ReportOptions& options) {
   std::vector<CellResult> cells;
   for (const auto& sweep : options.sweeps) {
     auto c = store.CellResults(sweep, options.window);
@@ -129,14 +129,14 @@ StatusOr<Table> ResultsTable(ResultsStore& store, const ReportOptions& options) 
   return t;
 }
 
-Status WriteResults(ResultsStore& store, const ReportOptions& options, ReportFormat format,
+Status WriteResults(ResultsReader& store, const ReportOptions& options, ReportFormat format,
                     std::FILE* out) {
   auto t = ResultsTable(store, options);
   if (!t.ok()) return t.status();
   return WriteTable(*t, format, out);
 }
 
-Status WriteResults(ResultsStore& store, const std::string& sweep, ReportFormat format,
+Status WriteResults(ResultsReader& store, const std::string& sweep, ReportFormat format,
                     int64_t window, std::FILE* out) {
   ReportOptions o;
   o.sweeps = {sweep};
@@ -144,7 +144,7 @@ Status WriteResults(ResultsStore& store, const std::string& sweep, ReportFormat 
   return WriteResults(store, o, format, out);
 }
 
-Status WriteExport(ResultsStore& store, const ReportOptions& options, ReportFormat format,
+Status WriteExport(ResultsReader& store, const ReportOptions& options, ReportFormat format,
                    std::FILE* out) {
   std::vector<std::string> params = options.keys.params;
   Table t;  // the columns; rows are streamed
@@ -189,7 +189,7 @@ Status WriteExport(ResultsStore& store, const ReportOptions& options, ReportForm
   return w->End();
 }
 
-Status WriteExport(ResultsStore& store, const std::string& sweep, ReportFormat format,
+Status WriteExport(ResultsReader& store, const std::string& sweep, ReportFormat format,
                    std::FILE* out) {
   ReportOptions o;
   o.sweeps = {sweep};

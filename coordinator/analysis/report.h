@@ -10,7 +10,7 @@
 #include "coordinator/analysis/grid_keys.h"
 #include "coordinator/analysis/report_format.h"
 #include "coordinator/analysis/table.h"
-#include "coordinator/store/results_store.h"
+#include "coordinator/store/results_reader.h"
 
 namespace dpw {
 
@@ -26,12 +26,12 @@ struct ReportOptions {
 // episodes)), final_mean, final_stddev, final_ci95, test_n, test_mean, test_stddev,
 // test_ci95 (empty when no test return); the text table shows the varied keys (spec
 // order) with a line of the fixed values, and mean ± 95% CI.
-StatusOr<Table> ResultsTable(ResultsStore& store, const ReportOptions& options);
+StatusOr<Table> ResultsTable(ResultsReader& store, const ReportOptions& options);
 // Writes ResultsTable to `out` in `format`.
-Status WriteResults(ResultsStore& store, const ReportOptions& options, ReportFormat format,
+Status WriteResults(ResultsReader& store, const ReportOptions& options, ReportFormat format,
                     std::FILE* out);
 // The same for one sweep with the data's key order.
-Status WriteResults(ResultsStore& store, const std::string& sweep, ReportFormat format,
+Status WriteResults(ResultsReader& store, const std::string& sweep, ReportFormat format,
                     int64_t window, std::FILE* out);
 
 // Writes every curve row of the sweeps' done jobs in long format (CSV with a header, or a
@@ -39,9 +39,10 @@ Status WriteResults(ResultsStore& store, const std::string& sweep, ReportFormat 
 // (keys.params order; without it, the first job's parameters by name), episode,
 // train_return, test_return, steps, n_states, n_actions. Exports of sweeps of one task
 // have the same columns, so they concatenate.
-Status WriteExport(ResultsStore& store, const ReportOptions& options, ReportFormat format,
+Status WriteExport(ResultsReader& store, const ReportOptions& options, ReportFormat format,
                    std::FILE* out);
 // The same for one sweep.
-Status WriteExport(ResultsStore& store, const std::string& sweep, ReportFormat format, std::FILE* out);
+Status WriteExport(ResultsReader& store, const std::string& sweep, ReportFormat format,
+                   std::FILE* out);
 
 }  // namespace dpw

@@ -126,13 +126,13 @@ StatusReport BuildStatusReport(const SweepRecord& sweep, const SweepProgress& p,
   return r;
 }
 
-StatusOr<StatusReport> ReadStatusReport(ResultsStore& store, const SweepRecord& sweep) {
+StatusOr<StatusReport> ReadStatusReport(ResultsReader& store, const SweepRecord& sweep) {
   auto p = store.Progress(sweep.name);
   if (!p.ok()) return p.status();
   return ReadStatusReportWith(store, sweep, *p);
 }
 
-StatusOr<StatusReport> ReadStatusReportWith(ResultsStore& store, const SweepRecord& sweep,
+StatusOr<StatusReport> ReadStatusReportWith(ResultsReader& store, const SweepRecord& sweep,
                                             const SweepProgress& progress) {
   auto a = store.Activity(sweep.name, kWorkerLiveWindowS);
   if (!a.ok()) return a.status();

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "common/status.h"
-#include "coordinator/store/results_store.h"
+#include "coordinator/store/results_reader.h"
 
 namespace dpw {
 
@@ -75,10 +75,10 @@ StatusReport BuildStatusReport(const SweepRecord& sweep, const SweepProgress& pr
                                const std::string& gone);
 
 // Reads `sweep`'s report from `store`.
-StatusOr<StatusReport> ReadStatusReport(ResultsStore& store, const SweepRecord& sweep);
+StatusOr<StatusReport> ReadStatusReport(ResultsReader& store, const SweepRecord& sweep);
 // Reads `sweep`'s report from `store`, with `progress` (read by the caller) for its job
 // counts, stored curve rows and CPU time.
-StatusOr<StatusReport> ReadStatusReportWith(ResultsStore& store, const SweepRecord& sweep,
+StatusOr<StatusReport> ReadStatusReportWith(ResultsReader& store, const SweepRecord& sweep,
                                             const SweepProgress& progress);
 
 // Returns the report as the lines `status` prints.

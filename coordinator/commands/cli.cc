@@ -45,25 +45,43 @@ void AddSweepArgument(CLI::App* c, DbFlags* f) {
   AddDbFlags(c, f, SweepOption::kNone);
 }
 
-StatusOr<std::unique_ptr<ResultsStore>> OpenForSweep(DbFlags* f, ResultsStore::Mode mode) {
-  auto store = ResultsStore::Open(f->db, mode);
-  if (!store.ok()) return store.status();
+namespace {
+
+// Resolves `f->sweep` in `store` (the newest sweep when empty); NotFound naming the DB
+// when it has no such sweep (or none at all).
+Status ResolveSweep(ResultsReader& store, DbFlags* f) {
   if (f->sweep.empty()) {
-    auto all = (*store)->ListSweeps();
+    auto all = store.ListSweeps();
     if (!all.ok()) return all.status();
     if (all->empty()) return Status::NotFound(f->db + ": no sweeps in this DB");
     f->sweep = all->back().name;
   } else {
-    auto s = (*store)->GetSweep(f->sweep);
+    auto s = store.GetSweep(f->sweep);
     if (!s.ok()) return s.status();
     if (!*s) return Status::NotFound(f->db + ": no sweep named '" + f->sweep + "'");
   }
+  return Status::Ok();
+}
+
+}  // namespace
+
+StatusOr<std::unique_ptr<ResultsReader>> OpenForSweep(DbFlags* f) {
+  auto store = ResultsReader::Open(f->db);
+  if (!store.ok()) return store.status();
+  if (Status s = ResolveSweep(**store, f); !s.ok()) return s;
   return store;
 }
 
-StatusOr<std::unique_ptr<ResultsStore>> OpenForSweeps(DbFlags* f, ResultsStore::Mode mode) {
+StatusOr<std::unique_ptr<ResultsWriter>> OpenToWrite(DbFlags* f) {
+  auto store = ResultsWriter::OpenExisting(f->db);
+  if (!store.ok()) return store.status();
+  if (Status s = ResolveSweep(**store, f); !s.ok()) return s;
+  return store;
+}
+
+StatusOr<std::unique_ptr<ResultsReader>> OpenForSweeps(DbFlags* f) {
   f->sweep = f->sweeps.empty() ? std::string() : f->sweeps[0];
-  auto store = OpenForSweep(f, mode);
+  auto store = OpenForSweep(f);
   if (!store.ok()) return store.status();
   if (f->sweeps.empty()) f->sweeps.push_back(f->sweep);
   std::vector<std::string> unique;
@@ -78,25 +96,35 @@ StatusOr<std::unique_ptr<ResultsStore>> OpenForSweeps(DbFlags* f, ResultsStore::
   return store;
 }
 
-SweepKeys KeysOf(ResultsStore& store, const std::vector<std::string>& sweeps) {
+std::vector<LoadedSweep> LoadSweeps(ResultsReader& store, const std::vector<std::string>& names) {
+  std::vector<LoadedSweep> out;
+  for (const auto& name : names) {
+    auto loaded = store.LoadSweep(name);
+    if (loaded.ok() && *loaded) out.push_back(std::move(**loaded));
+  }
+  return out;
+}
+
+SweepKeys KeysOfLoaded(const std::vector<LoadedSweep>& sweeps) {
   SweepKeys keys;
   auto add = [](std::vector<std::string>* to, const std::string& k) {
     if (std::find(to->begin(), to->end(), k) == to->end()) to->push_back(k);
   };
-  for (const auto& name : sweeps) {
-    auto rec = store.GetSweep(name);
-    if (!rec.ok() || !*rec) continue;
-    if (const TaskSchema* task = FindTask((*rec)->task))
+  for (const auto& sweep : sweeps) {
+    if (const TaskSchema* task = FindTask(sweep.record.task))
       for (const auto& d : JobParamDefs(*task)) add(&keys.params, d.name);
-    auto spec = ParseSweepSpec((*rec)->spec, FindTask, TaskNames());
-    if (!spec.ok()) continue;
-    for (const auto& [k, values] : spec->grid) add(&keys.spec, k);
-    for (const auto& p : spec->sample) {
+    if (!sweep.spec.ok()) continue;
+    for (const auto& [k, values] : sweep.spec->grid) add(&keys.spec, k);
+    for (const auto& p : sweep.spec->sample) {
       add(&keys.spec, p.key);
       add(&keys.sampled, p.key);
     }
   }
   return keys;
+}
+
+SweepKeys KeysOf(ResultsReader& store, const std::vector<std::string>& sweeps) {
+  return KeysOfLoaded(LoadSweeps(store, sweeps));
 }
 
 StatusOr<ReportFormat> ParseFormat(const std::string& f, bool table_ok) {
@@ -118,9 +146,8 @@ int ExitCodeOf(const Status& s) {
   return input ? kExitBadInput : kExitFailedJobs;
 }
 
-std::string Description(const SweepRecord& rec) {
-  auto spec = ParseSweepSpec(rec.spec, FindTask, TaskNames());
-  return spec.ok() ? spec->description : std::string();
+std::string Description(const LoadedSweep& sweep) {
+  return sweep.spec.ok() ? sweep.spec->description : std::string();
 }
 
 }  // namespace dpw::cli

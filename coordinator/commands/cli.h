@@ -11,7 +11,8 @@
 #include "common/status.h"
 #include "coordinator/analysis/grid_keys.h"
 #include "coordinator/analysis/report.h"
-#include "coordinator/store/results_store.h"
+#include "coordinator/store/results_reader.h"
+#include "coordinator/store/results_writer.h"
 
 namespace dpw::cli {
 
@@ -47,18 +48,27 @@ void AddDbFlags(CLI::App* c, DbFlags* f, SweepOption sweep);
 // --db and --quiet/--verbose.
 void AddSweepArgument(CLI::App* c, DbFlags* f);
 
-// Opens `f->db` in `mode` and resolves `f->sweep` (the newest sweep when empty); NotFound
+// Opens `f->db` read-only and resolves `f->sweep` (the newest sweep when empty); NotFound
 // naming the DB when it has no such sweep (or none at all).
-StatusOr<std::unique_ptr<ResultsStore>> OpenForSweep(DbFlags* f, ResultsStore::Mode mode);
+StatusOr<std::unique_ptr<ResultsReader>> OpenForSweep(DbFlags* f);
+
+// Opens `f->db`, which must be a results DB already, for writing (ResultsWriter::
+// OpenExisting) and resolves `f->sweep` as OpenForSweep does.
+StatusOr<std::unique_ptr<ResultsWriter>> OpenToWrite(DbFlags* f);
 
 // Opens `f->db` as OpenForSweep does and resolves every name of `f->sweeps` (the newest
 // sweep when none is given), setting `f->sweep` to the first; NotFound naming a missing one.
-StatusOr<std::unique_ptr<ResultsStore>> OpenForSweeps(DbFlags* f, ResultsStore::Mode mode);
+StatusOr<std::unique_ptr<ResultsReader>> OpenForSweeps(DbFlags* f);
 
 // Returns the key orders of `sweeps` from their stored specs and tasks' schemas (the
 // analysis library links no envs): every parameter in schema order, the [grid] and
 // [sample] keys in file order, the sampled keys. A spec this build cannot parse adds none.
-SweepKeys KeysOf(ResultsStore& store, const std::vector<std::string>& sweeps);
+SweepKeys KeysOf(ResultsReader& store, const std::vector<std::string>& sweeps);
+// Returns the key orders of `sweeps` as the overload above does, from their parsed specs.
+SweepKeys KeysOfLoaded(const std::vector<LoadedSweep>& sweeps);
+// Returns the sweeps of `names` with their specs parsed (LoadSweep), leaving out any it
+// cannot read.
+std::vector<LoadedSweep> LoadSweeps(ResultsReader& store, const std::vector<std::string>& names);
 
 // Returns the --format value `f` (table only when `table_ok`); InvalidArgument otherwise.
 StatusOr<ReportFormat> ParseFormat(const std::string& f, bool table_ok);
@@ -66,7 +76,7 @@ StatusOr<ReportFormat> ParseFormat(const std::string& f, bool table_ok);
 StatusOr<Metric> ParseMetric(const std::string& m);
 // The exit code of a failed report: bad input (option, nothing to compare) or runtime.
 int ExitCodeOf(const Status& s);
-// Returns the description of sweep `rec` from its stored spec ("" when unreadable).
-std::string Description(const SweepRecord& rec);
+// Returns the description of `sweep` from its parsed spec ("" when it does not parse).
+std::string Description(const LoadedSweep& sweep);
 
 }  // namespace dpw::cli

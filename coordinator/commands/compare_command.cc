@@ -26,7 +26,7 @@ int RunCompare(CompareFlags& a) {
   if (!metric.ok()) return Fail(metric.status().message());
   auto fmt = ParseFormat(a.format.empty() ? "table" : a.format, true);
   if (!fmt.ok()) return Fail(fmt.status().message());
-  auto store = OpenForSweeps(&a.db, ResultsStore::Mode::kReadOnly);
+  auto store = OpenForSweeps(&a.db);
   if (!store.ok()) return Fail(store.status().message());
   CompareOptions o;
   o.sweeps = a.db.sweeps;

@@ -25,8 +25,7 @@ struct DashboardFlags {
 int RunDashboard(DashboardFlags& a) {
   SetUpLogging("dpw-coordinator", a.db.quiet, a.db.verbose);
   // The same checks and errors as `results`: a missing, foreign or damaged DB fails now.
-  if (auto store = ResultsStore::Open(a.db.db, ResultsStore::Mode::kReadOnly); !store.ok())
-    return Fail(store.status().message());
+  if (auto store = ResultsReader::Open(a.db.db); !store.ok()) return Fail(store.status().message());
   a.server.db = a.db.db;
   a.server.keys_of = KeysOf;
   auto server = dashboard::Server::Start(a.server);

@@ -38,7 +38,7 @@ std::string What(const SweepFootprint& f) {
 }
 
 int RunDelete(DeleteFlags& a) {
-  auto store = OpenForSweep(&a.db, ResultsStore::Mode::kReadWriteExisting);
+  auto store = OpenToWrite(&a.db);
   if (!store.ok()) return Fail(store.status().message());
   auto rec = (*store)->GetSweep(a.db.sweep);
   if (!rec.ok() || !*rec) return Fail("cannot read sweep " + a.db.sweep, kExitFailedJobs);

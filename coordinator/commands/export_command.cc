@@ -22,7 +22,7 @@ struct ExportFlags {
 int RunExport(ExportFlags& a) {
   auto fmt = ParseFormat(a.format.empty() ? "csv" : a.format, false);
   if (!fmt.ok()) return Fail(fmt.status().message());
-  auto store = OpenForSweeps(&a.db, ResultsStore::Mode::kReadOnly);
+  auto store = OpenForSweeps(&a.db);
   if (!store.ok()) return Fail(store.status().message());
   std::FILE* out = stdout;
   std::optional<PartialFile> part;  // never a half-written file under the final name

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "coordinator/store/results_store.h"
+#include "coordinator/store/results_reader.h"
 
 namespace dpw::cli {
 

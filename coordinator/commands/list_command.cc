@@ -132,7 +132,7 @@ std::string Json(const std::vector<Row>& rows) {
 int RunList(ListFlags& a) {
   if (a.format != "table" && a.format != "csv" && a.format != "json")
     return Fail("--format: unknown format '" + a.format + "' (table, csv or json)");
-  auto store = ResultsStore::Open(a.db.db, ResultsStore::Mode::kReadOnly);
+  auto store = ResultsReader::Open(a.db.db);
   if (!store.ok()) return Fail(store.status().message());
   auto sweeps = (*store)->ListSweeps();
   if (!sweeps.ok()) return Fail(sweeps.status().message(), kExitFailedJobs);
@@ -146,8 +146,9 @@ int RunList(ListFlags& a) {
     Row r;
     r.p = progress[rec.name];
     r.state = ShownState(rec);
-    r.description = Description(rec);
-    r.rec = std::move(rec);
+    LoadedSweep loaded = ParseStoredSweep(std::move(rec));
+    r.description = Description(loaded);
+    r.rec = std::move(loaded.record);
     rows.push_back(std::move(r));
   }
   const std::string text = a.format == "csv"    ? Csv(rows)

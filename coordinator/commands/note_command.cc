@@ -21,14 +21,14 @@ struct NoteFlags {
 
 int RunNote(NoteFlags& a) {
   if (!a.given) {
-    auto store = OpenForSweep(&a.db, ResultsStore::Mode::kReadOnly);
+    auto store = OpenForSweep(&a.db);
     if (!store.ok()) return Fail(store.status().message());
     auto rec = (*store)->GetSweep(a.db.sweep);
     if (!rec.ok() || !*rec) return Fail("cannot read sweep " + a.db.sweep, kExitFailedJobs);
     if (!(*rec)->note.empty()) std::printf("%s\n", (*rec)->note.c_str());
     return kExitOk;
   }
-  auto store = OpenForSweep(&a.db, ResultsStore::Mode::kReadWriteExisting);
+  auto store = OpenToWrite(&a.db);
   if (!store.ok()) return Fail(store.status().message());
   std::string note = a.text;
   if (a.append) {

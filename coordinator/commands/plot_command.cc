@@ -20,10 +20,12 @@ struct PlotFlags {
 int RunPlot(PlotFlags& a) {
   auto metric = ParseMetric(a.metric);
   if (!metric.ok()) return Fail(metric.status().message());
-  auto store = OpenForSweeps(&a.db, ResultsStore::Mode::kReadOnly);
+  auto store = OpenForSweeps(&a.db);
   if (!store.ok()) return Fail(store.status().message());
-  auto rec = (*store)->GetSweep(a.db.sweep);
-  if (!rec.ok() || !*rec) return Fail("cannot read sweep " + a.db.sweep);
+  // Every sweep's spec parsed once: the keys of all, the description of the first.
+  const std::vector<LoadedSweep> loaded = LoadSweeps(**store, a.db.sweeps);
+  if (loaded.empty() || loaded[0].record.name != a.db.sweep)
+    return Fail("cannot read sweep " + a.db.sweep);
   PlotOptions opt;
   opt.out = a.out;
   opt.metric = *metric;
@@ -31,8 +33,8 @@ int RunPlot(PlotFlags& a) {
   opt.sweeps = a.db.sweeps;
   opt.by = a.by;
   opt.window = a.window;
-  opt.keys = KeysOf(**store, a.db.sweeps);
-  opt.description = Description(**rec);
+  opt.keys = KeysOfLoaded(loaded);
+  opt.description = Description(loaded[0]);
   opt.db = a.db.db;
   Status s = WritePlot(**store, opt);
   if (!s.ok()) return Fail(s.message(), ExitCodeOf(s));

@@ -19,7 +19,7 @@ struct ResultsFlags {
 int RunResults(ResultsFlags& a) {
   auto fmt = ParseFormat(a.format.empty() ? "table" : a.format, true);
   if (!fmt.ok()) return Fail(fmt.status().message());
-  auto store = OpenForSweeps(&a.db, ResultsStore::Mode::kReadOnly);
+  auto store = OpenForSweeps(&a.db);
   if (!store.ok()) return Fail(store.status().message());
   ReportOptions o;
   o.sweeps = a.db.sweeps;

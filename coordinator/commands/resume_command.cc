@@ -21,12 +21,12 @@ struct ResumeFlags {
 
 int RunResume(ResumeFlags& a) {
   SetUpLogging("dpw-coordinator", a.db.quiet, a.db.verbose);
-  auto store = OpenForSweep(&a.db, ResultsStore::Mode::kReadWriteExisting);
+  auto store = OpenToWrite(&a.db);
   if (!store.ok()) return Fail(store.status().message());
   const std::string& sweep = a.db.sweep;
-  auto rec = (*store)->GetSweep(sweep);
-  if (!rec.ok() || !*rec) return Fail("cannot read sweep " + sweep);
-  auto spec = ParseSweepSpec((*rec)->spec, FindTask, TaskNames());
+  auto loaded = (*store)->LoadSweep(sweep);
+  if (!loaded.ok() || !*loaded) return Fail("cannot read sweep " + sweep);
+  const StatusOr<SweepSpec>& spec = (*loaded)->spec;
   if (!spec.ok()) return Fail("stored spec of sweep " + sweep + ": " + spec.status().message());
   RunSession session(a.db, a.run);
   auto run_options = session.Options(*spec);
@@ -46,7 +46,7 @@ int RunResume(ResumeFlags& a) {
   SweepRunOptions options = *run_options;
   options.record_jobs = true;  // a sweep interrupted while it was being recorded
   SweepRunner runner(**store, sweep, options);
-  return session.RunAndReport(runner, **store, sweep, *run_options, &*jobs);
+  return session.RunAndReport(runner, **store, *spec, sweep, *run_options, &*jobs);
 }
 
 }  // namespace

@@ -213,7 +213,7 @@ StatusOr<SweepRunOptions> RunSession::Options(const SweepSpec& spec) {
 // Prints the outcome of a run and returns the exit code. `local_cores` > 0: the jobs ran
 // on this machine's cores alone, that many of them at a time at most (their busy share
 // is shown).
-int RunSession::Report(ResultsStore& store, const std::string& sweep,
+int RunSession::Report(ResultsReader& store, const SweepSpec& spec, const std::string& sweep,
                        const StatusOr<SweepOutcome>& out, int local_cores) {
   const DbFlags& a = db_;
   if (!out.ok()) {
@@ -256,10 +256,7 @@ int RunSession::Report(ResultsStore& store, const std::string& sweep,
   }
   if (o.failed > 0) {
     // The cell's keys in the spec's order.
-    std::vector<std::string> keys;
-    if (auto rec = store.GetSweep(sweep); rec.ok() && *rec)
-      if (auto spec = ParseSweepSpec((*rec)->spec, FindTask, TaskNames()); spec.ok())
-        keys = CellKeys(*spec);
+    const std::vector<std::string> keys = CellKeys(spec);
     std::fputs("error: ", stderr);
     if (Status st = WriteFailures(store, sweep, keys, 20, stderr); !st.ok())
       std::fprintf(stderr, "%lld job(s) failed (%s)\n", static_cast<long long>(o.failed),
@@ -274,16 +271,17 @@ int RunSession::Report(ResultsStore& store, const std::string& sweep,
 
 // Runs the sweep, then reports its outcome from the store while the workers exit and
 // the DDS domain is left (both take a while and need no CPU of this process's reporting).
-int RunSession::RunAndReport(SweepRunner& runner, ResultsStore& store, const std::string& sweep,
-                             const SweepRunOptions& options, const SweepExpansion* jobs) {
+int RunSession::RunAndReport(SweepRunner& runner, ResultsReader& store, const SweepSpec& spec,
+                             const std::string& sweep, const SweepRunOptions& options,
+                             const SweepExpansion* jobs) {
   const StatusOr<SweepOutcome> out = runner.Run(g_stop, jobs);
   std::thread closer([this, &runner] {
     runner.Close();
     ephemeral_.reset();  // the workers have exited: their credentials can go
   });
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int rc =
-      Report(store, sweep, out, options.local_only ? std::min(options.local_workers, cores) : 0);
+  const int rc = Report(store, spec, sweep, out,
+                        options.local_only ? std::min(options.local_workers, cores) : 0);
   closer.join();
   return rc;
 }

@@ -12,11 +12,11 @@
 #include "common/job.h"
 #include "common/security/ephemeral.h"
 #include "common/status.h"
-#include "coordinator/spec/sweep_spec.h"
 #include "coordinator/commands/cli.h"
 #include "coordinator/dashboard/server.h"
-#include "coordinator/store/results_store.h"
 #include "coordinator/service/sweep_runner.h"
+#include "coordinator/spec/sweep_spec.h"
+#include "coordinator/store/results_reader.h"
 
 namespace dpw::cli {
 
@@ -60,14 +60,16 @@ class RunSession {
   // prints its URL once; IoError when it cannot listen.
   Status StartDashboard();
   // Runs `runner` until done or interrupted, then prints the outcome from `store` while
-  // the workers exit; returns the exit code.
-  int RunAndReport(SweepRunner& runner, ResultsStore& store, const std::string& sweep,
-                   const SweepRunOptions& options, const SweepExpansion* jobs);
+  // the workers exit (the failures' cells keyed in the order of `spec`, the sweep's spec
+  // as parsed by the command); returns the exit code.
+  int RunAndReport(SweepRunner& runner, ResultsReader& store, const SweepSpec& spec,
+                   const std::string& sweep, const SweepRunOptions& options,
+                   const SweepExpansion* jobs);
 
  private:
   Status SetUpSecurity(bool user_uri, SweepRunOptions* opt);
-  int Report(ResultsStore& store, const std::string& sweep, const StatusOr<SweepOutcome>& out,
-             int local_cores);
+  int Report(ResultsReader& store, const SweepSpec& spec, const std::string& sweep,
+             const StatusOr<SweepOutcome>& out, int local_cores);
 
   const DbFlags& db_;
   const RunFlags& run_;

@@ -70,15 +70,15 @@ std::string SpecLines(const SweepSpec& spec) {
 }
 
 int RunShow(DbFlags& a) {
-  auto store = OpenForSweep(&a, ResultsStore::Mode::kReadOnly);
+  auto store = OpenForSweep(&a);
   if (!store.ok()) return Fail(store.status().message());
-  auto rec = (*store)->GetSweep(a.sweep);
-  if (!rec.ok() || !*rec) return Fail("cannot read sweep " + a.sweep, kExitFailedJobs);
-  const SweepRecord& s = **rec;
+  auto loaded = (*store)->LoadSweep(a.sweep);
+  if (!loaded.ok() || !*loaded) return Fail("cannot read sweep " + a.sweep, kExitFailedJobs);
+  const SweepRecord& s = (*loaded)->record;
   auto report = ReadStatusReport(**store, s);
   if (!report.ok()) return Fail(report.status().message(), kExitFailedJobs);
   const StatusReport& r = *report;
-  auto spec = ParseSweepSpec(s.spec, FindTask, TaskNames());
+  const StatusOr<SweepSpec>& spec = (*loaded)->spec;
 
   std::string t = "sweep " + s.name + " (" + s.task + "): " + r.shown_state + "\n";
   t += "  created " + s.created_at + (s.finished_at.empty() ? "" : ", finished " + s.finished_at) +

@@ -22,7 +22,7 @@ struct StatusFlags {
 };
 
 // Prints `sweep`'s report once; sets `*running` to whether it is running now.
-int PrintOnce(ResultsStore& store, const StatusFlags& a, bool clear, bool* running) {
+int PrintOnce(ResultsReader& store, const StatusFlags& a, bool clear, bool* running) {
   auto rec = store.GetSweep(a.db.sweep);
   if (!rec.ok()) return Fail(rec.status().message(), kExitFailedJobs);
   if (!*rec) return Fail(a.db.db + ": no sweep named '" + a.db.sweep + "'", kExitFailedJobs);
@@ -47,7 +47,7 @@ int PrintOnce(ResultsStore& store, const StatusFlags& a, bool clear, bool* runni
 int RunStatus(StatusFlags& a) {
   if (a.format != "text" && a.format != "json")
     return Fail("--format: unknown format '" + a.format + "' (text or json)");
-  auto store = OpenForSweep(&a.db, ResultsStore::Mode::kReadOnly);
+  auto store = OpenForSweep(&a.db);
   if (!store.ok()) return Fail(store.status().message());
   const bool clear = a.watch && a.format == "text" && isatty(STDOUT_FILENO);
   auto next = std::chrono::steady_clock::now();

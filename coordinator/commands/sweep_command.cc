@@ -26,16 +26,16 @@ struct SweepFlags {
 // For a sweep `before` that exists with another spec text than `spec`'s: ok when `jobs`
 // keep every job the sweep has (more seeds, grid values or samples; or text that defines
 // no job), logging what changed; else InvalidArgument with the exact difference.
-Status CheckGrowth(ResultsStore& store, const SweepRecord& before, const SweepSpec& spec,
+Status CheckGrowth(ResultsReader& store, const LoadedSweep& before, const SweepSpec& spec,
                    const SweepExpansion& jobs) {
   std::vector<std::string> ids;
-  Status visited = store.VisitSweepJobStates(before.name, [&](const StoredJob& j) {
+  Status visited = store.VisitSweepJobStates(before.record.name, [&](const StoredJob& j) {
     ids.push_back(j.id);
     return Status::Ok();
   });
   if (!visited.ok()) return visited;
   const GrowthPlan plan = PlanGrowth(ids, jobs);
-  auto old = ParseSweepSpec(before.spec, FindTask, TaskNames());
+  const StatusOr<SweepSpec>& old = before.spec;
   const std::vector<SpecChange> changes =
       old.ok() ? DiffSweepSpecs(*old, spec) : std::vector<SpecChange>{};
   if (plan.missing > 0)
@@ -58,9 +58,9 @@ int RunSweep(const SweepFlags& a) {
   RunSession session(a.db, a.run);
   auto run_options = session.Options(*spec);  // checked, like the spec, before anything is written
   if (!run_options.ok()) return Fail(run_options.status().message());
-  auto store = ResultsStore::Open(a.db.db, ResultsStore::Mode::kReadWrite);
+  auto store = ResultsWriter::Open(a.db.db);
   if (!store.ok()) return Fail(store.status().message());
-  auto before = (*store)->GetSweep(spec->name);
+  auto before = (*store)->LoadSweep(spec->name);
   if (!before.ok()) return Fail(before.status().message());
   SweepRecord rec;
   rec.name = spec->name;
@@ -70,10 +70,10 @@ int RunSweep(const SweepFlags& a) {
   // A sweep that exists with another text may grow: its spec is updated once the new
   // jobs are recorded (a crash in between leaves the old text, which the next run of
   // this spec updates again).
-  const bool grows = *before && (*before)->spec != spec->source;
+  const bool grows = *before && (*before)->record.spec != spec->source;
   if (grows) {
     if (Status s = CheckGrowth(**store, **before, *spec, *jobs); !s.ok()) return Fail(s.message());
-    rec.spec = (*before)->spec;
+    rec.spec = (*before)->record.spec;
   }
   if (Status s = (*store)->PutSweep(rec); !s.ok()) return Fail(s.message());
   if (Status s = (*store)->ClaimSweep(spec->name); !s.ok()) return Fail(s.message());
@@ -86,7 +86,7 @@ int RunSweep(const SweepFlags& a) {
   SweepRunner runner(**store, spec->name, options);
   // Unless everything is done already, the workers start and discover each other while
   // the new jobs of a sweep that grows are recorded.
-  if (!(*before && (*before)->state == "done")) {
+  if (!(*before && (*before)->record.state == "done")) {
     if (Status s = runner.Start(); !s.ok()) return Fail(s.message(), kExitFailedJobs);
   }
   if (grows) {
@@ -108,7 +108,7 @@ int RunSweep(const SweepFlags& a) {
   }
   spdlog::info("sweep {}: {} jobs ({} cells × {} seeds{}) in {}", spec->name, jobs->size(),
                jobs->cells(), jobs->seeds(), points, a.db.db);
-  return session.RunAndReport(runner, **store, spec->name, *run_options, &*jobs);
+  return session.RunAndReport(runner, **store, *spec, spec->name, *run_options, &*jobs);
 }
 
 }  // namespace

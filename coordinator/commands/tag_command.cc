@@ -20,15 +20,21 @@ struct TagFlags {
 int RunTag(TagFlags& a) {
   for (const auto& t : a.tags)
     if (std::string why = TagProblem(t); !why.empty()) return Fail(why);
-  auto store = OpenForSweep(&a.db, a.tags.empty() ? ResultsStore::Mode::kReadOnly
-                                                  : ResultsStore::Mode::kReadWriteExisting);
-  if (!store.ok()) return Fail(store.status().message());
-  if (!a.tags.empty()) {
-    Status s = a.remove ? (*store)->RemoveSweepTags(a.db.sweep, a.tags)
-                        : (*store)->AddSweepTags(a.db.sweep, a.tags);
+  // Listing the tags reads; adding or removing them writes.
+  std::unique_ptr<ResultsReader> store;
+  if (a.tags.empty()) {
+    auto reader = OpenForSweep(&a.db);
+    if (!reader.ok()) return Fail(reader.status().message());
+    store = std::move(reader).value();
+  } else {
+    auto writer = OpenToWrite(&a.db);
+    if (!writer.ok()) return Fail(writer.status().message());
+    Status s = a.remove ? (*writer)->RemoveSweepTags(a.db.sweep, a.tags)
+                        : (*writer)->AddSweepTags(a.db.sweep, a.tags);
     if (!s.ok()) return Fail(s.message(), kExitFailedJobs);
+    store = std::move(writer).value();
   }
-  auto rec = (*store)->GetSweep(a.db.sweep);
+  auto rec = store->GetSweep(a.db.sweep);
   if (!rec.ok() || !*rec) return Fail("cannot read sweep " + a.db.sweep, kExitFailedJobs);
   std::printf("%s: %s\n", a.db.sweep.c_str(),
               (*rec)->tags.empty() ? "(no tags)" : JoinTags((*rec)->tags, " ").c_str());

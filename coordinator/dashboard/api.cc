@@ -10,12 +10,12 @@
 #include <utility>
 #include <vector>
 
-#include "coordinator/spec/spec_description.h"
 #include "coordinator/analysis/compare.h"
 #include "coordinator/analysis/report.h"
 #include "coordinator/analysis/status_report.h"
 #include "coordinator/analysis/text_format.h"
-#include "coordinator/store/results_store.h"
+#include "coordinator/spec/spec_description.h"
+#include "coordinator/store/results_reader.h"
 
 namespace dpw::dashboard {
 
@@ -124,7 +124,7 @@ StatusOr<std::string> Capture(F&& write) {
   return text;
 }
 
-json SweepSummary(ResultsStore& store, const SweepRecord& rec) {
+json SweepSummary(ResultsReader& store, const SweepRecord& rec) {
   json j = {{"name", rec.name},          {"task", rec.task},
             {"state", rec.state},        {"n_jobs", rec.n_jobs},
             {"created_at", rec.created_at}, {"finished_at", rec.finished_at},
@@ -162,7 +162,7 @@ class ApiRoutes {
     return o;
   }
 
-  static Reply Jobs(ResultsStore& store, const SweepRecord& rec, const Query& q) {
+  static Reply Jobs(ResultsReader& store, const SweepRecord& rec, const Query& q) {
     if (auto e = UnknownParameter(q, {"state", "limit"}); !e.empty()) return ErrorReply(400, e);
     std::optional<JobState> state;
     const std::string st = Param(q, "state");
@@ -187,7 +187,7 @@ class ApiRoutes {
     return JsonReply({{"sweep", rec.name}, {"jobs", arr}});
   }
 
-  static Reply Workers(ResultsStore& store, const SweepRecord& rec, const Query& q) {
+  static Reply Workers(ResultsReader& store, const SweepRecord& rec, const Query& q) {
     if (auto e = UnknownParameter(q, {}); !e.empty()) return ErrorReply(400, e);
     auto ws = store.SweepWorkers(rec.name, kWorkerLiveWindowS);
     if (!ws.ok()) return FromStatus(ws.status());
@@ -206,7 +206,7 @@ class ApiRoutes {
     return JsonReply({{"sweep", rec.name}, {"workers", arr}});
   }
 
-  static Reply Job(ResultsStore& store, const std::string& id, const Query& q) {
+  static Reply Job(ResultsReader& store, const std::string& id, const Query& q) {
     if (auto e = UnknownParameter(q, {}); !e.empty()) return ErrorReply(400, e);
     auto d = store.GetJob(id);
     if (!d.ok()) return FromStatus(d.status());
@@ -255,7 +255,7 @@ class ApiRoutes {
 
   // Sets `*clock` when a sweep is marked running (its `running` flag then depends on
   // whether its coordinator's process lives).
-  static Reply Sweeps(Api& api, ResultsStore& store, const Query& q, bool* clock) {
+  static Reply Sweeps(Api& api, ResultsReader& store, const Query& q, bool* clock) {
     if (auto e = UnknownParameter(q, {}); !e.empty()) return ErrorReply(400, e);
     auto all = store.ListSweeps();
     if (!all.ok()) return FromStatus(all.status());
@@ -267,7 +267,7 @@ class ApiRoutes {
     return JsonReply({{"db", api.db_path()}, {"sweeps", arr}});
   }
 
-  static Reply Sweep(Api& api, ResultsStore& store, const SweepRecord& rec, const Query& q) {
+  static Reply Sweep(Api& api, ResultsReader& store, const SweepRecord& rec, const Query& q) {
     if (auto e = UnknownParameter(q, {}); !e.empty()) return ErrorReply(400, e);
     // `status --format json`, with the description (while the sweep runs, its stored
     // curve rows and CPU time up to kStoredRowsAge old).
@@ -280,7 +280,7 @@ class ApiRoutes {
     return JsonReply(j);
   }
 
-  static Reply Cells(Api& api, ResultsStore& store, const SweepRecord& rec, const Query& q) {
+  static Reply Cells(Api& api, ResultsReader& store, const SweepRecord& rec, const Query& q) {
     if (auto e = UnknownParameter(q, {"last"}); !e.empty()) return ErrorReply(400, e);
     int64_t last = 20;
     if (auto e = IntParam(q, "last", 1, 1000000000, &last); !e.empty()) return ErrorReply(400, e);
@@ -295,7 +295,7 @@ class ApiRoutes {
     return r;
   }
 
-  static Reply Compare(Api& api, ResultsStore& store, const SweepRecord& rec, const Query& q) {
+  static Reply Compare(Api& api, ResultsReader& store, const SweepRecord& rec, const Query& q) {
     if (auto e = UnknownParameter(q, {"by", "metric", "last", "at_episode"}); !e.empty())
       return ErrorReply(400, e);
     ValueRule rule;
@@ -324,7 +324,7 @@ class ApiRoutes {
     return r;
   }
 
-  static Reply Curves(ResultsStore& store, const SweepRecord& rec, const Query& q) {
+  static Reply Curves(ResultsReader& store, const SweepRecord& rec, const Query& q) {
     if (auto e = UnknownParameter(q, {"metric"}); !e.empty()) return ErrorReply(400, e);
     Metric metric = Metric::kTrain;
     if (auto e = MetricParam(q, &metric); !e.empty()) return ErrorReply(400, e);
@@ -363,7 +363,7 @@ Api::Api(std::string db_path, KeysOf keys_of, std::function<ReplyCache::Clock::t
                    [this](const std::string& sweep) { return Counts(sweep); }},
              std::move(now)) {}
 
-StatusOr<SweepProgress> Api::SummaryProgress(ResultsStore& store, const SweepRecord& rec) {
+StatusOr<SweepProgress> Api::SummaryProgress(ResultsReader& store, const SweepRecord& rec) {
   const auto now = now_();
   std::optional<SweepProgress> last;
   if (rec.state == "running") {
@@ -394,7 +394,7 @@ StatusOr<SweepProgress> Api::SummaryProgress(ResultsStore& store, const SweepRec
 std::optional<int64_t> Api::DataVersion() {
   std::lock_guard<std::mutex> lock(probe_mu_);
   if (!probe_store_) {
-    auto opened = ResultsStore::Open(db_path_, ResultsStore::Mode::kReadOnly);
+    auto opened = ResultsReader::Open(db_path_);
     if (!opened.ok()) return std::nullopt;
     probe_store_ = std::move(opened).value();
   }
@@ -411,7 +411,7 @@ std::optional<DoneCounts> Api::Counts(const std::string& sweep) {
   const auto now = std::chrono::steady_clock::now();
   if (counts_.empty() || now - counts_at_ >= std::chrono::seconds(1)) {
     counts_.clear();
-    auto opened = ResultsStore::Open(db_path_, ResultsStore::Mode::kReadOnly);
+    auto opened = ResultsReader::Open(db_path_);
     if (!opened.ok()) return std::nullopt;
     auto all = (*opened)->ProgressOfAll();
     if (!all.ok()) return std::nullopt;
@@ -451,12 +451,12 @@ Computed Api::Compute(const std::string& path, const Query& query) {
     c.reply = ErrorReply(404, "no such route: " + path);
     return c;
   }
-  auto opened = ResultsStore::Open(db_path_, ResultsStore::Mode::kReadOnly);
+  auto opened = ResultsReader::Open(db_path_);
   if (!opened.ok()) {
     c.reply = FromStatus(opened.status());
     return c;
   }
-  ResultsStore& store = **opened;
+  ResultsReader& store = **opened;
   if (seg[0] == "sweeps" && seg.size() == 1) {
     c.reply = ApiRoutes::Sweeps(*this, store, query, &c.fresh.clock);
     return c;

@@ -14,7 +14,7 @@
 
 #include "coordinator/analysis/grid_keys.h"
 #include "coordinator/dashboard/reply_cache.h"
-#include "coordinator/store/results_store.h"
+#include "coordinator/store/results_reader.h"
 
 namespace dpw::dashboard {
 
@@ -31,7 +31,7 @@ class Api {
  public:
   // Returns the key orders of sweeps (from their specs and task schemas), as the CLI's
   // reports take them, so that the API's tables are the CLI's.
-  using KeysOf = std::function<SweepKeys(ResultsStore&, const std::vector<std::string>&)>;
+  using KeysOf = std::function<SweepKeys(ResultsReader&, const std::vector<std::string>&)>;
 
   // `now` is the cache's clock (tests pass their own).
   Api(std::string db_path, KeysOf keys_of,
@@ -66,7 +66,7 @@ class Api {
   const std::string& db_path() const { return db_path_; }
 
  private:
-  SweepKeys Keys(ResultsStore& store, const std::string& sweep) const {
+  SweepKeys Keys(ResultsReader& store, const std::string& sweep) const {
     return keys_of_ ? keys_of_(store, {sweep}) : SweepKeys{};
   }
 
@@ -77,14 +77,14 @@ class Api {
   std::optional<int64_t> DataVersion();
   std::optional<DoneCounts> Counts(const std::string& sweep);
   std::mutex probe_mu_;
-  std::unique_ptr<ResultsStore> probe_store_;
+  std::unique_ptr<ResultsReader> probe_store_;
   std::chrono::steady_clock::time_point counts_at_;
   std::map<std::string, DoneCounts> counts_;
-  // The progress of `rec` for its summary: all of it (ResultsStore::Progress, which looks
+  // The progress of `rec` for its summary: all of it (ResultsReader::Progress, which looks
   // up the last curve row of every job) unless the sweep runs and it was read less than
   // kStoredRowsAge ago; then the job counts read now (ProgressOfAll) with the stored
   // rows and CPU time of that last reading.
-  StatusOr<SweepProgress> SummaryProgress(ResultsStore& store, const SweepRecord& rec);
+  StatusOr<SweepProgress> SummaryProgress(ResultsReader& store, const SweepRecord& rec);
   struct FullProgress {
     SweepProgress progress;
     ReplyCache::Clock::time_point at;

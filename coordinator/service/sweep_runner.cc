@@ -40,7 +40,7 @@ JobPhase PhaseOf(JobState s) {
 // The event loop's state, one per run.
 class SweepRunner::Loop {
  public:
-  Loop(ResultsStore& store, const std::string& sweep, const SweepRunOptions& opt)
+  Loop(ResultsWriter& store, const std::string& sweep, const SweepRunOptions& opt)
       : store_(store),
         sweep_(sweep),
         opt_(opt),
@@ -531,7 +531,7 @@ class SweepRunner::Loop {
   }
 
  private:
-  ResultsStore& store_;
+  ResultsWriter& store_;
   std::string sweep_;
   SweepRunOptions opt_;
   Scheduler scheduler_;
@@ -555,7 +555,7 @@ class SweepRunner::Loop {
   Clock::time_point t0_ = Clock::now();
 };
 
-SweepRunner::SweepRunner(ResultsStore& store, const std::string& sweep,
+SweepRunner::SweepRunner(ResultsWriter& store, const std::string& sweep,
                          const SweepRunOptions& options)
     : loop_(std::make_unique<Loop>(store, sweep, options)) {}
 

@@ -8,9 +8,9 @@
 #include <string>
 #include <unordered_map>
 
-#include "coordinator/spec/sweep_expansion.h"
 #include "coordinator/service/scheduler.h"
-#include "coordinator/store/results_store.h"
+#include "coordinator/spec/sweep_expansion.h"
+#include "coordinator/store/results_writer.h"
 #include "idl/dds_config.h"
 
 namespace dpw {
@@ -47,7 +47,7 @@ struct SweepOutcome {
 class SweepRunner {
  public:
   // Prepares to run sweep `sweep` of `store` with `options`.
-  SweepRunner(ResultsStore& store, const std::string& sweep, const SweepRunOptions& options);
+  SweepRunner(ResultsWriter& store, const std::string& sweep, const SweepRunOptions& options);
   ~SweepRunner();
   SweepRunner(const SweepRunner&) = delete;
   SweepRunner& operator=(const SweepRunner&) = delete;

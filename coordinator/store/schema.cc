@@ -5,8 +5,8 @@
 
 #include "common/job.h"
 #include "common/learner_params.h"
-#include "coordinator/store/results_store.h"
 #include "coordinator/stats/student_t.h"
+#include "coordinator/store/store_types.h"
 
 namespace dpw::store {
 namespace {
@@ -191,8 +191,8 @@ Status CreateSchemaV1(const Db& db) {
   return db.Exec("CREATE VIEW cell_final AS " + CellFinalSelectV1("20") + ";");
 }
 
-// Schema v2: the coordinator running a sweep, for `status` (ResultsStore::ClaimSweep);
-// why a worker was set aside (ResultsStore::WorkerSetAside).
+// Schema v2: the coordinator running a sweep, for `status` (ResultsWriter::ClaimSweep);
+// why a worker was set aside (ResultsWriter::WorkerSetAside).
 Status AddCoordinatorColumns(const Db& db) {
   return db.Exec(
       "ALTER TABLE sweeps ADD COLUMN coordinator_host TEXT; "
@@ -201,7 +201,7 @@ Status AddCoordinatorColumns(const Db& db) {
       "ALTER TABLE workers ADD COLUMN set_aside TEXT;");
 }
 
-// Schema v3: each unfinished job's latest checkpoint (ResultsStore::SaveCheckpoint): the
+// Schema v3: each unfinished job's latest checkpoint (ResultsWriter::SaveCheckpoint): the
 // worker's opaque record, the episode it resumes at (rows before it are stored) and the
 // digest state of those rows.
 Status AddCheckpoints(const Db& db) {
@@ -216,7 +216,7 @@ Status AddCheckpoints(const Db& db) {
 }
 
 // Schema v4, the sweep lifecycle and a status to trust: a sweep's note and tags
-// (ResultsStore::SetSweepNote, AddSweepTags), when its latest run claimed it (the rate
+// (ResultsWriter::SetSweepNote, AddSweepTags), when its latest run claimed it (the rate
 // of `status`), when a job's current attempt started on its worker (queued vs running),
 // and which sweep a worker serves now. workers.jobs_done is recounted from the jobs
 // table: before v4 it held the worker's own report, which lagged behind.
@@ -235,7 +235,7 @@ Status AddLifecycle(const Db& db) {
       "workers.id AND j.state = 'done');");
 }
 
-// Schema v6: every failed attempt of a job (ResultsStore::JobRetry, JobFailed), kept
+// Schema v6: every failed attempt of a job (ResultsWriter::JobRetry, JobFailed), kept
 // when `--retry-failed` gives the job fresh attempts.
 Status AddAttemptFailures(const Db& db) {
   return db.Exec(

@@ -1,4 +1,4 @@
-// ResultsStore: the schema-7 counts of each sweep (sweep_counts, sweep_worker_done), kept by
+// ResultsWriter: the schema-7 counts of each sweep (sweep_counts, sweep_worker_done), kept by
 // the writer. Every change of a job's state or curve rows is counted in C++ for each sweep
 // the job belongs to, and the sums are written once per sweep at COMMIT, in the same
 // transaction: the counts are exactly what a scan of the members would give, at the cost
@@ -6,7 +6,7 @@
 #include <string>
 #include <utility>
 
-#include "coordinator/store/results_store.h"
+#include "coordinator/store/results_reader.h"
 #include "coordinator/store/sqlite_handle.h"
 #include "coordinator/store/store_impl.h"
 
@@ -14,7 +14,7 @@ namespace dpw {
 
 using store::ResetOnExit;
 
-StatusOr<ResultsStore::Impl::TouchedJob*> ResultsStore::Impl::Touch(const std::string& id) {
+StatusOr<ResultsReader::Impl::TouchedJob*> ResultsReader::Impl::Touch(const std::string& id) {
   auto it = touched.find(id);
   if (it != touched.end()) return &it->second;
   TouchedJob t;
@@ -39,7 +39,7 @@ StatusOr<ResultsStore::Impl::TouchedJob*> ResultsStore::Impl::Touch(const std::s
   return &touched.emplace(id, std::move(t)).first->second;
 }
 
-Status ResultsStore::Impl::CountState(const std::string& id, JobState to, double cpu_seconds) {
+Status ResultsReader::Impl::CountState(const std::string& id, JobState to, double cpu_seconds) {
   STORE_ASSIGN_OR_RETURN(t, Touch(id));
   const JobState from = t->state;
   for (const std::string& sweep : t->sweeps) {
@@ -60,14 +60,14 @@ Status ResultsStore::Impl::CountState(const std::string& id, JobState to, double
   return Status::Ok();
 }
 
-Status ResultsStore::Impl::CountEpisodes(const std::string& id, int64_t delta) {
+Status ResultsReader::Impl::CountEpisodes(const std::string& id, int64_t delta) {
   if (delta == 0) return Status::Ok();
   STORE_ASSIGN_OR_RETURN(t, Touch(id));
   for (const std::string& sweep : t->sweeps) count_deltas[sweep].episodes += delta;
   return Status::Ok();
 }
 
-Status ResultsStore::Impl::CountNewMember(const std::string& sweep, const std::string& id) {
+Status ResultsReader::Impl::CountNewMember(const std::string& sweep, const std::string& id) {
   touched.erase(id);  // its memberships changed
   STORE_ASSIGN_OR_RETURN(t, Touch(id));
   STORE_ASSIGN_OR_RETURN(
@@ -85,8 +85,8 @@ Status ResultsStore::Impl::CountNewMember(const std::string& sweep, const std::s
   return Status::Ok();
 }
 
-void ResultsStore::Impl::AddUnwrittenCounts(const std::string& sweep, int64_t n_jobs,
-                                            SweepProgress* p) const {
+void ResultsReader::Impl::AddUnwrittenCounts(const std::string& sweep, int64_t n_jobs,
+                                             SweepProgress* p) const {
   if (auto d = count_deltas.find(sweep); d != count_deltas.end()) {
     p->pending += d->second.jobs[static_cast<int>(JobState::kPending)];
     p->running += d->second.jobs[static_cast<int>(JobState::kRunning)];
@@ -97,7 +97,7 @@ void ResultsStore::Impl::AddUnwrittenCounts(const std::string& sweep, int64_t n_
   if (n_jobs > members) p->pending += n_jobs - members;
 }
 
-Status ResultsStore::Impl::WriteCounts() {
+Status ResultsReader::Impl::WriteCounts() {
   for (const auto& [sweep, d] : count_deltas) {
     STORE_RETURN_IF_ERROR(counts_add.BindText(1, sweep));
     for (int k = 0; k < 4; ++k) STORE_RETURN_IF_ERROR(counts_add.BindInt(2 + k, d.jobs[k]));
@@ -116,7 +116,7 @@ Status ResultsStore::Impl::WriteCounts() {
   return Status::Ok();
 }
 
-void ResultsStore::Impl::ForgetCounts() {
+void ResultsReader::Impl::ForgetCounts() {
   count_deltas.clear();
   worker_done.clear();
   touched.clear();

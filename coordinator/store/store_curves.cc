@@ -1,6 +1,6 @@
-// ResultsStore::MeanCurves: every cell's mean curve in one pass over its done jobs' rows,
+// ResultsReader::MeanCurves: every cell's mean curve in one pass over its done jobs' rows,
 // in key order (the curve_stats view's numbers without its GROUP BY over every row), read
-// in parallel ranges where there are cores to spare. ResultsStore::CellResults: every
+// in parallel ranges where there are cores to spare. ResultsReader::CellResults: every
 // cell's final performance in one pass over the sweep's members (the cell_final view's
 // numbers without its two GROUP BYs over every member).
 #include <algorithm>
@@ -14,11 +14,11 @@
 #include <utility>
 #include <vector>
 
-#include "coordinator/store/results_store.h"
+#include "coordinator/stats/student_t.h"
+#include "coordinator/store/results_reader.h"
 #include "coordinator/store/schema.h"
 #include "coordinator/store/sqlite_handle.h"
 #include "coordinator/store/store_impl.h"
-#include "coordinator/stats/student_t.h"
 
 namespace dpw {
 namespace {
@@ -346,7 +346,8 @@ constexpr size_t kMaxThreads = 4;
 
 }  // namespace
 
-StatusOr<std::vector<CellCurve>> ResultsStore::MeanCurves(const std::string& sweep, Metric metric) {
+StatusOr<std::vector<CellCurve>> ResultsReader::MeanCurves(const std::string& sweep,
+                                                           Metric metric) {
   Impl& m = *impl_;
   STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
   // One read transaction (short: ~0.1 s on 1.2 M rows) instead of one per statement.
@@ -418,8 +419,8 @@ StatusOr<std::vector<CellCurve>> ResultsStore::MeanCurves(const std::string& swe
   return out;
 }
 
-StatusOr<std::vector<CellResult>> ResultsStore::CellResults(const std::string& sweep,
-                                                            int64_t window) {
+StatusOr<std::vector<CellResult>> ResultsReader::CellResults(const std::string& sweep,
+                                                             int64_t window) {
   Impl& m = *impl_;
   if (window < 1)
     return Status::InvalidArgument(m.path + ": window must be >= 1, got " + std::to_string(window));

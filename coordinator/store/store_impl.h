@@ -1,6 +1,8 @@
-// Internals of ResultsStore shared by its source files: results_store.cc (opening,
-// migration, transactions), store_writer.cc (what the coordinator writes) and
-// store_reader.cc (what reports read). Not for use outside coordinator/store.
+// Internals of ResultsReader and ResultsWriter shared by their source files: store_open.cc
+// (opening, migration, transactions), the writer's (store_writer.cc, store_counts.cc,
+// store_retry.cc, store_lifecycle.cc) and the reader's (store_reader.cc, store_jobs.cc,
+// store_curves.cc, store_failures.cc, store_activity.cc, store_load_sweep.cc). Not for
+// use outside coordinator/store.
 #pragma once
 
 #include <chrono>
@@ -10,7 +12,8 @@
 #include <utility>
 #include <vector>
 
-#include "coordinator/store/results_store.h"
+#include "coordinator/spec/sweep_expansion.h"
+#include "coordinator/store/results_reader.h"
 #include "coordinator/store/sqlite_handle.h"
 
 // SQL of the current time as ISO-8601 UTC with milliseconds.
@@ -36,6 +39,9 @@ inline constexpr size_t kCurveBatchRows = 100;
 inline constexpr auto kMaxTransactionAge = std::chrono::milliseconds(100);
 inline constexpr int64_t kMaxTransactionStatements = 5000;
 inline constexpr int kBusyTimeoutMs = 5000;
+// The jobs of sweep ?1 that no other sweep holds (SQL condition on sweep_jobs AS sj).
+inline constexpr char kOwnMember[] =
+    "NOT EXISTS (SELECT 1 FROM sweep_jobs AS o WHERE o.job_id = sj.job_id AND o.sweep <> ?1)";
 
 // True for a sweep state that ends a run ("done", "failed", "interrupted").
 bool IsFinalSweepState(const std::string& s);
@@ -56,9 +62,9 @@ Status BindEpisode(Stmt& s, int base, const EpisodeStats& e);
 
 }  // namespace store
 
-struct ResultsStore::Impl {
-  store::Db db;  // first: destroyed after every statement below
-  Mode mode = Mode::kReadOnly;
+struct ResultsReader::Impl {
+  store::Db db;           // first: destroyed after every statement below
+  bool writable = false;  // opened by ResultsWriter
   std::string path;
   bool snapshot = false;  // opened immutable
   int version = 0;        // the file's schema version
@@ -73,7 +79,7 @@ struct ResultsStore::Impl {
   std::chrono::steady_clock::time_point txn_start;
   int64_t txn_statements = 0;
 
-  // Cached statements (read-write mode).
+  // Cached statements (a writer's).
   store::Stmt begin, commit, rollback;
   store::Stmt job_assigned, delete_curve, job_key, curve_one, curve_batch, job_done, job_retry,
       job_failed, worker_seen, worker_set_aside, save_checkpoint, drop_checkpoint;
@@ -166,7 +172,7 @@ struct ResultsStore::Impl {
 };
 
 template <typename F>
-Status ResultsStore::Impl::InTransaction(F&& body) {
+Status ResultsReader::Impl::InTransaction(F&& body) {
   STORE_RETURN_IF_ERROR(RequireWritable());
   STORE_RETURN_IF_ERROR(Commit());
   STORE_RETURN_IF_ERROR(Begin());

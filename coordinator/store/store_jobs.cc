@@ -1,19 +1,19 @@
-// ResultsStore: jobs one at a time or listed, for the dashboard's pages.
+// ResultsReader: jobs one at a time or listed, for the dashboard's pages.
 #include <cstdlib>
 #include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "coordinator/store/results_store.h"
+#include "coordinator/store/results_reader.h"
 #include "coordinator/store/sqlite_handle.h"
 #include "coordinator/store/store_impl.h"
 
 namespace dpw {
 
-StatusOr<std::vector<JobListing>> ResultsStore::ListJobs(const std::string& sweep,
-                                                         std::optional<JobState> state,
-                                                         int64_t limit) {
+StatusOr<std::vector<JobListing>> ResultsReader::ListJobs(const std::string& sweep,
+                                                          std::optional<JobState> state,
+                                                          int64_t limit) {
   Impl& m = *impl_;
   STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
   STORE_ASSIGN_OR_RETURN(
@@ -72,7 +72,7 @@ Status ReadJobState(const std::string& path, const store::Stmt& s, StoredJob* ou
 
 }  // namespace
 
-StatusOr<StoredJob> ResultsStore::Impl::StoredState(const std::string& id) {
+StatusOr<StoredJob> ResultsReader::Impl::StoredState(const std::string& id) {
   STORE_ASSIGN_OR_RETURN(s, db.Prepare(JobStateSelect(version, "jobs AS j") + "WHERE j.id = ?1"));
   STORE_RETURN_IF_ERROR(s.BindText(1, id));
   STORE_ASSIGN_OR_RETURN(row, s.Step());
@@ -82,8 +82,8 @@ StatusOr<StoredJob> ResultsStore::Impl::StoredState(const std::string& id) {
   return out;
 }
 
-Status ResultsStore::VisitSweepJobStates(const std::string& sweep,
-                                         const std::function<Status(const StoredJob&)>& visit) {
+Status ResultsReader::VisitSweepJobStates(const std::string& sweep,
+                                          const std::function<Status(const StoredJob&)>& visit) {
   Impl& m = *impl_;
   STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
   STORE_ASSIGN_OR_RETURN(
@@ -101,7 +101,7 @@ Status ResultsStore::VisitSweepJobStates(const std::string& sweep,
   return Status::Ok();
 }
 
-StatusOr<std::optional<JobDetail>> ResultsStore::GetJob(const std::string& id) {
+StatusOr<std::optional<JobDetail>> ResultsReader::GetJob(const std::string& id) {
   Impl& m = *impl_;
   STORE_ASSIGN_OR_RETURN(
       s, m.db.Prepare("SELECT id, seed, state, attempts, failures, COALESCE(worker, ''), "
@@ -142,7 +142,7 @@ StatusOr<std::optional<JobDetail>> ResultsStore::GetJob(const std::string& id) {
   return std::optional<JobDetail>(std::move(d));
 }
 
-StatusOr<std::vector<EpisodeStats>> ResultsStore::JobCurve(const std::string& id) {
+StatusOr<std::vector<EpisodeStats>> ResultsReader::JobCurve(const std::string& id) {
   Impl& m = *impl_;
   STORE_ASSIGN_OR_RETURN(
       s, m.db.Prepare("SELECT c.episode, c.train_return, c.test_return, c.steps, c.n_states, "

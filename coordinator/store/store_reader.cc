@@ -1,4 +1,4 @@
-// ResultsStore: what reports read (sweeps, jobs, checkpoints, results, curves).
+// ResultsReader: what reports read (sweeps, jobs, checkpoints, results, curves).
 #include <algorithm>
 #include <chrono>
 #include <cinttypes>
@@ -11,7 +11,7 @@
 #include <utility>
 
 #include "common/job_id.h"
-#include "coordinator/store/results_store.h"
+#include "coordinator/store/results_reader.h"
 #include "coordinator/store/schema.h"
 #include "coordinator/store/sqlite_handle.h"
 #include "coordinator/store/store_impl.h"
@@ -67,7 +67,7 @@ SweepRecord ReadSweep(const Stmt& s) {
 
 }  // namespace
 
-StatusOr<std::optional<SweepRecord>> ResultsStore::GetSweep(const std::string& name) {
+StatusOr<std::optional<SweepRecord>> ResultsReader::GetSweep(const std::string& name) {
   STORE_ASSIGN_OR_RETURN(s, impl_->db.Prepare("SELECT " + SweepColumns(impl_->version) +
                                               " FROM sweeps WHERE name = ?1"));
   STORE_RETURN_IF_ERROR(s.BindText(1, name));
@@ -79,7 +79,7 @@ StatusOr<std::optional<SweepRecord>> ResultsStore::GetSweep(const std::string& n
   return std::optional<SweepRecord>(std::move(r));
 }
 
-StatusOr<std::vector<SweepRecord>> ResultsStore::ListSweeps() {
+StatusOr<std::vector<SweepRecord>> ResultsReader::ListSweeps() {
   STORE_ASSIGN_OR_RETURN(s, impl_->db.Prepare("SELECT " + SweepColumns(impl_->version) +
                                               " FROM sweeps ORDER BY created_at, rowid"));
   std::vector<SweepRecord> out;
@@ -93,17 +93,17 @@ StatusOr<std::vector<SweepRecord>> ResultsStore::ListSweeps() {
   return out;
 }
 
-StatusOr<std::vector<StoredJob>> ResultsStore::LoadSweepJobs(
+StatusOr<std::vector<StoredJob>> ResultsReader::LoadSweepJobs(
     const std::string& sweep,
     const std::function<const TaskSchema*(const std::string&)>& schema_of) {
   return LoadMembers(sweep, &schema_of);
 }
 
-StatusOr<std::vector<StoredJob>> ResultsStore::LoadSweepJobStates(const std::string& sweep) {
+StatusOr<std::vector<StoredJob>> ResultsReader::LoadSweepJobStates(const std::string& sweep) {
   return LoadMembers(sweep, nullptr);
 }
 
-StatusOr<std::vector<StoredJob>> ResultsStore::LoadMembers(
+StatusOr<std::vector<StoredJob>> ResultsReader::LoadMembers(
     const std::string& sweep,
     const std::function<const TaskSchema*(const std::string&)>* schema_of) {
   Impl& m = *impl_;
@@ -151,7 +151,7 @@ StatusOr<std::vector<StoredJob>> ResultsStore::LoadMembers(
 
 // --- checkpoints ---
 
-StatusOr<std::optional<StoredCheckpoint>> ResultsStore::LoadCheckpoint(const std::string& id) {
+StatusOr<std::optional<StoredCheckpoint>> ResultsReader::LoadCheckpoint(const std::string& id) {
   Impl& m = *impl_;
   if (m.version < 3) return std::optional<StoredCheckpoint>();
   STORE_ASSIGN_OR_RETURN(
@@ -167,7 +167,7 @@ StatusOr<std::optional<StoredCheckpoint>> ResultsStore::LoadCheckpoint(const std
   return std::optional<StoredCheckpoint>(std::move(c));
 }
 
-StatusOr<int64_t> ResultsStore::CheckpointCount(const std::string& sweep) {
+StatusOr<int64_t> ResultsReader::CheckpointCount(const std::string& sweep) {
   Impl& m = *impl_;
   if (m.version < 3) return int64_t{0};
   // From the few checkpoints to their jobs and memberships (CROSS JOIN keeps that order:
@@ -183,9 +183,9 @@ StatusOr<int64_t> ResultsStore::CheckpointCount(const std::string& sweep) {
 
 // --- queries ---
 
-StatusOr<int64_t> ResultsStore::DataVersion() { return impl_->db.QueryInt("PRAGMA data_version"); }
+StatusOr<int64_t> ResultsReader::DataVersion() { return impl_->db.QueryInt("PRAGMA data_version"); }
 
-StatusOr<SweepProgress> ResultsStore::Progress(const std::string& sweep) {
+StatusOr<SweepProgress> ResultsReader::Progress(const std::string& sweep) {
   Impl& m = *impl_;
   STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
   if (m.version >= 7) {  // the writer's counts: one row
@@ -235,7 +235,8 @@ StatusOr<SweepProgress> ResultsStore::Progress(const std::string& sweep) {
   return p;
 }
 
-StatusOr<std::vector<CellCurve>> ResultsStore::CellCurves(const std::string& sweep, Metric metric) {
+StatusOr<std::vector<CellCurve>> ResultsReader::CellCurves(const std::string& sweep,
+                                                           Metric metric) {
   Impl& m = *impl_;
   STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
   // The cells in first-membership order.
@@ -298,8 +299,8 @@ StatusOr<std::vector<CellCurve>> ResultsStore::CellCurves(const std::string& swe
   return out;
 }
 
-StatusOr<std::vector<JobValue>> ResultsStore::JobValues(const std::string& sweep,
-                                                        const ValueRule& rule) {
+StatusOr<std::vector<JobValue>> ResultsReader::JobValues(const std::string& sweep,
+                                                         const ValueRule& rule) {
   Impl& m = *impl_;
   if (rule.at_episode < 0 && rule.last < 1)
     return Status::InvalidArgument(m.path + ": last must be >= 1, got " +
@@ -367,8 +368,8 @@ StatusOr<std::vector<JobValue>> ResultsStore::JobValues(const std::string& sweep
   return out;
 }
 
-Status ResultsStore::ExportCurves(const std::string& sweep,
-                                  const std::function<Status(const ExportRow&)>& row) {
+Status ResultsReader::ExportCurves(const std::string& sweep,
+                                   const std::function<Status(const ExportRow&)>& row) {
   Impl& m = *impl_;
   STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
   STORE_ASSIGN_OR_RETURN(

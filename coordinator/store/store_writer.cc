@@ -1,4 +1,4 @@
-// ResultsStore: what the coordinator writes (sweeps, memberships, the hot path).
+// ResultsWriter: what the coordinator writes (sweeps, memberships, the hot path).
 #include <unistd.h>
 
 #include <algorithm>
@@ -14,11 +14,11 @@
 #include <utility>
 
 #include "common/job_id.h"
-#include "coordinator/store/results_store.h"
+#include "coordinator/stats/student_t.h"
+#include "coordinator/store/results_writer.h"
 #include "coordinator/store/schema.h"
 #include "coordinator/store/sqlite_handle.h"
 #include "coordinator/store/store_impl.h"
-#include "coordinator/stats/student_t.h"
 
 namespace dpw {
 
@@ -39,7 +39,7 @@ using store::Stmt;
 
 // --- sweeps and their jobs ---
 
-Status ResultsStore::PutSweep(const SweepRecord& sweep) {
+Status ResultsWriter::PutSweep(const SweepRecord& sweep) {
   Impl& m = *impl_;
   if (sweep.name.empty()) return Status::InvalidArgument(m.path + ": sweep name is empty");
   return m.InTransaction([&]() -> Status {
@@ -74,7 +74,7 @@ Status ResultsStore::PutSweep(const SweepRecord& sweep) {
   });
 }
 
-Status ResultsStore::SetSweepState(const std::string& name, const std::string& state) {
+Status ResultsWriter::SetSweepState(const std::string& name, const std::string& state) {
   Impl& m = *impl_;
   if (state != "running" && !IsFinalSweepState(state))
     return Status::InvalidArgument(m.path + ": sweep state '" + state +
@@ -93,7 +93,7 @@ Status ResultsStore::SetSweepState(const std::string& name, const std::string& s
   });
 }
 
-Status ResultsStore::ClaimSweep(const std::string& name) {
+Status ResultsWriter::ClaimSweep(const std::string& name) {
   Impl& m = *impl_;
   char host[256] = {};
   if (gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
@@ -187,7 +187,7 @@ StatusOr<Inserted> InsertJob(const Db& db, JobInserts& ins, const std::string& s
 
 }  // namespace
 
-StatusOr<int64_t> ResultsStore::Impl::NextPosition(const std::string& sweep) {
+StatusOr<int64_t> ResultsReader::Impl::NextPosition(const std::string& sweep) {
   STORE_ASSIGN_OR_RETURN(
       q, db.Prepare("SELECT COALESCE(MAX(position) + 1, 0) FROM sweep_jobs WHERE sweep = ?1"));
   STORE_RETURN_IF_ERROR(q.BindText(1, sweep));
@@ -196,7 +196,7 @@ StatusOr<int64_t> ResultsStore::Impl::NextPosition(const std::string& sweep) {
   return q.Int(0);
 }
 
-Status ResultsStore::AddSweepJobs(const std::string& sweep, const std::vector<NewJob>& jobs) {
+Status ResultsWriter::AddSweepJobs(const std::string& sweep, const std::vector<NewJob>& jobs) {
   Impl& m = *impl_;
   return m.InTransaction([&]() -> Status {
     STORE_RETURN_IF_ERROR(m.RequireSweep(sweep));
@@ -220,9 +220,9 @@ Status ResultsStore::AddSweepJobs(const std::string& sweep, const std::vector<Ne
   });
 }
 
-Status ResultsStore::Impl::AddMembers(const std::string& sweep, const SweepExpansion& jobs,
-                                      const std::vector<uint64_t>& indexes, bool append,
-                                      std::vector<NewMember>* added) {
+Status ResultsReader::Impl::AddMembers(const std::string& sweep, const SweepExpansion& jobs,
+                                       const std::vector<uint64_t>& indexes, bool append,
+                                       std::vector<NewMember>* added) {
   STORE_RETURN_IF_ERROR(RequireSweep(sweep));
   int64_t position = 0;
   if (append) {
@@ -268,16 +268,16 @@ Status ResultsStore::Impl::AddMembers(const std::string& sweep, const SweepExpan
   return Status::Ok();
 }
 
-Status ResultsStore::AddSweepJobs(const std::string& sweep, const SweepExpansion& jobs) {
+Status ResultsWriter::AddSweepJobs(const std::string& sweep, const SweepExpansion& jobs) {
   std::vector<uint64_t> all(jobs.size());
   std::iota(all.begin(), all.end(), uint64_t{0});
   return impl_->InTransaction(
       [&]() { return impl_->AddMembers(sweep, jobs, all, /*append=*/true, nullptr); });
 }
 
-Status ResultsStore::AddSweepJobsAt(const std::string& sweep, const SweepExpansion& jobs,
-                                    const std::vector<uint64_t>& indexes,
-                                    std::vector<NewMember>* added) {
+Status ResultsWriter::AddSweepJobsAt(const std::string& sweep, const SweepExpansion& jobs,
+                                     const std::vector<uint64_t>& indexes,
+                                     std::vector<NewMember>* added) {
   Impl& m = *impl_;
   for (size_t k = 0; k < indexes.size(); ++k) {
     if (indexes[k] >= jobs.size() || (k > 0 && indexes[k] <= indexes[k - 1]))
@@ -292,8 +292,8 @@ Status ResultsStore::AddSweepJobsAt(const std::string& sweep, const SweepExpansi
 
 // --- the hot path ---
 
-Status ResultsStore::JobAssigned(const std::string& id, int64_t attempt, const std::string& worker,
-                                 int64_t keep_below) {
+Status ResultsWriter::JobAssigned(const std::string& id, int64_t attempt, const std::string& worker,
+                                  int64_t keep_below) {
   Impl& m = *impl_;
   STORE_RETURN_IF_ERROR(m.Begin());
   STORE_RETURN_IF_ERROR(m.CountState(id, JobState::kRunning));
@@ -307,7 +307,7 @@ Status ResultsStore::JobAssigned(const std::string& id, int64_t attempt, const s
   return attempt > 1 ? m.DeleteCurve(id, keep_below) : Status::Ok();
 }
 
-Status ResultsStore::AppendCurve(const std::string& id, const EpisodeStats* rows, size_t n) {
+Status ResultsWriter::AppendCurve(const std::string& id, const EpisodeStats* rows, size_t n) {
   Impl& m = *impl_;
   if (n == 0) return Status::Ok();
   STORE_RETURN_IF_ERROR(m.Begin());
@@ -345,7 +345,7 @@ Status ResultsStore::AppendCurve(const std::string& id, const EpisodeStats* rows
   return m.CountEpisodes(id, static_cast<int64_t>(n));
 }
 
-Status ResultsStore::JobDone(const std::string& id, uint64_t digest, double cpu_seconds) {
+Status ResultsWriter::JobDone(const std::string& id, uint64_t digest, double cpu_seconds) {
   Impl& m = *impl_;
   STORE_RETURN_IF_ERROR(m.Begin());
   char hex[17];
@@ -358,8 +358,8 @@ Status ResultsStore::JobDone(const std::string& id, uint64_t digest, double cpu_
   return m.DeleteCheckpoint(id);  // a done job resumes from nothing
 }
 
-Status ResultsStore::JobRetry(const std::string& id, int64_t failures, const std::string& error,
-                              int64_t keep_below) {
+Status ResultsWriter::JobRetry(const std::string& id, int64_t failures, const std::string& error,
+                               int64_t keep_below) {
   Impl& m = *impl_;
   STORE_RETURN_IF_ERROR(m.Begin());
   STORE_RETURN_IF_ERROR(m.RecordFailure(id, failures, error));
@@ -372,8 +372,8 @@ Status ResultsStore::JobRetry(const std::string& id, int64_t failures, const std
   return m.DeleteCurve(id, keep_below);
 }
 
-Status ResultsStore::JobFailed(const std::string& id, int64_t failures, const std::string& error,
-                               int64_t keep_below) {
+Status ResultsWriter::JobFailed(const std::string& id, int64_t failures, const std::string& error,
+                                int64_t keep_below) {
   Impl& m = *impl_;
   STORE_RETURN_IF_ERROR(m.Begin());
   STORE_RETURN_IF_ERROR(m.RecordFailure(id, failures, error));
@@ -385,8 +385,8 @@ Status ResultsStore::JobFailed(const std::string& id, int64_t failures, const st
   return m.DeleteCurve(id, keep_below);  // the last attempt's rows were never verified
 }
 
-Status ResultsStore::SaveCheckpoint(const std::string& id, int64_t next_episode,
-                                    uint64_t digest_state, const std::vector<uint8_t>& record) {
+Status ResultsWriter::SaveCheckpoint(const std::string& id, int64_t next_episode,
+                                     uint64_t digest_state, const std::vector<uint8_t>& record) {
   Impl& m = *impl_;
   if (next_episode <= 0)
     return Status::InvalidArgument("job " + id + ": a checkpoint at episode " +
@@ -404,13 +404,13 @@ Status ResultsStore::SaveCheckpoint(const std::string& id, int64_t next_episode,
   return st;
 }
 
-Status ResultsStore::DropCheckpoint(const std::string& id) {
+Status ResultsWriter::DropCheckpoint(const std::string& id) {
   Impl& m = *impl_;
   STORE_RETURN_IF_ERROR(m.Begin());
   return m.DeleteCheckpoint(id);
 }
 
-Status ResultsStore::WorkerSeen(const WorkerRecord& w) {
+Status ResultsWriter::WorkerSeen(const WorkerRecord& w) {
   Impl& m = *impl_;
   STORE_RETURN_IF_ERROR(m.Begin());
   Stmt& s = m.worker_seen;
@@ -425,7 +425,7 @@ Status ResultsStore::WorkerSeen(const WorkerRecord& w) {
   return st;
 }
 
-Status ResultsStore::WorkerJobsDone(const std::string& id, int64_t n) {
+Status ResultsWriter::WorkerJobsDone(const std::string& id, int64_t n) {
   Impl& m = *impl_;
   STORE_RETURN_IF_ERROR(m.Begin());
   Stmt& s = m.worker_jobs_done;
@@ -436,7 +436,7 @@ Status ResultsStore::WorkerJobsDone(const std::string& id, int64_t n) {
   return st;
 }
 
-Status ResultsStore::WorkerLeft(const std::string& id) {
+Status ResultsWriter::WorkerLeft(const std::string& id) {
   Impl& m = *impl_;
   STORE_RETURN_IF_ERROR(m.Begin());
   Stmt& s = m.worker_left;
@@ -446,14 +446,14 @@ Status ResultsStore::WorkerLeft(const std::string& id) {
   return st;
 }
 
-Status ResultsStore::JobStarted(const std::string& id) {
+Status ResultsWriter::JobStarted(const std::string& id) {
   Impl& m = *impl_;
   STORE_RETURN_IF_ERROR(m.Begin());
   STORE_RETURN_IF_ERROR(m.job_started.BindText(1, id));
   return m.UpdateJob(m.job_started, id);
 }
 
-Status ResultsStore::WorkerSetAside(const std::string& id, const std::string& why) {
+Status ResultsWriter::WorkerSetAside(const std::string& id, const std::string& why) {
   Impl& m = *impl_;
   STORE_RETURN_IF_ERROR(m.Begin());
   Stmt& s = m.worker_set_aside;
@@ -464,12 +464,9 @@ Status ResultsStore::WorkerSetAside(const std::string& id, const std::string& wh
   return st;
 }
 
-Status ResultsStore::Flush() {
-  if (impl_->mode != Mode::kReadWrite) return Status::Ok();
-  return impl_->Commit();
-}
+Status ResultsWriter::Flush() { return impl_->Commit(); }
 
-Status ResultsStore::MaybeFlush() {
+Status ResultsWriter::MaybeFlush() {
   Impl& m = *impl_;
   if (!m.claimed.empty()) {
     const auto now = std::chrono::steady_clock::now();

@@ -46,7 +46,7 @@ class CompareTest : public ::testing::Test {
   }
 
   TempDir dir_;
-  std::unique_ptr<ResultsStore> store_;
+  std::unique_ptr<ResultsWriter> store_;
 };
 
 TEST_F(CompareTest, FindsAKnownDifferenceAndItsSign) {
@@ -229,7 +229,7 @@ TEST_F(CompareTest, Formats) {
 }
 
 // Runs WriteTrend; returns its output, or "error: …".
-std::string RunTrend(ResultsStore& store, Metric metric, int64_t window,
+std::string RunTrend(ResultsReader& store, Metric metric, int64_t window,
                      ReportFormat format = ReportFormat::kTable) {
   char* buf = nullptr;
   size_t size = 0;

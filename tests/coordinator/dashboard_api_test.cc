@@ -18,13 +18,13 @@ using nlohmann::json;
 using store_test::SyntheticSweep;
 using store_test::TempDir;
 
-std::unique_ptr<ResultsStore> OpenFresh(const std::string& path) {
-  auto s = ResultsStore::Open(path, ResultsStore::Mode::kReadWrite);
+std::unique_ptr<ResultsWriter> OpenFresh(const std::string& path) {
+  auto s = ResultsWriter::Open(path);
   EXPECT_TRUE(s.ok()) << s.status().message();
   return s.ok() ? std::move(s).value() : nullptr;
 }
 
-void ExpectCurvesOf(ResultsStore& store, Api& api, const std::string& sweep, Metric metric) {
+void ExpectCurvesOf(ResultsReader& store, Api& api, const std::string& sweep, Metric metric) {
   const std::string name = metric == Metric::kTest ? "test" : "train";
   const Reply r = api.Handle("/api/sweeps/" + sweep + "/curves", {{"metric", name}});
   ASSERT_EQ(r.status, 200) << r.body;
@@ -121,7 +121,7 @@ TEST(DashboardApiTest, OneComputationForAllClientsUntilTheDbChanges) {
 }
 
 // Finishes `job` of sweep "r": `episodes` curve rows, then done.
-void FinishJob(ResultsStore& store, const std::string& job, int64_t episodes) {
+void FinishJob(ResultsWriter& store, const std::string& job, int64_t episodes) {
   std::vector<EpisodeStats> rows;
   for (int64_t e = 0; e < episodes; ++e) rows.push_back(store_test::Ep(e, 1.0, NAN));
   ASSERT_TRUE(store.JobAssigned(job, 1, "w").ok());

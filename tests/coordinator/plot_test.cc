@@ -63,7 +63,7 @@ class PlotTest : public ::testing::Test {
   }
   TempDir dir_;
   std::string db_;
-  std::unique_ptr<ResultsStore> store_;
+  std::unique_ptr<ResultsWriter> store_;
 };
 
 TEST(LayoutPlot, QuickstartGridIsVariantRowsByInitColumns) {

@@ -73,7 +73,7 @@ class ReportTest : public ::testing::Test {
     return out;
   }
   TempDir dir_;
-  std::unique_ptr<ResultsStore> store_;
+  std::unique_ptr<ResultsWriter> store_;
 };
 
 TEST_F(ReportTest, ExportHasTheSweepAndEveryParameterInSchemaOrder) {

@@ -1,4 +1,4 @@
-// ResultsStore::CellResults against the cell_final view's SELECT: the same cells in the
+// ResultsReader::CellResults against the cell_final view's SELECT: the same cells in the
 // same order with the same numbers (to 1e-12 relative: the order of summation is free),
 // on sweeps with shared, done, failed, running and pending jobs, a done job without rows,
 // jobs with and without test returns, windows below and above the jobs' episodes,
@@ -53,7 +53,7 @@ void ExpectClose(double got, const Cell& want, double if_null, const std::string
 
 // Checks CellResults(`sweep`, `window`) against the view's SELECT with that window.
 // Returns the results (empty on a failure).
-std::vector<CellResult> ExpectSameAsView(ResultsStore& store, RawDb& db, const std::string& sweep,
+std::vector<CellResult> ExpectSameAsView(ResultsReader& store, RawDb& db, const std::string& sweep,
                                          int64_t window) {
   const std::string at = "sweep " + sweep + ", window " + std::to_string(window);
   const std::string cols =
@@ -132,7 +132,7 @@ class StoreCellResults : public ::testing::Test {
 
   TempDir dir_;
   std::string path_;
-  std::unique_ptr<ResultsStore> store_;
+  std::unique_ptr<ResultsWriter> store_;
 };
 
 TEST_F(StoreCellResults, EqualTheViewOnMixedSweeps) {
@@ -268,7 +268,7 @@ TEST_F(StoreCellResults, EqualTheViewOnMixedSweeps) {
     EXPECT_EQ(rb[1].params.at("init"), ParamValue(int64_t{1}));  // a's first λ = 0.5 job
   }
   // A read-only connection gives the same.
-  auto reader = OpenOrDie(path_, ResultsStore::Mode::kReadOnly);
+  auto reader = OpenReaderOrDie(path_);
   ASSERT_NE(reader, nullptr);
   ExpectSameAsView(*reader, db, "b", 20);
   EXPECT_EQ(store_->CellResults("nope").status().code(), Status::Code::kNotFound);

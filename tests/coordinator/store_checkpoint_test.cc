@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "coordinator/store/results_store.h"
+#include "coordinator/store/results_writer.h"
 #include "coordinator/store/schema.h"
 #include "coordinator/store/sqlite_handle.h"
 #include "tests/coordinator/store_test_util.h"
@@ -16,6 +16,7 @@ using store_test::Ep;
 using store_test::MakeNewJob;
 using store_test::MakeSweep;
 using store_test::OpenOrDie;
+using store_test::OpenReaderOrDie;
 using store_test::RawDb;
 using store_test::TempDir;
 
@@ -79,7 +80,7 @@ TEST(StoreMigrationV3, AVersionTwoDbWithJobsIsReadOnlyWithoutResumePointsThenMig
         "PRAGMA user_version = 2;");
   }
   {
-    auto ro = OpenOrDie(path, ResultsStore::Mode::kReadOnly);
+    auto ro = OpenReaderOrDie(path);
     ASSERT_NE(ro, nullptr);
     auto states = ro->LoadSweepJobStates("s");
     ASSERT_TRUE(states.ok()) << states.status().message();
@@ -126,7 +127,7 @@ class StoreCheckpoints : public ::testing::Test {
 
   TempDir dir_;
   std::string path_;
-  std::unique_ptr<ResultsStore> store_;
+  std::unique_ptr<ResultsWriter> store_;
   std::vector<NewJob> jobs_;
   std::string id_;
   std::vector<uint8_t> record_ = {0, 1, 2, 250, 0, 7};  // NUL bytes included

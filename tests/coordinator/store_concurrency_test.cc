@@ -15,7 +15,7 @@
 #include <cstring>
 #include <thread>
 
-#include "coordinator/store/results_store.h"
+#include "coordinator/store/results_writer.h"
 #include "tests/coordinator/store_test_util.h"
 
 namespace dpw {
@@ -25,9 +25,9 @@ using store_test::Ep;
 using store_test::MakeNewJob;
 using store_test::MakeSweep;
 using store_test::OpenOrDie;
+using store_test::OpenReaderOrDie;
 using store_test::RawDb;
 using store_test::TempDir;
-using Mode = ResultsStore::Mode;
 
 TEST(StoreConcurrency, ReadersNeverFailWhileTheWriterCommits) {
   TempDir dir;
@@ -40,7 +40,7 @@ TEST(StoreConcurrency, ReadersNeverFailWhileTheWriterCommits) {
     jobs.push_back(MakeNewJob({{"lambda", j % 2 ? 0.5 : 0.0}}, j / 2, kEpisodes));
   ASSERT_TRUE(writer->PutSweep(MakeSweep("s", kJobs)).ok());
   ASSERT_TRUE(writer->AddSweepJobs("s", jobs).ok());
-  auto reader = OpenOrDie(path, Mode::kReadOnly);
+  auto reader = OpenReaderOrDie(path);
   ASSERT_NE(reader, nullptr);
 
   std::atomic<bool> writing{true};
@@ -120,7 +120,7 @@ bool WriteAll(int fd, const std::string& line) {
     WriteAll(report_fd, "E " + why + "\n");
     _exit(1);
   };
-  auto opened = ResultsStore::Open(path, Mode::kReadWrite);
+  auto opened = ResultsWriter::Open(path);
   if (!opened.ok()) fail(opened.status().message());
   auto store = std::move(opened).value();
   Status st = store->PutSweep(MakeSweep("crash", 1));

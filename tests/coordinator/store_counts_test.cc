@@ -9,7 +9,7 @@
 
 #include "coordinator/spec/sweep_expansion.h"
 #include "coordinator/spec/sweep_spec.h"
-#include "coordinator/store/results_store.h"
+#include "coordinator/store/results_writer.h"
 #include "coordinator/store/schema.h"
 #include "coordinator/store/sqlite_handle.h"
 #include "envs/task_registry.h"
@@ -23,6 +23,7 @@ using store_test::Ep;
 using store_test::MakeNewJob;
 using store_test::MakeSweep;
 using store_test::OpenOrDie;
+using store_test::OpenReaderOrDie;
 using store_test::RawDb;
 using store_test::TempDir;
 
@@ -92,7 +93,7 @@ class StoreCounts : public ::testing::Test {
   }
   TempDir dir_;
   std::string path_;
-  std::unique_ptr<ResultsStore> store_;
+  std::unique_ptr<ResultsWriter> store_;
   std::vector<NewJob> a_, b_;
 };
 
@@ -286,7 +287,7 @@ TEST(StoreMigrationV7, CountsAreFilledFromTheJobs) {
   }
   { ASSERT_NE(OpenOrDie(path), nullptr); }  // migrates
   ExpectCountsMatchScan(path, "old");
-  auto ro = OpenOrDie(path, ResultsStore::Mode::kReadOnly);
+  auto ro = OpenReaderOrDie(path);
   ASSERT_NE(ro, nullptr);
   auto p = ro->Progress("old");
   ASSERT_TRUE(p.ok());

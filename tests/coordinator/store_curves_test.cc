@@ -1,4 +1,4 @@
-// ResultsStore::MeanCurves against the curve_stats view (CellCurves): the same cells in
+// ResultsReader::MeanCurves against the curve_stats view (CellCurves): the same cells in
 // the same order, the same points, the same numbers up to the order of summation.
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 namespace dpw::store_test {
 namespace {
 
-void ExpectSameCurves(ResultsStore& store, const std::string& sweep, Metric metric) {
+void ExpectSameCurves(ResultsReader& store, const std::string& sweep, Metric metric) {
   auto view = store.CellCurves(sweep, metric);
   auto fast = store.MeanCurves(sweep, metric);
   ASSERT_TRUE(view.ok()) << view.status().message();
@@ -36,8 +36,8 @@ void ExpectSameCurves(ResultsStore& store, const std::string& sweep, Metric metr
 }
 
 // A fresh DB in a temporary directory.
-std::unique_ptr<ResultsStore> OpenFresh(const TempDir& dir) {
-  auto s = ResultsStore::Open(dir.File("r.db"), ResultsStore::Mode::kReadWrite);
+std::unique_ptr<ResultsWriter> OpenFresh(const TempDir& dir) {
+  auto s = ResultsWriter::Open(dir.File("r.db"));
   EXPECT_TRUE(s.ok()) << s.status().message();
   return s.ok() ? std::move(s).value() : nullptr;
 }

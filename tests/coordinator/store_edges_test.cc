@@ -10,7 +10,7 @@
 #include <random>
 #include <thread>
 
-#include "coordinator/store/results_store.h"
+#include "coordinator/store/results_writer.h"
 #include "coordinator/store/schema.h"
 #include "coordinator/store/sqlite_handle.h"
 #include "tests/coordinator/store_test_util.h"
@@ -21,12 +21,15 @@ namespace {
 using store_test::Ep;
 using store_test::MakeNewJob;
 using store_test::MakeSweep;
+using store_test::OpenExistingOrDie;
 using store_test::OpenOrDie;
+using store_test::OpenReaderOrDie;
 using store_test::RawDb;
 using store_test::ReadBytes;
 using store_test::TempDir;
 using store_test::WriteBytes;
-using Mode = ResultsStore::Mode;
+using Mode = store_test::OpenAs;
+using store_test::OpenStore;
 
 std::string ThisHost() {
   char host[256] = {};
@@ -62,7 +65,7 @@ TEST(StoreMigrationV2, VersionOneDbIsReadThenMigratedKeepingItsRows) {
   const std::string before = ReadBytes(path);
   {
     // A read-only open reads version 1 as it is, without a coordinator recorded.
-    auto ro = OpenOrDie(path, Mode::kReadOnly);
+    auto ro = OpenReaderOrDie(path);
     ASSERT_NE(ro, nullptr);
     auto s = ro->GetSweep("old");
     ASSERT_TRUE(s.ok() && *s) << s.status().message();
@@ -118,7 +121,7 @@ bool IsMalformed(const std::string& path, const std::string& msg) {
 
 // Returns the first error of opening `path` in `mode` and reading everything in it.
 Status OpenAndReadAll(const std::string& path, Mode mode) {
-  auto s = ResultsStore::Open(path, mode);
+  auto s = OpenStore(path, mode);
   if (!s.ok()) return s.status();
   auto p = (*s)->Progress("a");
   if (!p.ok()) return p.status();
@@ -138,7 +141,7 @@ TEST(StoreMalformed, TruncatedDbIsMalformedAtEverySizeAndUntouched) {
        {size_t{50}, size_t{100}, page, 2 * page, half, half + 1000, bytes.size() - page}) {
     const std::string path = dir.File("cut" + std::to_string(size) + ".db");
     WriteBytes(path, bytes.substr(0, size));
-    for (const Mode mode : {Mode::kReadOnly, Mode::kReadWrite, Mode::kReadWriteExisting}) {
+    for (const Mode mode : {Mode::kReader, Mode::kWriter, Mode::kExistingWriter}) {
       const Status st = OpenAndReadAll(path, mode);
       EXPECT_EQ(st.code(), Status::Code::kCorruption) << size << ": " << st.message();
       EXPECT_TRUE(IsMalformed(path, st.message())) << size << ": " << st.message();
@@ -157,7 +160,7 @@ TEST(StoreMalformed, GarbagePagesAreMalformedWhereRead) {
   for (size_t p = pages / 4; p < 3 * pages / 4; ++p)
     for (size_t i = 0; i < page; ++i) bytes[p * page + i] = static_cast<char>(rng() & 0xff);
   WriteBytes(path, bytes);
-  const Status st = OpenAndReadAll(path, Mode::kReadOnly);
+  const Status st = OpenAndReadAll(path, Mode::kReader);
   EXPECT_EQ(st.code(), Status::Code::kCorruption) << st.message();
   EXPECT_EQ(st.message(), path + ": database disk image is malformed");
 }
@@ -169,9 +172,8 @@ TEST(StoreMalformed, ForeignSqliteDbIsStillNotADpwsweepDb) {
     RawDb raw(path, /*read_only=*/false);
     raw.Exec("CREATE TABLE foo(x); INSERT INTO foo VALUES (1);");
   }
-  for (const Mode mode : {Mode::kReadOnly, Mode::kReadWrite, Mode::kReadWriteExisting})
-    EXPECT_EQ(ResultsStore::Open(path, mode).status().message(),
-              path + ": not a dpwsweep results DB");
+  for (const Mode mode : {Mode::kReader, Mode::kWriter, Mode::kExistingWriter})
+    EXPECT_EQ(OpenStore(path, mode).status().message(), path + ": not a dpwsweep results DB");
 }
 
 // ---------------------------------------------------------------- resume's open
@@ -179,7 +181,7 @@ TEST(StoreMalformed, ForeignSqliteDbIsStillNotADpwsweepDb) {
 TEST(StoreResumeOpen, MissingAndEmptyFilesAreRefusedUntouched) {
   TempDir dir;
   const std::string missing = dir.File("missing.db");
-  auto s = ResultsStore::Open(missing, Mode::kReadWriteExisting);
+  auto s = ResultsWriter::OpenExisting(missing);
   EXPECT_EQ(s.status().code(), Status::Code::kNotFound);
   EXPECT_EQ(s.status().message(), "no such DB: " + missing);
   EXPECT_FALSE(std::filesystem::exists(missing));
@@ -188,7 +190,7 @@ TEST(StoreResumeOpen, MissingAndEmptyFilesAreRefusedUntouched) {
   WriteBytes(empty, "");
   struct stat before;
   ASSERT_EQ(stat(empty.c_str(), &before), 0);
-  s = ResultsStore::Open(empty, Mode::kReadWriteExisting);
+  s = ResultsWriter::OpenExisting(empty);
   EXPECT_EQ(s.status().code(), Status::Code::kCorruption);
   EXPECT_EQ(s.status().message(), empty + " is empty: not a dpwsweep results DB");
   struct stat after;
@@ -205,14 +207,14 @@ TEST(StoreResumeOpen, MissingAndEmptyFilesAreRefusedUntouched) {
     raw.Exec("PRAGMA user_version = 0; VACUUM;");
   }
   const std::string blank_bytes = ReadBytes(blank);
-  EXPECT_EQ(ResultsStore::Open(blank, Mode::kReadWriteExisting).status().message(),
+  EXPECT_EQ(ResultsWriter::OpenExisting(blank).status().message(),
             blank + " is empty: not a dpwsweep results DB");
   EXPECT_EQ(ReadBytes(blank), blank_bytes);
 
   // A results DB opens as in kReadWrite; a missing path still makes one in kReadWrite.
   const std::string made = dir.File("made.db");
   { ASSERT_NE(OpenOrDie(made), nullptr); }
-  EXPECT_NE(OpenOrDie(made, Mode::kReadWriteExisting), nullptr);
+  EXPECT_NE(OpenExistingOrDie(made), nullptr);
 }
 
 // ---------------------------------------------------------------- the coordinator's claim
@@ -232,7 +234,7 @@ TEST(StoreClaim, RecordsHostPidAndAHeartbeatThatMaybeFlushRefreshesUntilFinal) {
   EXPECT_EQ(s->ClaimSweep("nope").code(), Status::Code::kNotFound);
   ASSERT_TRUE(s->ClaimSweep("a").ok());
   {
-    auto ro = OpenOrDie(path, Mode::kReadOnly);
+    auto ro = OpenReaderOrDie(path);
     auto rec = ro->GetSweep("a");
     ASSERT_TRUE(rec.ok() && *rec);
     EXPECT_EQ((*rec)->state, "running");

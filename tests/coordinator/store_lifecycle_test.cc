@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "coordinator/store/results_store.h"
+#include "coordinator/store/results_writer.h"
 #include "coordinator/store/schema.h"
 #include "coordinator/store/sqlite_handle.h"
 #include "tests/coordinator/store_test_util.h"
@@ -18,6 +18,7 @@ using store_test::Ep;
 using store_test::MakeNewJob;
 using store_test::MakeSweep;
 using store_test::OpenOrDie;
+using store_test::OpenReaderOrDie;
 using store_test::RawDb;
 using store_test::Rows;
 using store_test::TempDir;
@@ -84,7 +85,7 @@ class StoreLifecycle : public ::testing::Test {
 
   TempDir dir_;
   std::string path_;
-  std::unique_ptr<ResultsStore> store_;
+  std::unique_ptr<ResultsWriter> store_;
   std::vector<NewJob> a_, b_;
   std::map<std::string, NewJob> all_;
 };
@@ -200,7 +201,7 @@ TEST(StoreMigrationV4, JobsDoneIsRecountedAndNewColumnsAreEmpty) {
         "INSERT INTO workers(id, jobs_done) VALUES ('w', 0);");
   }
   {
-    auto ro = OpenOrDie(path, ResultsStore::Mode::kReadOnly);  // reads v3 as it is
+    auto ro = OpenReaderOrDie(path);  // reads v3 as it is
     ASSERT_NE(ro, nullptr);
     auto s = ro->GetSweep("old");
     ASSERT_TRUE(s.ok() && *s);

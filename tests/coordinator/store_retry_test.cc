@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "coordinator/store/results_store.h"
+#include "coordinator/store/results_writer.h"
 #include "tests/coordinator/store_test_util.h"
 
 namespace dpw::store_test {
@@ -15,7 +15,7 @@ namespace {
 struct Fixture {
   TempDir dir;
   std::string path = dir.File("r.db");
-  std::unique_ptr<ResultsStore> store = OpenOrDie(path);
+  std::unique_ptr<ResultsWriter> store = OpenOrDie(path);
   NewJob a = MakeNewJob({{"lambda", 0.5}}, 3, 4);
   NewJob b = MakeNewJob({{"lambda", 0.25}}, 4, 4);
 
@@ -161,7 +161,7 @@ TEST(StoreRetryTest, AVersionFiveDbGetsTheTableAndKeepsItsFailuresOnRetry) {
         "PRAGMA user_version = 5;");
   }
   {
-    auto ro = OpenOrDie(path, ResultsStore::Mode::kReadOnly);
+    auto ro = OpenReaderOrDie(path);
     ASSERT_NE(ro, nullptr);
     auto h = ro->AttemptFailures(job.id);
     ASSERT_TRUE(h.ok()) << h.status().message();

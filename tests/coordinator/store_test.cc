@@ -5,11 +5,13 @@
 #include <cmath>
 #include <random>
 #include <set>
+#include <type_traits>
+#include <utility>
 
-#include "coordinator/store/results_store.h"
+#include "coordinator/stats/student_t.h"
+#include "coordinator/store/results_writer.h"
 #include "coordinator/store/schema.h"
 #include "coordinator/store/sqlite_handle.h"
-#include "coordinator/stats/student_t.h"
 #include "tests/coordinator/store_test_util.h"
 
 namespace dpw {
@@ -19,12 +21,14 @@ using store_test::Ep;
 using store_test::MakeNewJob;
 using store_test::MakeSweep;
 using store_test::OpenOrDie;
+using store_test::OpenReaderOrDie;
 using store_test::RawDb;
 using store_test::ReadBytes;
 using store_test::Rows;
 using store_test::TempDir;
 using store_test::WriteBytes;
-using Mode = ResultsStore::Mode;
+using Mode = store_test::OpenAs;
+using store_test::OpenStore;
 
 constexpr int64_t kOurAppId = kStoreApplicationId;
 
@@ -121,7 +125,7 @@ TEST(StoreSchema, ReopenKeepsDataAndVersion) {
     ASSERT_TRUE(s->Flush().ok());
   }
   for (int round = 0; round < 2; ++round) {
-    auto s = OpenOrDie(path, round == 0 ? Mode::kReadWrite : Mode::kReadOnly);
+    auto s = store_test::OrDie(OpenStore(path, round == 0 ? Mode::kWriter : Mode::kReader));
     ASSERT_NE(s, nullptr);
     auto p = s->Progress("a");
     ASSERT_TRUE(p.ok()) << p.status().message();
@@ -333,7 +337,7 @@ TEST(StoreJobs, LoadRoundTripsJobsWithTheirStates) {
     ASSERT_TRUE(s->JobFailed(jobs[3].id, 3, "boom").ok());
     ASSERT_TRUE(s->Flush().ok());
   }
-  auto s = OpenOrDie(path, Mode::kReadOnly);
+  auto s = OpenReaderOrDie(path);
   auto loaded = s->LoadSweepJobs("a", store_test::Schema);
   ASSERT_TRUE(loaded.ok()) << loaded.status().message();
   ASSERT_EQ(loaded->size(), 4u);
@@ -375,7 +379,7 @@ TEST(StoreJobs, LoadReportsCorruptParams) {
       RawDb raw(path, /*read_only=*/false);
       raw.Exec("UPDATE jobs SET params = '" + params + "'");
     }
-    auto s = OpenOrDie(path, Mode::kReadOnly);
+    auto s = OpenReaderOrDie(path);
     auto loaded = s->LoadSweepJobs("a", store_test::Schema);
     EXPECT_EQ(loaded.status().code(), Status::Code::kCorruption) << params;
     EXPECT_NE(loaded.status().message().find(j.id), std::string::npos) << loaded.status().message();
@@ -407,7 +411,7 @@ class StoreHotPath : public ::testing::Test {
 
   TempDir dir_;
   std::string path_;
-  std::unique_ptr<ResultsStore> store_;
+  std::unique_ptr<ResultsWriter> store_;
   std::vector<NewJob> jobs_;
 };
 
@@ -645,7 +649,7 @@ TEST_F(StoreHotPath, WorkersInsertedThenUpdated) {
 }
 
 TEST_F(StoreHotPath, ReadersSeeOnlyCommittedWorkAndMaybeFlushCommitsBigTransactions) {
-  auto reader = OpenOrDie(path_, Mode::kReadOnly);
+  auto reader = OpenReaderOrDie(path_);
   ASSERT_NE(reader, nullptr);
   const std::string& id = jobs_[0].id;
   ASSERT_TRUE(store_->JobAssigned(id, 1, "w").ok());
@@ -661,11 +665,19 @@ TEST_F(StoreHotPath, ReadersSeeOnlyCommittedWorkAndMaybeFlushCommitsBigTransacti
   ASSERT_TRUE(store_->MaybeFlush().ok());
   EXPECT_EQ(reader->Progress("s")->episodes_stored, 5002);
   EXPECT_EQ(reader->Progress("s")->running, 1);
-  // Writes through a read-only store are refused.
-  EXPECT_EQ(reader->JobDone(id, 1, 1).code(), Status::Code::kInvalidArgument);
-  EXPECT_EQ(reader->PutSweep(MakeSweep("x", 1)).code(), Status::Code::kInvalidArgument);
-  EXPECT_TRUE(reader->Flush().ok());
+  // Writes through a read-only store are refused: a ResultsReader has no write method
+  // (checked when this file compiles: ReaderHasNoWrites below).
 }
+
+// True when `T` has JobDone, PutSweep and Flush (the writer's), detected without calling.
+template <typename T, typename = void>
+struct HasWrites : std::false_type {};
+template <typename T>
+struct HasWrites<T, std::void_t<decltype(std::declval<T&>().JobDone("", 1, 1.0)),
+                                decltype(std::declval<T&>().PutSweep(SweepRecord())),
+                                decltype(std::declval<T&>().Flush())>> : std::true_type {};
+static_assert(!HasWrites<ResultsReader>::value, "a reader must have no write method");
+static_assert(HasWrites<ResultsWriter>::value, "the detection must see the writer's writes");
 
 // ---------------------------------------------------------------- the views
 
@@ -757,7 +769,7 @@ class StoreViews : public ::testing::Test {
 
   TempDir dir_;
   std::string path_;
-  std::unique_ptr<ResultsStore> store_;
+  std::unique_ptr<ResultsWriter> store_;
   std::vector<std::string> ids_;
 };
 
@@ -992,9 +1004,9 @@ TEST(StoreT95, TableHoldsStudentQuantiles) {
 // ---------------------------------------------------------------- foreign files
 
 void ExpectRefused(const std::string& path, const std::string& want_message) {
-  for (const Mode mode : {Mode::kReadWrite, Mode::kReadOnly}) {
+  for (const Mode mode : {Mode::kWriter, Mode::kReader}) {
     const std::string before = ReadBytes(path);
-    auto s = ResultsStore::Open(path, mode);
+    auto s = OpenStore(path, mode);
     ASSERT_FALSE(s.ok()) << path;
     EXPECT_EQ(s.status().code(), Status::Code::kCorruption) << s.status().message();
     EXPECT_EQ(s.status().message(), want_message);
@@ -1048,9 +1060,9 @@ TEST(StoreForeignFiles, ForeignWalDbKeepsItsUncheckpointedWal) {
   ASSERT_TRUE(std::filesystem::exists(path + "-wal"));
   const std::string wal = ReadBytes(path + "-wal");
   ASSERT_FALSE(wal.empty());
-  for (const Mode mode : {Mode::kReadWrite, Mode::kReadOnly}) {
+  for (const Mode mode : {Mode::kWriter, Mode::kReader}) {
     const std::string before = ReadBytes(path);
-    auto s = ResultsStore::Open(path, mode);
+    auto s = OpenStore(path, mode);
     EXPECT_EQ(s.status().code(), Status::Code::kCorruption);
     EXPECT_EQ(s.status().message(), path + ": not a dpwsweep results DB");
     EXPECT_EQ(ReadBytes(path), before);
@@ -1073,13 +1085,13 @@ TEST(StoreForeignFiles, NewerSchemaIsRefusedUntouched) {
 TEST(StoreForeignFiles, ReadOnlyNeedsAnExistingResultsDb) {
   TempDir dir;
   const std::string missing = dir.File("missing.db");
-  auto s = ResultsStore::Open(missing, Mode::kReadOnly);
+  auto s = ResultsReader::Open(missing);
   EXPECT_EQ(s.status().code(), Status::Code::kNotFound);
   EXPECT_NE(s.status().message().find(missing), std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(missing));
   const std::string empty = dir.File("empty.db");
   WriteBytes(empty, "");
-  EXPECT_EQ(ResultsStore::Open(empty, Mode::kReadOnly).status().code(), Status::Code::kCorruption);
+  EXPECT_EQ(ResultsReader::Open(empty).status().code(), Status::Code::kCorruption);
   EXPECT_EQ(ReadBytes(empty), "");
   // A read-only open of a results DB changes none of its bytes.
   const std::string path = dir.File("r.db");
@@ -1089,7 +1101,7 @@ TEST(StoreForeignFiles, ReadOnlyNeedsAnExistingResultsDb) {
   }
   const std::string before = ReadBytes(path);
   {
-    auto r = OpenOrDie(path, Mode::kReadOnly);
+    auto r = OpenReaderOrDie(path);
     ASSERT_NE(r, nullptr);
     EXPECT_TRUE(r->ListSweeps().ok());
     EXPECT_TRUE(r->Progress("a").ok());
@@ -1099,7 +1111,7 @@ TEST(StoreForeignFiles, ReadOnlyNeedsAnExistingResultsDb) {
 
 TEST(StoreForeignFiles, MissingDirectoryIsAnError) {
   TempDir dir;
-  auto s = ResultsStore::Open(dir.File("no/such/dir/r.db"), Mode::kReadWrite);
+  auto s = ResultsWriter::Open(dir.File("no/such/dir/r.db"));
   ASSERT_FALSE(s.ok());
   EXPECT_EQ(s.status().code(), Status::Code::kIoError);
   EXPECT_NE(s.status().message().find("no/such/dir/r.db"), std::string::npos);

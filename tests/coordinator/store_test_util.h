@@ -16,7 +16,8 @@
 #include <vector>
 
 #include "common/job_id.h"
-#include "coordinator/store/results_store.h"
+#include "coordinator/store/results_reader.h"
+#include "coordinator/store/results_writer.h"
 #include "coordinator/store/schema.h"
 #include "coordinator/store/sqlite_handle.h"
 #include "envs/task_registry.h"
@@ -90,12 +91,37 @@ inline EpisodeStats Ep(int64_t episode, double train, double test = NAN, int64_t
   return e;
 }
 
-inline std::unique_ptr<ResultsStore> OpenOrDie(
-    const std::string& path, ResultsStore::Mode mode = ResultsStore::Mode::kReadWrite) {
-  auto s = ResultsStore::Open(path, mode);
+// How a test opens a DB: read-only (ResultsReader::Open), for writing (ResultsWriter::
+// Open) or for writing a DB that must exist (ResultsWriter::OpenExisting).
+enum class OpenAs { kReader, kWriter, kExistingWriter };
+
+// Opens `path` as `as`.
+inline StatusOr<std::unique_ptr<ResultsReader>> OpenStore(const std::string& path, OpenAs as) {
+  if (as == OpenAs::kReader) return ResultsReader::Open(path);
+  auto w = as == OpenAs::kWriter ? ResultsWriter::Open(path) : ResultsWriter::OpenExisting(path);
+  if (!w.ok()) return w.status();
+  return std::unique_ptr<ResultsReader>(std::move(w).value());
+}
+
+// Returns `s`'s store, or nullptr after a failed expectation naming its error.
+template <typename T>
+std::unique_ptr<T> OrDie(StatusOr<std::unique_ptr<T>> s) {
   EXPECT_TRUE(s.ok()) << s.status().message();
   if (!s.ok()) return nullptr;
   return std::move(s).value();
+}
+
+// Opens `path` for writing (creating it), or nullptr after a failed expectation.
+inline std::unique_ptr<ResultsWriter> OpenOrDie(const std::string& path) {
+  return OrDie(ResultsWriter::Open(path));
+}
+// Opens `path` read-only, or nullptr after a failed expectation.
+inline std::unique_ptr<ResultsReader> OpenReaderOrDie(const std::string& path) {
+  return OrDie(ResultsReader::Open(path));
+}
+// Opens `path`, which must be a results DB, for writing, or nullptr likewise.
+inline std::unique_ptr<ResultsWriter> OpenExistingOrDie(const std::string& path) {
+  return OrDie(ResultsWriter::OpenExisting(path));
 }
 
 // Creates a dpwsweep DB at `path` as a build of schema `version` left it (the first

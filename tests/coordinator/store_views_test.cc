@@ -71,7 +71,7 @@ class StoreViewsV5 : public ::testing::Test {
   }
   TempDir dir_;
   std::string path_;
-  std::unique_ptr<ResultsStore> store_;
+  std::unique_ptr<ResultsWriter> store_;
   std::vector<NewJob> jobs_;
 };
 

@@ -29,7 +29,7 @@ struct SyntheticSweep {
 };
 
 // Stores `sw` in `store`: cells in row-major order, λ outermost, seeds innermost.
-inline void AddSyntheticSweep(ResultsStore& store, const SyntheticSweep& sw) {
+inline void AddSyntheticSweep(ResultsWriter& store, const SyntheticSweep& sw) {
   std::vector<NewJob> jobs;
   std::vector<int64_t> inits = sw.inits.empty() ? std::vector<int64_t>{1} : sw.inits;
   for (double lambda : sw.lambdas)
@@ -76,7 +76,7 @@ struct GridSweep {
 };
 
 // Stores `sw` in `store`, every job done; returns its jobs in membership order.
-inline std::vector<NewJob> AddGridSweep(ResultsStore& store, const GridSweep& sw) {
+inline std::vector<NewJob> AddGridSweep(ResultsWriter& store, const GridSweep& sw) {
   std::vector<std::map<std::string, ParamValue>> cells = {{}};
   for (const auto& [key, values] : sw.grid) {
     std::vector<std::map<std::string, ParamValue>> next;

@@ -11,7 +11,7 @@
 #include <set>
 
 #include "coordinator/spec/sweep_spec.h"
-#include "coordinator/store/results_store.h"
+#include "coordinator/store/results_writer.h"
 #include "envs/task_registry.h"
 #include "idl/protocol.h"
 #include "worker/job/job_runner.h"
@@ -73,7 +73,7 @@ void SweepFixture::ExpectCompleteAndIdentical(const std::string& spec_path) {
   ASSERT_TRUE(spec.ok()) << spec.status().message();
   auto jobs = ExpandSweep(*spec, FindTask);
   ASSERT_TRUE(jobs.ok());
-  auto store = ResultsStore::Open(db_, ResultsStore::Mode::kReadOnly);
+  auto store = ResultsReader::Open(db_);
   ASSERT_TRUE(store.ok()) << store.status().message();
   std::map<std::string, std::vector<EpisodeStats>> got;
   Status st = (*store)->ExportCurves(spec->name, [&](const ExportRow& r) {

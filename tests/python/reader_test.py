@@ -482,7 +482,7 @@ class BadFiles(unittest.TestCase):
 class SchemaVersion(unittest.TestCase):
     def test_reader_knows_the_stores_schema(self):
         header = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
-                              "coordinator", "store", "results_store.h")
+                              "coordinator", "store", "store_types.h")
         with open(header) as f:
             m = re.search(r"kStoreSchemaVersion = (\d+);", f.read())
         self.assertIsNotNone(m, f"no kStoreSchemaVersion in {header}")

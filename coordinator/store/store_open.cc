@@ -1,5 +1,3 @@
-#include "coordinator/store/results_store.h"
-
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -17,10 +15,11 @@
 #include <utility>
 
 #include "common/job_id.h"
+#include "coordinator/stats/student_t.h"
+#include "coordinator/store/results_writer.h"
 #include "coordinator/store/schema.h"
 #include "coordinator/store/sqlite_handle.h"
 #include "coordinator/store/store_impl.h"
-#include "coordinator/stats/student_t.h"
 
 namespace dpw {
 
@@ -265,7 +264,7 @@ const char* JobStateName(JobState s) {
   return "pending";
 }
 
-Status ResultsStore::Impl::PrepareTransactions() {
+Status ResultsReader::Impl::PrepareTransactions() {
   for (auto [stmt, sql] : {std::pair<Stmt*, const char*>{&begin, "BEGIN IMMEDIATE"},
                            {&commit, "COMMIT"},
                            {&rollback, "ROLLBACK"}}) {
@@ -276,7 +275,7 @@ Status ResultsStore::Impl::PrepareTransactions() {
   return Status::Ok();
 }
 
-Status ResultsStore::Impl::PrepareHotPath() {
+Status ResultsReader::Impl::PrepareHotPath() {
   struct Item {
     Stmt* stmt;
     std::string sql;
@@ -345,12 +344,12 @@ Status ResultsStore::Impl::PrepareHotPath() {
   return Status::Ok();
 }
 
-Status ResultsStore::Impl::RequireWritable() const {
-  if (mode != Mode::kReadWrite) return Status::InvalidArgument(path + ": opened read-only");
+Status ResultsReader::Impl::RequireWritable() const {
+  if (!writable) return Status::InvalidArgument(path + ": opened read-only");
   return Status::Ok();
 }
 
-Status ResultsStore::Impl::Begin() {
+Status ResultsReader::Impl::Begin() {
   if (in_txn) return Status::Ok();
   STORE_RETURN_IF_ERROR(RequireWritable());
   STORE_RETURN_IF_ERROR(begin.Run());
@@ -361,7 +360,7 @@ Status ResultsStore::Impl::Begin() {
   return Status::Ok();
 }
 
-Status ResultsStore::Impl::Commit() {
+Status ResultsReader::Impl::Commit() {
   if (!in_txn) return Status::Ok();
   if (!count_deltas.empty() || !worker_done.empty()) STORE_RETURN_IF_ERROR(WriteCounts());
   Status st = commit.Run();
@@ -371,7 +370,7 @@ Status ResultsStore::Impl::Commit() {
   return st;
 }
 
-void ResultsStore::Impl::Rollback() {
+void ResultsReader::Impl::Rollback() {
   in_txn = false;
   ForgetCounts();
   if (!db.autocommit()) {
@@ -380,7 +379,7 @@ void ResultsStore::Impl::Rollback() {
   }
 }
 
-Status ResultsStore::Impl::UpdateJob(Stmt& s, const std::string& id) {
+Status ResultsReader::Impl::UpdateJob(Stmt& s, const std::string& id) {
   Status st = s.Run();
   Counted();
   if (!st.ok()) return st;
@@ -389,7 +388,7 @@ Status ResultsStore::Impl::UpdateJob(Stmt& s, const std::string& id) {
   return Status::Ok();
 }
 
-Status ResultsStore::Impl::DeleteCurve(const std::string& id, int64_t from) {
+Status ResultsReader::Impl::DeleteCurve(const std::string& id, int64_t from) {
   STORE_RETURN_IF_ERROR(delete_curve.BindText(1, id));
   STORE_RETURN_IF_ERROR(delete_curve.BindInt(2, from));
   Status st = delete_curve.Run();
@@ -400,14 +399,14 @@ Status ResultsStore::Impl::DeleteCurve(const std::string& id, int64_t from) {
   return DeleteCheckpoint(id);
 }
 
-Status ResultsStore::Impl::DeleteCheckpoint(const std::string& id) {
+Status ResultsReader::Impl::DeleteCheckpoint(const std::string& id) {
   STORE_RETURN_IF_ERROR(drop_checkpoint.BindText(1, id));
   Status st = drop_checkpoint.Run();
   Counted();
   return st;
 }
 
-Status ResultsStore::Impl::RequireSweep(const std::string& name) {
+Status ResultsReader::Impl::RequireSweep(const std::string& name) {
   STORE_ASSIGN_OR_RETURN(s, db.Prepare("SELECT 1 FROM sweeps WHERE name = ?1"));
   STORE_RETURN_IF_ERROR(s.BindText(1, name));
   ResetOnExit reset(s);
@@ -416,7 +415,7 @@ Status ResultsStore::Impl::RequireSweep(const std::string& name) {
   return Status::Ok();
 }
 
-Status ResultsStore::Impl::Beat() {
+Status ResultsReader::Impl::Beat() {
   last_beat = std::chrono::steady_clock::now();
   const bool own = !in_txn;
   STORE_RETURN_IF_ERROR(Begin());
@@ -429,21 +428,63 @@ Status ResultsStore::Impl::Beat() {
 
 // --- open ---
 
-ResultsStore::ResultsStore(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+ResultsReader::ResultsReader(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 
-ResultsStore::~ResultsStore() {
+ResultsReader::~ResultsReader() = default;
+
+ResultsWriter::ResultsWriter(std::unique_ptr<Impl> impl) : ResultsReader(std::move(impl)) {}
+
+ResultsWriter::~ResultsWriter() {
   if (impl_ && impl_->in_txn) (void)impl_->Commit();
 }
 
-StatusOr<std::unique_ptr<ResultsStore>> ResultsStore::Open(const std::string& path, Mode mode) {
-  const bool must_exist = mode == Mode::kReadWriteExisting;
-  if (must_exist) mode = Mode::kReadWrite;
-  const bool rw = mode == Mode::kReadWrite;
+StatusOr<std::unique_ptr<ResultsReader>> ResultsReader::Open(const std::string& path) {
+  struct stat sb;
+  if (stat(path.c_str(), &sb) != 0) {
+    if (errno == ENOENT) return Status::NotFound(path + ": no such file");
+    return Status::IoError(path + ": " + std::strerror(errno));
+  }
+  auto impl = std::make_unique<Impl>();
+  impl->path = path;
+  auto ro = OpenReadOnly(path, /*immutable=*/false);
+  if (!ro.ok()) return ro.status();
+  auto facts = ReadFacts(*ro);
+  if (!facts.ok() && NeedsImmutable(path, facts.status())) {
+    // A WAL DB on a read-only file system without its -shm (and with no WAL content to
+    // miss): read the file as an immutable snapshot.
+    ro = OpenReadOnly(path, /*immutable=*/true);
+    if (!ro.ok()) return ro.status();
+    impl->snapshot = true;
+    facts = ReadFacts(*ro);
+  }
+  if (!facts.ok()) return Unreadable(path, facts.status());
+  STORE_RETURN_IF_ERROR(CheckFacts(path, *facts));
+  impl->version = static_cast<int>(facts->user_version);
+  if (facts->objects == 0) return Status::Corruption(path + ": not a dpwsweep results DB");
+  if (facts->user_version < kStoreSchemaOldestReadable)
+    return Status::Corruption(path + ": schema version " + std::to_string(facts->user_version) +
+                              " is older than this build's (" +
+                              std::to_string(kStoreSchemaVersion) +
+                              "); open it read-write once to upgrade it");
+  STORE_RETURN_IF_ERROR(MapForReading(*ro));
+  impl->db = std::move(ro).value();
+  return std::unique_ptr<ResultsReader>(new ResultsReader(std::move(impl)));
+}
+
+StatusOr<std::unique_ptr<ResultsWriter>> ResultsWriter::Open(const std::string& path) {
+  return OpenWritable(path, /*must_exist=*/false);
+}
+
+StatusOr<std::unique_ptr<ResultsWriter>> ResultsWriter::OpenExisting(const std::string& path) {
+  return OpenWritable(path, /*must_exist=*/true);
+}
+
+StatusOr<std::unique_ptr<ResultsWriter>> ResultsWriter::OpenWritable(const std::string& path,
+                                                                     bool must_exist) {
   struct stat sb;
   const bool exists = stat(path.c_str(), &sb) == 0;
-  if (!exists && (errno != ENOENT || !rw || must_exist)) {
-    if (errno == ENOENT)
-      return Status::NotFound(must_exist ? "no such DB: " + path : path + ": no such file");
+  if (!exists && (errno != ENOENT || must_exist)) {
+    if (errno == ENOENT) return Status::NotFound("no such DB: " + path);
     return Status::IoError(path + ": " + std::strerror(errno));
   }
   if (must_exist && sb.st_size == 0)
@@ -452,36 +493,16 @@ StatusOr<std::unique_ptr<ResultsStore>> ResultsStore::Open(const std::string& pa
   // back a hot journal nor checkpoints a WAL on close): a foreign or newer file stays
   // untouched.
   auto impl = std::make_unique<Impl>();
-  impl->mode = mode;
+  impl->writable = true;
   impl->path = path;
   if (exists) {
     auto ro = OpenReadOnly(path, /*immutable=*/false);
     if (!ro.ok()) return ro.status();
     auto facts = ReadFacts(*ro);
-    if (!facts.ok() && !rw && NeedsImmutable(path, facts.status())) {
-      // A WAL DB on a read-only file system without its -shm (and with no WAL content to
-      // miss): read the file as an immutable snapshot.
-      ro = OpenReadOnly(path, /*immutable=*/true);
-      if (!ro.ok()) return ro.status();
-      impl->snapshot = true;
-      facts = ReadFacts(*ro);
-    }
     if (!facts.ok()) return Unreadable(path, facts.status());
     STORE_RETURN_IF_ERROR(CheckFacts(path, *facts));
     if (must_exist && facts->objects == 0)
       return Status::Corruption(path + " is empty: not a dpwsweep results DB");
-    impl->version = static_cast<int>(facts->user_version);
-    if (!rw) {
-      if (facts->objects == 0) return Status::Corruption(path + ": not a dpwsweep results DB");
-      if (facts->user_version < kStoreSchemaOldestReadable)
-        return Status::Corruption(path + ": schema version " + std::to_string(facts->user_version) +
-                                  " is older than this build's (" +
-                                  std::to_string(kStoreSchemaVersion) +
-                                  "); open it read-write once to upgrade it");
-      STORE_RETURN_IF_ERROR(MapForReading(*ro));
-      impl->db = std::move(ro).value();
-      return std::unique_ptr<ResultsStore>(new ResultsStore(std::move(impl)));
-    }
   }
   impl->version = kStoreSchemaVersion;
 
@@ -512,9 +533,9 @@ StatusOr<std::unique_ptr<ResultsStore>> ResultsStore::Open(const std::string& pa
   });
   if (!st.ok()) return st;
   STORE_RETURN_IF_ERROR(impl->PrepareHotPath());
-  return std::unique_ptr<ResultsStore>(new ResultsStore(std::move(impl)));
+  return std::unique_ptr<ResultsWriter>(new ResultsWriter(std::move(impl)));
 }
 
-bool ResultsStore::snapshot() const { return impl_->snapshot; }
+bool ResultsReader::snapshot() const { return impl_->snapshot; }
 
 }  // namespace dpw
