@@ -16,7 +16,6 @@
 #include "coordinator/spec/sweep_sample.h"
 #include "coordinator/analysis/failure_list.h"
 #include "coordinator/analysis/report.h"
-#include "envs/task_registry.h"
 
 namespace dpw::cli {
 namespace {

@@ -9,7 +9,6 @@
 #include "coordinator/analysis/text_format.h"
 #include "coordinator/commands/commands.h"
 #include "coordinator/commands/lifecycle.h"
-#include "envs/task_registry.h"
 
 namespace dpw::cli {
 namespace {
