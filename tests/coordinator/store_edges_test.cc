@@ -211,7 +211,7 @@ TEST(StoreResumeOpen, MissingAndEmptyFilesAreRefusedUntouched) {
             blank + " is empty: not a dpwsweep results DB");
   EXPECT_EQ(ReadBytes(blank), blank_bytes);
 
-  // A results DB opens as in kReadWrite; a missing path still makes one in kReadWrite.
+  // A results DB opens as with Open(); a missing path still makes one with Open().
   const std::string made = dir.File("made.db");
   { ASSERT_NE(OpenOrDie(made), nullptr); }
   EXPECT_NE(OpenExistingOrDie(made), nullptr);
