@@ -1,13 +1,16 @@
 # store: the SQLite results DB (docs/design.md §8) — all of the project's SQL.
 add_library(dpw_store
-  results_store.cc
+  store_open.cc
+  store_activity.cc
   store_counts.cc
   store_curves.cc
+  store_failures.cc
   store_jobs.cc
+  store_lifecycle.cc
+  store_load_sweep.cc
   store_reader.cc
   store_retry.cc
   store_writer.cc
-  store_lifecycle.cc
   schema.cc
   sqlite_handle.cc
 )

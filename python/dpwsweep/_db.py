@@ -520,7 +520,7 @@ def _check_window(name: str, v) -> None:
 
 def _cell_stats(x: List[float], t95: Dict[int, float]):
     """Returns (mean, stddev, ci95) of a cell's job values, summed in their order, as
-    `results` gives them (ResultsStore::CellResults: stats.view_stats, the cell_final
+    `results` gives them (ResultsReader::CellResults: stats.view_stats, the cell_final
     view's numbers): stddev and ci95 0 with one value, None with none."""
     s = _stats.view_stats(x, t95)
     if s.n == 1:

@@ -1,8 +1,8 @@
 """The SQL this package runs: read-only SELECTs over the tables of store schema v1–v7
-(coordinator/store/results_store.h, kStoreSchemaVersion; v6's and v7's tables are not read).
+(coordinator/store/store_types.h, kStoreSchemaVersion; v6's and v7's tables are not read).
 
 The per-job values are the expressions of coordinator/store/schema.cc (FinalMeanExpr,
-FinalTestExpr) and ResultsStore::JobValues, so that they are the CLI's numbers to the bit.
+FinalTestExpr) and ResultsReader::JobValues, so that they are the CLI's numbers to the bit.
 Parameters are read from the JSON columns jobs.params and sweep_jobs.cell, never from the
 views, so that the reader does not depend on a view's column list.
 """
@@ -53,7 +53,7 @@ CURVE_ROWS = (
 
 
 def job_value(metric: str, at_episode) -> str:
-    """Returns the SQL of one job's compared value (ResultsStore::JobValues): the return at
+    """Returns the SQL of one job's compared value (ResultsReader::JobValues): the return at
     episode :n (at_episode given), the mean train_return of the last :n episodes, or the
     mean of the last :n recorded test returns (NULL when fewer)."""
     col = "test_return" if metric == "test" else "train_return"

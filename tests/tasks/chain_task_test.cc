@@ -181,7 +181,7 @@ TEST(ChainTask, AWriterRecreatesViewsLackingItsParametersAndNothingElse) {
     rows_before = Dump(raw, "SELECT * FROM sweeps") + Dump(raw, "SELECT * FROM t95");
   }
   // A reader leaves the file as it is.
-  OpenOrDie(path, ResultsStore::Mode::kReadOnly).reset();
+  store_test::OpenReaderOrDie(path).reset();
   ASSERT_FALSE(Has(ViewColumns(path, "cell_final"), "goal_reward"));
   // A writer recreates the views: those of a fresh DB, the rest untouched.
   OpenOrDie(path).reset();
