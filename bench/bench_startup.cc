@@ -189,51 +189,40 @@ std::vector<Case> WorkerCases(const std::string& worker, const std::string& tag,
   return c;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+// The command line: starts per case and the programs to start.
+struct Flags {
   int runs = 15;
   std::string worker = DPW_WORKER_BIN, hello = DPW_HELLO_BIN, hello_dds = DPW_HELLO_DDS_BIN,
               baseline;
+};
+
+// Reads the flags into *f; false (after the usage line) on an unknown or incomplete one.
+bool ParseFlags(int argc, char** argv, Flags* f) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const bool has = i + 1 < argc;
     if (a == "--runs" && has) {
-      runs = std::atoi(argv[++i]);
+      f->runs = std::atoi(argv[++i]);
     } else if (a == "--worker" && has) {
-      worker = argv[++i];
+      f->worker = argv[++i];
     } else if (a == "--hello" && has) {
-      hello = argv[++i];
+      f->hello = argv[++i];
     } else if (a == "--baseline-worker" && has) {
-      baseline = argv[++i];
+      f->baseline = argv[++i];
     } else {
       std::fprintf(stderr,
                    "usage: dpw-bench-startup [--runs N] [--worker PATH] [--hello PATH] "
                    "[--baseline-worker PATH]\n");
-      return 2;
+      return false;
     }
   }
-  if (runs < 1) {
-    std::fprintf(stderr, "error: --runs must be >= 1\n");
-    return 2;
-  }
-  // Loopback only, in a domain of this run's own (no coordinator sends it jobs).
-  const std::string dds = dpw::dds::LoopbackConfig(8);
-  setenv("CYCLONEDDS_URI", dds.c_str(), 1);
-  const int domain = 1 + static_cast<int>(getpid() % 200);
+  return true;
+}
 
-  std::vector<Case> cases;
-  cases.emplace_back("libddsc-only hello", std::vector<std::string>{hello});
-  // For reference: what joining a DDS domain alone costs (an idle worker does that too).
-  cases.emplace_back("hello + one DDS participant",
-                     std::vector<std::string>{hello_dds, std::to_string(domain)});
-  for (auto& c : WorkerCases(worker, "", domain)) cases.push_back(c);
-  if (!baseline.empty())
-    for (auto& c : WorkerCases(baseline, "  [baseline]", domain)) cases.push_back(c);
-
-  const std::string load0 = LoadAverage();
+// Starts every case once a round for `runs` rounds, keeping each start's figures.
+void RunRounds(int runs, std::vector<Case>* cases) {
   for (int r = 0; r < runs; ++r) {
-    for (Case& c : cases) {
+    for (Case& c : *cases) {
       const Sample s = c.idle_server ? RunUntilServing(c.argv) : RunToEnd(c.argv);
       if (!s.ok) {
         ++c.failures;
@@ -244,21 +233,13 @@ int main(int argc, char** argv) {
       c.rss.push_back(s.rss_mib);
     }
   }
-  const std::string load1 = LoadAverage();
+}
 
-  std::printf(
-      "dpw-bench-startup: median of %d starts per case, interleaved; %ld cores, "
-      "load average %s (start) / %s (end)\n",
-      runs, sysconf(_SC_NPROCESSORS_ONLN), load0.c_str(), load1.c_str());
-  std::printf("worker: %s\n", worker.c_str());
-  if (!baseline.empty()) std::printf("baseline: %s\n", baseline.c_str());
-  std::printf("%-46s %8s %7s %8s %7s %8s %7s\n", "case", "wall ms", "x hello", "CPU ms", "x hello",
-              "RSS MiB", "x hello");
+// Prints a line per case (medians and their ratios to the first case, the floor); returns
+// the number of cases with a failed start, or -1 when the floor never ran.
+int PrintCases(const std::vector<Case>& cases, int runs) {
   const Case& h = cases[0];
-  if (h.wall.empty()) {
-    std::fprintf(stderr, "error: %s never ran\n", hello.c_str());
-    return 1;
-  }
+  if (h.wall.empty()) return -1;
   const double hw = dpw::bench::Median(h.wall), hc = dpw::bench::Median(h.cpu),
                hr = dpw::bench::Median(h.rss);
   int failed = 0;
@@ -275,6 +256,49 @@ int main(int argc, char** argv) {
     if (c.failures > 0) std::printf("   (%d of %d starts failed)", c.failures, runs);
     std::printf("\n");
     failed += c.failures > 0;
+  }
+  return failed;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Flags f;
+  if (!ParseFlags(argc, argv, &f)) return 2;
+  if (f.runs < 1) {
+    std::fprintf(stderr, "error: --runs must be >= 1\n");
+    return 2;
+  }
+  // Loopback only, in a domain of this run's own (no coordinator sends it jobs).
+  const std::string dds = dpw::dds::LoopbackConfig(8);
+  setenv("CYCLONEDDS_URI", dds.c_str(), 1);
+  const int domain = 1 + static_cast<int>(getpid() % 200);
+
+  std::vector<Case> cases;
+  cases.emplace_back("libddsc-only hello", std::vector<std::string>{f.hello});
+  // For reference: what joining a DDS domain alone costs (an idle worker does that too).
+  cases.emplace_back("hello + one DDS participant",
+                     std::vector<std::string>{f.hello_dds, std::to_string(domain)});
+  for (auto& c : WorkerCases(f.worker, "", domain)) cases.push_back(c);
+  if (!f.baseline.empty())
+    for (auto& c : WorkerCases(f.baseline, "  [baseline]", domain)) cases.push_back(c);
+
+  const std::string load0 = LoadAverage();
+  RunRounds(f.runs, &cases);
+  const std::string load1 = LoadAverage();
+
+  std::printf(
+      "dpw-bench-startup: median of %d starts per case, interleaved; %ld cores, "
+      "load average %s (start) / %s (end)\n",
+      f.runs, sysconf(_SC_NPROCESSORS_ONLN), load0.c_str(), load1.c_str());
+  std::printf("worker: %s\n", f.worker.c_str());
+  if (!f.baseline.empty()) std::printf("baseline: %s\n", f.baseline.c_str());
+  std::printf("%-46s %8s %7s %8s %7s %8s %7s\n", "case", "wall ms", "x hello", "CPU ms", "x hello",
+              "RSS MiB", "x hello");
+  const int failed = PrintCases(cases, f.runs);
+  if (failed < 0) {
+    std::fprintf(stderr, "error: %s never ran\n", f.hello.c_str());
+    return 1;
   }
   std::printf(
       "(idle worker: wall = start to its \"serving\" line, CPU and RSS = its CPU time and "

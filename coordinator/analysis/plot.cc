@@ -449,21 +449,106 @@ PlotFiles RenderFinalPlot(const std::vector<FinalPanel>& panels, const std::stri
   return f;
 }
 
-Status WritePlot(ResultsStore& store, const PlotOptions& options) {
-  const std::string& out = options.out;
+namespace {
+
+// Where a figure goes: its folder, its file name and that name without its extension.
+struct PlotTarget {
+  std::string dir, name, stem;
+};
+
+// The folder and names of --out `out`: a .png or .svg in a folder that exists.
+StatusOr<PlotTarget> TargetOf(const std::string& out) {
+  PlotTarget t;
   const size_t slash = out.rfind('/');
-  const std::string dir = slash == std::string::npos ? "."
-                          : slash == 0               ? "/"
-                                                     : out.substr(0, slash);
-  const std::string name = slash == std::string::npos ? out : out.substr(slash + 1);
-  const size_t dot = name.rfind('.');
-  const std::string ext = dot == std::string::npos ? "" : name.substr(dot);
+  t.dir = slash == std::string::npos ? "." : slash == 0 ? "/" : out.substr(0, slash);
+  t.name = slash == std::string::npos ? out : out.substr(slash + 1);
+  const size_t dot = t.name.rfind('.');
+  const std::string ext = dot == std::string::npos ? "" : t.name.substr(dot);
   if (dot == 0 || (ext != ".png" && ext != ".svg"))
     return Status::InvalidArgument("--out: '" + out + "' must end in .png or .svg");
   struct stat st;
-  if (stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
-    return Status::InvalidArgument("--out: folder '" + dir + "' does not exist");
-  const std::string stem = name.substr(0, dot);
+  if (stat(t.dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
+    return Status::InvalidArgument("--out: folder '" + t.dir + "' does not exist");
+  t.stem = t.name.substr(0, dot);
+  return t;
+}
+
+// Keeps in each curve's cell only the keys that vary across `curves` (the sweep too, with
+// several sweeps): those make the cells. Fails when --by names a key that does not vary;
+// notes it when the default, λ, does not.
+Status KeepVariedKeys(const std::vector<std::string>& sweeps, const std::string& by,
+                      const PlotOptions& options, std::vector<CellCurve>* curves) {
+  const bool several = sweeps.size() > 1;
+  std::vector<std::map<std::string, ParamValue>> keyed;
+  for (const auto& c : *curves)
+    keyed.push_back(several ? WithSweep(c.params.empty() ? c.cell : c.params, c.sweep)
+                            : (c.params.empty() ? c.cell : c.params));
+  std::vector<const std::map<std::string, ParamValue>*> ptrs, grid;
+  for (const auto& k : keyed) ptrs.push_back(&k);
+  for (const auto& c : *curves) grid.push_back(&c.cell);
+  const std::vector<std::string> varied = VariedKeys(ptrs, grid, options.keys.spec);
+  if (std::find(varied.begin(), varied.end(), by) == varied.end()) {
+    std::string list;
+    for (const auto& v : varied) list += (list.empty() ? "" : ", ") + v;
+    const std::string where = SweepsText(sweeps);
+    if (!options.by.empty())
+      return Status::InvalidArgument("--by " + by + ": " + by + " does not vary in " + where +
+                                     (list.empty() ? "" : "; plot by one of: " + list));
+    if (!list.empty())
+      std::fprintf(
+          stderr,
+          "note: λ does not vary in %s; plot --by KEY (one of: %s) draws a line per value\n",
+          where.c_str(), list.c_str());
+  }
+  for (size_t i = 0; i < curves->size(); ++i) {
+    std::map<std::string, ParamValue> cell;
+    for (const auto& k : varied)
+      if (auto it = keyed[i].find(k); it != keyed[i].end()) cell.emplace(k, it->second);
+    (*curves)[i].cell = std::move(cell);
+  }
+  return Status::Ok();
+}
+
+// Writes `files` under temporary names in the figure's folder, runs `gnuplot` there on
+// them and renames the data, the script and the figure once it drew one.
+Status Draw(const std::string& gnuplot, const PlotTarget& t, const PlotFiles& files) {
+  auto in_dir = [&](const std::string& n) { return t.dir + "/" + n; };
+  PartialFile data(in_dir(t.stem + ".dat")), script(in_dir(t.stem + ".gp")), figure(in_dir(t.name));
+  Status s = WriteFile(data.temp(), files.data);
+  if (s.ok()) s = WriteFile(script.temp(), files.script);
+  if (!s.ok()) return s;
+  std::string output;
+  auto rc =
+      RunIn(t.dir,
+            {gnuplot, "-e",
+             "datafile = " + Quote1(data.temp_name()) + "; outfile = " + Quote1(figure.temp_name()),
+             script.temp_name()},
+            &output);
+  if (!rc.ok() || *rc != 0) {
+    if (!rc.ok()) return rc.status();
+    std::string why = LastLine(output);
+    if (*rc == 127 && why.empty()) why = "cannot execute " + gnuplot;
+    return Status::Internal(gnuplot + " failed (exit status " + std::to_string(*rc) + ") on " +
+                            t.stem + ".gp" + (why.empty() ? "" : ": " + why));
+  }
+  struct stat st;
+  if (stat(figure.temp().c_str(), &st) != 0 || st.st_size == 0)
+    return Status::Internal(gnuplot + " wrote no figure (" + LastLine(output) + ")");
+  if (!output.empty()) {
+    // Warnings of a successful run (e.g. an empty data block), passed on.
+    std::fprintf(stderr, "warning: gnuplot: %s\n", LastLine(output).c_str());
+  }
+  for (PartialFile* f : {&data, &script, &figure}) {
+    if (Status c = f->Commit(); !c.ok()) return c;
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Status WritePlot(ResultsStore& store, const PlotOptions& options) {
+  auto target = TargetOf(options.out);
+  if (!target.ok()) return target.status();
   const std::string gnuplot = FindProgram(options.gnuplot);
   if (gnuplot.empty())
     return Status::IoError(options.gnuplot +
@@ -473,14 +558,14 @@ Status WritePlot(ResultsStore& store, const PlotOptions& options) {
   const std::vector<std::string> sweeps =
       options.sweeps.empty() ? std::vector<std::string>{options.sweep} : options.sweeps;
   const std::string by = options.by.empty() ? "lambda" : options.by;
-  const bool several = sweeps.size() > 1;
   const bool sampled = std::find(options.keys.sampled.begin(), options.keys.sampled.end(), by) !=
                        options.keys.sampled.end();
+  const std::string data_name = target->stem + ".dat";
   PlotFiles files;
   if (sampled) {
     auto panels = FinalPanels(store, sweeps, by, options);
     if (!panels.ok()) return panels.status();
-    if (!panels->empty()) files = RenderFinalPlot(*panels, by, options, stem + ".dat", name);
+    if (!panels->empty()) files = RenderFinalPlot(*panels, by, options, data_name, target->name);
   }
   if (files.script.empty()) {
     std::vector<CellCurve> curves;
@@ -498,68 +583,11 @@ Status WritePlot(ResultsStore& store, const PlotOptions& options) {
       }
       for (auto& cc : *c) curves.push_back(std::move(cc));
     }
-    // The keys that vary across every curve (sweep too, with several) make the cells.
-    std::vector<std::map<std::string, ParamValue>> keyed;
-    for (const auto& c : curves)
-      keyed.push_back(several ? WithSweep(c.params.empty() ? c.cell : c.params, c.sweep)
-                              : (c.params.empty() ? c.cell : c.params));
-    std::vector<const std::map<std::string, ParamValue>*> ptrs, grid;
-    for (const auto& k : keyed) ptrs.push_back(&k);
-    for (const auto& c : curves) grid.push_back(&c.cell);
-    const std::vector<std::string> varied = VariedKeys(ptrs, grid, options.keys.spec);
-    if (std::find(varied.begin(), varied.end(), by) == varied.end()) {
-      std::string list;
-      for (const auto& v : varied) list += (list.empty() ? "" : ", ") + v;
-      const std::string where = SweepsText(sweeps);
-      if (!options.by.empty())
-        return Status::InvalidArgument("--by " + by + ": " + by + " does not vary in " + where +
-                                       (list.empty() ? "" : "; plot by one of: " + list));
-      if (!list.empty())
-        std::fprintf(
-            stderr,
-            "note: λ does not vary in %s; plot --by KEY (one of: %s) draws a line per value\n",
-            where.c_str(), list.c_str());
-    }
-    for (size_t i = 0; i < curves.size(); ++i) {
-      std::map<std::string, ParamValue> cell;
-      for (const auto& k : varied)
-        if (auto it = keyed[i].find(k); it != keyed[i].end()) cell.emplace(k, it->second);
-      curves[i].cell = std::move(cell);
-    }
+    if (Status s = KeepVariedKeys(sweeps, by, options, &curves); !s.ok()) return s;
     const PlotLayout layout = LayoutPlot(curves, by);
-    files = RenderPlot(curves, layout, options, stem + ".dat", name);
+    files = RenderPlot(curves, layout, options, data_name, target->name);
   }
-
-  // Everything under temporary names in the figure's folder, renamed once gnuplot is done.
-  auto in_dir = [&](const std::string& n) { return dir + "/" + n; };
-  PartialFile data(in_dir(stem + ".dat")), script(in_dir(stem + ".gp")), figure(in_dir(name));
-  Status s = WriteFile(data.temp(), files.data);
-  if (s.ok()) s = WriteFile(script.temp(), files.script);
-  if (!s.ok()) return s;
-  std::string output;
-  auto rc =
-      RunIn(dir,
-            {gnuplot, "-e",
-             "datafile = " + Quote1(data.temp_name()) + "; outfile = " + Quote1(figure.temp_name()),
-             script.temp_name()},
-            &output);
-  if (!rc.ok() || *rc != 0) {
-    if (!rc.ok()) return rc.status();
-    std::string why = LastLine(output);
-    if (*rc == 127 && why.empty()) why = "cannot execute " + gnuplot;
-    return Status::Internal(gnuplot + " failed (exit status " + std::to_string(*rc) + ") on " +
-                            stem + ".gp" + (why.empty() ? "" : ": " + why));
-  }
-  if (stat(figure.temp().c_str(), &st) != 0 || st.st_size == 0)
-    return Status::Internal(gnuplot + " wrote no figure (" + LastLine(output) + ")");
-  if (!output.empty()) {
-    // Warnings of a successful run (e.g. an empty data block), passed on.
-    std::fprintf(stderr, "warning: gnuplot: %s\n", LastLine(output).c_str());
-  }
-  for (PartialFile* f : {&data, &script, &figure}) {
-    if (Status c = f->Commit(); !c.ok()) return c;
-  }
-  return Status::Ok();
+  return Draw(gnuplot, *target, files);
 }
 
 }  // namespace dpw

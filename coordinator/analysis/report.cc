@@ -41,6 +41,71 @@ std::string WindowText(int64_t window, const std::set<int64_t>& episodes) {
   return "the last " + std::to_string(window) + " episodes";
 }
 
+// The keys of `all` that are not `varied` and hold the same value in every cell, as
+// "k=v, ..." (empty when none or no cells).
+std::string FixedText(const std::vector<CellResult>& cells, const std::vector<std::string>& all,
+                      const std::vector<std::string>& varied) {
+  std::string fixed;
+  if (cells.empty()) return fixed;
+  for (const auto& k : all) {
+    if (std::find(varied.begin(), varied.end(), k) != varied.end()) continue;
+    auto it = cells[0].params.find(k);
+    if (it == cells[0].params.end()) continue;
+    // Only values the same in every cell (not those that follow a varied key).
+    const bool same = std::all_of(cells.begin(), cells.end(), [&](const CellResult& c) {
+      auto o = c.params.find(k);
+      return o != c.params.end() && o->second == it->second;
+    });
+    if (!same) continue;
+    fixed += (fixed.empty() ? "" : ", ") + k + "=" + ParamValueToDisplayString(it->second);
+  }
+  return fixed;
+}
+
+// Appends the results table's columns to `t`: the sweep, the varied keys (text), every
+// parameter (data), the seeds and the final and test returns.
+void AddResultColumns(bool several, const std::vector<std::string>& varied,
+                      const std::vector<std::string>& all, bool any_test, Table* t) {
+  using F = TableColumn::Forms;
+  t->columns.push_back({kSweepKey, several ? F::kAll : F::kDataOnly});
+  for (const auto& k : varied)
+    if (k != kSweepKey) t->columns.push_back({k, F::kTextOnly});
+  for (const auto& k : all) t->columns.push_back({k, F::kDataOnly});
+  t->columns.push_back({"seeds_done", F::kAll, "seeds", true});
+  t->columns.push_back({"final_window", F::kDataOnly});
+  t->columns.push_back({"final", F::kTextOnly, "final return", true});
+  for (const char* n : {"final_mean", "final_stddev", "final_ci95", "test_n", "test_mean",
+                        "test_stddev", "test_ci95"})
+    t->columns.push_back({n, F::kDataOnly});
+  if (any_test) t->columns.push_back({"test", F::kTextOnly, "test return", true});
+}
+
+// The row of cell `c` (its keys as in `keyed`) under the columns of AddResultColumns.
+std::vector<TableValue> ResultRow(const CellResult& c,
+                                  const std::map<std::string, ParamValue>& keyed,
+                                  const std::vector<std::string>& varied,
+                                  const std::vector<std::string>& all, int64_t window,
+                                  bool any_test) {
+  const double nan = std::nan("");
+  std::vector<TableValue> row;
+  row.push_back(c.sweep);
+  for (const auto& k : varied)
+    if (k != kSweepKey) row.push_back(ValueOf(keyed, k));
+  for (const auto& k : all) row.push_back(ValueOf(c.params, k));
+  row.push_back(c.seeds_done);
+  row.push_back(c.episodes > 0 ? TableValue(std::min(window, c.episodes)) : TableValue());
+  row.push_back(MeanCi(c.seeds_done, c.mean, c.ci95));
+  row.push_back(c.mean);
+  row.push_back(c.stddev);
+  row.push_back(c.ci95);
+  row.push_back(c.n_test);
+  row.push_back(c.n_test > 0 ? c.mean_test : nan);
+  row.push_back(c.n_test > 0 ? c.stddev_test : nan);
+  row.push_back(c.n_test > 0 ? c.ci95_test : nan);
+  if (any_test) row.push_back(MeanCi(c.n_test, c.mean_test, c.ci95_test));
+  return row;
+}
+
 }  // namespace
 
 StatusOr<Table> ResultsTable(ResultsStore& store, const ReportOptions& options) {
@@ -66,60 +131,16 @@ StatusOr<Table> ResultsTable(ResultsStore& store, const ReportOptions& options) 
   const std::vector<std::string> varied = VariedKeys(keyed_ptrs, grid, options.keys.spec);
   const std::vector<std::string> all = AllKeys(params, options.keys.params);
 
-  using F = TableColumn::Forms;
   Table t;
   const std::string window = WindowText(options.window, episodes);
   t.notes.push_back(SweepsText(options.sweeps) +
                     ": final return = each job's mean train return over " + window +
                     "; mean ± 95% CI (Student t) over the done seeds");
-  if (!cells.empty()) {
-    std::string fixed;
-    for (const auto& k : all) {
-      if (std::find(varied.begin(), varied.end(), k) != varied.end()) continue;
-      auto it = cells[0].params.find(k);
-      if (it == cells[0].params.end()) continue;
-      // Only values the same in every cell (not those that follow a varied key).
-      const bool same = std::all_of(cells.begin(), cells.end(), [&](const CellResult& c) {
-        auto o = c.params.find(k);
-        return o != c.params.end() && o->second == it->second;
-      });
-      if (!same) continue;
-      fixed += (fixed.empty() ? "" : ", ") + k + "=" + ParamValueToDisplayString(it->second);
-    }
-    if (!fixed.empty()) t.notes.push_back("fixed: " + fixed);
-  }
-  t.columns.push_back({kSweepKey, several ? F::kAll : F::kDataOnly});
-  for (const auto& k : varied)
-    if (k != kSweepKey) t.columns.push_back({k, F::kTextOnly});
-  for (const auto& k : all) t.columns.push_back({k, F::kDataOnly});
-  t.columns.push_back({"seeds_done", F::kAll, "seeds", true});
-  t.columns.push_back({"final_window", F::kDataOnly});
-  t.columns.push_back({"final", F::kTextOnly, "final return", true});
-  for (const char* n : {"final_mean", "final_stddev", "final_ci95", "test_n", "test_mean",
-                        "test_stddev", "test_ci95"})
-    t.columns.push_back({n, F::kDataOnly});
-  if (any_test) t.columns.push_back({"test", F::kTextOnly, "test return", true});
-  const double nan = std::nan("");
-  for (size_t i = 0; i < cells.size(); ++i) {
-    const CellResult& c = cells[i];
-    std::vector<TableValue> row;
-    row.push_back(c.sweep);
-    for (const auto& k : varied)
-      if (k != kSweepKey) row.push_back(ValueOf(keyed[i], k));
-    for (const auto& k : all) row.push_back(ValueOf(c.params, k));
-    row.push_back(c.seeds_done);
-    row.push_back(c.episodes > 0 ? TableValue(std::min(options.window, c.episodes)) : TableValue());
-    row.push_back(MeanCi(c.seeds_done, c.mean, c.ci95));
-    row.push_back(c.mean);
-    row.push_back(c.stddev);
-    row.push_back(c.ci95);
-    row.push_back(c.n_test);
-    row.push_back(c.n_test > 0 ? c.mean_test : nan);
-    row.push_back(c.n_test > 0 ? c.stddev_test : nan);
-    row.push_back(c.n_test > 0 ? c.ci95_test : nan);
-    if (any_test) row.push_back(MeanCi(c.n_test, c.mean_test, c.ci95_test));
-    t.rows.push_back(std::move(row));
-  }
+  if (const std::string fixed = FixedText(cells, all, varied); !fixed.empty())
+    t.notes.push_back("fixed: " + fixed);
+  AddResultColumns(several, varied, all, any_test, &t);
+  for (size_t i = 0; i < cells.size(); ++i)
+    t.rows.push_back(ResultRow(cells[i], keyed[i], varied, all, options.window, any_test));
   t.empty_note = "(no finished jobs yet)";
   t.rows_name = "cells";
   t.meta = {{"sweep", SweepsJson(options.sweeps)},

@@ -90,47 +90,8 @@ class SweepRunner::Loop {
   }
 
   StatusOr<SweepOutcome> Go(const std::atomic<bool>& stop, const SweepExpansion* given) {
-    if (given) {
-      expansion_ = given;
-      index_.emplace(*given);
-      uint64_t members = 0;
-      Status visited = store_.VisitSweepJobStates(sweep_, [&](const StoredJob& j) -> Status {
-        ++members;
-        const auto i = index_->Find(j.id);
-        const bool open = j.state != JobState::kDone && j.state != JobState::kFailed;
-        if (!i && open) {  // added by a later spec whose text was not stored (a crash)
-          auto job = RebuildFromStore(j.id);
-          if (!job.ok()) return job.status();
-          loaded_[j.id] = std::move(job).value();
-        }
-        scheduler_.AddJob(j.id,
-                          i      ? given->CellJob(*i / given->seeds()).episodes
-                          : open ? loaded_.at(j.id).episodes
-                                 : 1,
-                          PhaseOf(j.state), j.attempts, j.failures, j.resume_at, j.resume_digest);
-        return Status::Ok();
-      });
-      if (!visited.ok()) return visited;
-      // A sweep recorded while it runs holds a prefix of its jobs in id order (RecordSome).
-      record_next_ = opt_.record_jobs && members < given->size() ? members : given->size();
-      if (recording()) {
-        // Said only when it takes more than the first batch.
-        record_told_ = given->size() - record_next_ > kFirstRecordBatch;
-        if (record_told_)
-          spdlog::info("sweep {}: recording {} job(s) while it runs", sweep_,
-                       given->size() - record_next_);
-        if (Status st = RecordSome(kFirstRecordBatch, kRecordBusyS); !st.ok()) return st;
-      }
-    } else {
-      auto jobs = store_.LoadSweepJobs(sweep_, FindTask);
-      if (!jobs.ok()) return jobs.status();
-      for (auto& j : *jobs) {
-        scheduler_.AddJob(j.id, j.job.episodes, PhaseOf(j.state), j.attempts, j.failures,
-                          j.resume_at, j.resume_digest);
-        if (j.state != JobState::kDone && j.state != JobState::kFailed)
-          loaded_[j.id] = std::move(j.job);
-      }
-    }
+    if (Status loaded = given ? LoadFromExpansion(*given) : LoadFromStore(); !loaded.ok())
+      return loaded;
     SweepOutcome out;
     out.total = scheduler_.counts().total();
     if (scheduler_.finished() && !recording()) return Finish(out, t0_, false);
@@ -149,63 +110,7 @@ class SweepRunner::Loop {
         spdlog::warn("{}", hb.message());
         heartbeat_warned = true;
       }
-      EdgeEvents ev;
-      // While jobs are still to be recorded and no worker is there to serve, recording is
-      // all there is to do: the wait is only a poll.
-      const bool only_recording = recording() && scheduler_.live_slots() == 0;
-      Status st = edge_->Wait(only_recording ? 0.0 : 0.05, &ev);
-      if (!st.ok()) return st;
-      const double now = Now();
-      st = Apply(ev, now);
-      if (!st.ok()) return st;
-      if (Clock::now() - last_tick > std::chrono::milliseconds(250)) {
-        last_tick = Clock::now();
-        for (const auto& e : scheduler_.CheckTimeouts(now)) {
-          if (Status s = Record(e); !s.ok()) return s;
-          // Best effort: a worker that cannot be told keeps a stale attempt, whose
-          // results are ignored.
-          if (Status s = edge_->Cancel(e.worker_id, e.job_id); !s.ok())
-            spdlog::debug("cancelling job {} on {}: {}", e.job_id, e.worker_id, s.message());
-        }
-        std::vector<SchedulerEvent> given_up;
-        for (const auto& a : scheduler_.DueResends(now, &given_up))
-          if (Status s = Send(a); !s.ok()) return s;
-        for (const auto& e : given_up) {
-          spdlog::warn("job {}: {}; reassigning", e.job_id, e.error);
-          if (Status s = Record(e); !s.ok()) return s;
-        }
-        for (const auto& [worker, why] : scheduler_.TakeSetAside()) {
-          spdlog::warn("worker {} set aside: {}; it gets no more jobs from this coordinator",
-                       worker, why);
-          if (Status s = store_.WorkerSetAside(worker, why); !s.ok()) return s;
-        }
-        if (opt_.local_workers > 0 && local_.Reap() == 0 &&
-            scheduler_.live_workers() == scheduler_.set_aside_workers())
-          return Status::Internal("every local worker exited; see their errors above");
-      }
-      // Recording keeps kRecordAhead jobs ready in short batches, also goes on when no
-      // result came for a whole wait, and in long batches while no worker serves: a long
-      // batch on every turn would hold back the workers' next assignments.
-      if (recording() && (only_recording || scheduler_.counts().pending < kRecordAhead ||
-                          (ev.chunks.empty() && ev.ends.empty()))) {
-        if (Status s = RecordSome(record_batch_, only_recording ? kRecordIdleS : kRecordBusyS);
-            !s.ok())
-          return s;
-      }
-      // A coordinator that resumes after a crash may reuse attempt numbers it never
-      // committed; results carry the assigning coordinator's id, so they cannot mix.
-      for (const auto& a : scheduler_.Assign(now)) {
-        if (Status s = store_.JobAssigned(a.job_id, a.attempt, a.worker_id, a.first_episode);
-            !s.ok())
-          return s;
-        if (a.first_episode > 0)
-          spdlog::info("job {} attempt {} starts at episode {} (checkpoint)", a.job_id, a.attempt,
-                       a.first_episode);
-        if (Status s = Send(a); !s.ok()) return s;
-      }
-      edge_->FlushAssignments();
-      if (Status s = store_.MaybeFlush(); !s.ok()) return s;
-      progress_.Update(Snapshot());
+      if (Status st = Turn(&last_tick); !st.ok()) return st;
     }
     if (stop.load()) {
       if (Status s = Drain(); !s.ok()) return s;
@@ -214,6 +119,125 @@ class SweepRunner::Loop {
   }
 
  private:
+  // Gives the scheduler the sweep's members, each computed from `given` (a member the
+  // spec lacks is rebuilt from its row), and records the first jobs of a sweep recorded
+  // while it runs.
+  Status LoadFromExpansion(const SweepExpansion& given) {
+    expansion_ = &given;
+    index_.emplace(given);
+    uint64_t members = 0;
+    Status visited = store_.VisitSweepJobStates(sweep_, [&](const StoredJob& j) -> Status {
+      ++members;
+      const auto i = index_->Find(j.id);
+      const bool open = j.state != JobState::kDone && j.state != JobState::kFailed;
+      if (!i && open) {  // added by a later spec whose text was not stored (a crash)
+        auto job = RebuildFromStore(j.id);
+        if (!job.ok()) return job.status();
+        loaded_[j.id] = std::move(job).value();
+      }
+      scheduler_.AddJob(j.id,
+                        i      ? given.CellJob(*i / given.seeds()).episodes
+                        : open ? loaded_.at(j.id).episodes
+                               : 1,
+                        PhaseOf(j.state), j.attempts, j.failures, j.resume_at, j.resume_digest);
+      return Status::Ok();
+    });
+    if (!visited.ok()) return visited;
+    // A sweep recorded while it runs holds a prefix of its jobs in id order (RecordSome).
+    record_next_ = opt_.record_jobs && members < given.size() ? members : given.size();
+    if (recording()) {
+      // Said only when it takes more than the first batch.
+      record_told_ = given.size() - record_next_ > kFirstRecordBatch;
+      if (record_told_)
+        spdlog::info("sweep {}: recording {} job(s) while it runs", sweep_,
+                     given.size() - record_next_);
+      if (Status st = RecordSome(kFirstRecordBatch, kRecordBusyS); !st.ok()) return st;
+    }
+    return Status::Ok();
+  }
+
+  // Gives the scheduler the sweep's members as stored, keeping the jobs still to run.
+  Status LoadFromStore() {
+    auto jobs = store_.LoadSweepJobs(sweep_, FindTask);
+    if (!jobs.ok()) return jobs.status();
+    for (auto& j : *jobs) {
+      scheduler_.AddJob(j.id, j.job.episodes, PhaseOf(j.state), j.attempts, j.failures, j.resume_at,
+                        j.resume_digest);
+      if (j.state != JobState::kDone && j.state != JobState::kFailed)
+        loaded_[j.id] = std::move(j.job);
+    }
+    return Status::Ok();
+  }
+
+  // One turn of the event loop: waits for the edge's events and applies them, ticks
+  // every 250 ms (`last_tick`), records jobs, assigns, flushes and updates the progress.
+  Status Turn(Clock::time_point* last_tick) {
+    EdgeEvents ev;
+    // While jobs are still to be recorded and no worker is there to serve, recording is
+    // all there is to do: the wait is only a poll.
+    const bool only_recording = recording() && scheduler_.live_slots() == 0;
+    Status st = edge_->Wait(only_recording ? 0.0 : 0.05, &ev);
+    if (!st.ok()) return st;
+    const double now = Now();
+    st = Apply(ev, now);
+    if (!st.ok()) return st;
+    if (Clock::now() - *last_tick > std::chrono::milliseconds(250)) {
+      *last_tick = Clock::now();
+      if (Status s = Tick(now); !s.ok()) return s;
+    }
+    // Recording keeps kRecordAhead jobs ready in short batches, also goes on when no
+    // result came for a whole wait, and in long batches while no worker serves: a long
+    // batch on every turn would hold back the workers' next assignments.
+    if (recording() && (only_recording || scheduler_.counts().pending < kRecordAhead ||
+                        (ev.chunks.empty() && ev.ends.empty()))) {
+      if (Status s = RecordSome(record_batch_, only_recording ? kRecordIdleS : kRecordBusyS);
+          !s.ok())
+        return s;
+    }
+    // A coordinator that resumes after a crash may reuse attempt numbers it never
+    // committed; results carry the assigning coordinator's id, so they cannot mix.
+    for (const auto& a : scheduler_.Assign(now)) {
+      if (Status s = store_.JobAssigned(a.job_id, a.attempt, a.worker_id, a.first_episode); !s.ok())
+        return s;
+      if (a.first_episode > 0)
+        spdlog::info("job {} attempt {} starts at episode {} (checkpoint)", a.job_id, a.attempt,
+                     a.first_episode);
+      if (Status s = Send(a); !s.ok()) return s;
+    }
+    edge_->FlushAssignments();
+    if (Status s = store_.MaybeFlush(); !s.ok()) return s;
+    progress_.Update(Snapshot());
+    return Status::Ok();
+  }
+
+  // The periodic work at `now`: timeouts (cancelled on their workers), resends and the
+  // attempts given up, workers set aside, and the check that local workers still live.
+  Status Tick(double now) {
+    for (const auto& e : scheduler_.CheckTimeouts(now)) {
+      if (Status s = Record(e); !s.ok()) return s;
+      // Best effort: a worker that cannot be told keeps a stale attempt, whose
+      // results are ignored.
+      if (Status s = edge_->Cancel(e.worker_id, e.job_id); !s.ok())
+        spdlog::debug("cancelling job {} on {}: {}", e.job_id, e.worker_id, s.message());
+    }
+    std::vector<SchedulerEvent> given_up;
+    for (const auto& a : scheduler_.DueResends(now, &given_up))
+      if (Status s = Send(a); !s.ok()) return s;
+    for (const auto& e : given_up) {
+      spdlog::warn("job {}: {}; reassigning", e.job_id, e.error);
+      if (Status s = Record(e); !s.ok()) return s;
+    }
+    for (const auto& [worker, why] : scheduler_.TakeSetAside()) {
+      spdlog::warn("worker {} set aside: {}; it gets no more jobs from this coordinator", worker,
+                   why);
+      if (Status s = store_.WorkerSetAside(worker, why); !s.ok()) return s;
+    }
+    if (opt_.local_workers > 0 && local_.Reap() == 0 &&
+        scheduler_.live_workers() == scheduler_.set_aside_workers())
+      return Status::Internal("every local worker exited; see their errors above");
+    return Status::Ok();
+  }
+
   // Jobs recorded before the first assignment; the recorded jobs kept pending ahead of
   // the assignments; the time a batch aims at while results come, and while none do.
   static constexpr uint64_t kFirstRecordBatch = 2000;
