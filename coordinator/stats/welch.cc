@@ -5,7 +5,7 @@
 
 #include "coordinator/stats/student_t.h"
 
-namespace dpw {
+namespace dpw::stats {
 
 SampleSummary Summarize(const double* x, int64_t n) {
   SampleSummary s;
@@ -21,6 +21,10 @@ SampleSummary Summarize(const double* x, int64_t n) {
   s.mean = mean;
   s.variance = n > 1 ? m2 / static_cast<double>(n - 1) : 0.0;
   return s;
+}
+
+double SampleStddev(const SampleSummary& s) {
+  return s.n > 1 ? std::sqrt(s.variance) : std::numeric_limits<double>::quiet_NaN();
 }
 
 WelchResult WelchTest(const SampleSummary& a, const SampleSummary& b) {
@@ -45,4 +49,4 @@ WelchResult WelchTest(const SampleSummary& a, const SampleSummary& b) {
   return r;
 }
 
-}  // namespace dpw
+}  // namespace dpw::stats
