@@ -32,312 +32,316 @@ QUALIFIERS = {'const', 'volatile', 'noexcept', 'override', 'final', 'mutable', '
 
 
 class Function:
-  """One function definition: where it starts and ends and its (qualified) name."""
+    """One function definition: where it starts and ends and its (qualified) name."""
 
-  def __init__(self, path, name, first_line, last_line):
-    self.path = path
-    self.name = name
-    self.first_line = first_line
-    self.last_line = last_line
+    def __init__(self, path, name, first_line, last_line):
+        self.path = path
+        self.name = name
+        self.first_line = first_line
+        self.last_line = last_line
 
-  @property
-  def length(self):
-    return self.last_line - self.first_line + 1
+    @property
+    def length(self):
+        return self.last_line - self.first_line + 1
 
 
 def _token_before(text, i):
-  """The identifier-or-number characters that end just before index i."""
-  j = i
-  while j > 0 and (text[j - 1].isalnum() or text[j - 1] in '_.'):
-    j -= 1
-  return text[j:i]
+    """The identifier-or-number characters that end just before index i."""
+    j = i
+    while j > 0 and (text[j - 1].isalnum() or text[j - 1] in '_.'):
+        j -= 1
+    return text[j:i]
 
 
 def _skip_quoted(text, i, quote):
-  """Index just past the literal that opens with `quote` at i (escapes honoured)."""
-  i += 1
-  while i < len(text) and text[i] != quote and text[i] != '\n':
-    i += 2 if text[i] == '\\' else 1
-  return i + 1
+    """Index just past the literal that opens with `quote` at i (escapes honoured)."""
+    i += 1
+    while i < len(text) and text[i] != quote and text[i] != '\n':
+        i += 2 if text[i] == '\\' else 1
+    return i + 1
 
 
 def blank_literals(text):
-  """The text with comments, literals and preprocessor lines blanked to spaces.
+    """The text with comments, literals and preprocessor lines blanked to spaces.
 
-  Newlines are kept, so that offsets and line numbers are those of the original; a
-  literal keeps its quotes (`extern "C"` becomes `extern " "`).
-  """
-  out = list(text)
-  n = len(text)
-  i = 0
-  at_line_start = True
+    Newlines are kept, so that offsets and line numbers are those of the original; a
+    literal keeps its quotes (`extern "C"` becomes `extern " "`).
+    """
+    out = list(text)
+    n = len(text)
+    i = 0
+    at_line_start = True
 
-  def blank(a, b, keep_ends=False):
-    for k in range(a + (1 if keep_ends else 0), b - (1 if keep_ends else 0)):
-      if out[k] != '\n':
-        out[k] = ' '
+    def blank(a, b, keep_ends=False):
+        for k in range(a + (1 if keep_ends else 0), b - (1 if keep_ends else 0)):
+            if out[k] != '\n':
+                out[k] = ' '
 
-  while i < n:
-    c = text[i]
-    if c == '\n':
-      at_line_start = True
-      i += 1
-      continue
-    if c in ' \t\r\f\v':
-      i += 1
-      continue
-    if at_line_start and c == '#':
-      j = i
-      while j < n and text[j] != '\n':
-        if text[j] == '\\' and j + 1 < n and text[j + 1] == '\n':
-          j += 1
-        j += 1
-      blank(i, j)
-      i = j
-      continue
-    at_line_start = False
-    if text.startswith('//', i):
-      j = text.find('\n', i)
-      j = n if j < 0 else j
-      blank(i, j)
-      i = j
-    elif text.startswith('/*', i):
-      j = text.find('*/', i + 2)
-      j = n if j < 0 else j + 2
-      blank(i, j)
-      i = j
-    elif c == '"':
-      prefix = _token_before(text, i)
-      if prefix in ('R', 'u8R', 'uR', 'UR', 'LR'):
-        open_paren = text.find('(', i)
-        delim = text[i + 1:open_paren]
-        close = text.find(')' + delim + '"', open_paren)
-        j = n if close < 0 else close + len(delim) + 2
-      else:
-        j = _skip_quoted(text, i, '"')
-      blank(i, j, keep_ends=True)
-      i = j
-    elif c == "'":
-      token = _token_before(text, i)
-      if token and token[0].isdigit():  # a digit separator: 1'000'000
-        i += 1
-        continue
-      j = _skip_quoted(text, i, "'")
-      blank(i, j, keep_ends=True)
-      i = j
-    else:
-      i += 1
-  return ''.join(out)
+    while i < n:
+        c = text[i]
+        if c == '\n':
+            at_line_start = True
+            i += 1
+            continue
+        if c in ' \t\r\f\v':
+            i += 1
+            continue
+        if at_line_start and c == '#':
+            j = i
+            while j < n and text[j] != '\n':
+                if text[j] == '\\' and j + 1 < n and text[j + 1] == '\n':
+                    j += 1
+                j += 1
+            blank(i, j)
+            i = j
+            continue
+        at_line_start = False
+        if text.startswith('//', i):
+            j = text.find('\n', i)
+            j = n if j < 0 else j
+            blank(i, j)
+            i = j
+        elif text.startswith('/*', i):
+            j = text.find('*/', i + 2)
+            j = n if j < 0 else j + 2
+            blank(i, j)
+            i = j
+        elif c == '"':
+            prefix = _token_before(text, i)
+            if prefix in ('R', 'u8R', 'uR', 'UR', 'LR'):
+                open_paren = text.find('(', i)
+                delim = text[i + 1:open_paren]
+                close = text.find(')' + delim + '"', open_paren)
+                j = n if close < 0 else close + len(delim) + 2
+            else:
+                j = _skip_quoted(text, i, '"')
+            blank(i, j, keep_ends=True)
+            i = j
+        elif c == "'":
+            token = _token_before(text, i)
+            if token and token[0].isdigit():  # a digit separator: 1'000'000
+                i += 1
+                continue
+            j = _skip_quoted(text, i, "'")
+            blank(i, j, keep_ends=True)
+            i = j
+        else:
+            i += 1
+    return ''.join(out)
 
 
 def _top_level_groups(header):
-  """(start, end) of each parenthesised group at depth 0 of the header, in order."""
-  groups, depth, start = [], 0, 0
-  for k, ch in enumerate(header):
-    if ch == '(':
-      if depth == 0:
-        start = k
-      depth += 1
-    elif ch == ')' and depth > 0:
-      depth -= 1
-      if depth == 0:
-        groups.append((start, k + 1))
-  return groups
+    """(start, end) of each parenthesised group at depth 0 of the header, in order."""
+    groups, depth, start = [], 0, 0
+    for k, ch in enumerate(header):
+        if ch == '(':
+            if depth == 0:
+                start = k
+            depth += 1
+        elif ch == ')' and depth > 0:
+            depth -= 1
+            if depth == 0:
+                groups.append((start, k + 1))
+    return groups
 
 
 def _init_list_colon(header):
-  """Index of the ':' opening a constructor's initializer list, or -1."""
-  depth, seen_group = 0, False
-  for k, ch in enumerate(header):
-    if ch == '(':
-      depth += 1
-    elif ch == ')':
-      depth -= 1
-      seen_group = seen_group or depth == 0
-    elif ch == ':' and depth == 0 and seen_group:
-      if header[k - 1:k] != ':' and header[k + 1:k + 2] != ':':
-        return k
-  return -1
+    """Index of the ':' opening a constructor's initializer list, or -1."""
+    depth, seen_group = 0, False
+    for k, ch in enumerate(header):
+        if ch == '(':
+            depth += 1
+        elif ch == ')':
+            depth -= 1
+            seen_group = seen_group or depth == 0
+        elif ch == ':' and depth == 0 and seen_group:
+            if header[k - 1:k] != ':' and header[k + 1:k + 2] != ':':
+                return k
+    return -1
 
 
 def _strip_trailing(header):
-  """The header without what may follow a parameter list: qualifiers, noexcept(...), -> T."""
-  h = header.rstrip()
-  groups = _top_level_groups(h)
-  if groups:
-    arrow = h.find('->', groups[-1][1])
-    if arrow < 0 and len(groups) > 1:
-      arrow = h.find('->', groups[-2][1])
-      if arrow >= 0 and h[groups[-2][1]:arrow].split() and not set(
-          h[groups[-2][1]:arrow].split()) <= QUALIFIERS | {'noexcept'}:
-        arrow = -1
-    if arrow >= 0:
-      h = h[:arrow].rstrip()
-  while True:
-    m = re.search(r'(\bnoexcept\s*\([^()]*\)|[\w&]+)$', h)
-    if not m or (m.group(1) not in QUALIFIERS and not m.group(1).startswith('noexcept')):
-      return h
-    h = h[:m.start()].rstrip()
+    """The header without what may follow a parameter list: qualifiers, noexcept(...), -> T."""
+    h = header.rstrip()
+    groups = _top_level_groups(h)
+    if groups:
+        arrow = h.find('->', groups[-1][1])
+        if arrow < 0 and len(groups) > 1:
+            arrow = h.find('->', groups[-2][1])
+            if arrow >= 0 and h[groups[-2][1]:arrow].split() and not set(
+                    h[groups[-2][1]:arrow].split()) <= QUALIFIERS | {'noexcept'}:
+                arrow = -1
+        if arrow >= 0:
+            h = h[:arrow].rstrip()
+    while True:
+        m = re.search(r'(\bnoexcept\s*\([^()]*\)|[\w&]+)$', h)
+        if not m or (m.group(1) not in QUALIFIERS and not m.group(1).startswith('noexcept')):
+            return h
+        h = h[:m.start()].rstrip()
 
 
 def classify(header):
-  """What a '{' opens after this header at a scope that is not a function's.
+    """What a '{' opens after this header at a scope that is not a function's.
 
-  Returns ('namespace', None), ('class', name), ('function', name) or ('data', None).
-  """
-  h = ' '.join(header.split())
-  if re.search(r'\bnamespace\b', h) or re.fullmatch(r'extern\s*"\s*"', h):
-    return 'namespace', None
-  colon = _init_list_colon(h)
-  if colon >= 0 and not re.search(r'\b(class|struct|union|enum)\b', h[:h.find('(')]):
-    return 'function', _function_name(h[:colon])
-  stripped = _strip_trailing(h)
-  if stripped.endswith(')'):
-    return 'function', _function_name(stripped)
-  m = re.search(r'\b(class|struct|union|enum)\b(?:\s+class)?\s*(?:\[\[[^\]]*\]\]\s*)?((?:\w+\s*::\s*)*\w*)', h)
-  if m:
-    return 'class', re.sub(r'\s+', '', m.group(2)) or '(anonymous)'
-  return 'data', None
+    Returns ('namespace', None), ('class', name), ('function', name) or ('data', None).
+    """
+    h = ' '.join(header.split())
+    if re.search(r'\bnamespace\b', h) or re.fullmatch(r'extern\s*"\s*"', h):
+        return 'namespace', None
+    colon = _init_list_colon(h)
+    if colon >= 0 and not re.search(r'\b(class|struct|union|enum)\b', h[:h.find('(')]):
+        return 'function', _function_name(h[:colon])
+    stripped = _strip_trailing(h)
+    if stripped.endswith(')'):
+        return 'function', _function_name(stripped)
+    m = re.search(r'\b(class|struct|union|enum)\b(?:\s+class)?\s*(?:\[\[[^\]]*\]\]\s*)?'
+                  r'((?:\w+\s*::\s*)*\w*)', h)
+    if m:
+        return 'class', re.sub(r'\s+', '', m.group(2)) or '(anonymous)'
+    return 'data', None
 
 
 def _function_name(header):
-  """The name before the parameter list of a function header (a lambda's: its variable)."""
-  groups = _top_level_groups(header)
-  if not groups:
-    return '?'
-  before = header[:groups[-1][0]].rstrip()
-  if before.endswith(']'):
-    m = re.search(r'(\w+)\s*=\s*\[[^\]]*\]$', before)
-    return (m.group(1) if m else '') + '(lambda)'
-  m = re.search(r'((?:[\w~]+\s*(?:<[^<>]*>)?\s*::\s*)*(?:operator\s*(?:\(\)|[^\s\w(]+|\w+)|~?\w+))'
-                r'\s*(?:<[^<>()]*>)?$', before)
-  return re.sub(r'\s+', '', m.group(1)) if m else '?'
+    """The name before the parameter list of a function header (a lambda's: its variable)."""
+    groups = _top_level_groups(header)
+    if not groups:
+        return '?'
+    before = header[:groups[-1][0]].rstrip()
+    if before.endswith(']'):
+        m = re.search(r'(\w+)\s*=\s*\[[^\]]*\]$', before)
+        return (m.group(1) if m else '') + '(lambda)'
+    m = re.search(r'((?:[\w~]+\s*(?:<[^<>]*>)?\s*::\s*)*'
+                  r'(?:operator\s*(?:\(\)|[^\s\w(]+|\w+)|~?\w+))'
+                  r'\s*(?:<[^<>()]*>)?$', before)
+    return re.sub(r'\s+', '', m.group(1)) if m else '?'
 
 
 def find_functions(text, path='<text>'):
-  """Every function definition in C++ source text, as Function objects."""
-  code = blank_literals(text)
-  functions = []
-  stack = []  # (kind, name, first_line) for each open brace
-  header_start = 0
-  k, n = 0, len(code)
-  newlines = [m.start() for m in re.finditer('\n', code)]
+    """Every function definition in C++ source text, as Function objects."""
+    code = blank_literals(text)
+    functions = []
+    stack = []  # (kind, name, first_line) for each open brace
+    header_start = 0
+    k, n = 0, len(code)
+    newlines = [m.start() for m in re.finditer('\n', code)]
 
-  def line_of(offset):
-    return bisect.bisect_left(newlines, offset) + 1
+    def line_of(offset):
+        return bisect.bisect_left(newlines, offset) + 1
 
-  def in_function():
-    return any(kind in ('function', 'data') for kind, _, _ in stack)
+    def in_function():
+        return any(kind in ('function', 'data') for kind, _, _ in stack)
 
-  while k < n:
-    ch = code[k]
-    if ch == '{':
-      if in_function():
-        stack.append(('block', None, 0))
-      else:
-        header = code[header_start:k]
-        kind, name = classify(header)
-        if kind == 'function' and _init_list_colon(' '.join(header.split())) >= 0:
-          before = header.rstrip()
-          if before and (before[-1].isalnum() or before[-1] in '_>'):
-            kind = 'init'  # a member's brace initializer: a_{x}
-        first = header_start + (len(header) - len(header.lstrip()))
-        if kind == 'init':
-          depth, j = 1, k + 1
-          while j < n and depth:
-            depth += {'{': 1, '}': -1}.get(code[j], 0)
-            j += 1
-          k = j
-          continue
-        classes = [nm for kd, nm, _ in stack if kd == 'class']
-        if kind == 'function' and classes and '::' not in name:
-          name = '::'.join(classes + [name])
-        stack.append((kind, name, line_of(first)))
-        header_start = k + 1
-    elif ch == '}':
-      if stack:
-        kind, name, first_line = stack.pop()
-        if kind == 'function' and not in_function():
-          functions.append(Function(path, name, first_line, line_of(k)))
-      if not in_function():
-        header_start = k + 1
-    elif ch == ';' and not in_function():
-      header_start = k + 1
-    elif ch == ':' and not in_function():
-      m = re.search(r'\b(public|private|protected)\s*$', code[header_start:k])
-      if m and code[k + 1:k + 2] != ':':
-        header_start = k + 1
-    k += 1
-  return functions
+    while k < n:
+        ch = code[k]
+        if ch == '{':
+            if in_function():
+                stack.append(('block', None, 0))
+            else:
+                header = code[header_start:k]
+                kind, name = classify(header)
+                if kind == 'function' and _init_list_colon(' '.join(header.split())) >= 0:
+                    before = header.rstrip()
+                    if before and (before[-1].isalnum() or before[-1] in '_>'):
+                        kind = 'init'  # a member's brace initializer: a_{x}
+                first = header_start + (len(header) - len(header.lstrip()))
+                if kind == 'init':
+                    depth, j = 1, k + 1
+                    while j < n and depth:
+                        depth += {'{': 1, '}': -1}.get(code[j], 0)
+                        j += 1
+                    k = j
+                    continue
+                classes = [nm for kd, nm, _ in stack if kd == 'class']
+                if kind == 'function' and classes and '::' not in name:
+                    name = '::'.join(classes + [name])
+                stack.append((kind, name, line_of(first)))
+                header_start = k + 1
+        elif ch == '}':
+            if stack:
+                kind, name, first_line = stack.pop()
+                if kind == 'function' and not in_function():
+                    functions.append(Function(path, name, first_line, line_of(k)))
+            if not in_function():
+                header_start = k + 1
+        elif ch == ';' and not in_function():
+            header_start = k + 1
+        elif ch == ':' and not in_function():
+            m = re.search(r'\b(public|private|protected)\s*$', code[header_start:k])
+            if m and code[k + 1:k + 2] != ':':
+                header_start = k + 1
+        k += 1
+    return functions
 
 
 def is_generated(text):
-  """Whether a file says it was generated (its first lines hold a marker)."""
-  head = '\n'.join(text.splitlines()[:5])
-  return any(marker in head for marker in GENERATED_MARKERS)
+    """Whether a file says it was generated (its first lines hold a marker)."""
+    head = '\n'.join(text.splitlines()[:5])
+    return any(marker in head for marker in GENERATED_MARKERS)
 
 
 def source_files(root, paths):
-  """The project's C++ sources under the paths, relative to root, sorted."""
-  found = []
-  for top in paths or [root]:
-    if os.path.isfile(top):
-      found.append(top)
-      continue
-    for dirpath, dirnames, filenames in os.walk(top):
-      rel = os.path.relpath(dirpath, root)
-      dirnames[:] = sorted(
-          d for d in dirnames if not d.startswith('.') and not d.startswith('build') and
-          not (rel == '.' and d in SKIPPED_DIRS))
-      found.extend(os.path.join(dirpath, f) for f in filenames if f.endswith(SOURCE_SUFFIXES))
-  return sorted(os.path.relpath(f, root) for f in found)
+    """The project's C++ sources under the paths, relative to root, sorted."""
+    found = []
+    for top in paths or [root]:
+        if os.path.isfile(top):
+            found.append(top)
+            continue
+        for dirpath, dirnames, filenames in os.walk(top):
+            rel = os.path.relpath(dirpath, root)
+            dirnames[:] = sorted(
+                    d for d in dirnames if not d.startswith('.') and not d.startswith('build') and
+                    not (rel == '.' and d in SKIPPED_DIRS))
+            found.extend(os.path.join(dirpath, f) for f in filenames if f.endswith(SOURCE_SUFFIXES))
+    return sorted(os.path.relpath(f, root) for f in found)
 
 
 def read_allow(path):
-  """The allowed (path, name) pairs of an --allow file."""
-  allowed = set()
-  with open(path, encoding='utf-8') as f:
-    for raw in f:
-      entry = raw.split('#', 1)[0].split()
-      if entry:
-        allowed.add((entry[0], entry[1]))
-  return allowed
+    """The allowed (path, name) pairs of an --allow file."""
+    allowed = set()
+    with open(path, encoding='utf-8') as f:
+        for raw in f:
+            entry = raw.split('#', 1)[0].split()
+            if entry:
+                allowed.add((entry[0], entry[1]))
+    return allowed
 
 
 def main(argv):
-  parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-  parser.add_argument('paths', nargs='*', help='files or folders (default: the root)')
-  parser.add_argument('--root', default=os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-  parser.add_argument('--max', type=int, default=80, help='the limit in lines (80)')
-  parser.add_argument('--list', type=int, metavar='N', help='print the N longest functions')
-  parser.add_argument('--allow', help='file of "path name" lines allowed over the limit for now')
-  args = parser.parse_args(argv)
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument('paths', nargs='*', help='files or folders (default: the root)')
+    parser.add_argument('--root',
+                        default=os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                        help='the repository (default: this script\'s)')
+    parser.add_argument('--max', type=int, default=80, help='the limit in lines (80)')
+    parser.add_argument('--list', type=int, metavar='N', help='print the N longest functions')
+    parser.add_argument('--allow', help='file of "path name" lines allowed over the limit for now')
+    args = parser.parse_args(argv)
 
-  functions = []
-  for rel in source_files(args.root, args.paths):
-    with open(os.path.join(args.root, rel), encoding='utf-8', errors='replace') as f:
-      text = f.read()
-    if not is_generated(text):
-      functions.extend(find_functions(text, rel))
-  allowed = read_allow(args.allow) if args.allow else set()
-  over = [f for f in functions if f.length > args.max and (f.path, f.name) not in allowed]
-  still_over = {(f.path, f.name) for f in functions if f.length > args.max}
-  stale = sorted(allowed - still_over)
+    functions = []
+    for rel in source_files(args.root, args.paths):
+        with open(os.path.join(args.root, rel), encoding='utf-8', errors='replace') as f:
+            text = f.read()
+        if not is_generated(text):
+            functions.extend(find_functions(text, rel))
+    allowed = read_allow(args.allow) if args.allow else set()
+    over = [f for f in functions if f.length > args.max and (f.path, f.name) not in allowed]
+    still_over = {(f.path, f.name) for f in functions if f.length > args.max}
+    stale = sorted(allowed - still_over)
 
-  if args.list is not None:
-    for f in sorted(functions, key=lambda f: (-f.length, f.path, f.first_line))[:args.list]:
-      print(f'{f.length:5d}  {f.path}:{f.first_line}: {f.name}')
-  else:
-    for f in over:
-      print(f'{f.path}:{f.first_line}: {f.name} is {f.length} lines (max {args.max})')
-  for path, name in stale:
-    print(f'{args.allow}: {path} {name} is no longer over {args.max} lines: remove it')
-  if over or stale:
-    print(f'{len(over)} function(s) over {args.max} lines, {len(stale)} stale allowance(s)',
-          file=sys.stderr)
-    return 1
-  return 0
+    if args.list is not None:
+        for f in sorted(functions, key=lambda f: (-f.length, f.path, f.first_line))[:args.list]:
+            print(f'{f.length:5d}  {f.path}:{f.first_line}: {f.name}')
+    else:
+        for f in over:
+            print(f'{f.path}:{f.first_line}: {f.name} is {f.length} lines (max {args.max})')
+    for path, name in stale:
+        print(f'{args.allow}: {path} {name} is no longer over {args.max} lines: remove it')
+    if over or stale:
+        print(f'{len(over)} function(s) over {args.max} lines, {len(stale)} stale allowance(s)',
+                    file=sys.stderr)
+        return 1
+    return 0
 
 
 if __name__ == '__main__':
-  sys.exit(main(sys.argv[1:]))
+    sys.exit(main(sys.argv[1:]))
