@@ -25,9 +25,10 @@ import tempfile
 import threading
 import unittest
 
+import cli_sweeps
 import dpwsweep
 
-COORDINATOR = sys.argv.pop(1) if len(sys.argv) > 1 else os.environ.get("DPW_COORDINATOR", "")
+COORDINATOR = cli_sweeps.coordinator_from_argv()
 
 SPECS = {
     "th": """
@@ -109,11 +110,7 @@ state = {}
 
 
 def run_cli(*args) -> str:
-    r = subprocess.run([COORDINATOR, *args], capture_output=True, text=True, timeout=120)
-    if r.returncode != 0:
-        raise AssertionError(f"dpw-coordinator {' '.join(args)} exited {r.returncode}: "
-                             f"{r.stderr}")
-    return r.stdout
+    return cli_sweeps.run_cli(COORDINATOR, *args)
 
 
 def run_interrupted(spec, d, db, domain):
@@ -142,19 +139,9 @@ def run_interrupted(spec, d, db, domain):
 
 
 def setUpModule():
-    if not COORDINATOR or not os.access(COORDINATOR, os.X_OK):
-        raise RuntimeError(f"no dpw-coordinator executable given (got {COORDINATOR!r})")
-    d = tempfile.mkdtemp(prefix="dpw-py-")
-    state["dir"] = d
-    db = os.path.join(d, "results.db")
-    state["db"] = db
     domain = str(1 + os.getpid() % 200)
-    for name, text in SPECS.items():
-        spec = os.path.join(d, name + ".toml")
-        with open(spec, "w") as f:
-            f.write(text)
-        run_cli("sweep", spec, "--db", db, "--local-workers", "2", "--domain", domain,
-                "--service", f"py-{os.getpid()}", "--quiet")
+    d, db = cli_sweeps.run_sweeps(COORDINATOR, SPECS, "py", domain)
+    state["dir"], state["db"] = d, db
     run_interrupted(PARTIAL, d, db, domain)
     state["results"] = {(s, last): json.loads(run_cli("results", "--db", db, "--sweep", s,
                                                       "--format", "json", "--last", str(last)))

@@ -20,15 +20,13 @@ import math
 import os
 import shutil
 import sqlite3
-import subprocess
-import sys
-import tempfile
 import unittest
 
+import cli_sweeps
 import dpwsweep
 from dpwsweep import stats
 
-COORDINATOR = sys.argv.pop(1) if len(sys.argv) > 1 else os.environ.get("DPW_COORDINATOR", "")
+COORDINATOR = cli_sweeps.coordinator_from_argv()
 
 SPECS = {
     "th": """
@@ -77,27 +75,13 @@ state = {}
 
 
 def run_cli(*args) -> str:
-    r = subprocess.run([COORDINATOR, *args], capture_output=True, text=True, timeout=120)
-    if r.returncode != 0:
-        raise AssertionError(f"dpw-coordinator {' '.join(args)} exited {r.returncode}: "
-                             f"{r.stderr}")
-    return r.stdout
+    return cli_sweeps.run_cli(COORDINATOR, *args)
 
 
 def setUpModule():
-    if not COORDINATOR or not os.access(COORDINATOR, os.X_OK):
-        raise RuntimeError(f"no dpw-coordinator executable given (got {COORDINATOR!r})")
-    d = tempfile.mkdtemp(prefix="dpw-pystats-")
-    state["dir"] = d
-    db = os.path.join(d, "results.db")
-    state["db"] = db
     domain = str(1 + (os.getpid() + 100) % 200)
-    for name, text in SPECS.items():
-        spec = os.path.join(d, name + ".toml")
-        with open(spec, "w") as f:
-            f.write(text)
-        run_cli("sweep", spec, "--db", db, "--local-workers", "2", "--domain", domain,
-                "--service", f"pystats-{os.getpid()}", "--quiet")
+    d, db = cli_sweeps.run_sweeps(COORDINATOR, SPECS, "pystats", domain)
+    state["dir"], state["db"] = d, db
 
 
 def tearDownModule():

@@ -1,22 +1,16 @@
 #!/usr/bin/env python3
 """Unit tests of scripts/check_dds_includes.py on a sample tree."""
 
-import contextlib
-import io
-import os
-import sys
-import tempfile
 import unittest
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', 'scripts'))
+from scratch_repo import ScratchRepoTest
 import check_dds_includes as cdi  # noqa: E402
 
 
-class CheckDdsIncludesTest(unittest.TestCase):
+class CheckDdsIncludesTest(ScratchRepoTest):
 
     def setUp(self):
-        self.dir = tempfile.TemporaryDirectory()
-        self.root = self.dir.name
+        super().setUp()
         self.write('idl/protocol.h', '#include <dds/dds.h>\n')
         self.write('idl/dds_config.h', '#include <string>\n')
         self.write('svc/edge.h', '#include "idl/protocol.h"\n')
@@ -26,20 +20,8 @@ class CheckDdsIncludesTest(unittest.TestCase):
         self.write('cmd/dirty.cc', '#include "svc/mid.h"\n')
         self.write('cmd/direct.cc', '#include  <dds/ddsi/q_thread.h>\n')
 
-    def tearDown(self):
-        self.dir.cleanup()
-
-    def write(self, rel, text):
-        path = os.path.join(self.root, rel)
-        os.makedirs(os.path.dirname(path), exist_ok=True)
-        with open(path, 'w', encoding='utf-8') as f:
-            f.write(text)
-
     def run_main(self, *paths):
-        out = io.StringIO()
-        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(io.StringIO()):
-            rc = cdi.main(['--root', self.root, *paths])
-        return rc, out.getvalue()
+        return self.run_check(cdi.main, *paths)
 
     def test_a_clean_closure_passes(self):
         self.assertEqual(self.run_main('cmd/clean.cc', 'svc/runner.h'), (0, ''))
