@@ -4,6 +4,11 @@
 # never OSMesa.
 # GL comes from PkgConfig::OSMESA only (libOSMesa exports the gl* entry points); linking
 # libGL/libOpenGL/GLU as well gives black frames with no error.
+# The task's registrations: its schema (room3d_config.cc) in every program, its runner
+# (worker/room3d/room3d_task.cc: it loads the room3d module, worker/room3d/) in dpw-worker.
+target_sources(dpw_env_tasks PRIVATE room3d_config.cc)
+target_sources(dpw_worker_tasks PRIVATE ${PROJECT_SOURCE_DIR}/worker/room3d/room3d_task.cc)
+
 add_library(dpw_room3d
   renderer.cc
   features.cc

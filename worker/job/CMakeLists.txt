@@ -19,14 +19,9 @@ target_include_directories(dpw_worker PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dpw_worker PUBLIC dpw_checkpoint dpw_learner dpw_envs dpw_common CLI11::CLI11
                                  PRIVATE nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 
-# The tasks' worker-side registrations (DPW_REGISTER_TASK_RUNNER), each in its task's own
-# files: objects in every executable that links dpw_worker, directly or not (a file that
-# only registers would be dropped from a static library).
-add_library(dpw_worker_tasks OBJECT
-  ${PROJECT_SOURCE_DIR}/envs/treasure_hunt/treasure_hunt_runner.cc
-  ../room3d/room3d_task.cc
-)
-target_include_directories(dpw_worker_tasks PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(dpw_worker_tasks PUBLIC dpw_learner dpw_common)
+# The tasks' worker-side registrations (dpw_worker_tasks, envs/CMakeLists.txt; each task's
+# own CMakeLists.txt adds its runner file): objects in every executable that links
+# dpw_worker, directly or not (a file that only registers would be dropped from a static
+# library).
 target_sources(dpw_worker
   INTERFACE $<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:$<TARGET_OBJECTS:dpw_worker_tasks>>)
