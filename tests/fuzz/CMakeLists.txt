@@ -10,7 +10,7 @@ function(dpw_fuzz name)
   set(DPW_FUZZ_TARGETS ${DPW_FUZZ_TARGETS} PARENT_SCOPE)
 endfunction()
 
-dpw_fuzz(fuzz_spec LIBS dpw_envs)
+dpw_fuzz(fuzz_spec LIBS dpw_spec dpw_envs)
 # worker/job/job_options.cc compiled in: its library (dpw_worker) links the renderer.
 dpw_fuzz(fuzz_params ${PROJECT_SOURCE_DIR}/worker/job/job_options.cc LIBS dpw_envs CLI11::CLI11)
 dpw_fuzz(fuzz_assignment LIBS dpw_worker_decode)
