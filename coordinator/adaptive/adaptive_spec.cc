@@ -78,10 +78,10 @@ Status Validate(const HalvingSpec& spec, int64_t episodes) {
 }
 
 Status Validate(const AdaptiveSpec& spec, const SweepShape& shape) {
-  if (spec.racing && spec.halving) {
-    return KeyError("adaptive", "racing and halving cannot be combined (both are set)");
+  // Either method alone or both together (issue 21): each is checked on its own.
+  if (spec.racing) {
+    if (Status st = Validate(*spec.racing, shape.seeds); !st.ok()) return st;
   }
-  if (spec.racing) return Validate(*spec.racing, shape.seeds);
   if (spec.halving) return Validate(*spec.halving, shape.episodes);
   return Status::Ok();
 }

@@ -55,7 +55,7 @@ Status Validate(const RacingSpec& spec, int64_t seeds);
 // rungs (min_episodes · eta > episodes), window outside [1, min_episodes].
 Status Validate(const HalvingSpec& spec, int64_t episodes);
 
-// Returns ok, or the first error of the method set (both set is an error of its own).
+// Returns ok, or the first error of the methods set (racing first when both are).
 Status Validate(const AdaptiveSpec& spec, const SweepShape& shape);
 
 // Returns the rung rules of Validate(HalvingSpec) without the window: ok, or the error

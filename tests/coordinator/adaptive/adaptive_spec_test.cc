@@ -134,11 +134,15 @@ TEST(AdaptiveSpecTest, EachMethodIsValidatedAgainstTheSweep) {
               "two rungs");
 }
 
-TEST(AdaptiveSpecTest, BothMethodsAtOnceIsAnError) {
+TEST(AdaptiveSpecTest, BothMethodsTogetherAreEachChecked) {
   AdaptiveSpec both;
   both.racing = GoodRacing();
   both.halving = GoodHalving();
-  ExpectError(Validate(both, SweepShape{9, 300}), "adaptive", "cannot be combined");
+  EXPECT_TRUE(Validate(both, SweepShape{9, 300}).ok());
+  both.racing->alpha = 1.5;
+  ExpectError(Validate(both, SweepShape{9, 300}), "adaptive.racing.alpha", "(0, 1)");
+  both.racing = GoodRacing();
+  ExpectError(Validate(both, SweepShape{9, 29}), "adaptive.halving.min_episodes", "two rungs");
 }
 
 }  // namespace
