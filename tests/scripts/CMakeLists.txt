@@ -17,5 +17,10 @@ add_test(NAME dds_includes
                  --root ${PROJECT_SOURCE_DIR})
 add_test(NAME dds_includes_unit
          COMMAND ${DPW_CHECK_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_dds_includes_test.py)
+# The adaptive-sweep benchmark's arithmetic (bench/adaptive/: regret, rank, the CI check on
+# synthetic truths); needs neither a build nor R nor Optuna.
+add_test(NAME bench_adaptive_selftest
+         COMMAND ${DPW_CHECK_PYTHON3} ${PROJECT_SOURCE_DIR}/bench/adaptive/scoring_test.py)
 set_tests_properties(function_length function_length_unit dds_includes dds_includes_unit
+                     bench_adaptive_selftest
                      PROPERTIES ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1" TIMEOUT 60)
