@@ -49,7 +49,10 @@ def truth_summary(truth, problem, run) -> dict:
             "best": top[0], "top": top, "best_ci95": ci95, "best_stddev": sd,
             "cells_within_best_ci": len(truth.near_best(truth.best_ci95())),
             "cells_within_0.1_sd": len(truth.near_best(0.1 * sd)),
-            "cells_within_0.25_sd": len(truth.near_best(0.25 * sd))}
+            "cells_within_0.25_sd": len(truth.near_best(0.25 * sd)),
+            "all": [{"label": problem.label(c), "rank": truth.rank(c),
+                     "mean": truth.cells[c][0], "ci95": truth.cells[c][1]}
+                    for c in truth.order]}
 
 
 def document(a, problem, truth, truth_run, budget, runs) -> dict:
@@ -58,8 +61,9 @@ def document(a, problem, truth, truth_run, budget, runs) -> dict:
                         "grid": {k: list(v) for k, v in problem.grid},
                         "episodes": problem.episodes, "cells": len(problem.cells())},
             "options": {"reps": a.reps, "budget_fraction": a.budget_fraction,
-                        "seeds_truth": a.seeds_truth, "k": a.k, "eta": a.eta, "cuts": a.cuts,
-                        "irace_instances": a.irace_instances, "arms": a.arms},
+                        "seeds_truth": a.seeds_truth, "k": a.k, "eta": a.eta,
+                        "cuts": a.cuts, "irace_instances": a.irace_instances,
+                        "arms": a.arms},
             "budget_jobs": budget, "truth": truth_summary(truth, problem, truth_run),
             "arms": {arm: {"summary": summarise(rs), "runs": rs} for arm, rs in runs.items()}}
 

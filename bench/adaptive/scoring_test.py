@@ -143,6 +143,31 @@ class ProblemTest(unittest.TestCase):
                                "variant \"--variant=\" c ('hole', 'noise')\n")
 
 
+class ReportTest(unittest.TestCase):
+    def test_document_and_text(self):
+        import argparse
+        import report
+        p = Problem(grid=(("init", (1, 5)), ("C", (1.0, 2.0))))
+        truth = Truth({(0, 0): (10.0, 2.0, 8.0, 100), (0, 1): (9.0, 2.0, 8.0, 100),
+                       (1, 0): (4.0, 2.0, 8.0, 100), (1, 1): (11.0, 1.0, 4.0, 100)})
+        result = {"pick": (0, 0), "estimate": 12.0, "episodes": 600, "wall_s": 1.5}
+        runs = {"grid": [report.scored("grid", 0, result, truth, p)],
+                "ours": [report.unscored("ours", 0, "not available yet")]}
+        a = argparse.Namespace(reps=1, budget_fraction=0.2, seeds_truth=100, k=5, eta=3,
+                               cuts=2, irace_instances=100, arms=["grid", "ours"])
+        doc = report.document(a, p, truth, {"jobs": 400, "wall_s": 3.0}, 80, runs)
+        g = doc["arms"]["grid"]["runs"][0]
+        self.assertEqual((g["rank"], g["regret"], g["within_ci"]), (2, 1.0, True))
+        self.assertEqual(g["jobs_equivalent"], 2.0)
+        self.assertEqual(doc["truth"]["best"]["label"], "init=5 C=2")
+        self.assertEqual(doc["truth"]["cells_within_best_ci"], 2)  # 11 and 10 (gap 1 <= 1)
+        self.assertEqual(doc["truth"]["top"][1]["gap_per_job_sd"], 0.25)
+        self.assertEqual(doc["arms"]["ours"]["summary"]["picked"], 0)
+        text = report.text(doc)
+        self.assertIn("not available yet", text)
+        self.assertIn("init=1 C=1", text)
+
+
 def main() -> int:
     """Runs the tests; 0 when all pass."""
     prog = unittest.main(module=__name__, argv=[sys.argv[0]], exit=False)
