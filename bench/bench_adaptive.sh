@@ -13,7 +13,8 @@
 # built, and for the peers: apt-get install --no-install-recommends r-cran-irace python3-optuna
 # Usage: bench/bench_adaptive.sh [BUILD_DIR] [--reps 10] [--budget-fraction 0.2]
 #          [--seeds-truth 100] [--k 5] [--irace-instances 100] [--eta 3] [--cuts 2]
-#          [--arms grid,irace,tpe,sha,ours] [--quick] [--work DIR] [--json] [--selftest]
+#          [--arms grid,irace,tpe,sha,ours] [--quick] [--work DIR] [--json] [--json-out FILE]
+#          [--selftest]
 #   (bench/adaptive/bench_adaptive.py --help says what each option does)
 set -euo pipefail
 # shellcheck source=bench/lib.sh

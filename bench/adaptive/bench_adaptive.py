@@ -52,6 +52,7 @@ def parse_args(argv):
     p.add_argument("--work", help="keep the DBs and files here (rerunning reuses the "
                    "truth's done jobs); default a temporary folder, removed")
     p.add_argument("--json", action="store_true", help="one JSON document on stdout")
+    p.add_argument("--json-out", help="also write the JSON document to this file")
     p.add_argument("--selftest", action="store_true",
                    help="check the harness's arithmetic (no build, R or Optuna needed)")
     a = p.parse_args(argv)
@@ -149,6 +150,9 @@ def main(argv):
         if not a.work:
             shutil.rmtree(work, ignore_errors=True)
     doc = report.document(a, problem, truth, truth_run, budget, runs)
+    if a.json_out:
+        with open(a.json_out, "w") as f:
+            json.dump(doc, f, indent=1)
     if a.json:
         json.dump(doc, sys.stdout, indent=1)
         print()
