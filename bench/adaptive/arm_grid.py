@@ -10,13 +10,17 @@ import time
 from scoring import Truth
 
 
-def run_grid(coord: str, problem, name: str, seeds: list, work: str,
+def run_grid(coord: str, problem, name: str, seeds: list, work: str, fresh: bool,
              local_workers: int = 2) -> dict:
-    """Runs the grid over `seeds` as sweep `name` into WORK/NAME.db (jobs already done there
-    are not run again) and returns {"cells": cell → (mean, ci95, stddev, seeds),
+    """Runs the grid over `seeds` as sweep `name` into WORK/NAME.db (a new DB when `fresh`;
+    else jobs already done there are not run again) and returns {"cells": cell → (mean, ci95, stddev, seeds),
     "wall_s", "jobs"}; RuntimeError when a command fails or a cell misses a seed."""
     spec = os.path.join(work, name + ".toml")
     db = os.path.join(work, name + ".db")
+    if fresh:
+        for suffix in ("", "-wal", "-shm"):
+            if os.path.exists(db + suffix):
+                os.remove(db + suffix)
     with open(spec, "w") as f:
         f.write(problem.spec_text(name, seeds))
     t0 = time.monotonic()
@@ -38,15 +42,18 @@ def run_grid(coord: str, problem, name: str, seeds: list, work: str,
 
 
 def truth_arm(coord: str, problem, seeds_truth: int, work: str) -> tuple:
-    """The truth: the grid on seeds 0 .. seeds_truth - 1. Returns (Truth, run dict)."""
-    run = run_grid(coord, problem, f"{problem.name}-truth", list(range(seeds_truth)), work)
+    """The truth: the grid on seeds 0 .. seeds_truth - 1 (a DB left in `work` by an earlier
+    run is reused: only its missing jobs run, and the wall time is this run's). Returns
+    (Truth, run dict)."""
+    run = run_grid(coord, problem, f"{problem.name}-truth", list(range(seeds_truth)), work,
+                   fresh=False)
     return Truth(run["cells"]), run
 
 
 def plain_grid_arm(coord: str, problem, seeds: list, work: str, rep: int) -> dict:
     """The plain grid on `seeds`, pick = the cell with the best mean (equal means: the
     first cell). Returns the arm's result: pick, estimate, episodes, wall_s."""
-    run = run_grid(coord, problem, f"{problem.name}-grid-rep{rep}", seeds, work)
+    run = run_grid(coord, problem, f"{problem.name}-grid-rep{rep}", seeds, work, fresh=True)
     pick = Truth(run["cells"]).best()
     return {"pick": pick, "estimate": run["cells"][pick][0],
             "episodes": run["jobs"] * problem.episodes, "wall_s": run["wall_s"],

@@ -5,6 +5,7 @@ function of its seed). The grid's keys are ordinal parameters with the grid's va
 (categorical for a key whose values are not numbers). The pick is irace's best elite."""
 
 import os
+import shutil
 import subprocess
 import time
 
@@ -37,7 +38,9 @@ def scenario_text(d: str, budget_jobs: int, seed: int, parallel: int) -> str:
 def irace_arm(worker: str, problem, seeds: list, budget_jobs: int, seed: int, d: str,
               window: int, parallel: int = 2) -> dict:
     """Runs irace in folder `d` (made here) with `seeds` as its instances; returns the arm's
-    result (pick, episodes = the episodes of the jobs the runner ran, wall_s)."""
+    result (pick, episodes = the episodes of the jobs the runner ran, wall_s). An earlier
+    race's files in `d` are removed first."""
+    shutil.rmtree(d, ignore_errors=True)
     os.makedirs(os.path.join(d, "instances"), exist_ok=True)
     for s in seeds:
         open(os.path.join(d, "instances", str(s)), "w").close()

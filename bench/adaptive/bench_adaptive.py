@@ -1,5 +1,7 @@
-"""Side-by-side benchmark of tuning methods on one Treasure Hunt grid (bench/bench_adaptive.sh
-is its entry point; docs/benchmarks.md "Adaptive sweeps against the peers").
+"""Tuning methods side by side on one Treasure Hunt grid, scored on a many-seed truth.
+
+bench/bench_adaptive.sh is the entry point; docs/benchmarks.md "Adaptive sweeps against the
+peers" describes it.
 
 Arms: truth (the full grid on many seeds, once), plain grid, irace, Optuna TPE, Optuna TPE
 with a SuccessiveHalvingPruner, and ours (not available yet). Each arm but the truth runs
@@ -49,8 +51,8 @@ def parse_args(argv):
                    + ",".join(ARMS) + ")")
     p.add_argument("--quick", action="store_true",
                    help="a small run: 2 repetitions, 20 truth seeds, 100 episodes, k = 2")
-    p.add_argument("--work", help="keep the DBs and files here (rerunning reuses the "
-                   "truth's done jobs); default a temporary folder, removed")
+    p.add_argument("--work", help="keep the DBs and files here (a rerun reuses the truth's "
+                   "DB, the arms start afresh); default a temporary folder, removed")
     p.add_argument("--json", action="store_true", help="one JSON document on stdout")
     p.add_argument("--json-out", help="also write the JSON document to this file")
     p.add_argument("--selftest", action="store_true",
